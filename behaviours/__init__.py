@@ -1,0 +1,1 @@
+"""Behaviours: the leaf nodes where trees meet the simulated world."""

@@ -1,0 +1,1 @@
+"""The executive: YAML tree format, node registry, builder, runner and CLI."""

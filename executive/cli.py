@@ -1,0 +1,185 @@
+"""The ``handlebt`` command line: run, validate, show, schema, nodes.
+
+Exit codes: 0 success (every episode succeeded), 1 some episode failed, 2 invalid input,
+130/143 interrupted.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import signal
+import sys
+from collections.abc import Sequence
+from typing import Any
+
+from executive.diagnostics import InputError
+
+EXIT_OK, EXIT_FAILED, EXIT_INPUT = 0, 1, 2
+
+
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if not 0 <= value < 2**31:
+        raise argparse.ArgumentTypeError(f"must be in [0, 2^31), got {value}")
+    return value
+
+
+def _seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
+    if not 0 < value < 1e6:
+        raise argparse.ArgumentTypeError(f"must be a positive number of seconds, got {text}")
+    return value
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="handlebt",
+        description="Run YAML behaviour trees that open drawers and doors on a simulated robot.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    run = sub.add_parser("run", help="run a tree on the simulated robot")
+    run.add_argument("tree", help="the tree file (YAML)")
+    run.add_argument("--seed", type=_seed, default=0, help="seed of the first episode (default 0)")
+    run.add_argument("--episodes", type=_count, default=1, help="episodes to run, seeds seed..seed+N-1")
+    run.add_argument("--scene", metavar="PRESET", help="scene preset, overriding the tree's scene: block")
+    run.add_argument("--max-sim-time", type=_seconds, default=None, metavar="S",
+                     help="sim-time limit per episode in seconds (default 120)")
+    run.add_argument("--json", action="store_true", help="print the result as one JSON object")
+
+    validate = sub.add_parser("validate", help="check tree files and report every problem")
+    validate.add_argument("trees", nargs="+", help="tree files")
+
+    show = sub.add_parser("show", help="display a tree's structure")
+    show.add_argument("tree")
+    show.add_argument("--format", choices=("unicode", "dot", "svg", "png"), default="unicode")
+    show.add_argument("--output", "-o", help="file to write (svg/png default: NAME.FORMAT)")
+
+    sub.add_parser("schema", help="print the JSON Schema of the tree format")
+
+    nodes = sub.add_parser("nodes", help="list every node type with its parameters")
+    nodes.add_argument("--json", action="store_true")
+    return parser
+
+
+def _load(path: str) -> Any:
+    from executive.scene_check import validate_scene
+    from executive.tree_loader import load_tree
+
+    return load_tree(path, scene_validator=validate_scene)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from executive.runner import DEFAULT_MAX_SIM_TIME, run_episodes
+    from executive.scene_check import check_preset
+
+    tree = _load(args.tree)
+    override = None
+    if args.scene:
+        check_preset(args.scene, "--scene")
+        override = {"preset": args.scene}
+    results = []
+    max_sim_time = args.max_sim_time or DEFAULT_MAX_SIM_TIME
+    for result in run_episodes(tree, args.seed, args.episodes, scene_override=override,
+                               max_sim_time=max_sim_time):
+        results.append(result)
+        if not args.json:
+            _print_episode(result, len(results), args.episodes)
+    succeeded = sum(r.status == "SUCCESS" for r in results)
+    rate = succeeded / len(results)
+    if args.json:
+        print(json.dumps({"tree": tree.name, "episodes": [r.to_json() for r in results],
+                          "success_rate": rate}, indent=2))
+    else:
+        print(f"{tree.name}: {succeeded}/{len(results)} episodes succeeded ({rate:.0%})")
+    return EXIT_OK if succeeded == len(results) else EXIT_FAILED
+
+
+def _print_episode(result: Any, index: int, total: int) -> None:
+    reason = ""
+    if result.failure:
+        reason = f"  reason={result.failure.get('reason')} at {result.failure.get('node')!r}"
+    print(f"episode {index}/{total} seed={result.seed}: {result.status}  grasped={result.grasped} "
+          f"opened={result.opened:.3f}  attempts={result.attempts}  ticks={result.ticks} "
+          f"sim={result.sim_time:.2f}s wall={result.wall_time:.2f}s{reason}", flush=True)
+
+
+def _validate(args: argparse.Namespace) -> int:
+    problems = 0
+    for path in args.trees:
+        try:
+            _load(path)
+        except InputError as exc:
+            problems += len(exc.diagnostics)
+            print(exc, file=sys.stderr)
+        else:
+            print(f"{path}: ok")
+    return EXIT_INPUT if problems else EXIT_OK
+
+
+def _show(args: argparse.Namespace) -> int:
+    from executive.display import render
+
+    return render(_load(args.tree), args.format, args.output)
+
+
+def _nodes(args: argparse.Namespace) -> int:
+    from executive.node_docs import describe_nodes, nodes_as_json
+
+    if args.json:
+        print(json.dumps(nodes_as_json(), indent=2))
+    else:
+        print(describe_nodes())
+    return EXIT_OK
+
+
+def _schema(args: argparse.Namespace) -> int:
+    from executive.schema import tree_schema
+
+    print(json.dumps(tree_schema(), indent=2))
+    return EXIT_OK
+
+
+COMMANDS = {"run": _run, "validate": _validate, "show": _show, "schema": _schema, "nodes": _nodes}
+
+
+def _on_sigterm(signum: int, frame: Any) -> None:
+    raise SystemExit(128 + signum)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``handlebt`` console script."""
+    args = _parser().parse_args(argv)
+    signal.signal(signal.SIGTERM, _on_sigterm)
+    try:
+        return COMMANDS[args.command](args)
+    except InputError as exc:
+        print(exc, file=sys.stderr)
+        return EXIT_INPUT
+    except KeyboardInterrupt:
+        print("handlebt: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return EXIT_OK
+
+
+if __name__ == "__main__":
+    sys.exit(main())
+

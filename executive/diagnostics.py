@@ -1,0 +1,50 @@
+"""Problems found in user input, each pinned to ``file:line:col``.
+
+Use :class:`Diagnostic` for one problem and raise :class:`InputError` with all of them, so
+the CLI can print every problem at once and exit 2 without a traceback.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True, order=True)
+class Location:
+    """A 1-based position in a source file."""
+
+    file: str
+    line: int = 1
+    column: int = 1
+
+    def __str__(self) -> str:
+        return f"{self.file}:{self.line}:{self.column}"
+
+
+@dataclass(frozen=True)
+class Diagnostic:
+    """One problem in user input, with where it is and what was expected."""
+
+    location: Location
+    message: str
+
+    def __str__(self) -> str:
+        return f"{self.location}: {self.message}"
+
+
+class InputError(Exception):
+    """Raised when user input (a tree, a scene, a model file, CLI arguments) is invalid."""
+
+    def __init__(self, diagnostics: list[Diagnostic] | Diagnostic):
+        if isinstance(diagnostics, Diagnostic):
+            diagnostics = [diagnostics]
+        first_seen: dict[str, int] = {}
+        for d in diagnostics:
+            first_seen.setdefault(d.location.file, len(first_seen))
+        # files in the order their problems were found, each file's problems in line order
+        self.diagnostics = sorted(diagnostics, key=lambda d: (first_seen[d.location.file], d.location))
+        super().__init__("\n".join(str(d) for d in self.diagnostics))
+
+    @classmethod
+    def at(cls, file: str, message: str, line: int = 1, column: int = 1) -> InputError:
+        return cls(Diagnostic(Location(file, line, column), message))

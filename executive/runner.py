@@ -1,0 +1,134 @@
+"""Run a tree for one or more episodes on simulation time.
+
+Use :func:`run_episode` (or :func:`run_episodes`) to execute a loaded tree: the runner owns the
+clock, seeds every random source from the seed, gives each episode a fresh blackboard, world and
+tree, and ticks until the root finishes or the episode's sim-time limit runs out.
+"""
+
+from __future__ import annotations
+
+import random
+import sys
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import numpy as np
+import py_trees
+from py_trees.common import Status
+
+from executive.builder import build_tree
+from executive.context import BlackboardView, EpisodeContext, SimClock
+from executive.tree_loader import TreeSpec
+from executive.world import World, WorldFactory, simulated_world
+
+DEFAULT_MAX_SIM_TIME = 120.0
+
+
+@dataclass
+class EpisodeResult:
+    """The outcome of one episode, as printed by ``handlebt run --json``."""
+
+    seed: int
+    status: str
+    grasped: bool
+    opened: float
+    attempts: int
+    ticks: int
+    sim_time: float
+    wall_time: float
+    failure: dict[str, Any] | None = None
+    grasps: list[dict[str, Any]] = field(default_factory=list)
+    outcome: str = "fail"
+
+    def to_json(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+@dataclass
+class TickInfo:
+    """Handed to tick observers (the recorder) after every tick."""
+
+    tree: py_trees.trees.BehaviourTree
+    ctx: EpisodeContext
+    episode: int
+
+
+TickObserver = Callable[[TickInfo], None]
+
+
+def seed_everything(seed: int) -> np.random.Generator:
+    """Seed Python's, NumPy's and (when loaded) torch's global generators; return the episode's RNG."""
+    random.seed(seed)
+    np.random.seed(seed % 2**32)
+    if "torch" in sys.modules:
+        sys.modules["torch"].manual_seed(seed)
+    return np.random.default_rng(seed)
+
+
+def run_episode(
+    tree: TreeSpec,
+    seed: int,
+    world_factory: WorldFactory = simulated_world,
+    *,
+    scene_override: dict[str, Any] | None = None,
+    max_sim_time: float = DEFAULT_MAX_SIM_TIME,
+    observers: tuple[TickObserver, ...] = (),
+    episode: int = 0,
+) -> EpisodeResult:
+    """Build a world and the tree, tick to the end, return the episode's result."""
+    wall_start = time.perf_counter()
+    BlackboardView.clear()
+    rng = seed_everything(seed)
+    scene = {**tree.scene, **(scene_override or {})}
+    world: World = world_factory(scene, seed)
+    try:
+        ctx = EpisodeContext(world, SimClock(world.control_dt), rng, BlackboardView(), tree.path.parent, seed)
+        for key, value in tree.blackboard.items():
+            ctx.blackboard.set(key, value)
+        behaviour_tree = py_trees.trees.BehaviourTree(build_tree(tree.root, ctx))
+        root = behaviour_tree.root
+        info = TickInfo(behaviour_tree, ctx, episode)
+        while True:
+            behaviour_tree.tick()
+            for observer in observers:
+                observer(info)
+            if root.status in (Status.SUCCESS, Status.FAILURE):
+                break
+            if ctx.clock.now >= max_sim_time:
+                root.stop(Status.INVALID)
+                ctx.blackboard.set("failure", {"reason": "episode_timeout", "node": root.name,
+                                               "message": f"still running after {max_sim_time:g} s of sim time"})
+                break
+            world.step()
+            ctx.clock.advance()
+        facts = world.outcome()
+        status = "SUCCESS" if root.status == Status.SUCCESS else "FAILURE"
+        failure = None if status == "SUCCESS" else ctx.blackboard.get("failure", None)
+        return EpisodeResult(
+            seed=seed,
+            status=status,
+            grasped=bool(facts.get("grasped", False)),
+            opened=float(facts.get("opened", 0.0)),
+            attempts=ctx.record.attempts,
+            ticks=ctx.clock.ticks + 1,
+            sim_time=round(ctx.clock.now, 6),
+            wall_time=round(time.perf_counter() - wall_start, 4),
+            failure=failure,
+            grasps=ctx.record.grasps,
+            outcome=str(facts.get("outcome", "fail")),
+        )
+    finally:
+        world.close()
+        BlackboardView.clear()
+
+
+def episode_seeds(seed: int, episodes: int) -> list[int]:
+    """The seed of each episode of a run: ``seed``, ``seed + 1``, …"""
+    return [seed + i for i in range(episodes)]
+
+
+def run_episodes(tree: TreeSpec, seed: int, episodes: int, **kwargs: Any) -> Iterator[EpisodeResult]:
+    for index, episode_seed in enumerate(episode_seeds(seed, episodes)):
+        yield run_episode(tree, episode_seed, episode=index, **kwargs)

@@ -1,0 +1,157 @@
+"""Scene parameters: every scene is built from one of these dataclasses.
+
+Use :func:`scene_from_dict` to turn a tree's ``scene:`` block into a config. Each field's metadata
+gives its unit, its allowed range and the range a seed randomises it in; values written in the block
+are kept as written, the others are drawn from their randomisation range when ``randomize`` is true.
+Importing this module does not import PyBullet.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+
+def _f(default: Any, doc: str, *, unit: str = "", lo: float | None = None, hi: float | None = None,
+       rand: tuple[float, float] | None = None) -> Any:
+    return field(default=default, metadata={"doc": doc, "unit": unit, "min": lo, "max": hi, "rand": rand})
+
+
+@dataclass
+class RobotStart:
+    """Where the robot's base starts, relative to its nominal pose in front of the handle."""
+
+    start_dx: float = _f(0.0, "Offset of the base along the approach axis.", unit="m", lo=-0.3, hi=0.3,
+                         rand=(-0.10, 0.10))
+    start_dy: float = _f(0.0, "Sideways offset of the base.", unit="m", lo=-0.3, hi=0.3, rand=(-0.10, 0.10))
+    start_yaw: float = _f(0.0, "Yaw offset of the base.", unit="deg", lo=-30.0, hi=30.0, rand=(-10.0, 10.0))
+
+
+@dataclass
+class HandleParams:
+    """A fixed bar handle on two standoffs."""
+
+    bar_length: float = _f(0.14, "Length of the bar.", unit="m", lo=0.06, hi=0.40, rand=(0.11, 0.17))
+    bar_radius: float = _f(0.010, "Radius of the bar.", unit="m", lo=0.005, hi=0.02, rand=(0.008, 0.012))
+    standoff: float = _f(0.040, "Clearance between the panel and the bar's near surface.", unit="m",
+                         lo=0.02, hi=0.08, rand=(0.035, 0.045))
+    handle_friction: float = _f(1.0, "Lateral friction coefficient of the handle.", lo=0.05, hi=2.0,
+                                rand=(0.8, 1.0))
+
+
+@dataclass
+class DrawerScene(RobotStart, HandleParams):
+    """A cabinet with one drawer on a prismatic joint and a horizontal bar handle."""
+
+    preset: str = "drawer"
+    randomize: bool = _f(True, "Draw the parameters not written here from their ranges, by seed.")
+    distance: float = _f(0.72, "Distance from the robot base to the drawer front.", unit="m", lo=0.5, hi=1.0)
+    handle_height: float = _f(0.62, "Height of the handle's centre.", unit="m", lo=0.35, hi=0.9,
+                              rand=(0.58, 0.66))
+    travel: float = _f(0.35, "How far the drawer slides out.", unit="m", lo=0.1, hi=0.6)
+    joint_friction: float = _f(6.0, "Force resisting the drawer's motion.", unit="N", lo=0.0, hi=100.0,
+                               rand=(4.0, 8.0))
+    panel_color: tuple[float, float, float] = _f((0.76, 0.66, 0.52), "RGB colour of the cabinet.")
+    handle_color: tuple[float, float, float] = _f((0.55, 0.57, 0.60), "RGB colour of the handle.")
+
+
+@dataclass
+class FridgeScene(RobotStart, HandleParams):
+    """A tall body whose door swings on a hinge, with a vertical bar handle near the free edge."""
+
+    preset: str = "fridge"
+    randomize: bool = _f(True, "Draw the parameters not written here from their ranges, by seed.")
+    distance: float = _f(0.72, "Distance from the robot base to the door's front.", unit="m", lo=0.5, hi=1.0)
+    handle_height: float = _f(0.80, "Height of the handle's centre.", unit="m", lo=0.4, hi=1.1,
+                              rand=(0.76, 0.84))
+    door_width: float = _f(0.55, "Width of the door (hinge to free edge).", unit="m", lo=0.3, hi=0.9)
+    handle_inset: float = _f(0.06, "Distance from the door's free edge to the handle.", unit="m",
+                             lo=0.03, hi=0.2)
+    joint_friction: float = _f(1.0, "Torque resisting the door's motion.", unit="N·m", lo=0.0, hi=30.0,
+                               rand=(0.6, 1.4))
+    panel_color: tuple[float, float, float] = _f((0.92, 0.92, 0.94), "RGB colour of the fridge.")
+    handle_color: tuple[float, float, float] = _f((0.35, 0.36, 0.40), "RGB colour of the handle.")
+    bar_length: float = _f(0.24, "Length of the bar.", unit="m", lo=0.06, hi=0.40, rand=(0.20, 0.28))
+
+
+@dataclass
+class CabinetScene(RobotStart, HandleParams):
+    """A cabinet of two or three drawers, several handles in view (for handle selection)."""
+
+    preset: str = "cabinet"
+    randomize: bool = _f(True, "Draw the parameters not written here from their ranges, by seed.")
+    distance: float = _f(0.72, "Distance from the robot base to the drawer fronts.", unit="m", lo=0.5, hi=1.0)
+    drawers: int = _f(3, "Number of drawers, stacked.", lo=2, hi=3)
+    handle_height: float = _f(0.62, "Height of the middle drawer's handle.", unit="m", lo=0.35, hi=0.9)
+    drawer_spacing: float = _f(0.20, "Vertical distance between the drawers' handles.", unit="m",
+                               lo=0.15, hi=0.3)
+    travel: float = _f(0.35, "How far each drawer slides out.", unit="m", lo=0.1, hi=0.6)
+    joint_friction: float = _f(6.0, "Force resisting each drawer's motion.", unit="N", lo=0.0, hi=100.0,
+                               rand=(4.0, 8.0))
+    panel_color: tuple[float, float, float] = _f((0.60, 0.45, 0.35), "RGB colour of the cabinet.")
+    handle_color: tuple[float, float, float] = _f((0.80, 0.80, 0.82), "RGB colour of the handles.")
+
+
+PRESETS: dict[str, type] = {"drawer": DrawerScene, "fridge": FridgeScene, "cabinet": CabinetScene}
+DEFAULT_PRESET = "drawer"
+
+
+def scene_fields(preset: str) -> dict[str, dataclasses.Field]:
+    return {f.name: f for f in dataclasses.fields(PRESETS[preset])}
+
+
+def check_value(spec: dataclasses.Field, value: Any) -> str | None:
+    """A problem with ``value`` for this field, or ``None``. Used to validate ``scene:`` blocks."""
+    meta = spec.metadata
+    default = spec.default
+    if isinstance(default, bool):
+        return None if isinstance(value, bool) else "expected true or false"
+    if isinstance(default, int | float):
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            return "expected a number"
+        if isinstance(default, int) and not isinstance(value, int):
+            return "expected a whole number"
+        if not math.isfinite(value):
+            return "expected a finite number"
+        lo, hi = meta.get("min"), meta.get("max")
+        if (lo is not None and value < lo) or (hi is not None and value > hi):
+            unit = f" {meta['unit']}" if meta.get("unit") else ""
+            return f"expected a value in [{lo:g}, {hi:g}]{unit}"
+        return None
+    if isinstance(default, tuple):
+        ok = (isinstance(value, list | tuple) and len(value) == len(default)
+              and all(isinstance(v, int | float) and not isinstance(v, bool) and 0 <= v <= 1 for v in value))
+        return None if ok else f"expected a list of {len(default)} numbers in [0, 1]"
+    if isinstance(default, str):
+        return None if isinstance(value, str) else "expected a string"
+    return None
+
+
+def scene_from_dict(block: dict[str, Any], seed: int) -> Any:
+    """The scene config a ``scene:`` block and seed describe (the block is assumed validated)."""
+    preset = block.get("preset", DEFAULT_PRESET)
+    if preset not in PRESETS:
+        raise ValueError(f"unknown scene preset {preset!r}; expected one of {', '.join(PRESETS)}")
+    cls = PRESETS[preset]
+    values = dict(block)
+    values["preset"] = preset
+    fields = scene_fields(preset)
+    unknown = set(values) - set(fields)
+    if unknown:
+        raise ValueError(f"unknown scene parameters: {', '.join(sorted(unknown))}")
+    randomize = values.get("randomize", fields["randomize"].default)
+    if randomize:
+        rng = np.random.default_rng([seed, 7919])
+        for name, spec in fields.items():
+            rand = spec.metadata.get("rand") if spec.metadata else None
+            draw = float(rng.uniform(*rand)) if rand else None  # always draw: same stream for every block
+            if draw is not None and name not in values:
+                values[name] = draw
+    for name, value in values.items():
+        if isinstance(fields[name].default, tuple):
+            values[name] = tuple(float(v) for v in value)
+    return cls(**values)

@@ -1,0 +1,74 @@
+"""A user drives handlebt from the command line: exit codes, messages, docs and the schema."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from executive.cli import main
+
+
+def handlebt(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "executive.cli", *args], capture_output=True, text=True,
+                          timeout=120)
+
+
+def test_validate_reports_problems_with_exit_code_2_and_no_traceback(write_tree):
+    good = write_tree("root: {success: }", "good.yaml")
+    bad = write_tree("root: {sucess: }", "bad.yaml")
+    done = handlebt("validate", str(good), str(bad))
+    assert done.returncode == 2
+    assert f"{good}: ok" in done.stdout
+    assert f"{bad}:1:8: unknown node type 'sucess' (did you mean 'success'?)" in done.stderr
+    assert "Traceback" not in done.stderr
+
+
+def test_validate_accepts_good_trees(write_tree, capsys):
+    path = write_tree("root: {sequence: [{success: }, {wait: {duration: 0.1}}]}")
+    assert main(["validate", str(path)]) == 0
+
+
+@pytest.mark.parametrize("args", [
+    ["run", "missing.yaml"],
+    ["run", "TREE", "--episodes", "0"],
+    ["run", "TREE", "--episodes", "many"],
+    ["run", "TREE", "--seed", "-3"],
+    ["run", "TREE", "--scene", "spaceship"],
+    ["run", "TREE", "--max-sim-time", "nan"],
+    ["frobnicate"],
+])
+def test_bad_command_lines_exit_2_without_traceback(args, write_tree):
+    tree = write_tree("root: {success: }")
+    done = handlebt(*[str(tree) if a == "TREE" else a for a in args])
+    assert done.returncode == 2, done.stderr
+    assert "Traceback" not in done.stderr
+    assert done.stderr.strip()
+
+
+def test_nodes_lists_every_type_with_its_parameters():
+    text = handlebt("nodes").stdout
+    for name in ("sequence", "selector", "parallel", "retry", "repeat", "timeout", "inverter", "wait",
+                 "set_blackboard", "condition"):
+        assert f"\n{name}" in text or text.startswith(name) or f"== \n{name}" in text
+    assert "attempts: an integer in [1, 1000]; default 3" in text
+
+
+def test_schema_is_json_schema_2020_12_covering_every_node(capsys):
+    assert main(["schema"]) == 0
+    schema = json.loads(capsys.readouterr().out)
+    assert schema["$schema"] == "https://json-schema.org/draft/2020-12/schema"
+    retry = schema["$defs"]["nodes"]["retry"]["properties"]["retry"]
+    assert retry["properties"]["attempts"]["minimum"] == 1
+    assert "child" in retry["required"]
+
+
+def test_show_prints_the_tree(write_tree, capsys):
+    path = write_tree("root: {sequence: [{success: {name: first}}, {retry: {child: {failure: }}}]}")
+    assert main(["show", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "first" in out and "retry" in out
+    assert main(["show", str(path), "--format", "dot"]) == 0
+    assert "digraph" in capsys.readouterr().out

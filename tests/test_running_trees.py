@@ -1,0 +1,182 @@
+"""A user runs trees made of the built-in nodes; time is simulation time, never the wall clock."""
+
+from __future__ import annotations
+
+import pytest
+
+from executive.runner import run_episode
+from executive.tree_loader import load_tree
+
+
+def run(path, fake_world, **kwargs):
+    return run_episode(load_tree(path), seed=kwargs.pop("seed", 0), world_factory=fake_world, **kwargs)
+
+
+def test_a_sequence_of_waits_takes_their_sim_time(write_tree, fake_world):
+    path = write_tree("""
+        name: waits
+        root:
+          sequence:
+            children:
+              - wait: {duration: 0.5}
+              - wait: {duration: 0.25}
+    """)
+    result = run(path, fake_world)
+    assert result.status == "SUCCESS"
+    assert result.sim_time == pytest.approx(0.75, abs=1 / 60 + 1e-9)
+
+
+def test_timeout_counts_simulation_time_not_wall_time(write_tree, fake_world):
+    path = write_tree("""
+        root:
+          timeout:
+            duration: 2.0
+            child: {wait: {duration: 30}}
+    """)
+    result = run(path, fake_world)
+    assert result.status == "FAILURE"
+    assert result.failure["reason"] == "timeout"
+    assert result.sim_time == pytest.approx(2.0, abs=1 / 60 + 1e-9)
+    assert result.wall_time < 2.0  # 120 ticks of a fake world are far quicker than 2 s
+
+
+def test_timeout_lets_a_quick_child_finish(write_tree, fake_world):
+    path = write_tree("""
+        root: {timeout: {duration: 2.0, child: {wait: {duration: 1.0}}}}
+    """)
+    assert run(path, fake_world).status == "SUCCESS"
+
+
+def test_retry_runs_the_child_up_to_attempts_times(write_tree, fake_world):
+    path = write_tree("""
+        blackboard: {tries: 0}
+        root:
+          retry:
+            attempts: 3
+            child:
+              sequence:
+                children:
+                  - set_blackboard: {key: tries, value: counted}
+                  - failure:
+    """)
+    result = run(path, fake_world)
+    assert result.status == "FAILURE"
+    assert result.failure["reason"] == "scripted"
+    # three failures, each one tick, retried on the next tick
+    assert result.ticks == 3
+
+
+def test_selector_falls_back_and_condition_branches_on_the_blackboard(write_tree, fake_world):
+    path = write_tree("""
+        blackboard: {mode: fast, level: 3}
+        root:
+          sequence:
+            children:
+              - selector:
+                  children:
+                    - condition: {key: mode, op: "==", value: slow}
+                    - condition: {key: level, op: ">=", value: 2}
+              - condition: {key: mode, op: in, value: [fast, medium]}
+              - condition: {key: nothing_here, op: missing}
+              - inverter: {child: {condition: {key: level, op: "<", value: "{level}"}}}
+    """)
+    assert run(path, fake_world).status == "SUCCESS"
+
+
+def test_condition_on_mismatched_types_fails_cleanly(write_tree, fake_world):
+    path = write_tree("""
+        blackboard: {level: three}
+        root: {condition: {key: level, op: ">", value: 2}}
+    """)
+    result = run(path, fake_world)
+    assert result.status == "FAILURE"
+    assert "cannot compare" in result.failure["message"]
+
+
+def test_parameters_can_come_from_the_blackboard(write_tree, fake_world):
+    path = write_tree("""
+        blackboard: {settle: 0.5}
+        root: {wait: {duration: "{settle}"}}
+    """)
+    result = run(path, fake_world)
+    assert result.status == "SUCCESS"
+    assert result.sim_time == pytest.approx(0.5, abs=1 / 60 + 1e-9)
+
+
+def test_a_blackboard_parameter_of_the_wrong_kind_fails_with_a_reason(write_tree, fake_world):
+    path = write_tree("""
+        blackboard: {settle: soon}
+        root: {wait: {duration: "{settle}"}}
+    """)
+    result = run(path, fake_world)
+    assert result.status == "FAILURE"
+    assert result.failure["reason"] == "bad_parameter"
+
+
+def test_parallel_and_status_decorators(write_tree, fake_world):
+    path = write_tree("""
+        root:
+          sequence:
+            children:
+              - parallel:
+                  policy: success_on_all
+                  children:
+                    - wait: {duration: 0.2}
+                    - wait: {duration: 0.4}
+              - failure_is_success: {child: {failure: }}
+              - success_is_failure: {child: {success: }}
+    """)
+    result = run(path, fake_world)
+    assert result.status == "FAILURE"
+    assert result.sim_time == pytest.approx(0.4, abs=2 / 60)
+
+
+def test_running_is_success_and_repeat(write_tree, fake_world):
+    path = write_tree("""
+        blackboard: {}
+        root:
+          sequence:
+            children:
+              - running_is_success: {child: {running: }}
+              - repeat: {times: 3, child: {wait: {duration: 0.1}}}
+              - inverter: {child: {success_is_running: {child: {failure: }}}}
+    """)
+    assert run(path, fake_world).status == "SUCCESS"
+
+
+def test_a_tree_that_never_ends_stops_at_the_sim_time_limit(write_tree, fake_world):
+    path = write_tree("root: {running: }")
+    result = run(path, fake_world, max_sim_time=1.0)
+    assert result.status == "FAILURE"
+    assert result.failure["reason"] == "episode_timeout"
+
+
+def test_each_episode_starts_with_a_fresh_blackboard(write_tree, fake_world):
+    path = write_tree("""
+        root:
+          sequence:
+            children:
+              - condition: {key: leftover, op: missing}
+              - set_blackboard: {key: leftover, value: 1}
+    """)
+    assert run(path, fake_world).status == "SUCCESS"
+    assert run(path, fake_world).status == "SUCCESS"
+
+
+def test_the_world_is_built_from_the_scene_and_closed(write_tree):
+    worlds = []
+
+    from tests.conftest import FakeWorld
+
+    def factory(scene, seed):
+        worlds.append(FakeWorld(scene, seed))
+        return worlds[-1]
+
+    path = write_tree("""
+        scene: {preset: fridge, handle_friction: 0.5}
+        root: {wait: {duration: 0.1}}
+    """)
+    run_episode(load_tree(path), seed=7, world_factory=factory, scene_override={"preset": "drawer"})
+    assert worlds[0].scene == {"preset": "drawer", "handle_friction": 0.5}
+    assert worlds[0].seed == 7
+    assert worlds[0].closed
