@@ -50,8 +50,8 @@ class DrawerScene(RobotStart, HandleParams):
     preset: str = "drawer"
     randomize: bool = _f(True, "Draw the parameters not written here from their ranges, by seed.")
     distance: float = _f(0.72, "Distance from the robot base to the drawer front.", unit="m", lo=0.5, hi=1.0)
-    handle_height: float = _f(0.62, "Height of the handle's centre.", unit="m", lo=0.35, hi=0.9,
-                              rand=(0.58, 0.66))
+    handle_height: float = _f(0.92, "Height of the handle's centre.", unit="m", lo=0.80, hi=1.05,
+                              rand=(0.88, 0.96))
     travel: float = _f(0.35, "How far the drawer slides out.", unit="m", lo=0.1, hi=0.6)
     joint_friction: float = _f(6.0, "Force resisting the drawer's motion.", unit="N", lo=0.0, hi=100.0,
                                rand=(4.0, 8.0))
@@ -66,8 +66,8 @@ class FridgeScene(RobotStart, HandleParams):
     preset: str = "fridge"
     randomize: bool = _f(True, "Draw the parameters not written here from their ranges, by seed.")
     distance: float = _f(0.72, "Distance from the robot base to the door's front.", unit="m", lo=0.5, hi=1.0)
-    handle_height: float = _f(0.80, "Height of the handle's centre.", unit="m", lo=0.4, hi=1.1,
-                              rand=(0.76, 0.84))
+    handle_height: float = _f(0.95, "Height of the handle's centre.", unit="m", lo=0.80, hi=1.05,
+                              rand=(0.91, 0.99))
     door_width: float = _f(0.55, "Width of the door (hinge to free edge).", unit="m", lo=0.3, hi=0.9)
     handle_inset: float = _f(0.06, "Distance from the door's free edge to the handle.", unit="m",
                              lo=0.03, hi=0.2)
@@ -86,9 +86,9 @@ class CabinetScene(RobotStart, HandleParams):
     randomize: bool = _f(True, "Draw the parameters not written here from their ranges, by seed.")
     distance: float = _f(0.72, "Distance from the robot base to the drawer fronts.", unit="m", lo=0.5, hi=1.0)
     drawers: int = _f(3, "Number of drawers, stacked.", lo=2, hi=3)
-    handle_height: float = _f(0.62, "Height of the middle drawer's handle.", unit="m", lo=0.35, hi=0.9)
-    drawer_spacing: float = _f(0.20, "Vertical distance between the drawers' handles.", unit="m",
-                               lo=0.15, hi=0.3)
+    handle_height: float = _f(0.92, "Height of the middle drawer's handle.", unit="m", lo=0.80, hi=1.05)
+    drawer_spacing: float = _f(0.18, "Vertical distance between the drawers' handles.", unit="m",
+                               lo=0.17, hi=0.25)
     travel: float = _f(0.35, "How far each drawer slides out.", unit="m", lo=0.1, hi=0.6)
     joint_friction: float = _f(6.0, "Force resisting each drawer's motion.", unit="N", lo=0.0, hi=100.0,
                                rand=(4.0, 8.0))

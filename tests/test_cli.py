@@ -72,3 +72,33 @@ def test_show_prints_the_tree(write_tree, capsys):
     assert "first" in out and "retry" in out
     assert main(["show", str(path), "--format", "dot"]) == 0
     assert "digraph" in capsys.readouterr().out
+
+
+def test_run_on_the_real_simulator_prints_one_json_object():
+    done = handlebt("run", "trees/smoke.yaml", "--seed", "3", "--episodes", "2", "--json")
+    assert done.returncode == 0, done.stderr
+    report = json.loads(done.stdout)
+    assert report["tree"] == "smoke"
+    assert [e["seed"] for e in report["episodes"]] == [3, 4]
+    assert report["success_rate"] == 1.0
+    assert set(report["episodes"][0]) >= {"seed", "status", "grasped", "opened", "attempts", "ticks",
+                                          "sim_time", "wall_time"}
+
+
+def test_a_failing_episode_exits_1(write_tree):
+    path = write_tree("""
+        scene: {preset: drawer}
+        root: {failure: }
+    """)
+    done = handlebt("run", str(path))
+    assert done.returncode == 1
+    assert "reason=scripted" in done.stdout
+
+
+def test_the_shipped_schema_matches_the_registry(capsys):
+    from pathlib import Path
+
+    assert main(["schema"]) == 0
+    shipped = Path(__file__).parent.parent / "handlebt.schema.json"
+    assert json.loads(shipped.read_text()) == json.loads(capsys.readouterr().out), \
+        "regenerate it: handlebt schema > handlebt.schema.json"

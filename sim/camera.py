@@ -1,0 +1,66 @@
+"""The head RGB-D camera: rendering, intrinsics, and back-projection of depth to 3D points.
+
+Rendering costs ~40 ms at 320×240: call :meth:`HeadCamera.capture` only when perceiving.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from sim.bullet import p
+
+NEAR, FAR = 0.05, 6.0
+
+
+@dataclass
+class Frame:
+    """One RGB-D capture: images, the segmentation mask, and the camera's pose and intrinsics."""
+
+    rgb: np.ndarray  # (H, W, 3) uint8
+    depth: np.ndarray  # (H, W) float32, metres along the optical axis
+    segmentation: np.ndarray  # (H, W) int32: body + ((link + 1) << 24), -1 for background
+    intrinsics: np.ndarray  # 3×3 K
+    camera_to_world: np.ndarray  # 4×4; camera frame x right, y down, z forward (OpenCV)
+
+    def back_project(self, mask: np.ndarray) -> np.ndarray:
+        """World points (N×3) of the pixels where ``mask`` is true."""
+        v, u = np.nonzero(mask)
+        z = self.depth[v, u]
+        fx, fy, cx, cy = self.intrinsics[0, 0], self.intrinsics[1, 1], self.intrinsics[0, 2], self.intrinsics[1, 2]
+        cam = np.stack([(u + 0.5 - cx) * z / fx, (v + 0.5 - cy) * z / fy, z, np.ones_like(z)], axis=1)
+        return (self.camera_to_world @ cam.T).T[:, :3]
+
+    def link_mask(self, body: int, link: int) -> np.ndarray:
+        return self.segmentation == (body + ((link + 1) << 24))
+
+
+class HeadCamera:
+    """A pinhole camera on the robot's mast; optical axis along the camera link's x axis."""
+
+    def __init__(self, width: int = 320, height: int = 240, vertical_fov_deg: float = 58.0):
+        self.width, self.height = width, height
+        self.fov = vertical_fov_deg
+        fy = (height / 2) / np.tan(np.radians(vertical_fov_deg) / 2)
+        self.intrinsics = np.array([[fy, 0, width / 2], [0, fy, height / 2], [0, 0, 1.0]])
+        self.projection = p.computeProjectionMatrixFOV(vertical_fov_deg, width / height, NEAR, FAR)
+
+    def capture(self, client: int, position: np.ndarray, orientation: np.ndarray) -> Frame:
+        rot = Rotation.from_quat(orientation).as_matrix()
+        forward, left, up = rot[:, 0], rot[:, 1], rot[:, 2]
+        view = p.computeViewMatrix(position.tolist(), (position + forward).tolist(), up.tolist())
+        _, _, rgba, depth_buffer, seg = p.getCameraImage(
+            self.width, self.height, view, self.projection, renderer=p.ER_TINY_RENDERER,
+            flags=p.ER_SEGMENTATION_MASK_OBJECT_AND_LINKINDEX, physicsClientId=client)
+        rgba = np.asarray(rgba, dtype=np.uint8).reshape(self.height, self.width, 4)
+        buffer = np.asarray(depth_buffer, dtype=np.float32).reshape(self.height, self.width)
+        depth = (FAR * NEAR / (FAR - (FAR - NEAR) * buffer)).astype(np.float32)
+        seg = np.asarray(seg, dtype=np.int64).reshape(self.height, self.width)
+        seg = np.where(seg < 0, -1, seg).astype(np.int64)
+        camera_to_world = np.eye(4)
+        # OpenCV camera axes: x right (-left), y down (-up), z forward
+        camera_to_world[:3, :3] = np.column_stack([-left, -up, forward])
+        camera_to_world[:3, 3] = position
+        return Frame(rgba[:, :, :3].copy(), depth, seg, self.intrinsics.copy(), camera_to_world)

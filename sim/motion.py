@@ -1,0 +1,171 @@
+"""Non-blocking motions of the robot, advanced one control step at a time.
+
+Use a motion by creating it, then calling :meth:`Motion.step` once per control tick until its
+``state`` is ``done`` or ``failed`` (with a ``reason``: ``unreachable``, ``timeout``). Behaviours wrap
+these; scripted episodes (benchmarks, sweeps) drive them in a plain loop.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial.transform import Rotation, Slerp
+
+RUNNING, DONE, FAILED = "running", "done", "failed"
+
+
+class Motion:
+    """Base class: ``state`` is running, done or failed; ``reason`` says why it failed."""
+
+    def __init__(self, world, timeout: float):
+        self.world = world
+        self.robot = world.robot
+        self.state = RUNNING
+        self.reason = ""
+        self.elapsed = 0.0
+        self.timeout = timeout
+
+    def fail(self, reason: str, detail: str = "") -> str:
+        self.state, self.reason = FAILED, reason if not detail else f"{reason}: {detail}"
+        return self.state
+
+    def step(self) -> str:
+        if self.state != RUNNING:
+            return self.state
+        self.elapsed += self.world.control_dt
+        if self.elapsed > self.timeout:
+            return self.fail("timeout", f"not finished after {self.timeout:g} s")
+        return self._step()
+
+    def _step(self) -> str:
+        raise NotImplementedError
+
+    def stop(self) -> None:
+        """Hold where the robot is now (called when a motion is interrupted)."""
+        self.robot.command_arm(self.robot.arm_positions)
+        self.robot.command_base(self.robot.base_pose)
+
+
+def grasp_orientation(rotation: np.ndarray) -> np.ndarray:
+    """The hand quaternion that approaches a handle along its -x axis, fingers closing along its z."""
+    approach = -rotation[:, 0]
+    fingers = rotation[:, 2]
+    return Rotation.from_matrix(np.column_stack([np.cross(fingers, approach), fingers, approach])).as_quat()
+
+
+class CartesianMove(Motion):
+    """Move the grasp point in a straight line to a pose at ``speed`` m/s."""
+
+    def __init__(self, world, position, orientation, speed: float = 0.2, tolerance: float = 0.004,
+                 timeout: float = 8.0):
+        super().__init__(world, timeout)
+        self.goal = np.asarray(position, dtype=float)
+        self.goal_orn = np.asarray(orientation, dtype=float)
+        self.start, start_orn = self.robot.ee_pose()
+        self.distance = float(np.linalg.norm(self.goal - self.start))
+        self.slerp = Slerp([0.0, 1.0], Rotation.from_quat([start_orn, self.goal_orn]))
+        self.speed = speed
+        self.tolerance = tolerance
+        self.progress = 0.0
+        final = self.robot.solve_ik(self.goal, self.goal_orn)
+        if not final.ok:
+            self.fail("unreachable", f"IK residual {final.position_error * 1000:.0f} mm")
+
+    def _step(self) -> str:
+        angle = self.slerp([0.0, 1.0])
+        turn = float((angle[1] * angle[0].inv()).magnitude())
+        duration = max(self.distance / self.speed, turn / 1.0, self.world.control_dt)
+        self.progress = min(1.0, self.progress + self.world.control_dt / duration)
+        waypoint = self.start + self.progress * (self.goal - self.start)
+        orientation = self.slerp([self.progress])[0].as_quat()
+        solution = self.robot.solve_ik(waypoint, orientation)
+        if not solution.ok:
+            return self.fail("unreachable", "no IK solution along the path")
+        self.robot.command_arm(solution.joints)
+        if self.progress >= 1.0:
+            position, _ = self.robot.ee_pose()
+            if np.linalg.norm(position - self.goal) < self.tolerance:
+                self.state = DONE
+        return self.state
+
+
+class GripperMove(Motion):
+    """Open or close the fingers with a force limit; done when the fingers stop moving."""
+
+    def __init__(self, world, close: bool, force: float = 40.0, timeout: float = 2.0):
+        super().__init__(world, timeout)
+        self.robot.command_gripper(0.0 if close else 0.08, force)
+        self.last_gap = self.robot.finger_gap()
+        self.still = 0
+
+    def _step(self) -> str:
+        gap = self.robot.finger_gap()
+        self.still = self.still + 1 if abs(gap - self.last_gap) < 2e-5 else 0
+        self.last_gap = gap
+        if self.elapsed > 0.15 and self.still >= 6:
+            self.state = DONE
+        return self.state
+
+    def stop(self) -> None:
+        pass
+
+
+class FollowWithBase(Motion):
+    """Carry the hand along a path by moving the base, the arm held still (pulls and door arcs).
+
+    ``path(s)`` gives the hand's world pose (position, rotation matrix) after ``s`` metres.
+    """
+
+    def __init__(self, world, path, length: float, speed: float, timeout: float = 20.0):
+        super().__init__(world, timeout)
+        self.path, self.length, self.speed = path, length, speed
+        base = self.robot.base_pose
+        hand_pos, hand_orn = self.robot.ee_pose()
+        self.base_in_hand = np.linalg.inv(_pose(hand_pos, Rotation.from_quat(hand_orn).as_matrix())) @ _planar(base)
+        self.hold = self.robot.arm_positions
+        self.s = 0.0
+
+    def _step(self) -> str:
+        self.s = min(self.length, self.s + self.speed * self.world.control_dt)
+        position, rotation = self.path(self.s)
+        base = _pose(position, rotation) @ self.base_in_hand
+        yaw = float(np.arctan2(base[1, 0], base[0, 0]))
+        current_yaw = self.robot.base_pose[2]
+        yaw = current_yaw + (yaw - current_yaw + np.pi) % (2 * np.pi) - np.pi
+        self.robot.command_base((base[0, 3], base[1, 3], yaw), max_velocity=1.0)
+        self.robot.command_arm(self.hold)
+        if self.s >= self.length:
+            self.state = DONE
+        return self.state
+
+
+def _pose(position, rotation) -> np.ndarray:
+    out = np.eye(4)
+    out[:3, :3] = rotation
+    out[:3, 3] = position
+    return out
+
+
+def _planar(base) -> np.ndarray:
+    x, y, yaw = base
+    return _pose((x, y, 0.0), Rotation.from_euler("z", yaw).as_matrix())
+
+
+def drawer_path(start_position, start_rotation, direction):
+    """A straight pull along ``direction`` (unit vector, world)."""
+    direction = np.asarray(direction, dtype=float) / np.linalg.norm(direction)
+    return lambda s: (np.asarray(start_position) + s * direction, start_rotation)
+
+
+def door_path(start_position, start_rotation, hinge_point, hinge_axis):
+    """An arc about the hinge; ``s`` is arc length at the hand's radius."""
+    hinge_point = np.asarray(hinge_point, dtype=float)
+    offset = np.asarray(start_position) - hinge_point
+    axis = np.asarray(hinge_axis, dtype=float) / np.linalg.norm(hinge_axis)
+    radius = float(np.linalg.norm(offset - axis * (offset @ axis)))
+
+    def path(s: float):
+        turn = Rotation.from_rotvec(axis * (s / radius)).as_matrix()
+        return hinge_point + turn @ offset, turn @ start_rotation
+
+    path.radius = radius
+    return path

@@ -1,0 +1,204 @@
+"""The mobile manipulator in a running simulation: base, arm, gripper, IK and probes.
+
+Use :class:`MobileManipulator` through :class:`sim.world.SimWorld`. Commands (base, arm, gripper
+targets) are set once and tracked by PyBullet's motors while the world steps; nothing here blocks.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from sim.bullet import connect, p
+from sim.robot_model import robot_urdf_path
+
+ARM_JOINTS = tuple(f"panda_joint{i}" for i in range(1, 8))
+FINGER_JOINTS = ("panda_finger_joint1", "panda_finger_joint2")
+BASE_JOINTS = ("base_x", "base_y", "base_yaw")
+ARM_FORCES = (87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0)
+# A forward posture with the hand level, pointing ahead: the IK seed for horizontal approaches.
+READY_POSE = (0.0, -0.8, 0.0, -2.9, 0.0, 3.6, 2.356)
+FINGER_OPEN = 0.04
+
+
+@dataclass
+class IKResult:
+    """An IK solution and how far it is from the target."""
+
+    joints: np.ndarray
+    position_error: float
+    orientation_error: float
+    ok: bool
+
+
+class MobileManipulator:
+    """The robot's joints and commands on one PyBullet client, plus an IK copy on another."""
+
+    def __init__(self, client: int, base_pose: tuple[float, float, float]):
+        self.client = client
+        self.body = p.loadURDF(robot_urdf_path(), useFixedBase=True, physicsClientId=client,
+                               flags=p.URDF_USE_INERTIA_FROM_FILE)
+        self.joint_index: dict[str, int] = {}
+        self.link_index: dict[str, int] = {}
+        self.limits: dict[str, tuple[float, float]] = {}
+        for j in range(p.getNumJoints(self.body, physicsClientId=client)):
+            info = p.getJointInfo(self.body, j, physicsClientId=client)
+            self.joint_index[info[1].decode()] = j
+            self.link_index[info[12].decode()] = j
+            self.limits[info[1].decode()] = (info[8], info[9])
+        self.arm = [self.joint_index[n] for n in ARM_JOINTS]
+        self.fingers = [self.joint_index[n] for n in FINGER_JOINTS]
+        self.base = [self.joint_index[n] for n in BASE_JOINTS]
+        self.ee_link = self.link_index["panda_grasptarget"]
+        self.camera_link = self.link_index["head_camera"]
+        self.finger_links = [self.link_index["panda_leftfinger"], self.link_index["panda_rightfinger"]]
+        self.lower = np.array([self.limits[n][0] for n in ARM_JOINTS])
+        self.upper = np.array([self.limits[n][1] for n in ARM_JOINTS])
+        self.grip_force = 0.0
+        for link in self.finger_links:
+            p.changeDynamics(self.body, link, lateralFriction=1.0, spinningFriction=0.001,
+                             frictionAnchor=True, physicsClientId=client)
+        self.reset(base_pose, READY_POSE)
+        self._ik = _IKSolver(self)
+
+    # -- state -------------------------------------------------------------------------------
+
+    def reset(self, base_pose: tuple[float, float, float], arm: tuple[float, ...]) -> None:
+        for joint, value in zip(self.base, base_pose, strict=True):
+            p.resetJointState(self.body, joint, value, physicsClientId=self.client)
+        for joint, value in zip(self.arm, arm, strict=True):
+            p.resetJointState(self.body, joint, value, physicsClientId=self.client)
+        for joint in self.fingers:
+            p.resetJointState(self.body, joint, FINGER_OPEN, physicsClientId=self.client)
+        self.command_base(base_pose)
+        self.command_arm(np.array(arm))
+        self.command_gripper(FINGER_OPEN, 20.0)
+
+    def joint_positions(self, joints: list[int]) -> np.ndarray:
+        states = p.getJointStates(self.body, joints, physicsClientId=self.client)
+        return np.array([s[0] for s in states])
+
+    @property
+    def arm_positions(self) -> np.ndarray:
+        return self.joint_positions(self.arm)
+
+    @property
+    def base_pose(self) -> np.ndarray:
+        return self.joint_positions(self.base)
+
+    def link_pose(self, link: int) -> tuple[np.ndarray, np.ndarray]:
+        state = p.getLinkState(self.body, link, computeForwardKinematics=True, physicsClientId=self.client)
+        return np.array(state[4]), np.array(state[5])
+
+    def ee_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """Position and quaternion (x, y, z, w) of the grasp point between the fingertips."""
+        return self.link_pose(self.ee_link)
+
+    def finger_gap(self) -> float:
+        """Distance between the fingers' inner faces (m)."""
+        return float(np.sum(self.joint_positions(self.fingers)))
+
+    def contacts_with(self, body: int, link: int | None = None) -> list[list[tuple]]:
+        """Contact points of each finger with ``body`` (or one of its links)."""
+        out = []
+        for finger in self.finger_links:
+            kwargs = {"linkIndexA": finger, "physicsClientId": self.client}
+            if link is not None:
+                kwargs["linkIndexB"] = link
+            out.append(list(p.getContactPoints(self.body, body, **kwargs)))
+        return out
+
+    def grip_force_measured(self) -> float:
+        """The force the finger motors apply now (N, summed over both fingers)."""
+        states = p.getJointStates(self.body, self.fingers, physicsClientId=self.client)
+        return float(sum(abs(s[3]) for s in states))
+
+    # -- commands ----------------------------------------------------------------------------
+
+    def command_arm(self, joints: np.ndarray, max_velocity: float = 1.5) -> None:
+        for joint, target, force in zip(self.arm, joints, ARM_FORCES, strict=True):
+            p.setJointMotorControl2(self.body, joint, p.POSITION_CONTROL, targetPosition=float(target),
+                                    force=force, maxVelocity=max_velocity, physicsClientId=self.client)
+
+    def command_base(self, pose: tuple[float, float, float] | np.ndarray, max_velocity: float = 0.5) -> None:
+        for joint, target in zip(self.base, pose, strict=True):
+            p.setJointMotorControl2(self.body, joint, p.POSITION_CONTROL, targetPosition=float(target),
+                                    force=5000.0, maxVelocity=max_velocity, physicsClientId=self.client)
+
+    def command_gripper(self, opening: float, force: float) -> None:
+        """Drive each finger toward ``opening``/2 … or fully closed (0) with at most ``force`` N each."""
+        self.grip_force = force
+        target = float(np.clip(opening / 2 if opening < FINGER_OPEN else FINGER_OPEN, 0.0, FINGER_OPEN))
+        for joint in self.fingers:
+            p.setJointMotorControl2(self.body, joint, p.POSITION_CONTROL, targetPosition=target, force=force,
+                                    maxVelocity=0.1, physicsClientId=self.client)
+
+    def solve_ik(self, position, orientation, base_pose=None, seed=None) -> IKResult:
+        """Arm joints that put the grasp point at ``position`` with ``orientation`` (quaternion).
+
+        ``base_pose`` (default: where the base is now) lets a motion plan the arm for where the base
+        is being sent. The result's ``ok`` is false when the target is out of reach.
+        """
+        base = self.base_pose if base_pose is None else np.asarray(base_pose, dtype=float)
+        start = self.arm_positions if seed is None else np.asarray(seed, dtype=float)
+        return self._ik.solve(np.asarray(position, float), np.asarray(orientation, float), base, start)
+
+    def close(self) -> None:
+        self._ik.close()
+
+
+class _IKSolver:
+    """Damped least squares on the Jacobian, with joint-limit clamping, on a private DIRECT client.
+
+    PyBullet's built-in IK is ~5 cm off with limits on; this converges to sub-millimetre.
+    """
+
+    def __init__(self, robot: MobileManipulator):
+        self.client = connect()
+        self.body = p.loadURDF(robot_urdf_path(), useFixedBase=True, physicsClientId=self.client)
+        self.robot = robot
+        self.movable = [j for j in range(p.getNumJoints(self.body, physicsClientId=self.client))
+                        if p.getJointInfo(self.body, j, physicsClientId=self.client)[2] != p.JOINT_FIXED]
+        self.arm_columns = [self.movable.index(j) for j in robot.arm]
+
+    def close(self) -> None:
+        if p.isConnected(self.client):
+            p.disconnect(self.client)
+
+    def _set(self, base: np.ndarray, arm: np.ndarray) -> None:
+        for joint, value in zip(self.robot.base, base, strict=True):
+            p.resetJointState(self.body, joint, float(value), physicsClientId=self.client)
+        for joint, value in zip(self.robot.arm, arm, strict=True):
+            p.resetJointState(self.body, joint, float(value), physicsClientId=self.client)
+
+    def solve(self, position, orientation, base, start, iterations: int = 150) -> IKResult:
+        target_rot = Rotation.from_quat(orientation)
+        q = np.clip(start.copy(), self.robot.lower, self.robot.upper)
+        fingers = [FINGER_OPEN, FINGER_OPEN]
+        damping = 0.03
+        pos_err = rot_err = np.inf
+        for _ in range(iterations):
+            self._set(base, q)
+            state = p.getLinkState(self.body, self.robot.ee_link, computeForwardKinematics=True,
+                                   physicsClientId=self.client)
+            ee_pos, ee_orn = np.array(state[4]), np.array(state[5])
+            e_pos = position - ee_pos
+            e_rot = (target_rot * Rotation.from_quat(ee_orn).inv()).as_rotvec()
+            pos_err, rot_err = float(np.linalg.norm(e_pos)), float(np.linalg.norm(e_rot))
+            if pos_err < 5e-4 and rot_err < 5e-3:
+                break
+            all_q = [*base, *q, *fingers]
+            zeros = [0.0] * len(all_q)
+            lin, ang = p.calculateJacobian(self.body, self.robot.ee_link, list(state[2]), all_q, zeros, zeros,
+                                           physicsClientId=self.client)
+            jac = np.vstack([np.array(lin)[:, self.arm_columns], np.array(ang)[:, self.arm_columns]])
+            error = np.concatenate([e_pos, e_rot])
+            dq = jac.T @ np.linalg.solve(jac @ jac.T + damping**2 * np.eye(6), error)
+            norm = np.linalg.norm(dq)
+            if norm > 0.3:
+                dq *= 0.3 / norm
+            q = np.clip(q + dq, self.robot.lower, self.robot.upper)
+        ok = pos_err < 3e-3 and rot_err < 0.03
+        return IKResult(q, pos_err, rot_err, ok)

@@ -1,0 +1,209 @@
+"""Scene builders: a drawer cabinet, a fridge, a multi-drawer cabinet, each generated as a URDF.
+
+Use :func:`build_scene` with a config from :mod:`sim.scene_config`. Every handle is its own link
+(so segmentation gives the bar alone) whose frame is the *handle frame*: x points out of the panel
+toward the robot, y runs along the bar, z completes a right-handed frame. Grasp positions are
+expressed in that frame so they transfer wherever the robot stands.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from sim.bullet import p
+from sim.scene_config import CabinetScene, DrawerScene, FridgeScene
+
+PANEL = 0.02  # thickness of drawer fronts and doors
+DRAWER_FACE_HEIGHT = 0.16
+# handle frame axes in the parent (panel) frame
+DRAWER_HANDLE_RPY = (0.0, 0.0, np.pi)  # x out (-x world), y along the bar (-y world), z up
+DOOR_HANDLE_RPY = tuple(Rotation.from_matrix(np.array([[-1, 0, 0], [0, 0, 1], [0, 1, 0]])).as_euler("xyz"))
+
+
+@dataclass
+class Articulation:
+    """One thing the robot can open: its joint, its handle link, and what kind it is."""
+
+    name: str
+    kind: str  # "drawer" (prismatic, metres) or "door" (revolute, radians)
+    body: int
+    joint: int
+    handle_link: int
+    handle_class: str  # "horizontal_bar" or "vertical_bar"
+    limit: float
+    bar_length: float
+    bar_radius: float
+    friction: float
+    hinge_axis_world: np.ndarray | None = None  # for doors
+    hinge_point_world: np.ndarray | None = None
+
+
+@dataclass
+class Scene:
+    body: int
+    articulations: list[Articulation]
+    preset: str
+
+
+def _rgba(color: tuple[float, float, float]) -> str:
+    return f"{color[0]:.3f} {color[1]:.3f} {color[2]:.3f} 1"
+
+
+def _box(xyz, size, material: str, collide: bool = True) -> str:
+    geometry = f'<geometry><box size="{size[0]:.4f} {size[1]:.4f} {size[2]:.4f}"/></geometry>'
+    origin = f'<origin xyz="{xyz[0]:.4f} {xyz[1]:.4f} {xyz[2]:.4f}"/>'
+    out = f'<visual>{origin}{geometry}<material name="{material}"/></visual>'
+    if collide:
+        out += f"<collision>{origin}{geometry}</collision>"
+    return out
+
+
+def _inertial(mass: float) -> str:
+    return (f'<inertial><mass value="{mass}"/><inertia ixx="0.05" ixy="0" ixz="0" iyy="0.05" iyz="0" '
+            f'izz="0.05"/></inertial>')
+
+
+def _bar_link(name: str, length: float, radius: float) -> str:
+    geometry = f'<geometry><cylinder radius="{radius:.4f}" length="{length:.4f}"/></geometry>'
+    origin = f'<origin rpy="{np.pi / 2:.6f} 0 0"/>'
+    return (f'<link name="{name}">{_inertial(0.2)}<visual>{origin}{geometry}<material name="handle"/></visual>'
+            f"<collision>{origin}{geometry}</collision></link>")
+
+
+def _standoffs(face_x: float, y_centre: float, z_centre: float, length: float, standoff: float,
+               along: str) -> str:
+    """Two posts from the panel face (at ``face_x``, panel frame) out to the bar."""
+    out = ""
+    for sign in (-1, 1):
+        if along == "y":
+            xyz = (face_x - standoff / 2, y_centre + sign * (length / 2 - 0.012), z_centre)
+        else:
+            xyz = (face_x - standoff / 2, y_centre, z_centre + sign * (length / 2 - 0.012))
+        out += _box(xyz, (standoff, 0.012, 0.012), "handle", collide=False)
+    return out
+
+
+def _materials(cfg) -> str:
+    return (f'<material name="panel"><color rgba="{_rgba(cfg.panel_color)}"/></material>'
+            f'<material name="handle"><color rgba="{_rgba(cfg.handle_color)}"/></material>'
+            '<material name="dark"><color rgba="0.2 0.2 0.2 1"/></material>')
+
+
+def _write(text: str, stem: str) -> str:
+    digest = hashlib.sha1(text.encode()).hexdigest()[:16]
+    folder = Path(tempfile.gettempdir()) / "handlebt-urdf"
+    folder.mkdir(exist_ok=True)
+    path = folder / f"{stem}-{digest}.urdf"
+    if not path.exists():
+        tmp = path.with_name(path.name + f".{np.random.default_rng().integers(1 << 30)}.tmp")
+        tmp.write_text(text)
+        tmp.replace(path)
+    return str(path)
+
+
+def _drawer_urdf(cfg, heights: list[float]) -> str:
+    width, depth = 0.60, 0.50
+    top = max(heights) + DRAWER_FACE_HEIGHT / 2 + 0.04
+    front = cfg.distance + PANEL  # cabinet carcass front; drawer faces stand PANEL proud of it
+    links = [f'<link name="cabinet">{_inertial(0)}'
+             f'{_box((front + depth / 2, 0, top / 2), (depth, width, top), "panel")}</link>']
+    joints = []
+    for i, z in enumerate(heights):
+        face_w = width - 0.03
+        drawer = (f'<link name="drawer{i}">{_inertial(2.0)}'
+                  f'{_box((PANEL / 2, 0, 0), (PANEL, face_w, DRAWER_FACE_HEIGHT), "panel")}'
+                  f'{_box((PANEL + 0.21, 0, -0.02), (0.40, face_w - 0.04, 0.10), "dark", collide=False)}'
+                  f"{_standoffs(0.0, 0.0, 0.0, cfg.bar_length, cfg.standoff, 'y')}</link>")
+        links.append(drawer)
+        links.append(_bar_link(f"handle{i}", cfg.bar_length, cfg.bar_radius))
+        joints.append(f'<joint name="drawer{i}_slide" type="prismatic"><parent link="cabinet"/>'
+                      f'<child link="drawer{i}"/><origin xyz="{cfg.distance:.4f} 0 {z:.4f}"/>'
+                      f'<axis xyz="-1 0 0"/><limit lower="0" upper="{cfg.travel:.4f}" effort="1000" velocity="2"/>'
+                      "</joint>")
+        bar_x = -(cfg.standoff + cfg.bar_radius)
+        joints.append(f'<joint name="handle{i}_mount" type="fixed"><parent link="drawer{i}"/>'
+                      f'<child link="handle{i}"/><origin xyz="{bar_x:.4f} 0 0" '
+                      f'rpy="{DRAWER_HANDLE_RPY[0]:.6f} {DRAWER_HANDLE_RPY[1]:.6f} {DRAWER_HANDLE_RPY[2]:.6f}"/>'
+                      "</joint>")
+    return (f'<?xml version="1.0"?><robot name="{cfg.preset}">{_materials(cfg)}'
+            + "".join(links) + "".join(joints) + "</robot>")
+
+
+def _fridge_urdf(cfg: FridgeScene) -> str:
+    width, depth, height = cfg.door_width + 0.02, 0.60, 1.70
+    front = cfg.distance + PANEL
+    hinge_y = width / 2 - 0.01
+    door_h = height - 0.1
+    door = (f'<link name="door">{_inertial(4.0)}'
+            f'{_box((PANEL / 2, -cfg.door_width / 2, 0), (PANEL, cfg.door_width, door_h), "panel")}'
+            + _standoffs(0.0, -(cfg.door_width - cfg.handle_inset), cfg.handle_height - door_h / 2 - 0.05,
+                         cfg.bar_length, cfg.standoff, "z") +
+            "</link>")
+    bar_x = -(cfg.standoff + cfg.bar_radius)
+    handle_z = cfg.handle_height - (door_h / 2 + 0.05)
+    rpy = DOOR_HANDLE_RPY
+    return (f'<?xml version="1.0"?><robot name="fridge">{_materials(cfg)}'
+            f'<link name="body">{_inertial(0)}'
+            f'{_box((front + depth / 2, 0, height / 2), (depth, width, height), "panel")}</link>'
+            f"{door}{_bar_link('handle0', cfg.bar_length, cfg.bar_radius)}"
+            f'<joint name="door_hinge" type="revolute"><parent link="body"/><child link="door"/>'
+            f'<origin xyz="{cfg.distance:.4f} {hinge_y:.4f} {door_h / 2 + 0.05:.4f}"/><axis xyz="0 0 -1"/>'
+            f'<limit lower="0" upper="2.0" effort="1000" velocity="2"/></joint>'
+            f'<joint name="handle0_mount" type="fixed"><parent link="door"/><child link="handle0"/>'
+            f'<origin xyz="{bar_x:.4f} {-(cfg.door_width - cfg.handle_inset):.4f} {handle_z:.4f}" '
+            f'rpy="{rpy[0]:.6f} {rpy[1]:.6f} {rpy[2]:.6f}"/></joint></robot>')
+
+
+def _joint_named(body: int, name: str, client: int) -> int:
+    for j in range(p.getNumJoints(body, physicsClientId=client)):
+        if p.getJointInfo(body, j, physicsClientId=client)[1].decode() == name:
+            return j
+    raise KeyError(name)
+
+
+def _make_passive(body: int, joint: int, friction: float, client: int) -> None:
+    """URDF joints start motor-locked; a zero-velocity motor with a small force acts as friction."""
+    p.setJointMotorControl2(body, joint, p.VELOCITY_CONTROL, targetVelocity=0.0, force=friction,
+                            physicsClientId=client)
+    p.changeDynamics(body, joint, jointDamping=0.0, linearDamping=0.0, angularDamping=0.0, physicsClientId=client)
+
+
+def build_scene(cfg, client: int) -> Scene:
+    """Load the scene's bodies into ``client`` and return its articulations."""
+    if isinstance(cfg, FridgeScene):
+        body = p.loadURDF(_write(_fridge_urdf(cfg), "fridge"), useFixedBase=True, physicsClientId=client)
+        hinge = _joint_named(body, "door_hinge", client)
+        handle = _joint_named(body, "handle0_mount", client)
+        info = p.getJointInfo(body, hinge, physicsClientId=client)
+        hinge_point = np.array(info[14])  # parent frame position = world (fixed base at origin)
+        art = Articulation("door", "door", body, hinge, handle, "vertical_bar", 2.0, cfg.bar_length,
+                           cfg.bar_radius, cfg.handle_friction, np.array([0.0, 0.0, -1.0]), hinge_point)
+        _make_passive(body, hinge, cfg.joint_friction, client)
+        arts = [art]
+    else:
+        if isinstance(cfg, CabinetScene):
+            n = cfg.drawers
+            heights = [cfg.handle_height + (i - (n - 1) / 2) * cfg.drawer_spacing for i in range(n)]
+            heights = sorted(heights, reverse=True)
+        else:
+            assert isinstance(cfg, DrawerScene)
+            heights = [cfg.handle_height]
+        body = p.loadURDF(_write(_drawer_urdf(cfg, heights), cfg.preset), useFixedBase=True,
+                          physicsClientId=client)
+        arts = []
+        for i in range(len(heights)):
+            joint = _joint_named(body, f"drawer{i}_slide", client)
+            handle = _joint_named(body, f"handle{i}_mount", client)
+            _make_passive(body, joint, cfg.joint_friction, client)
+            arts.append(Articulation(f"drawer{i}" if len(heights) > 1 else "drawer", "drawer", body, joint,
+                                     handle, "horizontal_bar", cfg.travel, cfg.bar_length, cfg.bar_radius,
+                                     cfg.handle_friction))
+    for art in arts:
+        p.changeDynamics(body, art.handle_link, lateralFriction=art.friction, physicsClientId=client)
+    return Scene(body, arts, cfg.preset)

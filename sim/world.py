@@ -1,0 +1,129 @@
+"""The simulated world an episode runs in: physics client, scene, robot, camera and probes.
+
+Use :func:`build_world` with a ``scene:`` block and a seed; the same block and seed always build
+the same world. The probes (contacts, finger gap, opening, handle box) are ground truth for
+behaviours that verify physical conditions and for scoring; whether a grasp holds is decided by
+PyBullet's contacts and friction alone.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from sim.bullet import connect, p
+from sim.camera import Frame, HeadCamera
+from sim.robot import MobileManipulator
+from sim.scene_config import scene_from_dict
+from sim.scenes import Articulation, build_scene
+
+PHYSICS_HZ = 240
+SUBSTEPS = 4  # one control step = 1/60 s
+
+
+@dataclass
+class HandleBox:
+    """A handle's oriented box: centre, rotation (handle frame → world) and half extents."""
+
+    centre: np.ndarray
+    rotation: np.ndarray  # 3×3, columns are the handle frame's axes in world
+    half_extents: np.ndarray  # along the handle frame's x (out), y (along the bar), z
+
+    def to_world(self, local: np.ndarray) -> np.ndarray:
+        return self.centre + self.rotation @ np.asarray(local, dtype=float)
+
+    def to_local(self, world: np.ndarray) -> np.ndarray:
+        return self.rotation.T @ (np.asarray(world, dtype=float) - self.centre)
+
+
+class SimWorld:
+    """One PyBullet world in DIRECT mode (or GUI), advanced one control step at a time."""
+
+    control_dt = SUBSTEPS / PHYSICS_HZ
+
+    def __init__(self, config: Any, seed: int, gui: bool = False):
+        self.config = config
+        self.seed = seed
+        self.client = connect(gui)
+        p.resetSimulation(physicsClientId=self.client)
+        p.setGravity(0, 0, -9.81, physicsClientId=self.client)
+        p.setTimeStep(1 / PHYSICS_HZ, physicsClientId=self.client)
+        p.setPhysicsEngineParameter(numSolverIterations=80, physicsClientId=self.client)
+        self.ground = p.createMultiBody(0, p.createCollisionShape(p.GEOM_PLANE, physicsClientId=self.client),
+                                        physicsClientId=self.client)
+        self.scene = build_scene(config, self.client)
+        self.articulations = self.scene.articulations
+        self.target: Articulation = self.articulations[len(self.articulations) // 2]
+        self.nominal_base = self.nominal_base_pose(self.target)
+        start = self.nominal_base + np.array([config.start_dx, config.start_dy, np.radians(config.start_yaw)])
+        self.robot = MobileManipulator(self.client, tuple(start))
+        self.camera = HeadCamera()
+        self.sim_time = 0.0
+        self.steps = 0
+        self.grasped_ever = False
+
+    # -- time --------------------------------------------------------------------------------
+
+    def step(self) -> None:
+        for _ in range(SUBSTEPS):
+            p.stepSimulation(physicsClientId=self.client)
+        self.steps += SUBSTEPS
+        self.sim_time += self.control_dt
+        if not self.grasped_ever and self.is_grasped(self.target):
+            self.grasped_ever = True
+
+    def close(self) -> None:
+        if self.client is not None and p.isConnected(self.client):
+            self.robot.close()
+            p.disconnect(self.client)
+        self.client = None
+
+    # -- geometry ----------------------------------------------------------------------------
+
+    def nominal_base_pose(self, art: Articulation) -> np.ndarray:
+        """Where the robot stands to grasp ``art``: facing +x, in line with the handle."""
+        box = self.handle_box(art)
+        return np.array([0.0, box.centre[1], 0.0])
+
+    def handle_box(self, art: Articulation) -> HandleBox:
+        """The true handle box (ground truth), in the handle frame."""
+        state = p.getLinkState(art.body, art.handle_link, computeForwardKinematics=True,
+                               physicsClientId=self.client)
+        rotation = Rotation.from_quat(state[5]).as_matrix()
+        half = np.array([art.bar_radius, art.bar_length / 2, art.bar_radius])
+        return HandleBox(np.array(state[4]), rotation, half)
+
+    def camera_frame(self) -> Frame:
+        """Render the head camera (about 40 ms at 320×240)."""
+        position, orientation = self.robot.link_pose(self.robot.camera_link)
+        return self.camera.capture(self.client, position, orientation)
+
+    # -- probes ------------------------------------------------------------------------------
+
+    def opening(self, art: Articulation | None = None) -> float:
+        """How far ``art`` is open: metres for drawers, radians for doors."""
+        art = art or self.target
+        return float(p.getJointState(art.body, art.joint, physicsClientId=self.client)[0])
+
+    def finger_contacts(self, art: Articulation | None = None) -> tuple[int, int]:
+        """Number of contact points of the left and right finger with the handle bar."""
+        art = art or self.target
+        left, right = self.robot.contacts_with(art.body, art.handle_link)
+        return len(left), len(right)
+
+    def is_grasped(self, art: Articulation | None = None) -> bool:
+        """Both fingers touch the bar and the fingers are not closed on nothing."""
+        left, right = self.finger_contacts(art)
+        return left > 0 and right > 0 and self.robot.finger_gap() > 0.004
+
+    def outcome(self) -> dict[str, Any]:
+        grasped = self.is_grasped(self.target)
+        return {"grasped": grasped or self.grasped_ever, "grasped_now": grasped, "opened": self.opening()}
+
+
+def build_world(scene: dict[str, Any], seed: int, gui: bool = False) -> SimWorld:
+    """The world a ``scene:`` block (already validated) and a seed describe."""
+    return SimWorld(scene_from_dict(scene, seed), seed, gui=gui)

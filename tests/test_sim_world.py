@@ -1,0 +1,90 @@
+"""The simulated world: physics decides whether a grasp holds, and where it is placed matters."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sim.scene_config import scene_from_dict
+from sim.scripted import scripted_open
+from sim.world import build_world
+
+
+@pytest.fixture
+def world_of():
+    made = []
+
+    def make(preset: str, seed: int = 0, **params):
+        made.append(build_world({"preset": preset, "randomize": False, **params}, seed))
+        return made[-1]
+
+    yield make
+    for world in made:
+        world.close()
+
+
+def test_a_centred_grasp_opens_the_drawer(world_of):
+    result = scripted_open(world_of("drawer"))
+    assert result.grasped and result.held_after_pull
+    assert result.opened >= 0.25
+
+
+def test_a_centred_grasp_opens_the_fridge_door_past_60_degrees(world_of):
+    result = scripted_open(world_of("fridge"))
+    assert result.grasped
+    assert np.degrees(result.opened) >= 60
+
+
+def test_a_grasp_3cm_too_shallow_fails(world_of):
+    result = scripted_open(world_of("drawer"), grasp_local=(0.03, 0.0, 0.0))
+    assert not result.grasped
+    assert result.opened < 0.02
+
+
+def test_a_grasp_beyond_the_bars_end_fails(world_of):
+    world = world_of("drawer")
+    beyond = world.target.bar_length / 2 + 0.02
+    result = scripted_open(world, grasp_local=(0.0, beyond, 0.0))
+    assert not result.grasped
+    assert result.opened < 0.02
+
+
+def test_a_slippery_handle_slips_where_a_grippy_one_holds(world_of):
+    slippery = scripted_open(world_of("drawer", handle_friction=0.05, joint_friction=40.0))
+    assert slippery.opened < 0.25
+
+
+def test_the_same_seed_builds_the_same_world_and_another_seed_another():
+    a, b, c = (scene_from_dict({"preset": "drawer"}, s) for s in (5, 5, 6))
+    assert a == b
+    assert a != c
+    fixed = scene_from_dict({"preset": "drawer", "handle_friction": 0.5}, 6)
+    assert fixed.handle_friction == 0.5
+    assert fixed.bar_length == c.bar_length  # other parameters are drawn exactly as without it
+
+
+def test_randomised_start_poses_stay_in_the_documented_range():
+    for seed in range(20):
+        cfg = scene_from_dict({"preset": "fridge"}, seed)
+        assert abs(cfg.start_dx) <= 0.1 and abs(cfg.start_dy) <= 0.1 and abs(cfg.start_yaw) <= 10
+
+
+def test_back_projected_handle_pixels_lie_on_the_true_handle(world_of):
+    world = world_of("drawer")
+    world.robot.reset(tuple(world.robot.base_pose), (0.0, -1.2, 0.0, -2.9, 0.0, 1.8, 0.785))  # arm out of view
+    frame = world.camera_frame()
+    mask = frame.link_mask(world.target.body, world.target.handle_link)
+    assert mask.sum() > 50
+    box = world.handle_box(world.target)
+    local = np.array([box.to_local(point) for point in frame.back_project(mask)])
+    radial = np.hypot(local[:, 0], local[:, 2])
+    assert np.median(np.abs(radial - world.target.bar_radius)) < 0.003
+    assert np.all(np.abs(local[:, 1]) < box.half_extents[1] + 0.004)
+
+
+def test_out_of_reach_targets_fail_ik_clearly(world_of):
+    world = world_of("drawer")
+    _, orientation = world.robot.ee_pose()
+    solution = world.robot.solve_ik([2.0, 0.0, 0.9], orientation)
+    assert not solution.ok
+    assert solution.position_error > 0.5
