@@ -97,6 +97,14 @@ class GripperMove(Motion):
         self.last_gap = self.robot.finger_gap()
         self.still = 0
 
+    def step(self) -> str:
+        # Fingers still creeping after the timeout have closed as far as they will: whether they
+        # hold is for the grasp check to say, so running out of time is not a failure here.
+        if self.state == RUNNING and self.elapsed + self.world.control_dt > self.timeout:
+            self.state = DONE
+            return self.state
+        return super().step()
+
     def _step(self) -> str:
         gap = self.robot.finger_gap()
         self.still = self.still + 1 if abs(gap - self.last_gap) < 2e-5 else 0
