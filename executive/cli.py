@@ -7,7 +7,9 @@ Exit codes: 0 success (every episode succeeded), 1 some episode failed, 2 invali
 from __future__ import annotations
 
 import argparse
+import functools
 import json
+import os
 import signal
 import sys
 from collections.abc import Sequence
@@ -63,6 +65,7 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--max-sim-time", type=_seconds, default=None, metavar="S",
                      help="sim-time limit per episode in seconds (default 120)")
     run.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    run.add_argument("--gui", action="store_true", help="show PyBullet's window (needs a display)")
 
     validate = sub.add_parser("validate", help="check tree files and report every problem")
     validate.add_argument("trees", nargs="+", help="tree files")
@@ -89,16 +92,23 @@ def _load(path: str) -> Any:
 def _run(args: argparse.Namespace) -> int:
     from executive.runner import DEFAULT_MAX_SIM_TIME, run_episodes
     from executive.scene_check import check_preset
+    from executive.world import simulated_world
 
     tree = _load(args.tree)
     override = None
     if args.scene:
         check_preset(args.scene, "--scene")
         override = {"preset": args.scene}
+    world_factory = simulated_world
+    if args.gui:
+        if sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
+            raise InputError.at("--gui", "no display (DISPLAY is not set); run without --gui for headless mode",
+                                  line=0)
+        world_factory = functools.partial(simulated_world, gui=True)
     results = []
     max_sim_time = args.max_sim_time or DEFAULT_MAX_SIM_TIME
     for result in run_episodes(tree, args.seed, args.episodes, scene_override=override,
-                               max_sim_time=max_sim_time):
+                               max_sim_time=max_sim_time, world_factory=world_factory):
         results.append(result)
         if not args.json:
             _print_episode(result, len(results), args.episodes)

@@ -11,13 +11,15 @@ from dataclasses import dataclass
 
 @dataclass(frozen=True, order=True)
 class Location:
-    """A 1-based position in a source file."""
+    """A 1-based position in a source file (line 0: a command-line option, no position)."""
 
     file: str
     line: int = 1
     column: int = 1
 
     def __str__(self) -> str:
+        if self.line == 0:  # not a file: a command-line option
+            return self.file
         return f"{self.file}:{self.line}:{self.column}"
 
 

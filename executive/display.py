@@ -39,7 +39,7 @@ def render(tree: TreeSpec, fmt: str, output: str | None) -> int:
         return 0
     if shutil.which("dot") is None:
         raise InputError.at("--format", f"{fmt} output needs Graphviz's `dot` (apt-get install graphviz); "
-                                        "`--format dot` works without it")
+                                        "`--format dot` works without it", line=0)
     target = Path(output or f"{tree.name}.{fmt}")
     target.write_bytes(graph.create(format=fmt))
     print(f"wrote {target}")

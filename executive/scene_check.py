@@ -12,7 +12,7 @@ def check_preset(preset: str, where: str) -> None:
     """Raise :class:`InputError` when ``preset`` names no scene."""
     if preset not in PRESETS:
         raise InputError.at(where, f"unknown scene preset {preset!r}{suggestion(preset, PRESETS)}; "
-                                   f"expected one of {', '.join(PRESETS)}")
+                                   f"expected one of {', '.join(PRESETS)}", line=0)
 
 
 def validate_scene(scene: YNode) -> list[Diagnostic]:

@@ -28,8 +28,8 @@ class World(Protocol):
 WorldFactory = Callable[[dict[str, Any], int], World]
 
 
-def simulated_world(scene: dict[str, Any], seed: int) -> World:
+def simulated_world(scene: dict[str, Any], seed: int, gui: bool = False) -> World:
     """Build the PyBullet world a tree's ``scene:`` block describes (the runner's default)."""
     from sim.world import build_world
 
-    return build_world(scene, seed)
+    return build_world(scene, seed, gui=gui)

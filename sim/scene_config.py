@@ -55,6 +55,8 @@ class DrawerScene(RobotStart, HandleParams):
     travel: float = _f(0.35, "How far the drawer slides out.", unit="m", lo=0.1, hi=0.6)
     joint_friction: float = _f(6.0, "Force resisting the drawer's motion.", unit="N", lo=0.0, hi=100.0,
                                rand=(4.0, 8.0))
+    decoys: int = _f(0, "Visual-only round knobs and levers on the carcass (perception's other classes).",
+                     lo=0, hi=4)
     panel_color: tuple[float, float, float] = _f((0.76, 0.66, 0.52), "RGB colour of the cabinet.")
     handle_color: tuple[float, float, float] = _f((0.55, 0.57, 0.60), "RGB colour of the handle.")
 
@@ -92,6 +94,8 @@ class CabinetScene(RobotStart, HandleParams):
     travel: float = _f(0.35, "How far each drawer slides out.", unit="m", lo=0.1, hi=0.6)
     joint_friction: float = _f(6.0, "Force resisting each drawer's motion.", unit="N", lo=0.0, hi=100.0,
                                rand=(4.0, 8.0))
+    decoys: int = _f(0, "Visual-only round knobs and levers on the carcass (perception's other classes).",
+                     lo=0, hi=4)
     panel_color: tuple[float, float, float] = _f((0.60, 0.45, 0.35), "RGB colour of the cabinet.")
     handle_color: tuple[float, float, float] = _f((0.80, 0.80, 0.82), "RGB colour of the handles.")
 

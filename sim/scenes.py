@@ -45,10 +45,41 @@ class Articulation:
 
 
 @dataclass
+class Decoy:
+    """A visual-only handle (no collision, nothing to open): a round knob or a lever."""
+
+    link: int
+    handle_class: str  # "knob" or "lever"
+
+
+@dataclass
 class Scene:
     body: int
     articulations: list[Articulation]
     preset: str
+    decoys: list[Decoy]
+
+
+DECOY_SLOTS = ((0.20, -0.22), (-0.20, -0.22), (0.20, -0.40), (-0.20, -0.40))  # (y, z below the top handle)
+
+
+def _decoy_links(count: int, front: float, top_handle: float) -> tuple[str, str]:
+    """Knobs and levers alternately, standing on the carcass front (visual only)."""
+    links, joints = "", ""
+    for i in range(count):
+        y, dz = DECOY_SLOTS[i]
+        z = max(0.15, top_handle + dz)
+        if i % 2 == 0:
+            name, geometry = f"knob{i}", '<sphere radius="0.022"/>'
+            origin = '<origin xyz="-0.03 0 0"/>'
+        else:
+            name, geometry = f"lever{i}", '<box size="0.02 0.11 0.018"/>'
+            origin = '<origin xyz="-0.03 0.04 0"/>'
+        links += (f'<link name="{name}">{_inertial(0.05)}<visual>{origin}<geometry>{geometry}</geometry>'
+                  f'<material name="handle"/></visual></link>')
+        joints += (f'<joint name="{name}_mount" type="fixed"><parent link="{{parent}}"/><child link="{name}"/>'
+                   f'<origin xyz="{front:.4f} {y:.4f} {z:.4f}"/></joint>')
+    return links, joints
 
 
 def _rgba(color: tuple[float, float, float]) -> str:
@@ -131,8 +162,10 @@ def _drawer_urdf(cfg, heights: list[float]) -> str:
                       f'<child link="handle{i}"/><origin xyz="{bar_x:.4f} 0 0" '
                       f'rpy="{DRAWER_HANDLE_RPY[0]:.6f} {DRAWER_HANDLE_RPY[1]:.6f} {DRAWER_HANDLE_RPY[2]:.6f}"/>'
                       "</joint>")
+    decoy_links, decoy_joints = _decoy_links(cfg.decoys, front, max(heights))
     return (f'<?xml version="1.0"?><robot name="{cfg.preset}">{_materials(cfg)}'
-            + "".join(links) + "".join(joints) + "</robot>")
+            + "".join(links) + decoy_links + "".join(joints) + decoy_joints.replace("{parent}", "cabinet")
+            + "</robot>")
 
 
 def _fridge_urdf(cfg: FridgeScene) -> str:
@@ -206,4 +239,9 @@ def build_scene(cfg, client: int) -> Scene:
                                      cfg.handle_friction))
     for art in arts:
         p.changeDynamics(body, art.handle_link, lateralFriction=art.friction, physicsClientId=client)
-    return Scene(body, arts, cfg.preset)
+    decoys = []
+    for j in range(p.getNumJoints(body, physicsClientId=client)):
+        link_name = p.getJointInfo(body, j, physicsClientId=client)[12].decode()
+        if link_name.startswith(("knob", "lever")):
+            decoys.append(Decoy(j, "knob" if link_name.startswith("knob") else "lever"))
+    return Scene(body, arts, cfg.preset, decoys)

@@ -88,3 +88,18 @@ def test_out_of_reach_targets_fail_ik_clearly(world_of):
     solution = world.robot.solve_ik([2.0, 0.0, 0.9], orientation)
     assert not solution.ok
     assert solution.position_error > 0.5
+
+
+def test_a_cabinet_has_several_handles_and_visual_only_knobs_and_levers(world_of):
+    world = world_of("cabinet", drawers=3, decoys=2)
+    assert len(world.articulations) == 3
+    assert [d.handle_class for d in world.scene.decoys] == ["knob", "lever"]
+    world.robot.reset(tuple(world.robot.base_pose), (0.0, -1.2, 0.0, -2.9, 0.0, 1.8, 0.785))  # arm out of view
+    frame = world.camera_frame()
+    for decoy in world.scene.decoys:
+        assert frame.link_mask(world.scene.body, decoy.link).sum() > 10
+    heights = [world.handle_box(a).centre[2] for a in world.articulations]
+    assert heights == sorted(heights, reverse=True)
+    result = scripted_open(world)
+    assert result.opened >= 0.25
+    assert all(world.opening(a) < 0.01 for a in world.articulations if a is not world.target)
