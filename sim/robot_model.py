@@ -7,13 +7,12 @@ loses grasps.
 
 from __future__ import annotations
 
-import hashlib
-import re
-import tempfile
 from functools import cache
 from pathlib import Path
 
 import pybullet_data
+
+from sim.urdf_cache import cached_urdf
 
 ARM_MOUNT = (0.12, 0.0, 0.25)  # Panda base on the platform, in the base frame
 CAMERA_MOUNT = (-0.05, 0.0, 1.30)  # head camera on the mast, in the base frame
@@ -82,13 +81,4 @@ def robot_urdf() -> str:
 
 @cache
 def robot_urdf_path() -> str:
-    text = robot_urdf()
-    digest = hashlib.sha1(text.encode()).hexdigest()[:12]
-    folder = Path(tempfile.gettempdir()) / "handlebt-urdf"
-    folder.mkdir(exist_ok=True)
-    path = folder / f"mobile_manipulator-{digest}.urdf"
-    if not path.exists():
-        partial = path.with_suffix(f".{re.sub(r'[^0-9]', '', str(id(text)))}.tmp")
-        partial.write_text(text)
-        partial.replace(path)
-    return str(path)
+    return cached_urdf(robot_urdf(), "mobile_manipulator")

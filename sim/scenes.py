@@ -8,16 +8,14 @@ expressed in that frame so they transfer wherever the robot stands.
 
 from __future__ import annotations
 
-import hashlib
-import tempfile
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from sim.bullet import p
 from sim.scene_config import CabinetScene, DrawerScene, FridgeScene
+from sim.urdf_cache import cached_urdf
 
 PANEL = 0.02  # thickness of drawer fronts and doors
 DRAWER_FACE_HEIGHT = 0.16
@@ -126,18 +124,6 @@ def _materials(cfg) -> str:
             '<material name="dark"><color rgba="0.2 0.2 0.2 1"/></material>')
 
 
-def _write(text: str, stem: str) -> str:
-    digest = hashlib.sha1(text.encode()).hexdigest()[:16]
-    folder = Path(tempfile.gettempdir()) / "handlebt-urdf"
-    folder.mkdir(exist_ok=True)
-    path = folder / f"{stem}-{digest}.urdf"
-    if not path.exists():
-        tmp = path.with_name(path.name + f".{np.random.default_rng().integers(1 << 30)}.tmp")
-        tmp.write_text(text)
-        tmp.replace(path)
-    return str(path)
-
-
 def _drawer_urdf(cfg, heights: list[float]) -> str:
     width, depth = 0.60, 0.50
     top = max(heights) + DRAWER_FACE_HEIGHT / 2 + 0.04
@@ -210,7 +196,7 @@ def _make_passive(body: int, joint: int, friction: float, client: int) -> None:
 def build_scene(cfg, client: int) -> Scene:
     """Load the scene's bodies into ``client`` and return its articulations."""
     if isinstance(cfg, FridgeScene):
-        body = p.loadURDF(_write(_fridge_urdf(cfg), "fridge"), useFixedBase=True, physicsClientId=client)
+        body = p.loadURDF(cached_urdf(_fridge_urdf(cfg), "fridge"), useFixedBase=True, physicsClientId=client)
         hinge = _joint_named(body, "door_hinge", client)
         handle = _joint_named(body, "handle0_mount", client)
         info = p.getJointInfo(body, hinge, physicsClientId=client)
@@ -227,7 +213,7 @@ def build_scene(cfg, client: int) -> Scene:
         else:
             assert isinstance(cfg, DrawerScene)
             heights = [cfg.handle_height]
-        body = p.loadURDF(_write(_drawer_urdf(cfg, heights), cfg.preset), useFixedBase=True,
+        body = p.loadURDF(cached_urdf(_drawer_urdf(cfg, heights), cfg.preset), useFixedBase=True,
                           physicsClientId=client)
         arts = []
         for i in range(len(heights)):

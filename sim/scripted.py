@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from sim.motion import (
     DONE,
@@ -65,8 +66,6 @@ def scripted_open(world, grasp_local=(0.0, 0.0, 0.0), pull: float | None = None,
             return ScriptedResult(False, False, world.opening(art), name, world.sim_time)
     grasped = world.is_grasped(art)
     hand_pos, hand_orn = world.robot.ee_pose()
-    from scipy.spatial.transform import Rotation
-
     hand_rot = Rotation.from_quat(hand_orn).as_matrix()
     if art.kind == "drawer":
         length = 0.30 if pull is None else pull
