@@ -63,6 +63,8 @@ class CartesianMove(Motion):
         self.start, start_orn = self.robot.ee_pose()
         self.distance = float(np.linalg.norm(self.goal - self.start))
         self.slerp = Slerp([0.0, 1.0], Rotation.from_quat([start_orn, self.goal_orn]))
+        turn = float((Rotation.from_quat(self.goal_orn) * Rotation.from_quat(start_orn).inv()).magnitude())
+        self.duration = max(self.distance / speed, turn / 1.0, world.control_dt)  # 1 rad/s for turning
         self.speed = speed
         self.tolerance = tolerance
         self.progress = 0.0
@@ -71,10 +73,7 @@ class CartesianMove(Motion):
             self.fail("unreachable", f"IK residual {final.position_error * 1000:.0f} mm")
 
     def _step(self) -> str:
-        angle = self.slerp([0.0, 1.0])
-        turn = float((angle[1] * angle[0].inv()).magnitude())
-        duration = max(self.distance / self.speed, turn / 1.0, self.world.control_dt)
-        self.progress = min(1.0, self.progress + self.world.control_dt / duration)
+        self.progress = min(1.0, self.progress + self.world.control_dt / self.duration)
         waypoint = self.start + self.progress * (self.goal - self.start)
         orientation = self.slerp([self.progress])[0].as_quat()
         solution = self.robot.solve_ik(waypoint, orientation)
