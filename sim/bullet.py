@@ -1,4 +1,4 @@
-"""Import PyBullet without its banner on stdout (``--json`` output must stay parseable).
+"""Import PyBullet without its banner (``--json`` output must stay parseable, ``validate`` quiet).
 
 Use ``from sim.bullet import p`` everywhere in ``sim`` instead of ``import pybullet``.
 """
@@ -12,23 +12,29 @@ import sys
 
 
 @contextlib.contextmanager
-def _stdout_to_stderr():
+def _redirected(fds: tuple[int, ...], target_fd: int):
+    """Point the C-level file descriptors ``fds`` at ``target_fd`` for the duration."""
     sys.stdout.flush()
-    saved = os.dup(1)
+    sys.stderr.flush()
+    saved = [os.dup(fd) for fd in fds]
     try:
-        os.dup2(2, 1)
+        for fd in fds:
+            os.dup2(target_fd, fd)
         yield
     finally:
-        ctypes.CDLL(None).fflush(None)  # C's stdout buffer holds the banner until flushed
-        os.dup2(saved, 1)
-        os.close(saved)
+        ctypes.CDLL(None).fflush(None)  # C's buffers may still hold text meant for the redirected fds
+        for fd, copy in zip(fds, saved, strict=True):
+            os.dup2(copy, fd)
+            os.close(copy)
 
 
-with _stdout_to_stderr():
+_devnull = os.open(os.devnull, os.O_WRONLY)
+with _redirected((1, 2), _devnull):  # the "pybullet build time" banner
     import pybullet as p
+os.close(_devnull)
 
 
 def connect(gui: bool = False) -> int:
-    """A new physics client (DIRECT unless ``gui``); PyBullet's banner goes to stderr."""
-    with _stdout_to_stderr():
+    """A new physics client (DIRECT unless ``gui``); anything PyBullet prints goes to stderr."""
+    with _redirected((1,), 2):
         return p.connect(p.GUI if gui else p.DIRECT)
