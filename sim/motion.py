@@ -46,9 +46,13 @@ class Motion:
 
 
 def grasp_orientation(rotation: np.ndarray) -> np.ndarray:
-    """The hand quaternion that approaches a handle along its -x axis, fingers closing along its z."""
+    """The hand quaternion that approaches a handle along its -x axis, fingers closing along its z.
+
+    A parallel gripper closes the same either way round; of the two, take the one whose finger axis
+    points down (as in the ready posture), so reaching a grasp never twists the wrist half a turn.
+    """
     approach = -rotation[:, 0]
-    fingers = rotation[:, 2]
+    fingers = rotation[:, 2] if rotation[2, 2] <= 0 else -rotation[:, 2]
     return Rotation.from_matrix(np.column_stack([np.cross(fingers, approach), fingers, approach])).as_quat()
 
 
@@ -68,7 +72,7 @@ class CartesianMove(Motion):
         self.speed = speed
         self.tolerance = tolerance
         self.progress = 0.0
-        final = self.robot.solve_ik(self.goal, self.goal_orn)
+        final = self.robot.reachable(self.goal, self.goal_orn)
         if not final.ok:
             self.fail("unreachable", f"IK residual {final.position_error * 1000:.0f} mm")
 
@@ -85,6 +89,63 @@ class CartesianMove(Motion):
             if np.linalg.norm(position - self.goal) < self.tolerance:
                 self.state = DONE
         return self.state
+
+
+class JointMove(Motion):
+    """Drive the arm's joints to a posture (stowing for perception, the ready pose before reaching)."""
+
+    def __init__(self, world, joints, max_velocity: float = 1.5, tolerance: float = 0.01, timeout: float = 6.0):
+        super().__init__(world, timeout)
+        self.goal = np.asarray(joints, dtype=float)
+        self.tolerance = tolerance
+        self.robot.command_arm(self.goal, max_velocity=max_velocity)
+
+    def _step(self) -> str:
+        if np.max(np.abs(self.robot.arm_positions - self.goal)) < self.tolerance:
+            self.state = DONE
+        return self.state
+
+
+class BaseMove(Motion):
+    """Drive the holonomic base to a planar pose (x, y, yaw) in the world, the arm held still."""
+
+    def __init__(self, world, pose, speed: float = 0.3, tolerance: float = 0.005, timeout: float = 15.0):
+        super().__init__(world, timeout)
+        goal = np.asarray(pose, dtype=float).copy()
+        yaw = self.robot.base_pose[2]
+        goal[2] = yaw + (goal[2] - yaw + np.pi) % (2 * np.pi) - np.pi  # turn the short way
+        self.goal, self.tolerance = goal, tolerance
+        self.robot.command_base(goal, max_velocity=speed)
+        self.robot.command_arm(self.robot.arm_positions)
+
+    def _step(self) -> str:
+        error = self.robot.base_pose - self.goal
+        if np.hypot(error[0], error[1]) < self.tolerance and abs(error[2]) < 0.01:
+            self.state = DONE
+        return self.state
+
+
+STANDING_DISTANCES = (0.67, 0.62, 0.72, 0.57, 0.52, 0.77)  # grasp point ahead of the base origin, m
+
+
+def standing_pose(robot, grasp, orientation, out_axis, pre_grasp: float, seed_posture) -> np.ndarray | None:
+    """A base pose facing the handle from which the pre-grasp and the grasp are both within reach.
+
+    Tries standing distances nearest the nominal first; ``None`` when none of them reaches.
+    """
+    grasp = np.asarray(grasp, dtype=float)
+    out = np.asarray(out_axis, dtype=float)
+    ahead = -np.array([out[0], out[1], 0.0])
+    if np.linalg.norm(ahead) < 1e-6:
+        return None
+    ahead /= np.linalg.norm(ahead)
+    yaw = float(np.arctan2(ahead[1], ahead[0]))
+    for distance in STANDING_DISTANCES:
+        base = np.array([grasp[0] - distance * ahead[0], grasp[1] - distance * ahead[1], yaw])
+        if all(robot.solve_ik(target, orientation, base_pose=base, seed=seed_posture).ok
+               for target in (grasp + pre_grasp * out, grasp)):
+            return base
+    return None
 
 
 class GripperMove(Motion):

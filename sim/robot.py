@@ -20,7 +20,12 @@ BASE_JOINTS = ("base_x", "base_y", "base_yaw")
 ARM_FORCES = (87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0)
 # A forward posture with the hand level, pointing ahead: the IK seed for horizontal approaches.
 READY_POSE = (0.0, -0.8, 0.0, -2.9, 0.0, 3.6, 2.356)
+# The arm folded low and back, out of the head camera's view: the posture to perceive from.
+STOW_POSE = (0.0, -1.2, 0.0, -2.9, 0.0, 1.8, 0.785)
 FINGER_OPEN = 0.04
+# Seeds tried in turn when IK from the current posture gets stuck (ready, hand turned either way, stowed).
+IK_RESTARTS = (READY_POSE, (0.0, -0.8, 0.0, -2.9, 0.0, 3.6, 0.785), (0.0, -0.5, 0.0, -2.4, 0.0, 3.0, 0.785),
+               STOW_POSE)
 
 
 @dataclass
@@ -60,7 +65,7 @@ class MobileManipulator:
         for link in self.finger_links:
             p.changeDynamics(self.body, link, lateralFriction=1.0, spinningFriction=0.001,
                              frictionAnchor=True, physicsClientId=client)
-        self.reset(base_pose, READY_POSE)
+        self.reset(base_pose, STOW_POSE)
         self._ik = _IKSolver(self)
 
     # -- state -------------------------------------------------------------------------------
@@ -144,6 +149,21 @@ class MobileManipulator:
         base = self.base_pose if base_pose is None else np.asarray(base_pose, dtype=float)
         start = self.arm_positions if seed is None else np.asarray(seed, dtype=float)
         return self._ik.solve(np.asarray(position, float), np.asarray(orientation, float), base, start)
+
+    def reachable(self, position, orientation, base_pose=None) -> IKResult:
+        """Whether any arm posture reaches the pose: IK from the current posture, then from fixed restarts.
+
+        Use it to check a goal is feasible; follow a path with :meth:`solve_ik` seeded from the
+        current posture so the arm moves continuously.
+        """
+        best = self.solve_ik(position, orientation, base_pose)
+        for seed in IK_RESTARTS:
+            if best.ok:
+                break
+            candidate = self.solve_ik(position, orientation, base_pose, seed=seed)
+            if candidate.position_error < best.position_error:
+                best = candidate
+        return best
 
     def close(self) -> None:
         self._ik.close()

@@ -88,8 +88,9 @@ class CabinetScene(RobotStart, HandleParams):
     randomize: bool = _f(True, "Draw the parameters not written here from their ranges, by seed.")
     distance: float = _f(0.72, "Distance from the robot base to the drawer fronts.", unit="m", lo=0.5, hi=1.0)
     drawers: int = _f(3, "Number of drawers, stacked.", lo=2, hi=3)
-    handle_height: float = _f(0.92, "Height of the middle drawer's handle.", unit="m", lo=0.80, hi=1.05)
-    drawer_spacing: float = _f(0.18, "Vertical distance between the drawers' handles.", unit="m",
+    handle_height: float = _f(0.97, "Height of the middle drawer's handle (the arm reaches handles from "
+                                    "about 0.78 m up).", unit="m", lo=0.80, hi=1.05)
+    drawer_spacing: float = _f(0.17, "Vertical distance between the drawers' handles.", unit="m",
                                lo=0.17, hi=0.25)
     travel: float = _f(0.35, "How far each drawer slides out.", unit="m", lo=0.1, hi=0.6)
     joint_friction: float = _f(6.0, "Force resisting each drawer's motion.", unit="N", lo=0.0, hi=100.0,

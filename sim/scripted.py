@@ -18,10 +18,12 @@ from sim.motion import (
     CartesianMove,
     FollowWithBase,
     GripperMove,
+    JointMove,
     door_path,
     drawer_path,
     grasp_orientation,
 )
+from sim.robot import READY_POSE
 
 PRE_GRASP = 0.10  # m out from the grasp point along the handle's x axis
 
@@ -56,6 +58,7 @@ def scripted_open(world, grasp_local=(0.0, 0.0, 0.0), pull: float | None = None,
     orientation = grasp_orientation(box.rotation)
     out = box.rotation[:, 0]
     steps = [
+        ("ready", lambda: JointMove(world, READY_POSE)),
         ("open", lambda: GripperMove(world, close=False)),
         ("pre_grasp", lambda: CartesianMove(world, grasp + PRE_GRASP * out, orientation, speed=0.4)),
         ("approach", lambda: CartesianMove(world, grasp, orientation, speed=0.1, timeout=4.0)),

@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from models.geometry import OrientedBox
 from sim.bullet import connect, p
 from sim.camera import Frame, HeadCamera
 from sim.robot import MobileManipulator
@@ -22,21 +23,17 @@ from sim.scenes import Articulation, build_scene
 
 PHYSICS_HZ = 240
 SUBSTEPS = 4  # one control step = 1/60 s
+# What counts as opened (the task's success): drawers in metres, doors in radians.
+OPEN_ENOUGH = {"drawer": 0.25, "door": float(np.radians(60.0))}
 
 
-@dataclass
-class HandleBox:
-    """A handle's oriented box: centre, rotation (handle frame → world) and half extents."""
+@dataclass(frozen=True)
+class HandleLabel:
+    """Ground truth for one handle in view: its segmentation id, class, and what it opens (if anything)."""
 
-    centre: np.ndarray
-    rotation: np.ndarray  # 3×3, columns are the handle frame's axes in world
-    half_extents: np.ndarray  # along the handle frame's x (out), y (along the bar), z
-
-    def to_world(self, local: np.ndarray) -> np.ndarray:
-        return self.centre + self.rotation @ np.asarray(local, dtype=float)
-
-    def to_local(self, world: np.ndarray) -> np.ndarray:
-        return self.rotation.T @ (np.asarray(world, dtype=float) - self.centre)
+    segment: int
+    handle_class: str
+    articulation: str | None  # None for visual-only decoys
 
 
 class SimWorld:
@@ -63,7 +60,8 @@ class SimWorld:
         self.camera = HeadCamera()
         self.sim_time = 0.0
         self.steps = 0
-        self.grasped_ever = False
+        self.held_ticks = {art.name: 0 for art in self.articulations}
+        self.held: Articulation | None = None
 
     # -- time --------------------------------------------------------------------------------
 
@@ -72,8 +70,9 @@ class SimWorld:
             p.stepSimulation(physicsClientId=self.client)
         self.steps += SUBSTEPS
         self.sim_time += self.control_dt
-        if not self.grasped_ever and self.is_grasped(self.target):
-            self.grasped_ever = True
+        self.held = self._held_now()
+        if self.held is not None:
+            self.held_ticks[self.held.name] += 1
 
     def close(self) -> None:
         if self.client is not None and p.isConnected(self.client):
@@ -88,13 +87,35 @@ class SimWorld:
         box = self.handle_box(art)
         return np.array([0.0, box.centre[1], 0.0])
 
-    def handle_box(self, art: Articulation) -> HandleBox:
+    def handle_box(self, art: Articulation) -> OrientedBox:
         """The true handle box (ground truth), in the handle frame."""
         state = p.getLinkState(art.body, art.handle_link, computeForwardKinematics=True,
                                physicsClientId=self.client)
         rotation = Rotation.from_quat(state[5]).as_matrix()
         half = np.array([art.bar_radius, art.bar_length / 2, art.bar_radius])
-        return HandleBox(np.array(state[4]), rotation, half)
+        return OrientedBox(np.array(state[4]), rotation, half)
+
+    def articulation_at(self, position, tolerance: float = 0.05) -> Articulation | None:
+        """The articulation whose handle centre lies within ``tolerance`` of ``position`` (world).
+
+        This is the robot's map of the scene's kinematics (joint type, axis, hinge): perception says
+        where a handle is, the map says how what it belongs to moves.
+        """
+        position = np.asarray(position, dtype=float)
+        best, best_distance = None, tolerance
+        for art in self.articulations:
+            distance = float(np.linalg.norm(self.handle_box(art).centre - position))
+            if distance <= best_distance:
+                best, best_distance = art, distance
+        return best
+
+    def handle_labels(self) -> list[HandleLabel]:
+        """Every handle link with its class: the oracle detector's ground truth."""
+        labels = [HandleLabel(art.body + ((art.handle_link + 1) << 24), art.handle_class, art.name)
+                  for art in self.articulations]
+        labels += [HandleLabel(self.scene.body + ((d.link + 1) << 24), d.handle_class, None)
+                   for d in self.scene.decoys]
+        return labels
 
     def camera_frame(self) -> Frame:
         """Render the head camera (about 40 ms at 320×240)."""
@@ -119,9 +140,27 @@ class SimWorld:
         left, right = self.finger_contacts(art)
         return left > 0 and right > 0 and self.robot.finger_gap() > 0.004
 
+    def _held_now(self) -> Articulation | None:
+        """The articulation whose handle both fingers touch now (two contact queries for all handles)."""
+        if self.robot.finger_gap() <= 0.004:
+            return None
+        left, right = ({c[4] for c in finger} for finger in self.robot.contacts_with(self.scene.body))
+        for art in self.articulations:
+            if art.handle_link in left and art.handle_link in right:
+                return art
+        return None
+
+    def openings(self) -> dict[str, float]:
+        """How far each articulation is open, by name (metres or radians)."""
+        return {art.name: self.opening(art) for art in self.articulations}
+
     def outcome(self) -> dict[str, Any]:
-        grasped = self.is_grasped(self.target)
-        return {"grasped": grasped or self.grasped_ever, "grasped_now": grasped, "opened": self.opening()}
+        """Ground truth at the end of an episode: the most-opened articulation and whether it was grasped."""
+        openings = self.openings()
+        art = max(self.articulations, key=lambda a: openings[a.name] / OPEN_ENOUGH[a.kind])
+        return {"grasped": any(self.held_ticks.values()), "grasped_now": self.held is not None,
+                "opened": openings[art.name], "articulation": art.name, "kind": art.kind,
+                "opened_enough": openings[art.name] >= OPEN_ENOUGH[art.kind], "openings": openings}
 
 
 def build_world(scene: dict[str, Any], seed: int, gui: bool = False) -> SimWorld:
