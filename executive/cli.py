@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import functools
 import json
+import math
 import os
 import signal
 import sys
@@ -50,6 +51,13 @@ def _seconds(text: str) -> float:
     return value
 
 
+def _assignment(text: str) -> tuple[str, str]:
+    name, sep, value = text.partition("=")
+    if not sep or not name.strip():
+        raise argparse.ArgumentTypeError(f"expected NAME=VALUE, got {text!r}")
+    return name.strip(), value
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="handlebt",
@@ -62,6 +70,8 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--seed", type=_seed, default=0, help="seed of the first episode (default 0)")
     run.add_argument("--episodes", type=_count, default=1, help="episodes to run, seeds seed..seed+N-1")
     run.add_argument("--scene", metavar="PRESET", help="scene preset, overriding the tree's scene: block")
+    run.add_argument("--set", type=_assignment, action="append", default=[], metavar="NAME=VALUE",
+                     help="set one of the tree's parameters: (repeatable), e.g. --set policy=index")
     run.add_argument("--max-sim-time", type=_seconds, default=None, metavar="S",
                      help="sim-time limit per episode in seconds (default 120)")
     run.add_argument("--json", action="store_true", help="print the result as one JSON object")
@@ -82,11 +92,11 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _load(path: str) -> Any:
+def _load(path: str, overrides: dict[str, str] | None = None) -> Any:
     from executive.scene_check import validate_scene
     from executive.tree_loader import load_tree
 
-    return load_tree(path, scene_validator=validate_scene)
+    return load_tree(path, scene_validator=validate_scene, overrides=overrides)
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -94,7 +104,7 @@ def _run(args: argparse.Namespace) -> int:
     from executive.scene_check import check_preset
     from executive.world import simulated_world
 
-    tree = _load(args.tree)
+    tree = _load(args.tree, dict(args.set))
     override = None
     if args.scene:
         check_preset(args.scene, "--scene")
@@ -126,8 +136,9 @@ def _print_episode(result: Any, index: int, total: int) -> None:
     reason = ""
     if result.failure:
         reason = f"  reason={result.failure.get('reason')} at {result.failure.get('node')!r}"
+    opened = f"{math.degrees(result.opened):.1f} deg" if result.kind == "door" else f"{result.opened:.3f} m"
     print(f"episode {index}/{total} seed={result.seed}: {result.status}  grasped={result.grasped} "
-          f"opened={result.opened:.3f}  attempts={result.attempts}  ticks={result.ticks} "
+          f"opened={opened}  attempts={result.attempts}  ticks={result.ticks} "
           f"sim={result.sim_time:.2f}s wall={result.wall_time:.2f}s{reason}", flush=True)
 
 

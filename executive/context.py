@@ -7,6 +7,7 @@ episode, so episodes never leak state into each other.
 from __future__ import annotations
 
 import operator
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -84,13 +85,39 @@ class BlackboardView:
         py_trees.blackboard.Blackboard.clear()
 
 
+OUTCOME_LEVELS = ("fail", "grasp", "grasp+pull")
+"""The paper's three outcome levels of a grasp attempt, worst first."""
+
+
 @dataclass
 class EpisodeRecord:
-    """What behaviours report about the episode for its summary and the experience store."""
+    """What behaviours report about the episode for its summary and the experience store.
+
+    A behaviour that starts a grasp attempt calls :meth:`begin_attempt` with the attempt's record and
+    a function that fills in its ``outcome`` from ground truth once the attempt is over (when the
+    next one begins, or when the episode ends).
+    """
 
     attempts: int = 0
     grasps: list[dict[str, Any]] = field(default_factory=list)
     events: list[str] = field(default_factory=list)
+    _settle: Callable[[], None] | None = None
+
+    def begin_attempt(self, grasp: dict[str, Any], settle: Callable[[dict[str, Any]], None]) -> None:
+        self.settle_attempt()
+        grasp.setdefault("outcome", "fail")
+        self.grasps.append(grasp)
+        self.attempts += 1
+        self._settle = lambda: settle(grasp)
+
+    def settle_attempt(self) -> None:
+        """Score the attempt in progress, if any (the runner calls this when the episode ends)."""
+        if self._settle is not None:
+            settle, self._settle = self._settle, None
+            settle()
+
+    def best_outcome(self) -> str:
+        return max((g["outcome"] for g in self.grasps), key=OUTCOME_LEVELS.index, default="fail")
 
 
 @dataclass
@@ -104,6 +131,8 @@ class EpisodeContext:
     tree_dir: Path
     seed: int = 0
     record: EpisodeRecord = field(default_factory=EpisodeRecord)
+    sensors: dict[str, Any] = field(default_factory=dict)
+    """The latest data each sensor gave a behaviour (e.g. ``head_camera`` → frame), for recorders."""
 
     def resolve_path(self, path: str) -> Path:
         """A path written in a tree, relative to the tree file (or absolute)."""

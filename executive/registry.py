@@ -24,6 +24,10 @@ ENTRY_POINT_GROUP = "handlebt.nodes"
 BUILTIN_MODULES = (
     "executive.control_nodes",
     "behaviours.generic",
+    "behaviours.perception",
+    "behaviours.grasping",
+    "behaviours.articulation",
+    "behaviours.base",
 )
 
 Kind = Literal["leaf", "composite", "decorator"]
@@ -46,6 +50,7 @@ class NodeType:
     build: Callable[..., Any]
     summary: str
     category: str
+    check: Callable[[dict[str, Any]], str | None] | None = None
 
     def param(self, name: str) -> Param | None:
         for p in self.all_params:
@@ -68,11 +73,13 @@ def node(
     params: tuple[Param, ...] = (),
     category: str = "general",
     summary: str | None = None,
+    check: Callable[[dict[str, Any]], str | None] | None = None,
 ) -> Callable[[Any], Any]:
     """Declare a node type. Decorate a behaviour class or a factory function.
 
     A class is built as ``cls(name=..., params=..., ctx=...)``; a function (for composites and
-    decorators) is called as ``fn(ctx, name, params, children)``.
+    decorators) is called as ``fn(ctx, name, params, children)``. ``check(params)`` says what is
+    wrong with a combination of parameters (each already valid on its own), or returns None.
     """
 
     def register(target: Any) -> Any:
@@ -85,7 +92,7 @@ def node(
 
         else:
             build = target
-        _declared.append(NodeType(name, kind, tuple(params), build, doc, category))
+        _declared.append(NodeType(name, kind, tuple(params), build, doc, category, check))
         return target
 
     return register

@@ -28,7 +28,14 @@ DEFAULT_MAX_SIM_TIME = 120.0
 
 @dataclass
 class EpisodeResult:
-    """The outcome of one episode, as printed by ``handlebt run --json``."""
+    """The outcome of one episode, as printed by ``handlebt run --json``.
+
+    ``opened`` is how far the most-opened drawer (metres) or door (radians) is open, ``articulation``
+    and ``kind`` say which; ``grasped`` is ground truth (both fingers held a handle at some point).
+    ``grasps`` lists every attempt: its position in the handle frame and its outcome (``fail``,
+    ``grasp``, ``grasp+pull``); ``outcome`` is the best of them. ``events`` lists each typed failure
+    on the way (``node: reason: message``), recovered or not.
+    """
 
     seed: int
     status: str
@@ -41,6 +48,10 @@ class EpisodeResult:
     failure: dict[str, Any] | None = None
     grasps: list[dict[str, Any]] = field(default_factory=list)
     outcome: str = "fail"
+    articulation: str | None = None
+    kind: str | None = None
+    openings: dict[str, float] = field(default_factory=dict)
+    events: list[str] = field(default_factory=list)
 
     def to_json(self) -> dict[str, Any]:
         return asdict(self)
@@ -103,6 +114,7 @@ def run_episode(
                 break
             world.step()
             ctx.clock.advance()
+        ctx.record.settle_attempt()
         facts = world.outcome()
         status = "SUCCESS" if root.status == Status.SUCCESS else "FAILURE"
         failure = None if status == "SUCCESS" else ctx.blackboard.get("failure", None)
@@ -117,7 +129,11 @@ def run_episode(
             wall_time=round(time.perf_counter() - wall_start, 4),
             failure=failure,
             grasps=ctx.record.grasps,
-            outcome=str(facts.get("outcome", "fail")),
+            outcome=ctx.record.best_outcome(),
+            articulation=facts.get("articulation"),
+            kind=facts.get("kind"),
+            openings={name: round(float(v), 6) for name, v in facts.get("openings", {}).items()},
+            events=ctx.record.events,
         )
     finally:
         world.close()

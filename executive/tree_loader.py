@@ -14,8 +14,9 @@ from pathlib import Path
 from typing import Any
 
 from executive.diagnostics import Diagnostic, InputError, Location
+from executive.params import as_blackboard_ref
 from executive.registry import Registry, default_registry, suggestion
-from executive.yaml_source import YNode, load_yaml_file
+from executive.yaml_source import YNode, load_yaml_file, load_yaml_text
 
 TREE_KEYS = ("name", "description", "scene", "blackboard", "parameters", "root")
 SUBTREE_KEYS = ("name", "description", "parameters", "root")
@@ -87,7 +88,7 @@ class _Loader:
 
     # -- files -------------------------------------------------------------------------------
 
-    def load(self, path: Path, display: str) -> TreeSpec | None:
+    def load(self, path: Path, display: str, overrides: dict[str, YNode] | None = None) -> TreeSpec | None:
         doc = load_yaml_file(path, display)
         if doc is None:
             raise InputError.at(display, "empty file: expected a tree with at least `root:`")
@@ -95,7 +96,7 @@ class _Loader:
             raise InputError(Diagnostic(doc.loc, f"a tree file is a mapping with {', '.join(TREE_KEYS)}; "
                                                  f"found {_kind_of(doc.value)}"))
         self._check_keys(doc, TREE_KEYS, "tree file")
-        substitutions = self._parameters(doc, {}, doc.loc)
+        substitutions = self._parameters(doc, overrides or {}, doc.loc)
         scope = _FileScope(path.resolve(), substitutions, (path.resolve(),))
         root = self._root(doc, scope)
         name = self._string(doc, "name", path.stem)
@@ -139,7 +140,8 @@ class _Loader:
             if key not in declared:
                 hint = suggestion(key, declared)
                 known = ", ".join(declared) or "none"
-                self.error(value.loc, f"unknown subtree parameter {key!r}{hint}; this subtree declares: {known}")
+                what = "parameter" if value.loc.line == 0 else "subtree parameter"
+                self.error(value.loc, f"unknown {what} {key!r}{hint}; this tree declares: {known}")
         return {**declared, **{k: v for k, v in given.items() if k in declared}}
 
     def _scene(self, doc: YNode) -> dict[str, Any]:
@@ -228,8 +230,13 @@ class _Loader:
                     self.error(type_loc, f"{type_name!r} is missing required parameter {param.name!r} "
                                          f"({param.expected()})")
                     ok = False
-                else:
-                    params[param.name] = param.default
+                else:  # a default may itself name a blackboard key, e.g. "{handle}"
+                    params[param.name] = as_blackboard_ref(param.default) or param.default
+        if ok and node_type.check is not None:
+            problem = node_type.check(params)
+            if problem:
+                self.error(type_loc, f"{type_name}: {problem}")
+                ok = False
         if not ok or children is None:
             return None
         label = params.pop("name") or type_name
@@ -358,15 +365,31 @@ class _Loader:
         return self._root(doc, _FileScope(path, substitutions, (*scope.chain, path)))
 
 
+def parameter_override(name: str, text: str) -> YNode:
+    """A tree parameter given on the command line (``--set name=value``), its value read as YAML."""
+    where = Location(f"--set {name}", 0)
+    node = load_yaml_text(text, f"--set {name}") if text.strip() else None
+    if node is None:
+        return YNode(None, where)
+    if node.is_map or node.is_list:
+        raise InputError(Diagnostic(where, "expected a single value (a number, string or boolean)"))
+    return YNode(node.value, where)
+
+
 def load_tree(
     path: str | Path,
     registry: Registry | None = None,
     scene_validator: SceneValidator | None = None,
+    overrides: dict[str, str] | None = None,
 ) -> TreeSpec:
-    """Load and validate a tree file; raise :class:`InputError` listing every problem."""
+    """Load and validate a tree file; raise :class:`InputError` listing every problem.
+
+    ``overrides`` set the tree's own ``parameters:`` (values as written after ``--set name=``).
+    """
     path = Path(path)
     loader = _Loader(registry or default_registry(), scene_validator)
-    spec = loader.load(path, str(path))
+    given = {name: parameter_override(name, text) for name, text in (overrides or {}).items()}
+    spec = loader.load(path, str(path), given)
     if loader.errors or spec is None:
         raise InputError(loader.errors or [Diagnostic(Location(str(path)), "invalid tree")])
     return spec

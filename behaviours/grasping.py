@@ -1,0 +1,198 @@
+"""Grasping skills: where to grasp, reaching it, closing the hand, checking, letting go, backing off.
+
+A grasp attempt is ``sample_grasp`` → ``approach`` → ``grasp`` → ``verify: {check: grasp}``. Each
+sample starts a new attempt in the episode's record; its outcome (``fail``, ``grasp``, ``grasp+pull``)
+is scored from the simulator's contacts and joint opening when the attempt is over, never from what
+the tree believed.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from py_trees.common import Status
+from scipy.spatial.transform import Rotation
+
+from behaviours.handles import articulation_of, grasp_target
+from behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
+from executive.behaviour import MISSED, NOT_OPENED, UNREACHABLE, Action
+from executive.params import Param
+from executive.registry import node
+from sim.motion import BaseMove, CartesianMove, GripperMove, JointMove, grasp_orientation, standing_pose
+from sim.robot import FINGER_OPEN, READY_POSE
+from sim.world import OPEN_ENOUGH
+
+HELD_FOR = 0.05  # s: both fingers on the handle at least this long counts as a grasp
+
+
+def _attempt_scorer(world: Any, art: Any):
+    """Score an attempt from ground truth: held how long, opened how far, since it began."""
+    held_before = world.held_ticks[art.name] if art else 0
+    opening_before = world.opening(art) if art else 0.0
+
+    def settle(grasp: dict[str, Any]) -> None:
+        if art is None:
+            grasp["outcome"] = "fail"
+            return
+        held = (world.held_ticks[art.name] - held_before) * world.control_dt
+        opened = world.opening(art) - opening_before
+        grasp.update(articulation=art.name, held_s=round(held, 3), opened=round(opened, 4))
+        if held >= HELD_FOR:
+            grasp["outcome"] = "grasp+pull" if opened >= OPEN_ENOUGH[art.kind] else "grasp"
+
+    return settle
+
+
+@node("sample_grasp", category="grasping", params=(
+    Param("handle", "mapping", "The handle to grasp (a detection).", "{handle}"),
+    Param("margin", "float", "How much the handle's 3D box is inflated on every side for uniform sampling.",
+          0.01, unit="m", minimum=0.0, maximum=0.2),
+    Param("output", "str", "Blackboard key the grasp sample is written to.", "grasp", blackboard=False),
+))
+class SampleGrasp(Action):
+    """Draw a grasp position uniformly in the handle's box inflated by ``margin``, in the handle's frame.
+
+    Writes ``position`` (handle frame), ``world``, ``source`` and the handle box to the blackboard, and
+    starts a new grasp attempt in the episode's record.
+    """
+
+    def step(self) -> Status:
+        box, art = articulation_of(self)
+        half = box.half_extents + self.param("margin")
+        local = self.ctx.rng.uniform(-half, half)
+        world_position = box.to_world(local)
+        handle = self.param("handle")
+        sample = {"position": local.round(5).tolist(), "world": world_position.round(5).tolist(),
+                  "source": "uniform", "handle_class": handle.get("class"), "box": box.as_dict()}
+        attempt = {key: sample[key] for key in ("position", "world", "source", "handle_class")}
+        self.ctx.record.begin_attempt(attempt, _attempt_scorer(self.world, art))
+        self.ctx.blackboard.set(self.params["output"], sample)
+        x, y, z = (100 * local).round(1)
+        self.feedback_message = f"uniform sample at ({x}, {y}, {z}) cm in the handle frame"
+        return Status.SUCCESS
+
+
+@node("approach", category="grasping", params=(
+    Param("grasp", "mapping", "The grasp sample to reach.", "{grasp}"),
+    Param("pre_grasp", "float", "Standoff in front of the grasp, reached first.", 0.10, unit="m",
+          minimum=0.03, maximum=0.3),
+    Param("speed", "float", "Speed of the final straight approach.", 0.10, unit="m/s", minimum=0.01,
+          maximum=0.5),
+    Param("reposition", "bool", "First drive the base to a pose from which the grasp is within reach.", True),
+))
+class Approach(MotionBehaviour):
+    """Open the hand, reach the pre-grasp standoff in front of the grasp, then move straight in.
+
+    Fails with ``unreachable`` when no standing pose (or IK) reaches the grasp, ``timeout`` when the
+    hand is blocked on its way in.
+    """
+
+    def phases(self) -> list[Phase]:
+        target, box = grasp_target(self)
+        orientation = grasp_orientation(box.rotation)
+        out = box.rotation[:, 0]
+        pre_grasp = target + self.param("pre_grasp") * out
+        robot = self.world.robot
+
+        def open_hand():
+            return None if robot.finger_gap() > 2 * FINGER_OPEN - 0.005 else GripperMove(self.world, close=False)
+
+        def reposition():
+            if not self.param("reposition"):
+                return None
+            pose = standing_pose(robot, target, orientation, out, self.param("pre_grasp"), READY_POSE)
+            if pose is None:
+                raise PhaseFailure(UNREACHABLE, "no standing pose puts the grasp within the arm's reach")
+            return BaseMove(self.world, pose)
+
+        return [
+            ("open hand", open_hand),
+            ("ready posture", lambda: JointMove(self.world, READY_POSE)),
+            ("reposition base", reposition),
+            ("pre-grasp", lambda: CartesianMove(self.world, pre_grasp, orientation, speed=0.4)),
+            ("approach", lambda: CartesianMove(self.world, target, orientation, speed=self.param("speed"),
+                                               timeout=0.5 + 2 * self.param("pre_grasp") / self.param("speed"))),
+        ]
+
+
+@node("grasp", category="grasping", params=(
+    Param("force", "float", "Force each finger closes with.", 40.0, unit="N", minimum=1.0, maximum=100.0),
+))
+class Grasp(MotionBehaviour):
+    """Close the fingers with a force limit until they stop; whether they hold is for ``verify`` to say."""
+
+    def phases(self) -> list[Phase]:
+        return [("close", lambda: GripperMove(self.world, close=True, force=self.param("force")))]
+
+
+@node("release", category="grasping", params=())
+class Release(MotionBehaviour):
+    """Open the fingers fully."""
+
+    def phases(self) -> list[Phase]:
+        return [("open", lambda: GripperMove(self.world, close=False))]
+
+
+@node("retreat", category="grasping", params=(
+    Param("distance", "float", "How far to back the hand away, against its approach direction.", 0.10,
+          unit="m", minimum=0.0, maximum=0.5),
+    Param("speed", "float", "Speed of the retreat.", 0.2, unit="m/s", minimum=0.01, maximum=0.5),
+))
+class Retreat(MotionBehaviour):
+    """Back the hand straight out along its approach axis (the base backs off when the arm cannot)."""
+
+    def phases(self) -> list[Phase]:
+        def back_off():
+            robot = self.world.robot
+            position, orientation = robot.ee_pose()
+            approach_axis = Rotation.from_quat(orientation).as_matrix()[:, 2]
+            distance = self.param("distance")
+            move = CartesianMove(self.world, position - distance * approach_axis, orientation,
+                                 speed=self.param("speed"))
+            if move.state != "failed":
+                return move
+            x, y, yaw = robot.base_pose
+            return BaseMove(self.world, (x - distance * np.cos(yaw), y - distance * np.sin(yaw), yaw),
+                            speed=self.param("speed"))
+
+        return [("back off", back_off)]
+
+
+CHECKS = ("grasp", "opened")
+
+
+@node("verify", category="grasping", params=(
+    Param("check", "str", "grasp: both fingers touch the handle with a plausible gap; opened: the handle's "
+                          "drawer or door is open at least min_distance / min_angle.", choices=CHECKS),
+    Param("handle", "mapping", "The handle whose grasp or opening is checked.", "{handle}"),
+    Param("min_distance", "float", "How far a drawer must be open for 'opened'.", OPEN_ENOUGH["drawer"],
+          unit="m", minimum=0.0, maximum=1.0),
+    Param("min_angle", "float", "How far a door must be open for 'opened'.",
+          round(float(np.degrees(OPEN_ENOUGH["door"])), 6), unit="deg", minimum=0.0, maximum=180.0),
+))
+class Verify(Action):
+    """Check a physical condition now: the grasp holds (``missed`` if not) or the handle opened (``not_opened``)."""
+
+    def step(self) -> Status:
+        _, art = articulation_of(self)
+        if art is None:
+            return self.fail(MISSED, "the handle belongs to nothing that opens")
+        if self.param("check") == "grasp":
+            left, right = self.world.finger_contacts(art)
+            gap = self.world.robot.finger_gap()
+            if self.world.is_grasped(art):
+                self.feedback_message = f"holding the handle (gap {gap * 1000:.0f} mm)"
+                return Status.SUCCESS
+            return self.fail(MISSED, f"fingers on the handle: left {left}, right {right} contacts; gap "
+                                     f"{gap * 1000:.0f} mm")
+        opening = self.world.opening(art)
+        if art.kind == "drawer":
+            needed, shown, unit = self.param("min_distance"), opening, "m"
+        else:
+            needed, shown, unit = np.radians(self.param("min_angle")), np.degrees(opening), "deg"
+        wanted = needed if art.kind == "drawer" else np.degrees(needed)
+        if opening >= needed - 1e-9:
+            self.feedback_message = f"{art.name} open {shown:.3g} {unit}"
+            return Status.SUCCESS
+        return self.fail(NOT_OPENED, f"{art.name} open {shown:.3g} {unit}, needed {wanted:.3g} {unit}")

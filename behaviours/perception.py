@@ -1,0 +1,172 @@
+"""Perception skills: find handles in the head camera's RGB-D frame, and choose one.
+
+``detect_handle`` renders a frame, runs a detector for 2D boxes and turns each into a 3D box in the
+handle frame from depth; ``select_handle`` picks the detection a tree acts on, by a stated policy.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from py_trees.common import Status
+
+from executive.behaviour import MISSING_INPUT, NO_DETECTION, Action, ParameterError
+from executive.params import Param
+from executive.registry import node
+from models.geometry import handle_box_from_points
+from sim.camera import FAR
+from sim.motion import JointMove
+from sim.robot import STOW_POSE
+
+MIN_PIXELS = 30  # fewer handle pixels than this is too little to place a box from
+ROI_PAD = 12  # pixels around a 2D box searched for the panel behind the handle
+MAX_POINTS = 1500  # points kept per region (subsampled) for the plane and box fits
+
+
+def oracle_detector(frame: Any, labels: list[Any]) -> list[dict[str, Any]]:
+    """2D detections from the segmentation mask: the perfect detector, for tests and ablations."""
+    found = []
+    for label in labels:
+        mask = frame.segmentation == label.segment
+        pixels = int(mask.sum())
+        if pixels < MIN_PIXELS:
+            continue
+        rows, cols = np.nonzero(mask)
+        found.append({"class": label.handle_class, "score": 1.0, "mask": mask, "pixels": pixels,
+                      "box2d": [int(cols.min()), int(rows.min()), int(cols.max()) + 1, int(rows.max()) + 1]})
+    return found
+
+
+DETECTORS = {"oracle": oracle_detector}
+
+
+def _subsample(points: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    if len(points) <= MAX_POINTS:
+        return points
+    return points[rng.choice(len(points), MAX_POINTS, replace=False)]
+
+
+def locate(frame: Any, detection: dict[str, Any], handles_mask: np.ndarray, rng: np.random.Generator) -> Any:
+    """The 3D box of one 2D detection: its pixels for the handle, the padded box around it for the panel."""
+    u0, v0, u1, v1 = detection["box2d"]
+    height, width = frame.depth.shape
+    roi = np.zeros_like(handles_mask)
+    roi[max(0, v0 - ROI_PAD):min(height, v1 + ROI_PAD), max(0, u0 - ROI_PAD):min(width, u1 + ROI_PAD)] = True
+    valid = frame.depth < FAR * 0.99
+    handle = _subsample(frame.back_project(detection["mask"] & valid), rng)
+    panel = _subsample(frame.back_project(roi & ~handles_mask & valid & (frame.segmentation >= 0)), rng)
+    return handle_box_from_points(handle, panel, frame.camera_to_world[:3, 3], rng)
+
+
+@node("detect_handle", category="perception", params=(
+    Param("detector", "str", "Which detector finds handles in the image: oracle reads the simulator's "
+                             "segmentation mask (exact 2D boxes; 3D boxes still come from depth).",
+          "oracle", choices=tuple(DETECTORS), blackboard=False),
+    Param("stow_arm", "bool", "Fold the arm out of the camera's view before looking.", True),
+    Param("output", "str", "Blackboard key the list of detections is written to.", "detections",
+          blackboard=False),
+))
+class DetectHandle(Action):
+    """Look with the head camera and write every handle found (class, score, 2D box, 3D box) to the blackboard.
+
+    Fails with ``no_detection`` when nothing is found. Detections are ordered top to bottom, then left
+    to right, in the image. Each names the drawer or door it belongs to in the robot's map of the
+    scene (``articulation``; null for a handle on nothing that opens).
+    """
+
+    def start(self) -> None:
+        self.stowing = None
+        if self.param("stow_arm"):
+            arm = self.world.robot.arm_positions
+            if np.max(np.abs(arm - np.array(STOW_POSE))) > 0.02:
+                self.stowing = JointMove(self.world, STOW_POSE)
+
+    def step(self) -> Status:
+        if self.stowing is not None:
+            state = self.stowing.step()
+            if state == "running":
+                self.feedback_message = "stowing the arm"
+                return Status.RUNNING
+            self.stowing = None
+        frame = self.world.camera_frame()
+        self.ctx.sensors["head_camera"] = frame
+        found = DETECTORS[self.params["detector"]](frame, self.world.handle_labels())
+        handles_mask = np.zeros(frame.depth.shape, dtype=bool)
+        for detection in found:
+            handles_mask |= detection["mask"]
+        camera = frame.camera_to_world[:3, 3]
+        detections = []
+        for detection in found:
+            box = locate(frame, detection, handles_mask, self.ctx.rng)
+            if box is None:
+                continue
+            owner = self.world.articulation_at(box.centre)
+            detections.append({
+                "class": detection["class"], "score": float(detection["score"]),
+                "box2d": detection["box2d"], "pixels": detection["pixels"], "box": box.as_dict(),
+                "distance": float(np.linalg.norm(box.centre - camera)),
+                "articulation": owner.name if owner else None,
+            })
+        detections.sort(key=lambda d: ((d["box2d"][1] + d["box2d"][3]) / 2, (d["box2d"][0] + d["box2d"][2]) / 2))
+        for index, detection in enumerate(detections):
+            detection["index"] = index
+        self.ctx.blackboard.set(self.params["output"], detections)
+        if not detections:
+            return self.fail(NO_DETECTION, f"the {self.params['detector']} detector found no handle")
+        classes = ", ".join(d["class"] for d in detections)
+        self.feedback_message = f"{len(detections)} handle(s): {classes}"
+        return Status.SUCCESS
+
+
+POLICIES = ("nearest", "largest", "highest_score", "class", "index")
+
+
+def _check_select(params: dict[str, Any]) -> str | None:
+    if params["policy"] == "class" and params["handle_class"] is None:
+        return "policy 'class' needs handle_class (e.g. horizontal_bar, vertical_bar, knob, lever)"
+    return None
+
+
+@node("select_handle", category="perception", check=_check_select, params=(
+    Param("policy", "str", "How to choose: nearest (to the camera), largest (most pixels), highest_score, "
+                           "class (the nearest of handle_class), index (the index-th, top to bottom, then "
+                           "left to right).", "nearest", choices=POLICIES),
+    Param("handle_class", "str", "The class the 'class' policy looks for.", None, nullable=True),
+    Param("index", "int", "Which detection the 'index' policy takes (0 is the top one).", 0, minimum=0,
+          maximum=1000),
+    Param("detections", "any", "The detections to choose from.", "{detections}"),
+    Param("output", "str", "Blackboard key the chosen detection is written to.", "handle", blackboard=False),
+))
+class SelectHandle(Action):
+    """Choose one detection by a stated policy and write it to the blackboard (``handle`` by default)."""
+
+    def step(self) -> Status:
+        detections = self.param("detections")
+        if not isinstance(detections, list) or not all(isinstance(d, dict) for d in detections):
+            raise ParameterError("detections must be the list detect_handle writes")
+        if not detections:
+            return self.fail(MISSING_INPUT, "there are no detections to choose from")
+        policy = self.param("policy")
+        chosen = None
+        if policy == "nearest":
+            chosen = min(detections, key=lambda d: d.get("distance", np.inf))
+        elif policy == "largest":
+            chosen = max(detections, key=lambda d: d.get("pixels", 0))
+        elif policy == "highest_score":
+            chosen = max(detections, key=lambda d: d.get("score", 0.0))
+        elif policy == "class":
+            wanted = self.param("handle_class")
+            matching = [d for d in detections if d.get("class") == wanted]
+            if not matching:
+                seen = ", ".join(sorted({str(d.get("class")) for d in detections}))
+                return self.fail(NO_DETECTION, f"no {wanted!r} handle among the detections ({seen})")
+            chosen = min(matching, key=lambda d: d.get("distance", np.inf))
+        else:
+            index = self.param("index")
+            if index >= len(detections):
+                return self.fail(NO_DETECTION, f"index {index} asked for, but only {len(detections)} detected")
+            chosen = detections[index]
+        self.ctx.blackboard.set(self.params["output"], chosen)
+        self.feedback_message = f"{policy}: {chosen.get('class')} #{chosen.get('index', '?')}"
+        return Status.SUCCESS
