@@ -1,0 +1,241 @@
+"""A user composes the handle-opening behaviours into small trees and runs them on the real simulator."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from executive.runner import TickInfo, run_episode
+from executive.tree_loader import load_tree
+from sim.robot import STOW_POSE
+
+FIXED_DRAWER = "{preset: drawer, randomize: false}"
+
+
+def run_watching(path, seed=0, **kwargs):
+    """Run a tree on the simulator; return its result and what the last tick saw (blackboard, world probes)."""
+    seen = {"hand_path": []}
+
+    def watch(info: TickInfo) -> None:
+        world = info.ctx.world
+        seen["hand_path"].append(world.robot.ee_pose()[0].copy())
+        seen.update(blackboard=dict(info.ctx.blackboard.items()), base=world.robot.base_pose.copy(),
+                    arm=world.robot.arm_positions.copy(), hand=world.robot.ee_pose()[0].copy(),
+                    truth={a.name: world.handle_box(a) for a in world.articulations},
+                    openings=world.openings())
+
+    result = run_episode(load_tree(path), seed, observers=(watch,), **kwargs)
+    return result, seen
+
+
+@pytest.mark.parametrize(("preset", "handle_class", "owner"), [("drawer", "horizontal_bar", "drawer"),
+                                                              ("fridge", "vertical_bar", "door")])
+def test_detect_handle_places_a_3d_box_on_the_true_handle(write_tree, preset, handle_class, owner):
+    path = write_tree(f"""
+        scene: {{preset: {preset}}}
+        root: {{detect_handle: {{}}}}
+    """)
+    result, seen = run_watching(path, seed=5)
+    assert result.status == "SUCCESS"
+    (detection,) = seen["blackboard"]["detections"]
+    assert detection["class"] == handle_class and detection["articulation"] == owner
+    truth = seen["truth"][owner]
+    centre = np.array(detection["box"]["centre"])
+    rotation = np.array(detection["box"]["rotation"])
+    assert np.linalg.norm(centre - truth.centre) < 0.004  # one-view bias toward the camera corrected
+    assert np.degrees(np.arccos(np.clip(np.diag(rotation.T @ truth.rotation), -1, 1))).max() < 3
+    assert detection["box"]["half_extents"][1] == pytest.approx(truth.half_extents[1], abs=0.01)
+    u0, v0, u1, v1 = detection["box2d"]
+    assert 0 <= u0 < u1 <= 320 and 0 <= v0 < v1 <= 240
+
+
+def test_detect_handle_stows_the_arm_first_so_it_does_not_hide_the_handle(write_tree):
+    path = write_tree(f"""
+        scene: {FIXED_DRAWER}
+        root:
+          sequence: [{{move_arm: {{posture: ready}}}}, {{detect_handle: {{}}}}]
+    """)
+    result, seen = run_watching(path)
+    assert result.status == "SUCCESS"
+    assert np.allclose(seen["arm"], STOW_POSE, atol=0.03)
+
+
+def test_nothing_to_detect_fails_with_a_typed_reason(write_tree):
+    path = write_tree(f"""
+        scene: {FIXED_DRAWER}
+        root:
+          sequence: [{{move_base: {{turn: 180, speed: 1.0}}}}, {{detect_handle: {{}}}}]
+    """)
+    result, _ = run_watching(path)
+    assert result.status == "FAILURE"
+    assert result.failure["reason"] == "no_detection" and result.failure["node"] == "detect_handle"
+
+
+@pytest.mark.parametrize(("selection", "expected"), [
+    ("{policy: index, index: 0}", "drawer0"),
+    ("{policy: index, index: 4}", "drawer2"),
+    ("{policy: class, handle_class: horizontal_bar}", "drawer0"),
+    ("{policy: class, handle_class: knob}", None),
+    ("{policy: largest}", "drawer0"),
+])
+def test_select_handle_picks_by_the_stated_policy(write_tree, selection, expected):
+    path = write_tree(f"""
+        scene: {{preset: cabinet, drawers: 3, decoys: 2, randomize: false}}
+        root:
+          sequence: [{{detect_handle: {{}}}}, {{select_handle: {selection}}}]
+    """)
+    result, seen = run_watching(path)
+    assert result.status == "SUCCESS"
+    detections = seen["blackboard"]["detections"]
+    assert [d["class"] for d in detections] == ["horizontal_bar", "horizontal_bar", "knob", "lever",
+                                                "horizontal_bar"]  # top to bottom, then left to right
+    assert seen["blackboard"]["handle"]["articulation"] == expected
+
+
+def test_select_handle_fails_when_no_handle_has_the_class(write_tree):
+    path = write_tree(f"""
+        scene: {FIXED_DRAWER}
+        root:
+          sequence: [{{detect_handle: {{}}}}, {{select_handle: {{policy: class, handle_class: lever}}}}]
+    """)
+    result, _ = run_watching(path)
+    assert result.failure["reason"] == "no_detection"
+    assert "no 'lever' handle among the detections (horizontal_bar)" in result.failure["message"]
+
+
+def test_sample_grasp_draws_inside_the_inflated_box_in_the_handle_frame(write_tree):
+    path = write_tree(f"""
+        scene: {FIXED_DRAWER}
+        root:
+          sequence:
+            - detect_handle: {{}}
+            - select_handle: {{}}
+            - repeat:
+                times: 40
+                child: {{sample_grasp: {{margin: 0.02}}}}
+    """)
+    result, seen = run_watching(path)
+    assert result.status == "SUCCESS" and result.attempts == 40
+    box = seen["blackboard"]["handle"]["box"]
+    half = np.array(box["half_extents"]) + 0.02
+    positions = np.array([g["position"] for g in result.grasps])
+    assert np.all(np.abs(positions) <= half + 1e-9)
+    assert np.all(positions.max(axis=0) - positions.min(axis=0) > half)  # spread over the box, not a point
+    centre, rotation = np.array(box["centre"]), np.array(box["rotation"])
+    world = np.array([g["world"] for g in result.grasps])
+    assert np.allclose(world, centre + positions @ rotation.T, atol=1e-4)
+    assert {g["source"] for g in result.grasps} == {"uniform"}
+    assert {g["outcome"] for g in result.grasps} == {"fail"}  # nothing was grasped
+
+
+# look, choose, sample inside the true-size box, reach, close, check (a YAML flow list's items)
+GRASP_ATTEMPT = ("{detect_handle: {}}, {select_handle: {}}, {sample_grasp: {margin: 0.0}}, {approach: {}}, "
+                 "{grasp: {}}, {verify: {check: grasp}}")
+
+
+def test_a_grasp_inside_the_handle_box_holds_from_a_randomised_start(write_tree):
+    path = write_tree(f"""
+        scene: {{preset: drawer}}
+        root:
+          sequence: [{GRASP_ATTEMPT}]
+    """)
+    result, seen = run_watching(path, seed=3)
+    assert result.status == "SUCCESS", result.failure
+    assert result.grasped
+    assert result.grasps[0]["outcome"] == "grasp"  # held, not yet pulled
+    grasp = np.array(seen["blackboard"]["grasp"]["world"])
+    assert np.linalg.norm(seen["hand"] - grasp) < 0.02
+
+
+def test_pull_opens_the_drawer_and_verify_confirms_it(write_tree):
+    path = write_tree(f"""
+        scene: {FIXED_DRAWER}
+        root:
+          sequence: [{GRASP_ATTEMPT}, {{pull: {{distance: 0.30}}}},
+                     {{verify: {{check: opened, min_distance: 0.25}}}}]
+    """)
+    result, seen = run_watching(path)
+    assert result.status == "SUCCESS", result.failure
+    assert seen["openings"]["drawer"] == pytest.approx(0.30, abs=0.02)
+    assert result.outcome == "grasp+pull" and result.grasps[0]["outcome"] == "grasp+pull"
+
+
+def test_pull_swings_the_fridge_door_along_its_hinge(write_tree):
+    path = write_tree(f"""
+        scene: {{preset: fridge, randomize: false}}
+        root:
+          sequence: [{GRASP_ATTEMPT}, {{pull: {{angle: 70}}}}, {{verify: {{check: opened, min_angle: 60}}}}]
+    """)
+    result, seen = run_watching(path)
+    assert result.status == "SUCCESS", result.failure
+    assert np.degrees(seen["openings"]["door"]) == pytest.approx(70, abs=4)
+    assert result.kind == "door"
+
+
+def test_a_slippery_handle_slips_during_the_pull(write_tree):
+    path = write_tree(f"""
+        scene: {{preset: drawer, randomize: false, handle_friction: 0.05, joint_friction: 60}}
+        root:
+          sequence: [{GRASP_ATTEMPT}, {{pull: {{distance: 0.30}}}}]
+    """)
+    result, _ = run_watching(path)
+    assert result.status == "FAILURE"
+    assert result.failure["reason"] == "slipped" and result.failure["node"] == "pull"
+    assert result.grasps[0]["outcome"] == "grasp"  # held, then lost: the paper's middle outcome level
+
+
+def test_verify_reports_a_missed_grasp(write_tree):
+    path = write_tree(f"""
+        scene: {FIXED_DRAWER}
+        root:
+          sequence: [{{detect_handle: {{}}}}, {{select_handle: {{}}}}, {{verify: {{check: grasp}}}}]
+    """)
+    result, _ = run_watching(path)
+    assert result.failure["reason"] == "missed"
+    assert "left 0, right 0 contacts" in result.failure["message"]
+
+
+def test_approach_without_repositioning_fails_as_unreachable_when_the_handle_is_far(write_tree):
+    path = write_tree("""
+        scene: {preset: drawer, randomize: false, distance: 1.0, start_dx: -0.3}
+        root:
+          sequence:
+            - detect_handle: {}
+            - select_handle: {}
+            - sample_grasp: {margin: 0.0}
+            - selector:
+                - approach: {reposition: false}
+                - approach: {reposition: true}
+    """)
+    result, _ = run_watching(path)
+    assert result.status == "SUCCESS"  # the second approach drove the base closer
+    assert any("approach: unreachable" in event for event in result.events)
+
+
+def test_an_interrupted_approach_holds_the_arm_where_it_is(write_tree):
+    path = write_tree(f"""
+        scene: {FIXED_DRAWER}
+        root:
+          sequence:
+            - detect_handle: {{}}
+            - select_handle: {{}}
+            - sample_grasp: {{}}
+            - failure_is_success:
+                child: {{timeout: {{duration: 0.5, child: {{approach: {{}}}}}}}}
+            - wait: {{duration: 1.0}}
+    """)
+    result, seen = run_watching(path)
+    assert result.status == "SUCCESS"
+    hand_during_wait = np.array(seen["hand_path"][-50:])
+    assert np.ptp(hand_during_wait, axis=0).max() < 0.005  # stopped, not still reaching
+    assert np.linalg.norm(seen["hand"] - np.array(seen["blackboard"]["grasp"]["world"])) > 0.1
+
+
+def test_move_base_drives_by_an_offset_in_the_robots_frame(write_tree):
+    path = write_tree(f"""
+        scene: {FIXED_DRAWER}
+        root: {{move_base: {{forward: -0.2, left: 0.1, turn: 30}}}}
+    """)
+    result, seen = run_watching(path)
+    assert result.status == "SUCCESS"
+    assert seen["base"] == pytest.approx([-0.2, 0.1, np.radians(30)], abs=0.01)

@@ -1,0 +1,63 @@
+"""A user runs the shipped trees from the command line and reads the episode's outcome."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from executive.cli import main
+
+TREES = Path(__file__).resolve().parent.parent / "trees"
+
+
+def run_json(capsys, *args: str) -> tuple[int, dict]:
+    code = main(["run", *args, "--json"])
+    return code, json.loads(capsys.readouterr().out)
+
+
+@pytest.mark.parametrize(("tree", "kind", "least"), [("open_drawer.yaml", "drawer", 0.25),
+                                                     ("open_fridge.yaml", "door", 1.047)])
+def test_the_opening_trees_open_their_scene(capsys, tree, kind, least):
+    code, report = run_json(capsys, str(TREES / tree), "--seed", "11", "--episodes", "2")
+    assert code == 0, report
+    for episode in report["episodes"]:
+        assert episode["status"] == "SUCCESS" and episode["grasped"]
+        assert episode["kind"] == kind and episode["opened"] >= least
+        assert episode["outcome"] == "grasp+pull"
+        assert episode["attempts"] == len(episode["grasps"]) >= 1
+        last = episode["grasps"][-1]
+        assert last["outcome"] == "grasp+pull" and last["source"] == "uniform" and len(last["position"]) == 3
+        assert all(g["outcome"] in ("fail", "grasp") for g in episode["grasps"][:-1])
+
+
+def test_the_same_seed_gives_the_same_episode(capsys):
+    runs = [run_json(capsys, str(TREES / "open_drawer.yaml"), "--seed", "14")[1] for _ in range(2)]
+    for report in runs:
+        for episode in report["episodes"]:
+            episode.pop("wall_time")
+    assert runs[0] == runs[1]
+
+
+@pytest.mark.parametrize(("settings", "opened"), [((), "drawer0"),
+                                                  (("--set", "policy=index", "--set", "index=4"), "drawer2")])
+def test_open_any_opens_the_handle_its_policy_names(capsys, settings, opened):
+    code, report = run_json(capsys, str(TREES / "open_any.yaml"), "--seed", "2", *settings)
+    assert code == 0
+    (episode,) = report["episodes"]
+    assert episode["articulation"] == opened
+    assert episode["openings"][opened] >= 0.25
+    assert all(value < 0.01 for name, value in episode["openings"].items() if name != opened)
+
+
+def test_a_tree_parameter_that_does_not_exist_is_a_clear_error(capsys):
+    code = main(["run", str(TREES / "open_any.yaml"), "--set", "polcy=index"])
+    assert code == 2
+    assert "--set polcy: unknown parameter 'polcy' (did you mean 'policy'?)" in capsys.readouterr().err
+
+
+def test_every_shipped_tree_validates(capsys):
+    trees = sorted(str(p) for p in TREES.rglob("*.yaml"))
+    assert main(["validate", *trees]) == 0
+    assert capsys.readouterr().out.count(": ok") == len(trees)

@@ -1,0 +1,22 @@
+# yaml-language-server: $schema=../handlebt.schema.json
+# Open the drawer in front of the robot. Look with the head camera, choose the nearest handle, then
+# try up to three grasps, each sampled uniformly in the handle's box (with a recovery that opens the
+# hand and backs off), pull the drawer 30 cm and check it is open at least 25 cm. A failed pull backs
+# off and looks again, since the handle may have moved: two rounds in all.
+name: open-drawer
+scene: {preset: drawer}
+root:
+  retry:
+    name: look again after a failed pull
+    attempts: 2
+    child:
+      sequence:
+        name: open the drawer
+        children:
+          - detect_handle: {detector: oracle}
+          - select_handle: {policy: nearest}
+          - retry:
+              name: up to three grasps
+              attempts: 3
+              child: {include: subtrees/attempt_grasp.yaml}
+          - include: {file: subtrees/pull_open.yaml, with: {distance: 0.30, min_distance: 0.25}}

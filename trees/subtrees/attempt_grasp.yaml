@@ -1,0 +1,24 @@
+# yaml-language-server: $schema=../../handlebt.schema.json
+# One grasp attempt on the selected handle (blackboard `handle`): sample a grasp position in the
+# handle's frame, reach it, close the hand and check that both fingers hold. When any step fails the
+# recovery opens the hand and backs off, so the next attempt starts clear, and the attempt still
+# fails with its own reason (`failure.reason`) for the enclosing retry.
+name: attempt-grasp
+parameters:
+  margin: 0.01      # m the handle box is inflated by for uniform sampling
+  force: 40.0       # N per finger
+root:
+  selector:
+    name: attempt, else recover
+    children:
+      - sequence:
+          name: attempt
+          children:
+            - sample_grasp: {margin: "${margin}"}
+            - approach: {pre_grasp: 0.10, speed: 0.10}
+            - grasp: {force: "${force}"}
+            - verify: {check: grasp}
+      - success_is_failure:
+          name: recover
+          child:
+            sequence: [{release: {}}, {retreat: {distance: 0.10}}]
