@@ -124,11 +124,15 @@ def _run(args: argparse.Namespace) -> int:
             _print_episode(result, len(results), args.episodes)
     succeeded = sum(r.status == "SUCCESS" for r in results)
     rate = succeeded / len(results)
+    first = sum(bool(r.grasps) and r.grasps[0]["outcome"] == "grasp+pull" for r in results)
+    attempts = sum(r.attempts for r in results) / len(results)
     if args.json:
         print(json.dumps({"tree": tree.name, "episodes": [r.to_json() for r in results],
-                          "success_rate": rate}, indent=2))
+                          "success_rate": rate, "first_attempt_rate": first / len(results),
+                          "mean_attempts": attempts}, indent=2))
     else:
-        print(f"{tree.name}: {succeeded}/{len(results)} episodes succeeded ({rate:.0%})")
+        print(f"{tree.name}: {succeeded}/{len(results)} episodes succeeded ({rate:.0%}); the first grasp "
+              f"attempt opened it in {first}/{len(results)}; {attempts:.1f} attempts per episode")
     return EXIT_OK if succeeded == len(results) else EXIT_FAILED
 
 
