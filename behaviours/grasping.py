@@ -8,6 +8,7 @@ the tree believed.
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -19,6 +20,8 @@ from behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
 from executive.behaviour import MISSED, NOT_OPENED, UNREACHABLE, Action
 from executive.params import Param
 from executive.registry import node
+from models import grasp_model
+from models.grasp_model import MIN_SAMPLES, GraspModel
 from sim.motion import BaseMove, CartesianMove, GripperMove, JointMove, grasp_orientation, standing_pose
 from sim.robot import FINGER_OPEN, READY_POSE
 from sim.world import OPEN_ENOUGH
@@ -46,30 +49,67 @@ def _attempt_scorer(world: Any, art: Any):
 
 @node("sample_grasp", category="grasping", params=(
     Param("handle", "mapping", "The handle to grasp (a detection).", "{handle}"),
-    Param("margin", "float", "How much the handle's 3D box is inflated on every side for uniform sampling.",
+    Param("model", "str", "A W-MLE grasp model file (written by `handlebt train`; relative to the tree, "
+                          "else to the working folder). Missing, for another handle class, or fitted on "
+                          "too little data: sample uniformly instead.", None, nullable=True),
+    Param("min_samples", "int", "Attempts a model must have been fitted on to be used.", MIN_SAMPLES,
+          minimum=1, maximum=1_000_000),
+    Param("margin", "float", "How much the handle's 3D box is inflated on every side; samples stay inside it.",
           0.01, unit="m", minimum=0.0, maximum=0.2),
     Param("output", "str", "Blackboard key the grasp sample is written to.", "grasp", blackboard=False),
 ))
 class SampleGrasp(Action):
-    """Draw a grasp position uniformly in the handle's box inflated by ``margin``, in the handle's frame.
+    """Draw a grasp position in the handle's frame: from the W-MLE Gaussian, or uniformly in the inflated box.
 
-    Writes ``position`` (handle frame), ``world``, ``source`` and the handle box to the blackboard, and
-    starts a new grasp attempt in the episode's record.
+    Writes ``position`` (handle frame), ``world``, ``source`` (gaussian or uniform, and why uniform) and
+    the handle box to the blackboard, and starts a new grasp attempt in the episode's record.
     """
+
+    def __init__(self, name: str, params: dict[str, Any], ctx: Any):
+        super().__init__(name, params, ctx)
+        self._models: dict[str, GraspModel | None] = {}
+        if isinstance(params["model"], str):
+            self._model_at(params["model"])  # a malformed file stops the run before it starts
+
+    def _model_at(self, written: str) -> GraspModel | None:
+        """The model file a tree names (None when it does not exist); InputError when malformed."""
+        if written not in self._models:
+            path = self.ctx.resolve_path(written)
+            if not path.is_file() and not Path(written).is_absolute() and Path(written).is_file():
+                path = Path(written)
+            self._models[written] = grasp_model.load(path, written) if path.is_file() else None
+        return self._models[written]
+
+    def _choose_model(self, handle_class: str | None) -> tuple[GraspModel | None, str]:
+        written = self.param("model")
+        if written is None:
+            return None, "no model given"
+        model = self._model_at(written)
+        if model is None:
+            return None, f"no model file at {written}"
+        if model.handle_class != handle_class:
+            return None, f"{written} is for {model.handle_class} handles, this is a {handle_class}"
+        usable, why_not = model.usable(self.param("min_samples"))
+        return (model, "") if usable else (None, f"{written} was {why_not}")
 
     def step(self) -> Status:
         box, art = articulation_of(self)
-        half = box.half_extents + self.param("margin")
-        local = self.ctx.rng.uniform(-half, half)
-        world_position = box.to_world(local)
+        bounds = box.half_extents + self.param("margin")
         handle = self.param("handle")
-        sample = {"position": local.round(5).tolist(), "world": world_position.round(5).tolist(),
-                  "source": "uniform", "handle_class": handle.get("class"), "box": box.as_dict()}
-        attempt = {key: sample[key] for key in ("position", "world", "source", "handle_class")}
-        self.ctx.record.begin_attempt(attempt, _attempt_scorer(self.world, art))
-        self.ctx.blackboard.set(self.params["output"], sample)
+        model, why_not = self._choose_model(handle.get("class"))
+        if model is not None:
+            local = model.sample(self.ctx.rng, bounds)
+            source = {"source": "gaussian", "model_id": model.model_id}
+        else:
+            local = self.ctx.rng.uniform(-bounds, bounds)
+            source = {"source": "uniform", "fallback": why_not}
+        world_position = box.to_world(local)
+        attempt = {"position": local.round(5).tolist(), "world": world_position.round(5).tolist(), **source,
+                   "handle_class": handle.get("class")}
+        self.ctx.record.begin_attempt(dict(attempt), _attempt_scorer(self.world, art))
+        self.ctx.blackboard.set(self.params["output"], {**attempt, "box": box.as_dict()})
         x, y, z = (100 * local).round(1)
-        self.feedback_message = f"uniform sample at ({x}, {y}, {z}) cm in the handle frame"
+        self.feedback_message = f"{source['source']} sample at ({x}, {y}, {z}) cm in the handle frame"
         return Status.SUCCESS
 
 
