@@ -1,4 +1,4 @@
-"""The ``handlebt`` command line: run, validate, show, schema, nodes.
+"""The ``handlebt`` command line: run, collect, train, bench, validate, show, schema, nodes.
 
 Exit codes: 0 success (every episode succeeded), 1 some episode failed, 2 invalid input,
 130/143 interrupted.
@@ -77,6 +77,45 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--json", action="store_true", help="print the result as one JSON object")
     run.add_argument("--gui", action="store_true", help="show PyBullet's window (needs a display)")
 
+    collect = sub.add_parser("collect", help="run episodes and append each to an experience store")
+    collect.add_argument("tree", help="the tree file (YAML)")
+    collect.add_argument("--episodes", type=_count, required=True, help="how many episodes")
+    collect.add_argument("--store", required=True, metavar="DB", help="the SQLite experience store (created if new)")
+    collect.add_argument("--workers", type=_count, default=1, help="processes running episodes (default 1)")
+    collect.add_argument("--seed", type=_seed, default=0, help="seed of the first episode (default 0)")
+    collect.add_argument("--scene", metavar="PRESET", help="scene preset, overriding the tree's scene: block")
+    collect.add_argument("--set", type=_assignment, action="append", default=[], metavar="NAME=VALUE",
+                         help="set one of the tree's parameters: (repeatable)")
+    collect.add_argument("--max-sim-time", type=_seconds, default=None, metavar="S",
+                         help="sim-time limit per episode in seconds (default 120)")
+
+    train = sub.add_parser("train", help="fit a W-MLE grasp model to the store's attempts on a handle class")
+    train.add_argument("--store", required=True, metavar="DB", help="the experience store to read")
+    train.add_argument("--handle", required=True, metavar="CLASS",
+                       help="handle class: horizontal_bar, vertical_bar, knob, lever")
+    train.add_argument("--out", required=True, metavar="FILE", help="the model file to write (YAML)")
+    train.add_argument("--weights", default="5,3,1", metavar="W",
+                       help="weights of grasp+pull,grasp,fail (default 5,3,1, the paper's) or paper, no_fail, "
+                            "success_only")
+    train.add_argument("--rounds", type=_count, default=1,
+                       help="refits; each after the first samples the model for --batch new episodes of --tree")
+    train.add_argument("--tree", help="the tree later rounds run; it takes the model as its `model` parameter")
+    train.add_argument("--batch", type=_count, default=25, help="episodes per later round (default 25)")
+    train.add_argument("--scene", metavar="PRESET", help="scene preset for later rounds")
+    train.add_argument("--seed", type=_seed, default=0, help="seed of later rounds' episodes (default 0)")
+    train.add_argument("--workers", type=_count, default=1, help="processes for later rounds (default 1)")
+
+    bench = sub.add_parser("bench", help="benchmarks that print measured figures")
+    bench.add_argument("which", choices=("paper", "workers"),
+                       help="paper: the reference paper's table, reproduced; workers: collection speed-up of a "
+                            "process pool")
+    bench.add_argument("--episodes", type=_count, default=None,
+                       help="rollouts per row (paper: default 50, the paper's) or per timing (workers: 24)")
+    bench.add_argument("--seed", type=_seed, default=0, help="first seed (default 0)")
+    bench.add_argument("--workers", type=_count, default=2, help="processes running episodes (default 2)")
+    bench.add_argument("--out", default="runs/bench-paper", help="folder for the store, models and figures")
+    bench.add_argument("--json", action="store_true", help="print the rows as one JSON object")
+
     validate = sub.add_parser("validate", help="check tree files and report every problem")
     validate.add_argument("trees", nargs="+", help="tree files")
 
@@ -136,6 +175,90 @@ def _run(args: argparse.Namespace) -> int:
     return EXIT_OK if succeeded == len(results) else EXIT_FAILED
 
 
+def _open_store(path: str) -> Any:
+    from models.experience import ExperienceStore
+
+    return ExperienceStore(path)
+
+
+def _collect(args: argparse.Namespace) -> int:
+    from executive.collect import collect
+    from executive.runner import DEFAULT_MAX_SIM_TIME, episode_seeds
+    from executive.scene_check import check_preset
+
+    tree = _load(args.tree, dict(args.set))
+    override = None
+    if args.scene:
+        check_preset(args.scene, "--scene")
+        override = {"preset": args.scene}
+    with _open_store(args.store) as store:
+        before = store.count()
+        batch, results = collect(tree, episode_seeds(args.seed, args.episodes), store, args.workers, override,
+                                 args.max_sim_time or DEFAULT_MAX_SIM_TIME)
+        total = store.count()
+    succeeded = sum(r.status == "SUCCESS" for r in results)
+    print(f"{tree.name}: {succeeded}/{len(results)} episodes succeeded; wrote {total - before} rows (batch "
+          f"{batch}) to {args.store}, which now holds {total}")
+    return EXIT_OK
+
+
+def _train(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from executive.scene_check import check_preset
+    from executive.training import train
+    from models.grasp_model import parse_weights
+
+    try:
+        weights = parse_weights(args.weights)
+    except ValueError as exc:
+        raise InputError.at("--weights", str(exc), line=0) from None
+    if args.rounds > 1 and not args.tree:
+        raise InputError.at("--rounds", "rounds after the first run new episodes: give the --tree to run", line=0)
+    override = None
+    if args.scene:
+        check_preset(args.scene, "--scene")
+        override = {"preset": args.scene}
+    out = Path(args.out)
+    if out.is_dir() or not out.parent.exists():
+        raise InputError.at("--out", f"cannot write {out}: expected a file path in an existing folder", line=0)
+    if args.tree:
+        _load(args.tree, {"model": "null"})  # a tree that cannot take the model fails before any fitting
+    with _open_store(args.store) as store:
+        train(store, args.handle, out, weights, args.rounds, (lambda sets: _load(args.tree, sets)), args.batch,
+              args.seed, args.workers, override)
+    return EXIT_OK
+
+
+def _bench(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from executive.bench_paper import bench_paper, format_table
+
+    if args.which == "workers":
+        from executive.bench_workers import bench_workers
+
+        figures = bench_workers(args.episodes or 24, max(2, args.workers), args.seed)
+        if args.json:
+            print(json.dumps(figures, indent=2))
+        else:
+            n = figures["workers"]
+            print(f"collect {figures['episodes']} episodes: 1 worker {figures['seconds_1']} s, {n} workers "
+                  f"{figures[f'seconds_{n}']} s: {figures['speedup']}x faster; same rows: {figures['same_rows']}")
+        return EXIT_OK
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise InputError.at("--out", f"{out} is a file; expected a folder", line=0)
+    report = bench_paper(args.episodes or 50, args.seed, args.workers, out)
+    if args.json:
+        print(json.dumps({"rows": [r.to_json() for r in report["rows"]], "figures": report["figures"],
+                          "models": report["models"], "store": report["store"]}, indent=2))
+    else:
+        print(format_table(report["rows"]))
+        print(f"figures: {', '.join(report['figures'])}")
+    return EXIT_OK
+
+
 def _print_episode(result: Any, index: int, total: int) -> None:
     reason = ""
     if result.failure:
@@ -182,7 +305,8 @@ def _schema(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-COMMANDS = {"run": _run, "validate": _validate, "show": _show, "schema": _schema, "nodes": _nodes}
+COMMANDS = {"run": _run, "collect": _collect, "train": _train, "bench": _bench, "validate": _validate,
+            "show": _show, "schema": _schema, "nodes": _nodes}
 
 
 def _on_sigterm(signum: int, frame: Any) -> None:

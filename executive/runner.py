@@ -34,7 +34,8 @@ class EpisodeResult:
     and ``kind`` say which; ``grasped`` is ground truth (both fingers held a handle at some point).
     ``grasps`` lists every attempt: its position in the handle frame and its outcome (``fail``,
     ``grasp``, ``grasp+pull``); ``outcome`` is the best of them. ``events`` lists each typed failure
-    on the way (``node: reason: message``), recovered or not.
+    on the way (``node: reason: message``), recovered or not; ``scene`` every scene parameter the
+    episode ran with (the drawn ones included).
     """
 
     seed: int
@@ -52,6 +53,7 @@ class EpisodeResult:
     kind: str | None = None
     openings: dict[str, float] = field(default_factory=dict)
     events: list[str] = field(default_factory=list)
+    scene: dict[str, Any] = field(default_factory=dict)
 
     def to_json(self) -> dict[str, Any]:
         return asdict(self)
@@ -134,6 +136,7 @@ def run_episode(
             kind=facts.get("kind"),
             openings={name: round(float(v), 6) for name, v in facts.get("openings", {}).items()},
             events=ctx.record.events,
+            scene=facts.get("scene", scene),
         )
     finally:
         world.close()

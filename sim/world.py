@@ -8,6 +8,7 @@ PyBullet's contacts and friction alone.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
@@ -160,7 +161,8 @@ class SimWorld:
         art = max(self.articulations, key=lambda a: openings[a.name] / OPEN_ENOUGH[a.kind])
         return {"grasped": any(self.held_ticks.values()), "grasped_now": self.held is not None,
                 "opened": openings[art.name], "articulation": art.name, "kind": art.kind,
-                "opened_enough": openings[art.name] >= OPEN_ENOUGH[art.kind], "openings": openings}
+                "opened_enough": openings[art.name] >= OPEN_ENOUGH[art.kind], "openings": openings,
+                "scene": dataclasses.asdict(self.config)}
 
 
 def build_world(scene: dict[str, Any], seed: int, gui: bool = False) -> SimWorld:

@@ -1,0 +1,69 @@
+"""Run many episodes of a tree, in one process or a pool, and append each to the experience store.
+
+Use :func:`collect` (``handlebt collect`` does). Workers only run episodes; the calling process
+writes every finished episode to the store as it arrives, in its own transaction, so an interrupted
+collection keeps every episode that finished. Episodes are independent and seeded, so any number of
+workers gives the same set of rows for the same seeds.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import signal
+import uuid
+from collections.abc import Callable, Iterator
+from typing import Any
+
+from executive.progress import Progress
+from executive.runner import DEFAULT_MAX_SIM_TIME, EpisodeResult, run_episode
+from executive.tree_loader import TreeSpec
+
+
+def _episode(job: tuple[TreeSpec, int, dict[str, Any] | None, float]) -> EpisodeResult:
+    tree, seed, scene_override, max_sim_time = job
+    return run_episode(tree, seed, scene_override=scene_override, max_sim_time=max_sim_time)
+
+
+def _ignore_interrupts() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides what an interrupt means
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
+def run_many(tree: TreeSpec, seeds: list[int], workers: int = 1, scene_override: dict[str, Any] | None = None,
+             max_sim_time: float = DEFAULT_MAX_SIM_TIME) -> Iterator[EpisodeResult]:
+    """Episodes for ``seeds``: in order with one worker, as they finish with several."""
+    jobs = [(tree, seed, scene_override, max_sim_time) for seed in seeds]
+    if workers <= 1 or len(jobs) <= 1:
+        for job in jobs:
+            yield _episode(job)
+        return
+    context = multiprocessing.get_context("spawn")  # no PyBullet state is inherited
+    pool = context.Pool(min(workers, len(jobs)), initializer=_ignore_interrupts)
+    try:
+        yield from pool.imap_unordered(_episode, jobs)
+        pool.close()
+    finally:
+        pool.terminate()
+        pool.join()
+
+
+def collect(tree: TreeSpec, seeds: list[int], store: Any, workers: int = 1,
+            scene_override: dict[str, Any] | None = None, max_sim_time: float = DEFAULT_MAX_SIM_TIME,
+            batch: str | None = None, progress: bool = True,
+            on_result: Callable[[EpisodeResult], None] | None = None) -> tuple[str, list[EpisodeResult]]:
+    """Run the episodes and store each; return the batch id and the results (in the order they finished)."""
+    batch = batch or f"{tree.name}-{uuid.uuid4().hex[:10]}"
+    bar = Progress(len(seeds), f"collect {batch}") if progress else None
+    results = []
+    try:
+        for result in run_many(tree, seeds, workers, scene_override, max_sim_time):
+            store.add(result, tree, batch)
+            results.append(result)
+            if bar:
+                bar.advance(result.status == "SUCCESS")
+            if on_result:
+                on_result(result)
+    finally:
+        if bar:
+            bar.close()
+    return batch, results

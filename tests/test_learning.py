@@ -1,0 +1,254 @@
+"""A user collects rollouts into the experience store, fits W-MLE grasp models and samples from them."""
+
+from __future__ import annotations
+
+import json
+import multiprocessing
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from executive.cli import main
+from executive.diagnostics import InputError
+from executive.runner import EpisodeResult
+from models import grasp_model
+from models.experience import ExperienceStore
+
+TREES = Path(__file__).resolve().parent.parent / "trees"
+GRASP_ONCE = str(TREES / "grasp_and_pull.yaml")
+
+
+def test_the_weighted_mle_is_the_weighted_mean_and_covariance_by_hand():
+    points = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 2.0, 0.0]])
+    mean, covariance = grasp_model.weighted_mle(points, np.array([2.0, 1.0, 1.0]))
+    assert mean == pytest.approx([0.25, 0.5, 0.0])
+    # Σ = Σ w (y-μ)(y-μ)ᵀ / Σ w, worked out on paper for these three points
+    expected = np.array([[0.1875, -0.125, 0.0], [-0.125, 0.75, 0.0], [0.0, 0.0, 0.0]])
+    assert covariance == pytest.approx(expected)
+
+
+def test_frequency_duplication_is_the_same_estimator():
+    rng = np.random.default_rng(4)
+    points = rng.normal(size=(30, 3))
+    weights = rng.integers(0, 6, size=30)
+    weights[0] = 5
+    mean, covariance = grasp_model.weighted_mle(points, weights.astype(float))
+    duplicated = np.repeat(points, weights, axis=0)  # Algorithm 1: add w instances of each sample
+    assert mean == pytest.approx(duplicated.mean(axis=0))
+    assert covariance == pytest.approx(np.cov(duplicated.T, bias=True))
+
+
+def attempts_around(centre, n=20, spread=0.002, outcome="grasp+pull", seed=0):
+    rng = np.random.default_rng(seed)
+    return [{"position": (np.asarray(centre) + rng.normal(0, spread, 3)).tolist(), "outcome": outcome}
+            for _ in range(n)]
+
+
+def test_the_fit_weights_by_outcome_and_never_collapses():
+    data = attempts_around([0.0, 0.0, 0.0], 10) + attempts_around([0.03, 0.0, 0.0], 10, outcome="fail")
+    paper = grasp_model.fit("horizontal_bar", data)  # 5/3/1: successes pull the mean, failures still count
+    assert paper.mean[0] == pytest.approx(0.03 / 6, abs=0.002)
+    only = grasp_model.fit("horizontal_bar", data, grasp_model.WEIGHTINGS["success_only"])
+    assert abs(only.mean[0]) < 0.002
+    same_point = [{"position": [0.01, 0.0, 0.0], "outcome": "grasp"}] * 12
+    floored = grasp_model.fit("horizontal_bar", same_point, floor=0.003)
+    assert np.linalg.eigvalsh(floored.covariance).min() == pytest.approx(0.003**2)
+    with pytest.raises(ValueError, match="positive weight"):
+        grasp_model.fit("horizontal_bar", attempts_around([0, 0, 0], 5, outcome="fail"),
+                        grasp_model.WEIGHTINGS["success_only"])
+
+
+def test_samples_stay_inside_the_box_even_when_the_mean_does_not():
+    model = grasp_model.fit("horizontal_bar", attempts_around([0.05, 0.0, 0.0], 20, spread=0.02))
+    bounds = np.array([0.02, 0.08, 0.02])
+    rng = np.random.default_rng(0)
+    samples = np.array([model.sample(rng, bounds) for _ in range(200)])
+    assert np.all(np.abs(samples) <= bounds)
+
+
+def test_a_model_file_round_trips_and_reads_as_yaml(tmp_path):
+    model = grasp_model.fit("vertical_bar", attempts_around([-0.004, 0.01, 0.0], 15) +
+                            attempts_around([0.02, 0.0, 0.0], 5, outcome="grasp"))
+    path = tmp_path / "fridge.yaml"
+    grasp_model.save(model, path)
+    loaded = grasp_model.load(path)
+    assert loaded.handle_class == "vertical_bar" and loaded.samples == 20
+    assert loaded.outcomes == {"grasp+pull": 15, "grasp": 5, "fail": 0}
+    assert loaded.mean == pytest.approx(model.mean, abs=1e-6)
+    assert loaded.covariance == pytest.approx(model.covariance, abs=1e-9)
+    assert loaded.weights == model.weights and len(loaded.model_id) == 12
+    assert "frame: handle" in path.read_text()
+
+
+@pytest.mark.parametrize(("edit", "message"), [
+    (("mean: [", "mean: [0.0, "), "mean must be a list of three finite numbers"),
+    (("format: handlebt.grasp_model/1", "format: other/2"), "format is 'other/2'"),
+    (("frame: handle", "frame: world"), "frame is 'world'"),
+    (("samples: 20", "samples: -3"), "samples must be a non-negative integer"),
+])
+def test_a_malformed_model_file_is_a_located_error(tmp_path, edit, message):
+    path = tmp_path / "bad.yaml"
+    grasp_model.save(grasp_model.fit("horizontal_bar", attempts_around([0, 0, 0], 20)), path)
+    text = path.read_text()
+    assert edit[0] in text
+    path.write_text(text.replace(edit[0], edit[1], 1))
+    with pytest.raises(InputError) as caught:
+        grasp_model.load(path)
+    assert message in str(caught.value)
+    assert str(caught.value).startswith(f"{path}:")
+
+
+def test_a_tree_naming_a_malformed_model_stops_before_running(write_tree, capsys):
+    (write_tree("not: [a, model", "bad_model.yaml"))
+    path = write_tree("""
+        scene: {preset: drawer}
+        root: {sample_grasp: {model: bad_model.yaml}}
+    """)
+    assert main(["run", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "bad_model.yaml:1:" in err and "Traceback" not in err
+
+
+def sample_sources(write_tree, model: str) -> list[dict]:
+    path = write_tree(f"""
+        scene: {{preset: drawer, randomize: false}}
+        root:
+          sequence:
+            - detect_handle: {{}}
+            - select_handle: {{}}
+            - repeat: {{times: 30, child: {{sample_grasp: {{model: {model}, margin: 0.02}}}}}}
+    """)
+    from executive.runner import run_episode
+    from executive.tree_loader import load_tree
+
+    return run_episode(load_tree(path), 0).grasps
+
+
+def test_sample_grasp_switches_from_uniform_to_the_model_once_a_file_exists(write_tree, tmp_path):
+    before = sample_sources(write_tree, "drawer.yaml")
+    assert {g["source"] for g in before} == {"uniform"}
+    assert "no model file at drawer.yaml" in before[0]["fallback"]
+    model = grasp_model.fit("horizontal_bar", attempts_around([-0.005, 0.01, 0.0], 30, spread=0.001))
+    grasp_model.save(model, tmp_path / "drawer.yaml")
+    after = sample_sources(write_tree, "drawer.yaml")
+    assert {g["source"] for g in after} == {"gaussian"}
+    positions = np.array([g["position"] for g in after])
+    assert np.abs(positions.mean(axis=0) - [-0.005, 0.01, 0.0]).max() < 0.002
+    assert positions.std(axis=0).max() < 0.004  # narrow like the model, not spread over the box
+    grasp_model.save(grasp_model.fit("vertical_bar", attempts_around([0, 0, 0], 30)), tmp_path / "fridge.yaml")
+    other = sample_sources(write_tree, "fridge.yaml")
+    assert {g["source"] for g in other} == {"uniform"}
+    assert "is for vertical_bar handles" in other[0]["fallback"]
+
+
+def fake_result(seed: int) -> EpisodeResult:
+    grasp = {"position": [0.001 * seed, 0.0, 0.0], "world": [0.6, 0.0, 0.9], "source": "uniform",
+             "handle_class": "horizontal_bar", "outcome": "grasp+pull" if seed % 2 else "fail"}
+    return EpisodeResult(seed, "SUCCESS" if seed % 2 else "FAILURE", bool(seed % 2), 0.3, 1, 100, 1.6, 0.2,
+                         grasps=[grasp], outcome=grasp["outcome"], kind="drawer", scene={"preset": "drawer"})
+
+
+class FakeTree:
+    name, path = "fake", Path("fake.yaml")
+
+
+def write_rows(path: str, first_seed: int, count: int) -> None:
+    with ExperienceStore(path) as store:
+        for seed in range(first_seed, first_seed + count):
+            store.add(fake_result(seed), FakeTree, f"writer-{first_seed}")
+
+
+def test_two_processes_write_the_store_at_once_without_losing_a_row(tmp_path):
+    path = str(tmp_path / "shared.sqlite")
+    ExperienceStore(path).close()
+    context = multiprocessing.get_context("spawn")
+    writers = [context.Process(target=write_rows, args=(path, start, 40)) for start in (0, 1000)]
+    for writer in writers:
+        writer.start()
+    for writer in writers:
+        writer.join(60)
+        assert writer.exitcode == 0
+    with ExperienceStore(path) as store:
+        rows = store.rows()
+        assert len(rows) == 80
+        assert sorted(r["seed"] for r in rows) == [*range(40), *range(1000, 1040)]
+        assert len(store.attempts("horizontal_bar")) == 80
+    assert sqlite3.connect(path).execute("pragma integrity_check").fetchone()[0] == "ok"
+
+
+def test_a_file_that_is_not_a_store_is_a_clear_error(tmp_path, capsys):
+    bogus = tmp_path / "notes.sqlite"
+    bogus.write_text("these are my notes, not a database\n" * 100)
+    assert main(["collect", GRASP_ONCE, "--episodes", "1", "--store", str(bogus)]) == 2
+    assert "is not a handlebt experience store" in capsys.readouterr().err
+    assert main(["collect", GRASP_ONCE, "--episodes", "1", "--store", str(tmp_path / "no/such/dir/x.sqlite")]) == 2
+    assert "does not exist" in capsys.readouterr().err
+
+
+def test_an_interrupted_collect_keeps_every_finished_episode(tmp_path):
+    store = tmp_path / "experience.sqlite"
+    process = subprocess.Popen([sys.executable, "-m", "executive.cli", "collect", GRASP_ONCE, "--episodes", "200",
+                                "--store", str(store), "--workers", "2"], stderr=subprocess.PIPE, text=True,
+                               cwd=Path(__file__).resolve().parent.parent)
+    deadline = time.monotonic() + 90
+    rows = 0
+    while rows < 3 and time.monotonic() < deadline and process.poll() is None:
+        time.sleep(0.3)
+        if store.exists():
+            try:
+                rows = sqlite3.connect(store, timeout=5).execute("select count(*) from rollouts").fetchone()[0]
+            except sqlite3.OperationalError:
+                rows = 0
+    assert rows >= 3, process.stderr.read() if process.poll() is not None else "no rows in 90 s"
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == 130, err
+    assert "Traceback" not in err
+    db = sqlite3.connect(store)
+    assert db.execute("pragma integrity_check").fetchone()[0] == "ok"
+    finished = db.execute("select count(*), count(grasps), count(outcome) from rollouts").fetchone()
+    assert finished[0] >= rows and finished[0] == finished[1] == finished[2]
+    assert finished[0] < 200
+
+
+def test_collect_train_and_refine_from_the_command_line(tmp_path, capsys):
+    store, model = str(tmp_path / "x.sqlite"), str(tmp_path / "drawer.yaml")
+    assert main(["collect", GRASP_ONCE, "--episodes", "12", "--store", store, "--seed", "7"]) == 0
+    assert "wrote 12 rows" in capsys.readouterr().out
+    assert main(["train", "--store", store, "--handle", "horizontal_bar", "--out", model, "--weights", "success_only",
+                 "--rounds", "2", "--tree", GRASP_ONCE, "--batch", "4"]) == 0
+    out = capsys.readouterr().out
+    assert "round 1: 12 attempts" in out and "round 2: 4 attempts" in out
+    fitted = grasp_model.load(model)
+    assert fitted.rounds == 2 and fitted.samples == 4
+    with ExperienceStore(store) as db:
+        sources = [r["source"] for r in db.rows()]
+    assert sources[:12] == ["uniform"] * 12 and sources[12:] == ["gaussian"] * 4
+    assert main(["train", "--store", store, "--handle", "knob", "--out", model]) == 2
+    assert "no attempts on a 'knob' handle; it holds: horizontal_bar (16)" in capsys.readouterr().err
+    assert main(["train", "--store", store, "--handle", "horizontal_bar", "--out", model, "--weights", "5,3"]) == 2
+    assert "expected three weights" in capsys.readouterr().err
+
+
+def test_bench_paper_prints_the_table_and_writes_the_figures(tmp_path, capsys):
+    out = tmp_path / "bench"
+    assert main(["bench", "paper", "--episodes", "3", "--workers", "1", "--json", "--out", str(out)]) == 0
+    report = json.loads(capsys.readouterr().out)
+    rows = report["rows"]
+    assert [(r["handle"], r["sampling"]) for r in rows] == [
+        (handle, sampling) for handle in ("drawer", "fridge")
+        for sampling in ("uniform", "gaussian", "gaussian, success only", "gaussian, success only, 2 rounds",
+                         "gaussian, success only, 3 rounds")]
+    for row in rows:
+        assert row["episodes"] == 3 and 0 <= row["pulls"] <= row["grasps"] <= 3
+        assert row["success_rate"] == pytest.approx(row["pulls"] / 3, abs=1e-4)
+    for figure in report["figures"]:
+        assert Path(figure).stat().st_size > 5000
+    assert os.path.exists(report["store"])
