@@ -17,10 +17,14 @@ def run_json(capsys, *args: str) -> tuple[int, dict]:
     return code, json.loads(capsys.readouterr().out)
 
 
-@pytest.mark.parametrize(("tree", "kind", "least"), [("open_drawer.yaml", "drawer", 0.25),
-                                                     ("open_fridge.yaml", "door", 1.047)])
-def test_the_opening_trees_open_their_scene(capsys, tree, kind, least):
-    code, report = run_json(capsys, str(TREES / tree), "--seed", "11", "--episodes", "2")
+@pytest.mark.parametrize(("tree", "kind", "least", "model", "source"), [
+    ("open_drawer.yaml", "drawer", 0.25, [], "gaussian"),  # the shipped W-MLE model
+    ("open_fridge.yaml", "door", 1.047, [], "gaussian"),
+    ("open_drawer.yaml", "drawer", 0.25, ["--set", "model=null"], "uniform"),  # the uniform fallback
+    ("open_fridge.yaml", "door", 1.047, ["--set", "model=null"], "uniform"),
+])
+def test_the_opening_trees_open_their_scene(capsys, tree, kind, least, model, source):
+    code, report = run_json(capsys, str(TREES / tree), "--seed", "11", "--episodes", "2", *model)
     assert code == 0, report
     for episode in report["episodes"]:
         assert episode["status"] == "SUCCESS" and episode["grasped"]
@@ -28,7 +32,7 @@ def test_the_opening_trees_open_their_scene(capsys, tree, kind, least):
         assert episode["outcome"] == "grasp+pull"
         assert episode["attempts"] == len(episode["grasps"]) >= 1
         last = episode["grasps"][-1]
-        assert last["outcome"] == "grasp+pull" and last["source"] == "uniform" and len(last["position"]) == 3
+        assert last["outcome"] == "grasp+pull" and last["source"] == source and len(last["position"]) == 3
         assert all(g["outcome"] in ("fail", "grasp") for g in episode["grasps"][:-1])
 
 

@@ -1,11 +1,13 @@
 # yaml-language-server: $schema=../handlebt.schema.json
 # Open one drawer of a cabinet with several handles in view (three drawers, a knob and a lever that
 # open nothing). Which one is the policy's choice, stated in the tree rather than left to chance:
-# by default the nearest fixed bar. Pass other parameters when including this tree, e.g.
-# `include: {file: open_any.yaml, with: {policy: index, index: 2}}` for the third from the top.
+# by default the nearest fixed bar. Choose another with --set: detections are ordered top to bottom,
+# then left to right (drawer0, drawer1, knob, lever, drawer2), so
+# `handlebt run trees/open_any.yaml --set policy=index --set index=4` opens the bottom drawer.
 name: open-any
 scene: {preset: cabinet, drawers: 3, decoys: 2}
 parameters:
+  model: ../models/params/horizontal_bar.yaml   # learned by `handlebt bench paper`; --set model=null: uniform
   policy: class               # nearest | largest | highest_score | class | index
   handle_class: horizontal_bar
   index: 0
@@ -22,5 +24,5 @@ root:
           - retry:
               name: up to three grasps
               attempts: 3
-              child: {include: subtrees/attempt_grasp.yaml}
+              child: {include: {file: subtrees/attempt_grasp.yaml, with: {model: "${model}"}}}
           - include: {file: subtrees/pull_open.yaml, with: {distance: 0.30, min_distance: 0.25}}

@@ -1,10 +1,11 @@
 # yaml-language-server: $schema=../../handlebt.schema.json
 # One grasp attempt on the selected handle (blackboard `handle`): sample a grasp position in the
-# handle's frame, reach it, close the hand and check that both fingers hold. When any step fails the
+# handle's frame (from `model` when it names a usable W-MLE model, else uniformly), reach it, close the hand and check that both fingers hold. When any step fails the
 # recovery opens the hand and backs off, so the next attempt starts clear, and the attempt still
 # fails with its own reason (`failure.reason`) for the enclosing retry.
 name: attempt-grasp
 parameters:
+  model: null       # a W-MLE grasp model file (relative to the top-level tree); null: uniform
   margin: 0.01      # m the handle box is inflated by for uniform sampling
   force: 40.0       # N per finger
 root:
@@ -14,7 +15,7 @@ root:
       - sequence:
           name: attempt
           children:
-            - sample_grasp: {margin: "${margin}"}
+            - sample_grasp: {model: "${model}", margin: "${margin}"}
             - approach: {pre_grasp: 0.10, speed: 0.10}
             - grasp: {force: "${force}"}
             - verify: {check: grasp}
