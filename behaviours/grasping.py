@@ -54,6 +54,9 @@ def _attempt_scorer(world: Any, art: Any):
                           "too little data: sample uniformly instead.", None, nullable=True),
     Param("min_samples", "int", "Attempts a model must have been fitted on to be used.", MIN_SAMPLES,
           minimum=1, maximum=1_000_000),
+    Param("spread", "float", "Scale of the model's standard deviations: 1 samples as fitted (for collecting "
+                             "training rollouts), below 1 nearer the mean (for using what was learned).", 1.0,
+          minimum=0.05, maximum=3.0),
     Param("margin", "float", "How much the handle's 3D box is inflated on every side; samples stay inside it.",
           0.01, unit="m", minimum=0.0, maximum=0.2),
     Param("output", "str", "Blackboard key the grasp sample is written to.", "grasp", blackboard=False),
@@ -98,7 +101,7 @@ class SampleGrasp(Action):
         handle = self.param("handle")
         model, why_not = self._choose_model(handle.get("class"))
         if model is not None:
-            local = model.sample(self.ctx.rng, bounds)
+            local = model.sample(self.ctx.rng, bounds, self.param("spread"))
             source = {"source": "gaussian", "model_id": model.model_id}
         else:
             local = self.ctx.rng.uniform(-bounds, bounds)
@@ -107,7 +110,10 @@ class SampleGrasp(Action):
         attempt = {"position": local.round(5).tolist(), "world": world_position.round(5).tolist(), **source,
                    "handle_class": handle.get("class")}
         self.ctx.record.begin_attempt(dict(attempt), _attempt_scorer(self.world, art))
-        self.ctx.blackboard.set(self.params["output"], {**attempt, "box": box.as_dict()})
+        written = {**attempt, "box": box.as_dict()}
+        if model is not None:
+            written["gaussian"] = {"mean": model.mean.tolist(), "covariance": model.covariance.tolist()}
+        self.ctx.blackboard.set(self.params["output"], written)
         x, y, z = (100 * local).round(1)
         self.feedback_message = f"{source['source']} sample at ({x}, {y}, {z}) cm in the handle frame"
         return Status.SUCCESS

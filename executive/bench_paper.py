@@ -3,7 +3,8 @@
 For the drawer and the fridge: rollouts sampling uniformly in the inflated perceived handle box with
 the robot at its training pose (straight in front), a W-MLE fit, then rollouts sampling the fitted
 Gaussian with the robot's start pose randomised. Besides the paper's 5/3/1 weighting it scores the
-variants we ship: success-only weights, refitted for further rounds on fresh rollouts. Every
+variants we ship: success-only weights, refitted for further rounds on fresh rollouts, and the last
+model sampled at half its spread, as the shipped trees use it. Every
 evaluation uses the same seeds, so the rows compare like with like.
 """
 
@@ -26,6 +27,7 @@ PAPER = {("drawer", "uniform"): (14, 7, 14), ("drawer", "gaussian"): (30, 11, 30
          ("fridge", "uniform"): (13, 6, 13), ("fridge", "gaussian"): (20, 7, 20)}
 TRAINING_POSE = {"start_dx": 0.0, "start_dy": 0.0, "start_yaw": 0.0}
 ROUNDS = 3  # success-only fits: the first on the uniform rollouts, then two of half as many rollouts each
+EXPLOIT_SPREAD = 0.5  # how the shipped trees sample a learned model: half its standard deviations
 
 
 @dataclass
@@ -59,8 +61,8 @@ def _row(handle: str, sampling: str, results: list[Any], training_rollouts: int)
                [a["position"] for a in attempts], [a["outcome"] for a in attempts])
 
 
-def _tree(model: Path | None) -> TreeSpec:
-    overrides = {"model": str(model) if model else "null", "min_samples": "1"}
+def _tree(model: Path | None, spread: float = 1.0) -> TreeSpec:
+    overrides = {"model": str(model) if model else "null", "min_samples": "1", "spread": str(spread)}
     return load_tree(TREE, overrides=overrides)
 
 
@@ -114,19 +116,23 @@ def bench_paper(episodes: int = 50, seed: int = 0, workers: int = 2, out: Path =
                 _, results = run(_tree(current), eval_seeds, randomised, f"{round_number}rounds")
                 rows.append(_row(handle, f"gaussian, success only, {round_number} rounds", results,
                                  episodes + (round_number - 1) * round_size))
+            # the same model used rather than explored: sampled at half its fitted spread
+            _, results = run(_tree(current, EXPLOIT_SPREAD), eval_seeds, randomised, "exploit")
+            rows.append(_row(handle, f"gaussian, success only, {ROUNDS} rounds, half spread", results,
+                             rows[-1].training_rollouts))
     figures = _figures(rows, out)
     return {"rows": rows, "figures": figures, "store": str(store_path), "models": sorted(map(str, out.glob("*.yaml")))}
 
 
 def format_table(rows: list[Row]) -> str:
     """The paper's table with our rows, and the paper's own numbers beside them."""
-    head = (f"{'handle':7} {'sampling':34} {'grasp':>6} {'pull':>5} {'total':>6} {'%':>5}   "
+    head = (f"{'handle':7} {'sampling':46} {'grasp':>6} {'pull':>5} {'total':>6} {'%':>5}   "
             f"{'paper: grasp':>12} {'pull':>5} {'total':>6} {'%':>5}")
     lines = [head, "-" * len(head)]
     for row in rows:
         paper = PAPER.get((row.handle, row.sampling))
         theirs = (f"{paper[0]:>12} {paper[1]:>5} {paper[2]:>6} {paper[2] / 50:>5.0%}" if paper else "")
-        lines.append(f"{row.handle:7} {row.sampling:34} {row.grasps:>6} {row.pulls:>5} {row.pulls:>6} "
+        lines.append(f"{row.handle:7} {row.sampling:46} {row.grasps:>6} {row.pulls:>5} {row.pulls:>6} "
                      f"{row.success_rate:>5.0%}   {theirs}")
     lines.append("grasp: both fingers held the handle; pull: it also opened (drawer 0.25 m, door 60 deg); total: "
                  "opened. The paper counted a held grasp as total success.")

@@ -60,11 +60,16 @@ class GraspModel:
             return False, f"fitted with only {weighted} attempts of positive weight"
         return True, ""
 
-    def sample(self, rng: np.random.Generator, bounds: np.ndarray, tries: int = 200) -> np.ndarray:
-        """A position drawn from the Gaussian truncated to the box ``[-bounds, bounds]`` (handle frame)."""
+    def sample(self, rng: np.random.Generator, bounds: np.ndarray, spread: float = 1.0, tries: int = 200) -> np.ndarray:
+        """A position drawn from the Gaussian truncated to the box ``[-bounds, bounds]`` (handle frame).
+
+        ``spread`` scales the standard deviations: 1 explores as fitted (training), below 1 exploits,
+        sampling nearer the mean.
+        """
         bounds = np.asarray(bounds, dtype=float)
+        covariance = spread**2 * self.covariance
         for _ in range(tries):
-            candidate = rng.multivariate_normal(self.mean, self.covariance)
+            candidate = rng.multivariate_normal(self.mean, covariance)
             if np.all(np.abs(candidate) <= bounds):
                 return candidate
         return np.clip(self.mean, -bounds, bounds)  # the box and the Gaussian barely overlap

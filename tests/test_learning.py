@@ -245,7 +245,7 @@ def test_bench_paper_prints_the_table_and_writes_the_figures(tmp_path, capsys):
     assert [(r["handle"], r["sampling"]) for r in rows] == [
         (handle, sampling) for handle in ("drawer", "fridge")
         for sampling in ("uniform", "gaussian", "gaussian, success only", "gaussian, success only, 2 rounds",
-                         "gaussian, success only, 3 rounds")]
+                         "gaussian, success only, 3 rounds", "gaussian, success only, 3 rounds, half spread")]
     for row in rows:
         assert row["episodes"] == 3 and 0 <= row["pulls"] <= row["grasps"] <= 3
         assert row["success_rate"] == pytest.approx(row["pulls"] / 3, abs=1e-4)

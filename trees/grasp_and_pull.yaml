@@ -10,13 +10,14 @@ parameters:
   model: null        # e.g. --set model=runs/drawer.yaml
   margin: 0.02       # m each side of the handle box (the paper: a box "bigger than the handle")
   min_samples: 10    # attempts a model must be fitted on to be used
+  spread: 1.0        # scale of the model's standard deviations (1: explore as fitted)
 root:
   sequence:
     name: one grasp and pull
     children:
       - detect_handle: {detector: oracle}
       - select_handle: {policy: nearest}
-      - sample_grasp: {model: "${model}", margin: "${margin}", min_samples: "${min_samples}"}
+      - sample_grasp: {model: "${model}", margin: "${margin}", min_samples: "${min_samples}", spread: "${spread}"}
       - approach: {}
       - grasp: {}
       - verify: {check: grasp}

@@ -2,14 +2,14 @@
 format: handlebt.grasp_model/1
 handle_class: horizontal_bar
 frame: handle
-mean: [-0.006556, -0.016665, -0.002884]
+mean: [-0.006556, -0.016665, -0.002883]
 covariance:
-- [5.9174e-05, -1.183e-05, -6.102e-06]
-- [-1.183e-05, 0.00126322, -2.8105e-05]
-- [-6.102e-06, -2.8105e-05, 1.796e-05]
+- [5.9174e-05, -1.183e-05, -6.098e-06]
+- [-1.183e-05, 0.00126322, -2.8064e-05]
+- [-6.098e-06, -2.8064e-05, 1.7955e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
 outcomes: {grasp+pull: 22, grasp: 0, fail: 3}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-13T19:48:21+00:00'
+fitted_at: '2026-12-13T20:09:16+00:00'

@@ -12,4 +12,4 @@ samples: 25
 outcomes: {grasp+pull: 24, grasp: 1, fail: 0}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-13T19:50:07+00:00'
+fitted_at: '2026-12-13T20:11:15+00:00'

@@ -6,6 +6,7 @@
 name: attempt-grasp
 parameters:
   model: null       # a W-MLE grasp model file (relative to the top-level tree); null: uniform
+  spread: 0.5       # sample the model at half its fitted spread: use what was learned, nearer the mean
   margin: 0.01      # m the handle box is inflated by for uniform sampling
   force: 40.0       # N per finger
 root:
@@ -15,7 +16,7 @@ root:
       - sequence:
           name: attempt
           children:
-            - sample_grasp: {model: "${model}", margin: "${margin}"}
+            - sample_grasp: {model: "${model}", spread: "${spread}", margin: "${margin}"}
             - approach: {pre_grasp: 0.10, speed: 0.10}
             - grasp: {force: "${force}"}
             - verify: {check: grasp}
