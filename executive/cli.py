@@ -11,6 +11,7 @@ import functools
 import json
 import math
 import os
+import shutil
 import signal
 import sys
 from collections.abc import Sequence
@@ -76,6 +77,9 @@ def _parser() -> argparse.ArgumentParser:
                      help="sim-time limit per episode in seconds (default 120)")
     run.add_argument("--json", action="store_true", help="print the result as one JSON object")
     run.add_argument("--gui", action="store_true", help="show PyBullet's window (needs a display)")
+    run.add_argument("--record", metavar="PATH", help="the rerun recording to write (default runs/TREE-SEED.rrd)")
+    run.add_argument("--no-record", action="store_true", help="write no recording")
+    run.add_argument("--spawn", action="store_true", help="also stream to a live rerun viewer (if installed)")
 
     collect = sub.add_parser("collect", help="run episodes and append each to an experience store")
     collect.add_argument("tree", help="the tree file (YAML)")
@@ -106,11 +110,12 @@ def _parser() -> argparse.ArgumentParser:
     train.add_argument("--workers", type=_count, default=1, help="processes for later rounds (default 1)")
 
     bench = sub.add_parser("bench", help="benchmarks that print measured figures")
-    bench.add_argument("which", choices=("paper", "workers"),
+    bench.add_argument("which", choices=("paper", "workers", "recording"),
                        help="paper: the reference paper's table, reproduced; workers: collection speed-up of a "
-                            "process pool")
+                            "process pool; recording: what a rerun recording costs")
     bench.add_argument("--episodes", type=_count, default=None,
-                       help="rollouts per row (paper: default 50, the paper's) or per timing (workers: 24)")
+                       help="rollouts per row (paper: default 50, the paper's) or per timing (workers: 24, "
+                            "recording: 3)")
     bench.add_argument("--seed", type=_seed, default=0, help="first seed (default 0)")
     bench.add_argument("--workers", type=_count, default=2, help="processes running episodes (default 2)")
     bench.add_argument("--out", default="runs/bench-paper", help="folder for the store, models and figures")
@@ -154,13 +159,21 @@ def _run(args: argparse.Namespace) -> int:
             raise InputError.at("--gui", "no display (DISPLAY is not set); run without --gui for headless mode",
                                   line=0)
         world_factory = functools.partial(simulated_world, gui=True)
+    recorder = _recorder(args, tree)
     results = []
     max_sim_time = args.max_sim_time or DEFAULT_MAX_SIM_TIME
-    for result in run_episodes(tree, args.seed, args.episodes, scene_override=override,
-                               max_sim_time=max_sim_time, world_factory=world_factory):
-        results.append(result)
-        if not args.json:
-            _print_episode(result, len(results), args.episodes)
+    try:
+        for result in run_episodes(tree, args.seed, args.episodes, scene_override=override,
+                                   max_sim_time=max_sim_time, world_factory=world_factory,
+                                   observers=(recorder,) if recorder else ()):
+            results.append(result)
+            if not args.json:
+                _print_episode(result, len(results), args.episodes)
+    finally:
+        if recorder is not None:
+            recorder.close()
+            if not args.json:
+                print(f"recording: {recorder.path} (open it with: rerun {recorder.path})", flush=True)
     succeeded = sum(r.status == "SUCCESS" for r in results)
     rate = succeeded / len(results)
     first = sum(bool(r.grasps) and r.grasps[0]["outcome"] == "grasp+pull" for r in results)
@@ -168,11 +181,42 @@ def _run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({"tree": tree.name, "episodes": [r.to_json() for r in results],
                           "success_rate": rate, "first_attempt_rate": first / len(results),
-                          "mean_attempts": attempts}, indent=2))
+                          "mean_attempts": attempts, "recording": str(recorder.path) if recorder else None},
+                         indent=2))
     else:
         print(f"{tree.name}: {succeeded}/{len(results)} episodes succeeded ({rate:.0%}); the first grasp "
               f"attempt opened it in {first}/{len(results)}; {attempts:.1f} attempts per episode")
     return EXIT_OK if succeeded == len(results) else EXIT_FAILED
+
+
+def _recorder(args: argparse.Namespace, tree: Any) -> Any:
+    """The run's recorder, or None with --no-record; its file's folder is made, problems are input errors."""
+    if args.no_record:
+        if args.record or args.spawn:
+            raise InputError.at("--no-record", "cannot be combined with --record or --spawn", line=0)
+        return None
+    from pathlib import Path
+
+    from executive.recorder import Recorder
+
+    path = Path(args.record) if args.record else Path("runs") / f"{_file_safe(tree.name)}-{args.seed}.rrd"
+    if path.is_dir():
+        raise InputError.at("--record", f"{path} is a folder; expected a file such as run.rrd", line=0)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.touch()
+    except OSError as exc:
+        raise InputError.at("--record", f"cannot write {path}: {exc.strerror}", line=0) from None
+    spawn = args.spawn
+    if spawn and shutil.which("rerun") is None:
+        print("handlebt: no rerun viewer on PATH (pip install rerun-sdk); recording to the file only",
+              file=sys.stderr)
+        spawn = False
+    return Recorder(path, application=f"handlebt-{_file_safe(tree.name)}", spawn=spawn)
+
+
+def _file_safe(name: str) -> str:
+    return "".join(c if c.isalnum() or c in "-_." else "_" for c in name) or "tree"
 
 
 def _open_store(path: str) -> Any:
@@ -235,6 +279,18 @@ def _bench(args: argparse.Namespace) -> int:
 
     from executive.bench_paper import bench_paper, format_table
 
+    if args.which == "recording":
+        from executive.bench_recording import bench_recording
+
+        figures = bench_recording(args.episodes or 3, args.seed)
+        if args.json:
+            print(json.dumps(figures, indent=2))
+        else:
+            print(f"{figures['tree']}, {figures['episodes']} episodes, best of {figures['repeats']}: "
+                  f"{figures['seconds_without']} s without a recording, {figures['seconds_with']} s with "
+                  f"({figures['recording_mb']} MB; wall ratio {figures['wall_ratio']}); the recorder itself "
+                  f"takes {figures['recorder_share']:.1%} of the run's time (median run)")
+        return EXIT_OK
     if args.which == "workers":
         from executive.bench_workers import bench_workers
 

@@ -61,7 +61,10 @@ class EpisodeResult:
 
 @dataclass
 class TickInfo:
-    """Handed to tick observers (the recorder) after every tick."""
+    """Handed to tick observers (the recorder) after every tick.
+
+    An observer may also have ``episode_end(result)``, called with the episode's result.
+    """
 
     tree: py_trees.trees.BehaviourTree
     ctx: EpisodeContext
@@ -120,7 +123,7 @@ def run_episode(
         facts = world.outcome()
         status = "SUCCESS" if root.status == Status.SUCCESS else "FAILURE"
         failure = None if status == "SUCCESS" else ctx.blackboard.get("failure", None)
-        return EpisodeResult(
+        result = EpisodeResult(
             seed=seed,
             status=status,
             grasped=bool(facts.get("grasped", False)),
@@ -138,6 +141,11 @@ def run_episode(
             events=ctx.record.events,
             scene=facts.get("scene", scene),
         )
+        for observer in observers:
+            end = getattr(observer, "episode_end", None)
+            if end is not None:
+                end(result)
+        return result
     finally:
         world.close()
         BlackboardView.clear()

@@ -37,6 +37,24 @@ class HandleLabel:
     articulation: str | None  # None for visual-only decoys
 
 
+GEOMETRY = {p.GEOM_BOX: "box", p.GEOM_CYLINDER: "cylinder", p.GEOM_SPHERE: "sphere", p.GEOM_MESH: "mesh"}
+
+
+@dataclass(frozen=True)
+class VisualShape:
+    """One visual shape of a link, for drawing the world elsewhere (a recording, a viewer)."""
+
+    body: int
+    link: int  # -1: the body's base
+    name: str  # "robot/panda_link3", "drawer/handle0": body, then link
+    geometry: str  # box (size: full extents), cylinder (length, radius), sphere (radius), mesh (scale)
+    size: tuple[float, ...]
+    mesh: str  # the mesh file for meshes, else ""
+    position: tuple[float, float, float]  # in the link's frame
+    quaternion: tuple[float, float, float, float]
+    rgba: tuple[float, float, float, float]
+
+
 class SimWorld:
     """One PyBullet world in DIRECT mode (or GUI), advanced one control step at a time."""
 
@@ -117,6 +135,44 @@ class SimWorld:
         labels += [HandleLabel(self.scene.body + ((d.link + 1) << 24), d.handle_class, None)
                    for d in self.scene.decoys]
         return labels
+
+    def visual_shapes(self) -> list[VisualShape]:
+        """Every visual shape of the robot and the scene (meshes by file)."""
+        shapes = []
+        for body, body_name in ((self.robot.body, "robot"), (self.scene.body, self.scene.preset)):
+            names = {-1: p.getBodyInfo(body, physicsClientId=self.client)[0].decode(errors="replace")}
+            for j in range(p.getNumJoints(body, physicsClientId=self.client)):
+                names[j] = p.getJointInfo(body, j, physicsClientId=self.client)[12].decode(errors="replace")
+            for data in p.getVisualShapeData(body, physicsClientId=self.client):
+                geometry = GEOMETRY.get(data[2])
+                if geometry is None:
+                    continue
+                size = tuple(float(v) for v in data[3])
+                if geometry == "cylinder":
+                    size = size[:2]
+                elif geometry == "sphere":
+                    size = size[:1]
+                link = int(data[1])
+                shapes.append(VisualShape(body, link, f"{body_name}/{names[link]}", geometry, size,
+                                          data[4].decode(errors="replace"),
+                                          tuple(data[5]), tuple(data[6]), tuple(data[7])))
+        return shapes
+
+    def link_poses(self, links: list[tuple[int, int]]) -> tuple[np.ndarray, np.ndarray]:
+        """World positions (N×3) and quaternions (N×4, x y z w) of ``(body, link)`` frames (-1: the base)."""
+        positions, quaternions = np.zeros((len(links), 3)), np.zeros((len(links), 4))
+        by_body: dict[int, list[int]] = {}
+        for i, (body, link) in enumerate(links):
+            if link < 0:
+                positions[i], quaternions[i] = p.getBasePositionAndOrientation(body, physicsClientId=self.client)
+            else:
+                by_body.setdefault(body, []).append(i)
+        for body, rows in by_body.items():  # one query per body
+            states = p.getLinkStates(body, [links[i][1] for i in rows], computeForwardKinematics=True,
+                                     physicsClientId=self.client)
+            for i, state in zip(rows, states, strict=True):
+                positions[i], quaternions[i] = state[4], state[5]
+        return positions, quaternions
 
     def camera_frame(self) -> Frame:
         """Render the head camera (about 40 ms at 320×240)."""

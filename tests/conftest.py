@@ -26,6 +26,12 @@ class FakeWorld:
         self.closed = True
 
 
+@pytest.fixture(autouse=True)
+def _work_in_a_scratch_folder(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Each test runs in its own folder, so default outputs (runs/*.rrd) never land in the checkout."""
+    monkeypatch.chdir(tmp_path)
+
+
 @pytest.fixture
 def fake_world():
     return FakeWorld

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -75,7 +76,8 @@ def test_show_prints_the_tree(write_tree, capsys):
 
 
 def test_run_on_the_real_simulator_prints_one_json_object():
-    done = handlebt("run", "trees/smoke.yaml", "--seed", "3", "--episodes", "2", "--json")
+    smoke = Path(__file__).resolve().parent.parent / "trees" / "smoke.yaml"
+    done = handlebt("run", str(smoke), "--seed", "3", "--episodes", "2", "--json")
     assert done.returncode == 0, done.stderr
     report = json.loads(done.stdout)
     assert report["tree"] == "smoke"

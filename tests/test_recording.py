@@ -1,0 +1,93 @@
+"""A user watches a run in rerun: every episode is in the recording, and a killed run's file still reads."""
+
+from __future__ import annotations
+
+import collections
+import json
+import signal
+import subprocess
+import sys
+import time
+import warnings
+from pathlib import Path
+
+import pytest
+from rerun.chunk import RrdReader
+
+from executive.cli import main
+
+ROOT = Path(__file__).resolve().parent.parent
+OPEN_DRAWER = str(ROOT / "trees" / "open_drawer.yaml")
+
+
+def rows_by_entity(path: Path) -> tuple[dict[str, int], dict[str, set[str]]]:
+    """Rows per entity path, and the timelines each entity is logged on."""
+    rows: dict[str, int] = collections.Counter()
+    timelines: dict[str, set[str]] = collections.defaultdict(set)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # a file without its footer (a killed run) warns, then scans
+        for chunk in RrdReader(path).stream():
+            rows[chunk.entity_path] += chunk.num_rows
+            timelines[chunk.entity_path].update(chunk.timeline_names)
+    return rows, timelines
+
+
+def test_a_run_records_the_tree_the_world_and_the_camera(tmp_path, capsys):
+    path = tmp_path / "drawer.rrd"
+    assert main(["run", OPEN_DRAWER, "--episodes", "2", "--seed", "3", "--record", str(path), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["recording"] == str(path)
+    ticks = sum(episode["ticks"] for episode in report["episodes"])
+    rows, timelines = rows_by_entity(path)
+    samples = rows["/plots/opening"]  # the world's state: every 4th tick and every tick a status changes
+    assert ticks / 4 <= samples <= ticks / 2
+    for moving in ("/world/robot/panda_hand", "/world/robot/panda_link4", "/plots/gripper_force", "/plots/finger_gap"):
+        assert rows[moving] == samples
+    assert 2 <= rows["/world/drawer/cabinet"] < samples / 4  # what never moves is sent once per flush at most
+    assert rows["/world/drawer/drawer0"] > rows["/world/drawer/cabinet"]  # the drawer moves when pulled
+    assert {"tick", "sim_time"} <= timelines["/plots/opening"]
+    assert "episode" in timelines["/log"]  # episodes are told apart on their own timeline
+    assert rows["/world/camera/rgb"] >= 2  # at least one look per episode
+    assert rows["/world/camera/depth"] == rows["/world/camera/rgb"]
+    assert rows["/world/camera/rgb/detections"] == rows["/world/camera/rgb"]
+    assert rows["/world/detections"] == rows["/world/camera/rgb"]
+    attempts = sum(episode["attempts"] for episode in report["episodes"])
+    assert rows["/world/grasp/current"] == attempts
+    assert rows["/world/grasp/gaussian"] == attempts  # the shipped model: an ellipsoid per sample
+    assert rows["/blackboard/handle"] >= 2 and rows["/blackboard/grasp"] == attempts
+    assert rows["/tree"] > 4  # the graph's edges, then its node colours whenever a status changes
+    assert rows["/log"] > 10
+    assert any(name.startswith("/world/robot/panda_link3/shape") for name in rows)  # the arm's meshes
+
+
+def test_recording_is_on_by_default_and_can_be_turned_off(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(["run", str(ROOT / "trees" / "smoke.yaml"), "--seed", "4"]) == 0
+    out = capsys.readouterr().out
+    assert "recording: runs/smoke-4.rrd (open it with: rerun runs/smoke-4.rrd)" in out
+    assert (tmp_path / "runs" / "smoke-4.rrd").stat().st_size > 1000
+    assert main(["run", str(ROOT / "trees" / "smoke.yaml"), "--seed", "5", "--no-record"]) == 0
+    assert not (tmp_path / "runs" / "smoke-5.rrd").exists()
+    assert main(["run", str(ROOT / "trees" / "smoke.yaml"), "--record", str(tmp_path)]) == 2
+    assert "is a folder" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("how", [signal.SIGINT, signal.SIGKILL])
+def test_an_interrupted_run_leaves_a_readable_recording(tmp_path, how):
+    path = tmp_path / "interrupted.rrd"
+    process = subprocess.Popen([sys.executable, "-m", "executive.cli", "run", OPEN_DRAWER, "--episodes", "50",
+                                "--record", str(path)], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               text=True)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and process.poll() is None:
+        if path.exists() and path.stat().st_size > 2_000_000:  # the meshes, then some ticks
+            break
+        time.sleep(0.2)
+    time.sleep(1.0)
+    process.send_signal(how)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == (130 if how == signal.SIGINT else -signal.SIGKILL), err
+    assert "Traceback" not in err
+    rows, _ = rows_by_entity(path)
+    assert rows["/world/robot/panda_hand"] >= 30 and rows["/plots/opening"] >= 30  # sent before the end
+    assert rows["/log"] > 10
