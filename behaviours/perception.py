@@ -14,7 +14,7 @@ from py_trees.common import Status
 from executive.behaviour import MISSING_INPUT, NO_DETECTION, Action, ParameterError
 from executive.params import Param
 from executive.registry import node
-from models.geometry import handle_box_from_points
+from models.geometry import OrientedBox, handle_box_from_points
 from sim.camera import FAR
 from sim.motion import JointMove
 from sim.robot import STOW_POSE
@@ -59,6 +59,28 @@ def locate(frame: Any, detection: dict[str, Any], handles_mask: np.ndarray, rng:
     return handle_box_from_points(handle, panel, frame.camera_to_world[:3, 3], rng)
 
 
+def false_detections(frame: Any, count: int, rng: np.random.Generator) -> list[tuple[dict[str, Any], Any]]:
+    """Spurious bar detections on surfaces in view (an injected fault): boxes that belong to nothing."""
+    height, width = frame.depth.shape
+    made = []
+    for _ in range(count):
+        v, u = int(rng.integers(20, height - 20)), int(rng.integers(30, width - 30))
+        if frame.depth[v, u] >= FAR * 0.99:
+            continue
+        mask = np.zeros(frame.depth.shape, dtype=bool)
+        mask[v - 2:v + 3, u - 25:u + 26] = True
+        points = frame.back_project(mask & (frame.depth < FAR * 0.99))
+        forward = frame.camera_to_world[:3, 2]
+        out = -np.array([forward[0], forward[1], 0.0])
+        out /= np.linalg.norm(out)
+        up = np.array([0.0, 0.0, 1.0])
+        rotation = np.column_stack([out, np.cross(up, out), up])
+        box = OrientedBox(points.mean(axis=0) + 0.05 * out, rotation, np.array([0.01, 0.07, 0.01]))
+        made.append(({"class": "horizontal_bar", "score": float(rng.uniform(0.5, 1.0)),
+                      "box2d": [u - 25, v - 2, u + 26, v + 3], "pixels": int(mask.sum())}, box))
+    return made
+
+
 @node("detect_handle", category="perception", params=(
     Param("detector", "str", "Which detector finds handles in the image: oracle reads the simulator's "
                              "segmentation mask (exact 2D boxes; 3D boxes still come from depth).",
@@ -91,16 +113,23 @@ class DetectHandle(Action):
             self.stowing = None
         frame = self.world.camera_frame()
         self.ctx.sensors["head_camera"] = frame
+        faults, fault_rng = self.ctx.faults, self.ctx.fault_rng
         found = DETECTORS[self.params["detector"]](frame, self.world.handle_labels())
+        if faults.get("detector_miss", 0.0) > 0 and fault_rng.random() < faults["detector_miss"]:
+            found = []  # an injected fault: the detector misses this frame
         handles_mask = np.zeros(frame.depth.shape, dtype=bool)
         for detection in found:
             handles_mask |= detection["mask"]
         camera = frame.camera_to_world[:3, 3]
+        boxes = [(detection, locate(frame, detection, handles_mask, self.ctx.rng)) for detection in found]
+        if faults.get("false_positives", 0.0) > 0:
+            boxes += false_detections(frame, fault_rng.poisson(faults["false_positives"]), fault_rng)
         detections = []
-        for detection in found:
-            box = locate(frame, detection, handles_mask, self.ctx.rng)
+        for detection, box in boxes:
             if box is None:
                 continue
+            if faults.get("box_noise", 0.0) > 0:
+                box.centre = box.centre + fault_rng.normal(0.0, faults["box_noise"], 3)
             owner = self.world.articulation_at(box.centre)
             detections.append({
                 "class": detection["class"], "score": float(detection["score"]),

@@ -7,12 +7,15 @@ recovery branches and the summary can read ``failure.reason`` from the blackboar
 
 from __future__ import annotations
 
+import traceback
+from pathlib import Path
 from typing import Any, ClassVar
 
 import py_trees
 from py_trees.common import Status
 
 from executive.context import EpisodeContext
+from executive.diagnostics import InputError
 from executive.params import BlackboardRef, Param
 
 # Typed failure reasons a tree can branch on (``condition: {key: failure.reason, ...}``).
@@ -25,6 +28,7 @@ NOT_OPENED = "not_opened"
 BAD_PARAMETER = "bad_parameter"
 MISSING_INPUT = "missing_input"
 CONDITION_FALSE = "condition_false"
+INTERNAL_ERROR = "internal_error"  # a behaviour raised: a bug, reported as a failure with where it happened
 
 
 class ParameterError(Exception):
@@ -83,6 +87,12 @@ class Action(py_trees.behaviour.Behaviour):
             self.start()
         except ParameterError as exc:
             self._start_error = exc
+        except InputError:
+            raise
+        except Exception as exc:
+            where = traceback.extract_tb(exc.__traceback__)[-1]
+            self._start_error = ParameterError(f"{type(exc).__name__} while starting: {exc} (at "
+                                               f"{Path(where.filename).name}:{where.lineno})")
 
     def update(self) -> Status:
         if self._start_error is not None:
@@ -91,3 +101,9 @@ class Action(py_trees.behaviour.Behaviour):
             return self.step()
         except ParameterError as exc:
             return self.fail(BAD_PARAMETER, str(exc))
+        except InputError:
+            raise  # bad input (a malformed model file) stops the run with its location
+        except Exception as exc:  # a bug must end the episode with a reason, not take the run down
+            where = traceback.extract_tb(exc.__traceback__)[-1]
+            return self.fail(INTERNAL_ERROR, f"{type(exc).__name__}: {exc} (at {Path(where.filename).name}:"
+                                             f"{where.lineno})")

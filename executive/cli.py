@@ -75,6 +75,8 @@ def _parser() -> argparse.ArgumentParser:
                      help="set one of the tree's parameters: (repeatable), e.g. --set policy=index")
     run.add_argument("--max-sim-time", type=_seconds, default=None, metavar="S",
                      help="sim-time limit per episode in seconds (default 120)")
+    run.add_argument("--inject", type=_assignment, action="append", default=[], metavar="FAULT=LEVEL",
+                     help="inject a fault (repeatable), e.g. --inject detector_miss=0.3; see README")
     run.add_argument("--json", action="store_true", help="print the result as one JSON object")
     run.add_argument("--gui", action="store_true", help="show PyBullet's window (needs a display)")
     run.add_argument("--record", metavar="PATH", help="the rerun recording to write (default runs/TREE-SEED.rrd)")
@@ -92,6 +94,8 @@ def _parser() -> argparse.ArgumentParser:
                          help="set one of the tree's parameters: (repeatable)")
     collect.add_argument("--max-sim-time", type=_seconds, default=None, metavar="S",
                          help="sim-time limit per episode in seconds (default 120)")
+    collect.add_argument("--inject", type=_assignment, action="append", default=[], metavar="FAULT=LEVEL",
+                         help="inject a fault (repeatable)")
 
     train = sub.add_parser("train", help="fit a W-MLE grasp model to the store's attempts on a handle class")
     train.add_argument("--store", required=True, metavar="DB", help="the experience store to read")
@@ -110,12 +114,14 @@ def _parser() -> argparse.ArgumentParser:
     train.add_argument("--workers", type=_count, default=1, help="processes for later rounds (default 1)")
 
     bench = sub.add_parser("bench", help="benchmarks that print measured figures")
-    bench.add_argument("which", choices=("paper", "workers", "recording"),
+    bench.add_argument("which", choices=("paper", "workers", "recording", "faults"),
                        help="paper: the reference paper's table, reproduced; workers: collection speed-up of a "
-                            "process pool; recording: what a rerun recording costs")
+                            "process pool; recording: what a rerun recording costs; faults: success under "
+                            "each injected fault")
+    bench.add_argument("--tree", help="faults: the tree to run (default trees/open_drawer.yaml)")
     bench.add_argument("--episodes", type=_count, default=None,
-                       help="rollouts per row (paper: default 50, the paper's) or per timing (workers: 24, "
-                            "recording: 3)")
+                       help="rollouts per row (paper: default 50, the paper's; faults: 20) or per timing "
+                            "(workers: 24, recording: 3)")
     bench.add_argument("--seed", type=_seed, default=0, help="first seed (default 0)")
     bench.add_argument("--workers", type=_count, default=2, help="processes running episodes (default 2)")
     bench.add_argument("--out", default="runs/bench-paper", help="folder for the store, models and figures")
@@ -144,6 +150,7 @@ def _load(path: str, overrides: dict[str, str] | None = None) -> Any:
 
 
 def _run(args: argparse.Namespace) -> int:
+    from executive.faults import active, parse_injections
     from executive.runner import DEFAULT_MAX_SIM_TIME, run_episodes
     from executive.scene_check import check_preset
     from executive.world import simulated_world
@@ -159,13 +166,14 @@ def _run(args: argparse.Namespace) -> int:
             raise InputError.at("--gui", "no display (DISPLAY is not set); run without --gui for headless mode",
                                   line=0)
         world_factory = functools.partial(simulated_world, gui=True)
+    faults = parse_injections(args.inject, tree.faults)
     recorder = _recorder(args, tree)
     results = []
     max_sim_time = args.max_sim_time or DEFAULT_MAX_SIM_TIME
     try:
         for result in run_episodes(tree, args.seed, args.episodes, scene_override=override,
                                    max_sim_time=max_sim_time, world_factory=world_factory,
-                                   observers=(recorder,) if recorder else ()):
+                                   observers=(recorder,) if recorder else (), faults=faults):
             results.append(result)
             if not args.json:
                 _print_episode(result, len(results), args.episodes)
@@ -181,7 +189,8 @@ def _run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({"tree": tree.name, "episodes": [r.to_json() for r in results],
                           "success_rate": rate, "first_attempt_rate": first / len(results),
-                          "mean_attempts": attempts, "recording": str(recorder.path) if recorder else None},
+                          "mean_attempts": attempts, "recording": str(recorder.path) if recorder else None,
+                          "faults": active(faults)},
                          indent=2))
     else:
         print(f"{tree.name}: {succeeded}/{len(results)} episodes succeeded ({rate:.0%}); the first grasp "
@@ -227,10 +236,12 @@ def _open_store(path: str) -> Any:
 
 def _collect(args: argparse.Namespace) -> int:
     from executive.collect import collect
+    from executive.faults import parse_injections
     from executive.runner import DEFAULT_MAX_SIM_TIME, episode_seeds
     from executive.scene_check import check_preset
 
     tree = _load(args.tree, dict(args.set))
+    faults = parse_injections(args.inject, tree.faults)
     override = None
     if args.scene:
         check_preset(args.scene, "--scene")
@@ -238,7 +249,7 @@ def _collect(args: argparse.Namespace) -> int:
     with _open_store(args.store) as store:
         before = store.count()
         batch, results = collect(tree, episode_seeds(args.seed, args.episodes), store, args.workers, override,
-                                 args.max_sim_time or DEFAULT_MAX_SIM_TIME)
+                                 args.max_sim_time or DEFAULT_MAX_SIM_TIME, faults=faults)
         total = store.count()
     succeeded = sum(r.status == "SUCCESS" for r in results)
     print(f"{tree.name}: {succeeded}/{len(results)} episodes succeeded; wrote {total - before} rows (batch "
@@ -279,6 +290,15 @@ def _bench(args: argparse.Namespace) -> int:
 
     from executive.bench_paper import bench_paper, format_table
 
+    if args.which == "faults":
+        from executive.bench_faults import TREE, bench_faults
+        from executive.bench_faults import format_table as faults_table
+
+        tree = Path(args.tree) if args.tree else TREE
+        _load(str(tree))
+        report = bench_faults(args.episodes or 20, args.seed, args.workers, tree)
+        print(json.dumps(report, indent=2) if args.json else faults_table(report))
+        return EXIT_OK
     if args.which == "recording":
         from executive.bench_recording import bench_recording
 

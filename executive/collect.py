@@ -19,9 +19,9 @@ from executive.runner import DEFAULT_MAX_SIM_TIME, EpisodeResult, run_episode
 from executive.tree_loader import TreeSpec
 
 
-def _episode(job: tuple[TreeSpec, int, dict[str, Any] | None, float]) -> EpisodeResult:
-    tree, seed, scene_override, max_sim_time = job
-    return run_episode(tree, seed, scene_override=scene_override, max_sim_time=max_sim_time)
+def _episode(job: tuple[TreeSpec, int, dict[str, Any] | None, float, dict[str, Any] | None]) -> EpisodeResult:
+    tree, seed, scene_override, max_sim_time, faults = job
+    return run_episode(tree, seed, scene_override=scene_override, max_sim_time=max_sim_time, faults=faults)
 
 
 def _ignore_interrupts() -> None:
@@ -30,9 +30,10 @@ def _ignore_interrupts() -> None:
 
 
 def run_many(tree: TreeSpec, seeds: list[int], workers: int = 1, scene_override: dict[str, Any] | None = None,
-             max_sim_time: float = DEFAULT_MAX_SIM_TIME) -> Iterator[EpisodeResult]:
+             max_sim_time: float = DEFAULT_MAX_SIM_TIME, faults: dict[str, Any] | None = None
+             ) -> Iterator[EpisodeResult]:
     """Episodes for ``seeds``: in order with one worker, as they finish with several."""
-    jobs = [(tree, seed, scene_override, max_sim_time) for seed in seeds]
+    jobs = [(tree, seed, scene_override, max_sim_time, faults) for seed in seeds]
     if workers <= 1 or len(jobs) <= 1:
         for job in jobs:
             yield _episode(job)
@@ -50,13 +51,14 @@ def run_many(tree: TreeSpec, seeds: list[int], workers: int = 1, scene_override:
 def collect(tree: TreeSpec, seeds: list[int], store: Any, workers: int = 1,
             scene_override: dict[str, Any] | None = None, max_sim_time: float = DEFAULT_MAX_SIM_TIME,
             batch: str | None = None, progress: bool = True,
-            on_result: Callable[[EpisodeResult], None] | None = None) -> tuple[str, list[EpisodeResult]]:
+            on_result: Callable[[EpisodeResult], None] | None = None,
+            faults: dict[str, Any] | None = None) -> tuple[str, list[EpisodeResult]]:
     """Run the episodes and store each; return the batch id and the results (in the order they finished)."""
     batch = batch or f"{tree.name}-{uuid.uuid4().hex[:10]}"
     bar = Progress(len(seeds), f"collect {batch}") if progress else None
     results = []
     try:
-        for result in run_many(tree, seeds, workers, scene_override, max_sim_time):
+        for result in run_many(tree, seeds, workers, scene_override, max_sim_time, faults):
             store.add(result, tree, batch)
             results.append(result)
             if bar:

@@ -133,6 +133,9 @@ class EpisodeContext:
     record: EpisodeRecord = field(default_factory=EpisodeRecord)
     sensors: dict[str, Any] = field(default_factory=dict)
     """The latest data each sensor gave a behaviour (e.g. ``head_camera`` → frame), for recorders."""
+    faults: dict[str, Any] = field(default_factory=dict)
+    """Injected faults (see :mod:`executive.faults`) with their own random stream, ``fault_rng``."""
+    fault_rng: np.random.Generator | None = None
 
     def resolve_path(self, path: str) -> Path:
         """A path written in a tree, relative to the tree file (or absolute)."""

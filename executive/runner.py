@@ -20,6 +20,7 @@ from py_trees.common import Status
 
 from executive.builder import build_tree
 from executive.context import BlackboardView, EpisodeContext, SimClock
+from executive.faults import fault_rng
 from executive.tree_loader import TreeSpec
 from executive.world import World, WorldFactory, simulated_world
 
@@ -92,15 +93,27 @@ def run_episode(
     max_sim_time: float = DEFAULT_MAX_SIM_TIME,
     observers: tuple[TickObserver, ...] = (),
     episode: int = 0,
+    faults: dict[str, Any] | None = None,
 ) -> EpisodeResult:
-    """Build a world and the tree, tick to the end, return the episode's result."""
+    """Build a world and the tree, tick to the end, return the episode's result.
+
+    ``faults`` (see :mod:`executive.faults`) replace the tree's own ``faults:`` when given.
+    """
     wall_start = time.perf_counter()
     BlackboardView.clear()
     rng = seed_everything(seed)
+    faults = dict(tree.faults if faults is None else faults)
     scene = {**tree.scene, **(scene_override or {})}
+    if faults.get("slippery") is not None:
+        scene["handle_friction"] = faults["slippery"]
     world: World = world_factory(scene, seed)
     try:
-        ctx = EpisodeContext(world, SimClock(world.control_dt), rng, BlackboardView(), tree.path.parent, seed)
+        ctx = EpisodeContext(world, SimClock(world.control_dt), rng, BlackboardView(), tree.path.parent, seed,
+                             faults=faults, fault_rng=fault_rng(seed))
+        inject = getattr(world, "inject_faults", None)
+        if inject is not None:
+            inject(ik_failure=faults.get("ik_failure", 0.0), stall=faults.get("stall", 0.0),
+                   stall_time=faults.get("stall_time", 1.0), rng=ctx.fault_rng)
         for key, value in tree.blackboard.items():
             ctx.blackboard.set(key, value)
         behaviour_tree = py_trees.trees.BehaviourTree(build_tree(tree.root, ctx))

@@ -14,11 +14,12 @@ from pathlib import Path
 from typing import Any
 
 from executive.diagnostics import Diagnostic, InputError, Location
+from executive.faults import no_faults, validate_faults
 from executive.params import as_blackboard_ref
 from executive.registry import Registry, default_registry, suggestion
 from executive.yaml_source import YNode, load_yaml_file, load_yaml_text
 
-TREE_KEYS = ("name", "description", "scene", "blackboard", "parameters", "root")
+TREE_KEYS = ("name", "description", "scene", "blackboard", "faults", "parameters", "root")
 SUBTREE_KEYS = ("name", "description", "parameters", "root")
 MAX_INCLUDE_DEPTH = 16
 SUBSTITUTION = re.compile(r"\$\{([A-Za-z_][A-Za-z0-9_]*)\}")
@@ -49,6 +50,7 @@ class TreeSpec:
     scene: dict[str, Any] = field(default_factory=dict)
     blackboard: dict[str, Any] = field(default_factory=dict)
     description: str = ""
+    faults: dict[str, Any] = field(default_factory=no_faults)
 
     def nodes(self) -> list[NodeSpec]:
         """Every node, depth first."""
@@ -103,9 +105,13 @@ class _Loader:
         description = self._string(doc, "description", "")
         scene = self._scene(doc)
         blackboard = self._blackboard(doc)
+        faults = no_faults()
+        if "faults" in doc.value:
+            faults, problems = validate_faults(doc.value["faults"])
+            self.errors.extend(problems)
         if self.errors or root is None:
             return None
-        return TreeSpec(name, path, root, scene, blackboard, description)
+        return TreeSpec(name, path, root, scene, blackboard, description, faults)
 
     def _check_keys(self, doc: YNode, allowed: tuple[str, ...], what: str) -> None:
         for key in doc.value:

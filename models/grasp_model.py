@@ -205,12 +205,26 @@ def load(path: str | Path, display: str | None = None) -> GraspModel:
     if (not isinstance(outcomes, dict) or set(outcomes) - set(OUTCOMES)
             or not all(isinstance(v, int) and not isinstance(v, bool) and v >= 0 for v in outcomes.values())):
         raise wrong(outcomes_node, f"outcomes must map {', '.join(OUTCOMES)} to counts")
-    floor = doc.value["floor"].value if "floor" in doc.value else DEFAULT_FLOOR
-    rounds = doc.value["rounds"].value if "rounds" in doc.value else 1
-    fitted_at = doc.value["fitted_at"].value if "fitted_at" in doc.value else ""
+    floor, rounds, fitted_at = DEFAULT_FLOOR, 1, ""
+    if "floor" in doc.value:
+        node = doc.value["floor"]
+        if not _is_number(node.value) or not 0 <= node.value < 1:
+            raise wrong(node, "floor must be a standard deviation in metres, in [0, 1)")
+        floor = float(node.value)
+    if "rounds" in doc.value:
+        node = doc.value["rounds"]
+        if not isinstance(node.value, int) or isinstance(node.value, bool) or node.value < 1:
+            raise wrong(node, "rounds must be a positive integer")
+        rounds = node.value
+    if "fitted_at" in doc.value:
+        fitted_at = str(doc.value["fitted_at"].value)
     digest = hashlib.sha256(Path(path).read_bytes()).hexdigest()[:12]
     return GraspModel(cls.value, mean, covariance, {k: float(v) for k, v in weights.items()}, samples_node.value,
                       outcomes, float(floor), str(fitted_at), int(rounds), digest)
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool) and bool(np.isfinite(value))
 
 
 def _numbers(value: Any, shape: tuple[int, ...]) -> np.ndarray | None:

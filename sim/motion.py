@@ -11,6 +11,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation, Slerp
 
 RUNNING, DONE, FAILED = "running", "done", "failed"
+TRACKING_LAG = 0.015  # m: a path advances only while the robot is within this of where it should be
 
 
 class Motion:
@@ -74,10 +75,14 @@ class CartesianMove(Motion):
         self.progress = 0.0
         final = self.robot.reachable(self.goal, self.goal_orn)
         if not final.ok:
-            self.fail("unreachable", f"IK residual {final.position_error * 1000:.0f} mm")
+            self.fail("unreachable", f"IK residual {final.position_error * 1000:.0f} mm" if np.isfinite(
+                final.position_error) else "no IK solution")
 
     def _step(self) -> str:
-        self.progress = min(1.0, self.progress + self.world.control_dt / self.duration)
+        hand, _ = self.robot.ee_pose()
+        lag = np.linalg.norm(hand - (self.start + self.progress * (self.goal - self.start)))
+        if lag < TRACKING_LAG:  # the path waits for a hand that has fallen behind (a stalled controller)
+            self.progress = min(1.0, self.progress + self.world.control_dt / self.duration)
         waypoint = self.start + self.progress * (self.goal - self.start)
         orientation = self.slerp([self.progress])[0].as_quat()
         solution = self.robot.solve_ik(waypoint, orientation)
@@ -97,12 +102,14 @@ class JointMove(Motion):
     def __init__(self, world, joints, max_velocity: float = 1.5, tolerance: float = 0.01, timeout: float = 6.0):
         super().__init__(world, timeout)
         self.goal = np.asarray(joints, dtype=float)
-        self.tolerance = tolerance
+        self.tolerance, self.max_velocity = tolerance, max_velocity
         self.robot.command_arm(self.goal, max_velocity=max_velocity)
 
     def _step(self) -> str:
         if np.max(np.abs(self.robot.arm_positions - self.goal)) < self.tolerance:
             self.state = DONE
+        else:
+            self.robot.command_arm(self.goal, max_velocity=self.max_velocity)  # a setpoint is held, not sent once
         return self.state
 
 
@@ -114,14 +121,18 @@ class BaseMove(Motion):
         goal = np.asarray(pose, dtype=float).copy()
         yaw = self.robot.base_pose[2]
         goal[2] = yaw + (goal[2] - yaw + np.pi) % (2 * np.pi) - np.pi  # turn the short way
-        self.goal, self.tolerance = goal, tolerance
+        self.goal, self.tolerance, self.speed = goal, tolerance, speed
+        self.hold = self.robot.arm_positions
         self.robot.command_base(goal, max_velocity=speed)
-        self.robot.command_arm(self.robot.arm_positions)
+        self.robot.command_arm(self.hold)
 
     def _step(self) -> str:
         error = self.robot.base_pose - self.goal
         if np.hypot(error[0], error[1]) < self.tolerance and abs(error[2]) < 0.01:
             self.state = DONE
+        else:
+            self.robot.command_base(self.goal, max_velocity=self.speed)
+            self.robot.command_arm(self.hold)
         return self.state
 
 
@@ -191,15 +202,18 @@ class FollowWithBase(Motion):
         self.base_in_hand = np.linalg.inv(_pose(hand_pos, Rotation.from_quat(hand_orn).as_matrix())) @ _planar(base)
         self.hold = self.robot.arm_positions
         self.s = 0.0
+        self.target: np.ndarray | None = None
 
     def _step(self) -> str:
-        self.s = min(self.length, self.s + self.speed * self.world.control_dt)
+        if self.target is None or np.linalg.norm(self.robot.base_pose[:2] - self.target[:2]) < TRACKING_LAG:
+            self.s = min(self.length, self.s + self.speed * self.world.control_dt)  # else wait for the base
         position, rotation = self.path(self.s)
         base = _pose(position, rotation) @ self.base_in_hand
         yaw = float(np.arctan2(base[1, 0], base[0, 0]))
         current_yaw = self.robot.base_pose[2]
         yaw = current_yaw + (yaw - current_yaw + np.pi) % (2 * np.pi) - np.pi
-        self.robot.command_base((base[0, 3], base[1, 3], yaw), max_velocity=1.0)
+        self.target = np.array([base[0, 3], base[1, 3], yaw])
+        self.robot.command_base(self.target, max_velocity=1.0)
         self.robot.command_arm(self.hold)
         if self.s >= self.length:
             self.state = DONE

@@ -81,10 +81,21 @@ class SimWorld:
         self.steps = 0
         self.held_ticks = {art.name: 0 for art in self.articulations}
         self.held: Articulation | None = None
+        self.stall_rate, self.stall_time, self.stalled_until, self.stalls = 0.0, 1.0, -1.0, 0
+        self.fault_rng: np.random.Generator | None = None
 
     # -- time --------------------------------------------------------------------------------
 
+    def inject_faults(self, ik_failure: float = 0.0, stall: float = 0.0, stall_time: float = 1.0,
+                      rng: np.random.Generator | None = None) -> None:
+        """Make IK fail for a fraction of reach targets, and the controllers freeze now and then."""
+        self.fault_rng = rng or np.random.default_rng(self.seed)
+        self.robot.ik_failure_rate, self.robot.fault_rng = ik_failure, self.fault_rng
+        self.stall_rate, self.stall_time = stall, stall_time
+
     def step(self) -> None:
+        if self.stall_rate > 0:
+            self._maybe_stall()
         for _ in range(SUBSTEPS):
             p.stepSimulation(physicsClientId=self.client)
         self.steps += SUBSTEPS
@@ -92,6 +103,15 @@ class SimWorld:
         self.held = self._held_now()
         if self.held is not None:
             self.held_ticks[self.held.name] += 1
+
+    def _maybe_stall(self) -> None:
+        """While stalled, every joint holds where it is, whatever was commanded."""
+        if self.sim_time >= self.stalled_until and self.fault_rng.random() < self.stall_rate * self.control_dt:
+            self.stalled_until = self.sim_time + self.stall_time
+            self.stalls += 1
+        if self.sim_time < self.stalled_until:
+            self.robot.command_arm(self.robot.arm_positions)
+            self.robot.command_base(self.robot.base_pose)
 
     def close(self) -> None:
         if self.client is not None and p.isConnected(self.client):
