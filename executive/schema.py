@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from executive.faults import FAULTS
 from executive.registry import NodeType, Registry, default_registry
 
 SCHEMA_ID = "https://handlebt.dev/schema/tree.json"
@@ -65,6 +66,8 @@ def tree_schema(registry: Registry | None = None) -> dict[str, Any]:
             "scene": {"type": "object", "description": "The world to build, e.g. {preset: drawer}."},
             "blackboard": {"type": "object", "description": "Initial blackboard values."},
             "parameters": {"type": "object", "description": "Parameters (with defaults) used as ${name}."},
+            "faults": {"type": "object", "description": "Faults injected on purpose (see executive/faults.py).",
+                       "properties": {p.name: p.json_schema() for p in FAULTS}, "additionalProperties": False},
             "root": {"$ref": "#/$defs/node"},
         },
         "required": ["root"],
