@@ -59,6 +59,29 @@ def _assignment(text: str) -> tuple[str, str]:
     return name.strip(), value
 
 
+def _episode_options(command: argparse.ArgumentParser) -> None:
+    """The options of every command that runs episodes of a tree."""
+    command.add_argument("tree", help="the tree file (YAML)")
+    command.add_argument("--seed", type=_seed, default=0, help="seed of the first episode (default 0)")
+    command.add_argument("--scene", metavar="PRESET", help="scene preset, overriding the tree's scene: block")
+    command.add_argument("--set", type=_assignment, action="append", default=[], metavar="NAME=VALUE",
+                         help="set one of the tree's parameters: (repeatable), e.g. --set policy=index")
+    command.add_argument("--inject", type=_assignment, action="append", default=[], metavar="FAULT=LEVEL",
+                         help="inject a fault (repeatable), e.g. --inject detector_miss=0.3; see README")
+    command.add_argument("--max-sim-time", type=_seconds, default=None, metavar="S",
+                         help="sim-time limit per episode in seconds (default 120)")
+
+
+def _scene_override(args: argparse.Namespace) -> dict[str, Any] | None:
+    """``--scene PRESET`` as a scene override (None without it); an unknown preset is an input error."""
+    if not args.scene:
+        return None
+    from executive.scene_check import check_preset
+
+    check_preset(args.scene, "--scene")
+    return {"preset": args.scene}
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="handlebt",
@@ -67,16 +90,8 @@ def _parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     run = sub.add_parser("run", help="run a tree on the simulated robot")
-    run.add_argument("tree", help="the tree file (YAML)")
-    run.add_argument("--seed", type=_seed, default=0, help="seed of the first episode (default 0)")
     run.add_argument("--episodes", type=_count, default=1, help="episodes to run, seeds seed..seed+N-1")
-    run.add_argument("--scene", metavar="PRESET", help="scene preset, overriding the tree's scene: block")
-    run.add_argument("--set", type=_assignment, action="append", default=[], metavar="NAME=VALUE",
-                     help="set one of the tree's parameters: (repeatable), e.g. --set policy=index")
-    run.add_argument("--max-sim-time", type=_seconds, default=None, metavar="S",
-                     help="sim-time limit per episode in seconds (default 120)")
-    run.add_argument("--inject", type=_assignment, action="append", default=[], metavar="FAULT=LEVEL",
-                     help="inject a fault (repeatable), e.g. --inject detector_miss=0.3; see README")
+    _episode_options(run)
     run.add_argument("--json", action="store_true", help="print the result as one JSON object")
     run.add_argument("--gui", action="store_true", help="show PyBullet's window (needs a display)")
     run.add_argument("--record", metavar="PATH", help="the rerun recording to write (default runs/TREE-SEED.rrd)")
@@ -84,18 +99,13 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--spawn", action="store_true", help="also stream to a live rerun viewer (if installed)")
 
     collect = sub.add_parser("collect", help="run episodes and append each to an experience store")
-    collect.add_argument("tree", help="the tree file (YAML)")
     collect.add_argument("--episodes", type=_count, required=True, help="how many episodes")
     collect.add_argument("--store", required=True, metavar="DB", help="the SQLite experience store (created if new)")
     collect.add_argument("--workers", type=_count, default=1, help="processes running episodes (default 1)")
-    collect.add_argument("--seed", type=_seed, default=0, help="seed of the first episode (default 0)")
-    collect.add_argument("--scene", metavar="PRESET", help="scene preset, overriding the tree's scene: block")
-    collect.add_argument("--set", type=_assignment, action="append", default=[], metavar="NAME=VALUE",
-                         help="set one of the tree's parameters: (repeatable)")
-    collect.add_argument("--max-sim-time", type=_seconds, default=None, metavar="S",
-                         help="sim-time limit per episode in seconds (default 120)")
-    collect.add_argument("--inject", type=_assignment, action="append", default=[], metavar="FAULT=LEVEL",
-                         help="inject a fault (repeatable)")
+    _episode_options(collect)
+    collect.add_argument("--ray", nargs="?", const="local", metavar="ADDRESS",
+                         help="run each episode as a Ray task: on a local Ray instance, or the cluster at ADDRESS "
+                              "(needs handlebt[ray])")
 
     train = sub.add_parser("train", help="fit a W-MLE grasp model to the store's attempts on a handle class")
     train.add_argument("--store", required=True, metavar="DB", help="the experience store to read")
@@ -152,14 +162,10 @@ def _load(path: str, overrides: dict[str, str] | None = None) -> Any:
 def _run(args: argparse.Namespace) -> int:
     from executive.faults import active, parse_injections
     from executive.runner import DEFAULT_MAX_SIM_TIME, run_episodes
-    from executive.scene_check import check_preset
     from executive.world import simulated_world
 
     tree = _load(args.tree, dict(args.set))
-    override = None
-    if args.scene:
-        check_preset(args.scene, "--scene")
-        override = {"preset": args.scene}
+    override = _scene_override(args)
     world_factory = simulated_world
     if args.gui:
         if sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
@@ -238,18 +244,14 @@ def _collect(args: argparse.Namespace) -> int:
     from executive.collect import collect
     from executive.faults import parse_injections
     from executive.runner import DEFAULT_MAX_SIM_TIME, episode_seeds
-    from executive.scene_check import check_preset
 
     tree = _load(args.tree, dict(args.set))
     faults = parse_injections(args.inject, tree.faults)
-    override = None
-    if args.scene:
-        check_preset(args.scene, "--scene")
-        override = {"preset": args.scene}
+    override = _scene_override(args)
     with _open_store(args.store) as store:
         before = store.count()
         batch, results = collect(tree, episode_seeds(args.seed, args.episodes), store, args.workers, override,
-                                 args.max_sim_time or DEFAULT_MAX_SIM_TIME, faults=faults)
+                                 args.max_sim_time or DEFAULT_MAX_SIM_TIME, faults=faults, ray_address=args.ray)
         total = store.count()
     succeeded = sum(r.status == "SUCCESS" for r in results)
     print(f"{tree.name}: {succeeded}/{len(results)} episodes succeeded; wrote {total - before} rows (batch "
@@ -260,7 +262,6 @@ def _collect(args: argparse.Namespace) -> int:
 def _train(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from executive.scene_check import check_preset
     from executive.training import train
     from models.grasp_model import parse_weights
 
@@ -270,10 +271,7 @@ def _train(args: argparse.Namespace) -> int:
         raise InputError.at("--weights", str(exc), line=0) from None
     if args.rounds > 1 and not args.tree:
         raise InputError.at("--rounds", "rounds after the first run new episodes: give the --tree to run", line=0)
-    override = None
-    if args.scene:
-        check_preset(args.scene, "--scene")
-        override = {"preset": args.scene}
+    override = _scene_override(args)
     out = Path(args.out)
     if out.is_dir() or not out.parent.exists():
         raise InputError.at("--out", f"cannot write {out}: expected a file path in an existing folder", line=0)

@@ -1,9 +1,9 @@
 """Run many episodes of a tree, in one process or a pool, and append each to the experience store.
 
-Use :func:`collect` (``handlebt collect`` does). Workers only run episodes; the calling process
-writes every finished episode to the store as it arrives, in its own transaction, so an interrupted
-collection keeps every episode that finished. Episodes are independent and seeded, so any number of
-workers gives the same set of rows for the same seeds.
+Use :func:`collect` (``handlebt collect`` does). Workers (processes, or Ray tasks) only run episodes;
+the calling process writes every finished episode to the store as it arrives, in its own transaction,
+so an interrupted collection keeps every episode that finished. Episodes are independent and seeded,
+so any number of workers, or Ray, gives the same set of rows for the same seeds.
 """
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ import uuid
 from collections.abc import Callable, Iterator
 from typing import Any
 
+from executive.diagnostics import InputError
 from executive.progress import Progress
 from executive.runner import DEFAULT_MAX_SIM_TIME, EpisodeResult, run_episode
 from executive.tree_loader import TreeSpec
@@ -30,10 +31,17 @@ def _ignore_interrupts() -> None:
 
 
 def run_many(tree: TreeSpec, seeds: list[int], workers: int = 1, scene_override: dict[str, Any] | None = None,
-             max_sim_time: float = DEFAULT_MAX_SIM_TIME, faults: dict[str, Any] | None = None
-             ) -> Iterator[EpisodeResult]:
-    """Episodes for ``seeds``: in order with one worker, as they finish with several."""
+             max_sim_time: float = DEFAULT_MAX_SIM_TIME, faults: dict[str, Any] | None = None,
+             ray_address: str | None = None) -> Iterator[EpisodeResult]:
+    """Episodes for ``seeds``: in order with one worker, as they finish with several or on Ray.
+
+    ``ray_address`` runs each episode as a Ray task: ``"local"`` starts a Ray instance on this machine
+    (``workers`` CPUs), anything else is the address of a running cluster (``"auto"``, ``"ray://host:10001"``).
+    """
     jobs = [(tree, seed, scene_override, max_sim_time, faults) for seed in seeds]
+    if ray_address is not None:
+        yield from _on_ray(jobs, ray_address, workers)
+        return
     if workers <= 1 or len(jobs) <= 1:
         for job in jobs:
             yield _episode(job)
@@ -48,17 +56,46 @@ def run_many(tree: TreeSpec, seeds: list[int], workers: int = 1, scene_override:
         pool.join()
 
 
+def _on_ray(jobs: list[tuple], address: str, workers: int) -> Iterator[EpisodeResult]:
+    """Each episode a Ray task; results come back to this process (which writes the store) as they finish."""
+    try:
+        import ray
+    except ImportError:
+        raise InputError.at("--ray", "Ray is not installed: pip install 'handlebt[ray]'", line=0) from None
+    started = not ray.is_initialized()
+    if started:
+        try:
+            if address == "local":
+                ray.init(num_cpus=max(1, workers), include_dashboard=False, log_to_driver=False)
+            else:
+                ray.init(address=address, log_to_driver=False)
+        except (ConnectionError, RuntimeError, ValueError) as exc:
+            raise InputError.at("--ray", f"cannot reach a Ray cluster at {address!r}: {exc}", line=0) from None
+    pending: list[Any] = []
+    try:
+        task = ray.remote(_episode)
+        pending = [task.remote(job) for job in jobs]
+        while pending:
+            done, pending = ray.wait(pending, num_returns=1)
+            yield ray.get(done[0])
+    finally:
+        for ref in pending:  # interrupted: nothing keeps running for nobody
+            ray.cancel(ref, force=True)
+        if started:
+            ray.shutdown()
+
+
 def collect(tree: TreeSpec, seeds: list[int], store: Any, workers: int = 1,
             scene_override: dict[str, Any] | None = None, max_sim_time: float = DEFAULT_MAX_SIM_TIME,
             batch: str | None = None, progress: bool = True,
             on_result: Callable[[EpisodeResult], None] | None = None,
-            faults: dict[str, Any] | None = None) -> tuple[str, list[EpisodeResult]]:
+            faults: dict[str, Any] | None = None, ray_address: str | None = None) -> tuple[str, list[EpisodeResult]]:
     """Run the episodes and store each; return the batch id and the results (in the order they finished)."""
     batch = batch or f"{tree.name}-{uuid.uuid4().hex[:10]}"
     bar = Progress(len(seeds), f"collect {batch}") if progress else None
     results = []
     try:
-        for result in run_many(tree, seeds, workers, scene_override, max_sim_time, faults):
+        for result in run_many(tree, seeds, workers, scene_override, max_sim_time, faults, ray_address):
             store.add(result, tree, batch)
             results.append(result)
             if bar:

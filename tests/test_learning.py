@@ -192,11 +192,12 @@ def test_a_file_that_is_not_a_store_is_a_clear_error(tmp_path, capsys):
     assert "does not exist" in capsys.readouterr().err
 
 
-def test_an_interrupted_collect_keeps_every_finished_episode(tmp_path):
+@pytest.mark.parametrize("how", [signal.SIGINT, signal.SIGTERM, signal.SIGKILL])
+def test_an_interrupted_collect_keeps_every_finished_episode(tmp_path, how):
     store = tmp_path / "experience.sqlite"
     process = subprocess.Popen([sys.executable, "-m", "executive.cli", "collect", GRASP_ONCE, "--episodes", "200",
                                 "--store", str(store), "--workers", "2"], stderr=subprocess.PIPE, text=True,
-                               cwd=Path(__file__).resolve().parent.parent)
+                               cwd=Path(__file__).resolve().parent.parent, start_new_session=True)
     deadline = time.monotonic() + 90
     rows = 0
     while rows < 3 and time.monotonic() < deadline and process.poll() is None:
@@ -207,15 +208,42 @@ def test_an_interrupted_collect_keeps_every_finished_episode(tmp_path):
             except sqlite3.OperationalError:
                 rows = 0
     assert rows >= 3, process.stderr.read() if process.poll() is not None else "no rows in 90 s"
-    process.send_signal(signal.SIGINT)
+    if how == signal.SIGKILL:
+        os.killpg(process.pid, signal.SIGKILL)  # the collector and its workers, with no chance to clean up
+    else:
+        process.send_signal(how)
     _, err = process.communicate(timeout=60)
-    assert process.returncode == 130, err
+    assert process.returncode == {signal.SIGINT: 130, signal.SIGTERM: 143, signal.SIGKILL: -9}[how], err
     assert "Traceback" not in err
     db = sqlite3.connect(store)
     assert db.execute("pragma integrity_check").fetchone()[0] == "ok"
     finished = db.execute("select count(*), count(grasps), count(outcome) from rollouts").fetchone()
-    assert finished[0] >= rows and finished[0] == finished[1] == finished[2]
+    assert finished[0] >= rows and finished[0] == finished[1] == finished[2]  # no half-written row
     assert finished[0] < 200
+    for (grasps,) in db.execute("select grasps from rollouts"):
+        assert len(json.loads(grasps)) == 1  # every row whole: one attempt each in this tree
+
+
+def test_one_worker_or_two_give_the_same_rows(tmp_path):
+    from executive.bench_workers import bench_workers
+
+    figures = bench_workers(episodes=4, workers=2, seed=30)
+    assert figures["same_rows"]
+
+
+def test_ray_gives_the_same_rows_as_the_process_pool(tmp_path, capsys):
+    pytest.importorskip("ray")
+    pool, on_ray = tmp_path / "pool.sqlite", tmp_path / "ray.sqlite"
+    assert main(["collect", GRASP_ONCE, "--episodes", "4", "--seed", "60", "--store", str(pool), "--workers", "2"]) == 0
+    assert main(["collect", GRASP_ONCE, "--episodes", "4", "--seed", "60", "--store", str(on_ray), "--workers", "2",
+                 "--ray"]) == 0
+    compared = ("seed", "outcome", "gx", "gy", "gz", "opened", "attempts", "ticks")
+
+    def rows(path):
+        with ExperienceStore(path) as store:
+            return sorted(tuple(r[k] for k in compared) for r in store.rows())
+
+    assert rows(pool) == rows(on_ray) and len(rows(pool)) == 4
 
 
 def test_collect_train_and_refine_from_the_command_line(tmp_path, capsys):
