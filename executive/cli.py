@@ -199,8 +199,9 @@ def _run(args: argparse.Namespace) -> int:
                           "faults": active(faults)},
                          indent=2))
     else:
-        print(f"{tree.name}: {succeeded}/{len(results)} episodes succeeded ({rate:.0%}); the first grasp "
-              f"attempt opened it in {first}/{len(results)}; {attempts:.1f} attempts per episode")
+        grasping = (f"; the first grasp attempt opened it in {first}/{len(results)}; {attempts:.1f} attempts per "
+                    "episode") if attempts else ""
+        print(f"{tree.name}: {succeeded}/{len(results)} episodes succeeded ({rate:.0%}){grasping}")
     return EXIT_OK if succeeded == len(results) else EXIT_FAILED
 
 
@@ -225,6 +226,11 @@ def _recorder(args: argparse.Namespace, tree: Any) -> Any:
     spawn = args.spawn
     if spawn and shutil.which("rerun") is None:
         print("handlebt: no rerun viewer on PATH (pip install rerun-sdk); recording to the file only",
+              file=sys.stderr)
+        spawn = False
+    if spawn and sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or
+                                                           os.environ.get("WAYLAND_DISPLAY")):
+        print("handlebt: no display for a live viewer (DISPLAY is not set); recording to the file only",
               file=sys.stderr)
         spawn = False
     return Recorder(path, application=f"handlebt-{_file_safe(tree.name)}", spawn=spawn)

@@ -15,6 +15,7 @@ and a killed one leaves a file that reads up to its last flush.
 from __future__ import annotations
 
 import json
+import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -63,9 +64,14 @@ class Recorder:
         self.rec = rr.RecordingStream(application, recording_id=f"{application}-{path.stem}", batcher_config=batcher)
         blueprint = default_blueprint()
         if spawn:
-            self.rec.spawn(connect=False, default_blueprint=blueprint)
-            self.rec.set_sinks(rr.FileSink(str(path)), rr.GrpcSink(), default_blueprint=blueprint)
-        else:
+            try:
+                self.rec.spawn(connect=False, default_blueprint=blueprint)
+                self.rec.set_sinks(rr.FileSink(str(path)), rr.GrpcSink(), default_blueprint=blueprint)
+            except Exception as exc:  # no viewer can start here (no display): the file is still written
+                print(f"handlebt: could not start a rerun viewer ({exc}); recording to {path} only",
+                      file=sys.stderr)
+                spawn = False
+        if not spawn:
             self.rec.save(path, default_blueprint=blueprint)
         self.tick_offset = 0
         self.time_offset = 0.0
@@ -145,7 +151,7 @@ class Recorder:
 
     def close(self) -> None:
         self._send_columns()
-        self.rec.flush()
+        self.rec.flush(timeout_sec=10.0)  # a live viewer that went away must not hold the run forever
         self.rec.disconnect()
 
     # -- the tree ----------------------------------------------------------------------------

@@ -72,7 +72,16 @@ def test_recording_is_on_by_default_and_can_be_turned_off(tmp_path, monkeypatch,
     assert "is a folder" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("how", [signal.SIGINT, signal.SIGKILL])
+def test_a_live_viewer_without_a_display_falls_back_to_the_file(tmp_path, monkeypatch, capsys):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    path = tmp_path / "live.rrd"
+    assert main(["run", str(ROOT / "trees" / "smoke.yaml"), "--spawn", "--record", str(path)]) == 0
+    assert "no display for a live viewer" in capsys.readouterr().err
+    assert rows_by_entity(path)[0]["/log"] >= 2
+
+
+@pytest.mark.parametrize("how", [signal.SIGINT, signal.SIGTERM, signal.SIGKILL])
 def test_an_interrupted_run_leaves_a_readable_recording(tmp_path, how):
     path = tmp_path / "interrupted.rrd"
     process = subprocess.Popen([sys.executable, "-m", "executive.cli", "run", OPEN_DRAWER, "--episodes", "50",
@@ -86,7 +95,7 @@ def test_an_interrupted_run_leaves_a_readable_recording(tmp_path, how):
     time.sleep(1.0)
     process.send_signal(how)
     _, err = process.communicate(timeout=60)
-    assert process.returncode == (130 if how == signal.SIGINT else -signal.SIGKILL), err
+    assert process.returncode == {signal.SIGINT: 130, signal.SIGTERM: 143, signal.SIGKILL: -9}[how], err
     assert "Traceback" not in err
     rows, _ = rows_by_entity(path)
     assert rows["/world/robot/panda_hand"] >= 30 and rows["/plots/opening"] >= 30  # sent before the end
