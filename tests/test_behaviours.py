@@ -239,3 +239,18 @@ def test_move_base_drives_by_an_offset_in_the_robots_frame(write_tree):
     result, seen = run_watching(path)
     assert result.status == "SUCCESS"
     assert seen["base"] == pytest.approx([-0.2, 0.1, np.radians(30)], abs=0.01)
+
+
+def test_release_and_retreat_let_go_and_back_the_hand_out(write_tree):
+    path = write_tree(f"""
+        scene: {FIXED_DRAWER}
+        root:
+          sequence: [{GRASP_ATTEMPT}, {{release: {{}}}}, {{retreat: {{distance: 0.10}}}}]
+    """)
+    result, seen = run_watching(path)
+    assert result.status == "SUCCESS", result.failure
+    grasp = np.array(seen["blackboard"]["grasp"]["world"])
+    box = seen["truth"]["drawer"]
+    out_of_the_panel = box.rotation[:, 0]
+    assert (seen["hand"] - grasp) @ out_of_the_panel == pytest.approx(0.10, abs=0.015)
+    assert result.grasps[0]["outcome"] == "grasp" and seen["openings"]["drawer"] < 0.01
