@@ -14,7 +14,7 @@ from py_trees.common import Status
 from executive.behaviour import MISSING_INPUT, NO_DETECTION, Action, ParameterError
 from executive.params import Param
 from executive.registry import node
-from models.geometry import OrientedBox, handle_box_from_points
+from models.geometry import OrientedBox, handle_box_from_points, split_roi
 from sim.camera import FAR
 from sim.motion import JointMove
 from sim.robot import STOW_POSE
@@ -48,15 +48,27 @@ def _subsample(points: np.ndarray, rng: np.random.Generator) -> np.ndarray:
 
 
 def locate(frame: Any, detection: dict[str, Any], handles_mask: np.ndarray, rng: np.random.Generator) -> Any:
-    """The 3D box of one 2D detection: its pixels for the handle, the padded box around it for the panel."""
+    """The 3D box of one 2D detection, or None.
+
+    With a pixel mask (the oracle) its pixels are the handle and the padded box around it the panel;
+    with a box alone (a learned detector) the panel is the padded box's dominant plane and the handle
+    what stands in front of it.
+    """
     u0, v0, u1, v1 = detection["box2d"]
     height, width = frame.depth.shape
-    roi = np.zeros_like(handles_mask)
+    roi = np.zeros(frame.depth.shape, dtype=bool)
     roi[max(0, v0 - ROI_PAD):min(height, v1 + ROI_PAD), max(0, u0 - ROI_PAD):min(width, u1 + ROI_PAD)] = True
     valid = frame.depth < FAR * 0.99
-    handle = _subsample(frame.back_project(detection["mask"] & valid), rng)
-    panel = _subsample(frame.back_project(roi & ~handles_mask & valid & (frame.segmentation >= 0)), rng)
-    return handle_box_from_points(handle, panel, frame.camera_to_world[:3, 3], rng)
+    camera = frame.camera_to_world[:3, 3]
+    if detection.get("mask") is None:
+        split = split_roi(_subsample(frame.back_project(roi & valid), rng), camera, rng)
+        if split is None:
+            return None
+        handle, panel = split
+    else:
+        handle = _subsample(frame.back_project(detection["mask"] & valid), rng)
+        panel = _subsample(frame.back_project(roi & ~handles_mask & valid & (frame.segmentation >= 0)), rng)
+    return handle_box_from_points(handle, panel, camera, rng)
 
 
 def false_detections(frame: Any, count: int, rng: np.random.Generator) -> list[tuple[dict[str, Any], Any]]:

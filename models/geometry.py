@@ -124,3 +124,27 @@ def _panel_normal(handle: np.ndarray, panel: np.ndarray, camera: np.ndarray,
     if normal @ (camera - handle.mean(axis=0)) < 0:
         normal = -normal
     return normal / np.linalg.norm(normal)
+
+
+def split_roi(points: np.ndarray, camera: np.ndarray, rng: np.random.Generator,
+              in_front: float = 0.008, depth_of_bar: float = 0.03) -> tuple[np.ndarray, np.ndarray] | None:
+    """Split the points of a detection's region (no mask) into the handle's and the panel's behind it.
+
+    The panel is the dominant plane (RANSAC); the handle is what stands more than ``in_front`` in
+    front of it, keeping only the outermost ``depth_of_bar`` (the bar, not the posts holding it).
+    ``None`` when there is no plane or nothing stands in front of it.
+    """
+    plane = fit_plane(points, rng)
+    if plane is None:
+        return None
+    normal, offset = plane
+    if normal @ np.asarray(camera, dtype=float) - offset < 0:
+        normal, offset = -normal, -offset
+    height = points @ normal - offset
+    panel = points[np.abs(height) < 0.004]
+    front = height > in_front
+    if front.sum() < 8:
+        return None
+    outermost = np.percentile(height[front], 98)
+    handle = points[front & (height > outermost - depth_of_bar)]
+    return handle, panel
