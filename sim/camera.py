@@ -47,13 +47,23 @@ class HeadCamera:
         self.intrinsics = np.array([[fy, 0, width / 2], [0, fy, height / 2], [0, 0, 1.0]])
         self.projection = p.computeProjectionMatrixFOV(vertical_fov_deg, width / height, NEAR, FAR)
 
-    def capture(self, client: int, position: np.ndarray, orientation: np.ndarray) -> Frame:
+    def capture(self, client: int, position: np.ndarray, orientation: np.ndarray,
+                light_direction: list[float] | None = None, light_ambient: float | None = None,
+                light_diffuse: float | None = None) -> Frame:
+        """Render from ``position`` looking along the orientation's x axis (light: PyBullet's default)."""
         rot = Rotation.from_quat(orientation).as_matrix()
         forward, left, up = rot[:, 0], rot[:, 1], rot[:, 2]
         view = p.computeViewMatrix(position.tolist(), (position + forward).tolist(), up.tolist())
+        light = {}
+        if light_direction is not None:
+            light["lightDirection"] = light_direction
+        if light_ambient is not None:
+            light["lightAmbientCoeff"] = light_ambient
+        if light_diffuse is not None:
+            light["lightDiffuseCoeff"] = light_diffuse
         _, _, rgba, depth_buffer, seg = p.getCameraImage(
             self.width, self.height, view, self.projection, renderer=p.ER_TINY_RENDERER,
-            flags=p.ER_SEGMENTATION_MASK_OBJECT_AND_LINKINDEX, physicsClientId=client)
+            flags=p.ER_SEGMENTATION_MASK_OBJECT_AND_LINKINDEX, physicsClientId=client, **light)
         rgba = np.asarray(rgba, dtype=np.uint8).reshape(self.height, self.width, 4)
         buffer = np.asarray(depth_buffer, dtype=np.float32).reshape(self.height, self.width)
         depth = (FAR * NEAR / (FAR - (FAR - NEAR) * buffer)).astype(np.float32)
