@@ -12,6 +12,7 @@ import numpy as np
 from py_trees.common import Status
 
 from executive.behaviour import MISSING_INPUT, NO_DETECTION, Action, ParameterError
+from executive.diagnostics import InputError
 from executive.params import Param
 from executive.registry import node
 from models.geometry import OrientedBox, handle_box_from_points, split_roi
@@ -38,7 +39,38 @@ def oracle_detector(frame: Any, labels: list[Any]) -> list[dict[str, Any]]:
     return found
 
 
-DETECTORS = {"oracle": oracle_detector}
+_networks: dict[str, Any] = {}
+
+
+def cnn_detector(frame: Any, labels: list[Any]) -> list[dict[str, Any]]:
+    """2D detections from the trained CNN (``models/params/handle_detector.pt``): boxes, classes, scores.
+
+    Sees only the RGB image; the simulator's labels are not used.
+    """
+    from models import detector
+
+    net = _networks.get("cnn")
+    if net is None:
+        from executive.detector_tools import WEIGHTS
+
+        try:
+            net = _networks["cnn"] = detector.load_weights(WEIGHTS)
+        except (OSError, ValueError) as exc:
+            raise InputError.at(str(WEIGHTS), f"cannot load the CNN detector: {exc}; train it with "
+                                              "`handlebt detector train` or use detector: oracle") from None
+    height, width = frame.depth.shape
+    found = []
+    for d in detector.detect(net, frame.rgb):
+        x0, y0, x1, y1 = d["box2d"]
+        box = [max(0, int(np.floor(x0))), max(0, int(np.floor(y0))), min(width, int(np.ceil(x1))),
+               min(height, int(np.ceil(y1)))]
+        if box[2] > box[0] and box[3] > box[1]:
+            found.append({"class": detector.CLASSES[d["class"]], "score": d["score"], "mask": None,
+                          "pixels": (box[2] - box[0]) * (box[3] - box[1]), "box2d": box})
+    return found
+
+
+DETECTORS = {"cnn": cnn_detector, "oracle": oracle_detector}
 
 
 def _subsample(points: np.ndarray, rng: np.random.Generator) -> np.ndarray:
@@ -94,8 +126,9 @@ def false_detections(frame: Any, count: int, rng: np.random.Generator) -> list[t
 
 
 @node("detect_handle", category="perception", params=(
-    Param("detector", "str", "Which detector finds handles in the image: oracle reads the simulator's "
-                             "segmentation mask (exact 2D boxes; 3D boxes still come from depth).",
+    Param("detector", "str", "Which detector finds handles in the image: cnn, the trained network, from the "
+                             "RGB image alone; oracle reads the simulator's segmentation mask (exact 2D boxes, "
+                             "for tests and ablations). 3D boxes come from depth either way.",
           "oracle", choices=tuple(DETECTORS), blackboard=False),
     Param("stow_arm", "bool", "Fold the arm out of the camera's view before looking.", True),
     Param("output", "str", "Blackboard key the list of detections is written to.", "detections",

@@ -137,6 +137,16 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument("--out", default="runs/bench-paper", help="folder for the store, models and figures")
     bench.add_argument("--json", action="store_true", help="print the rows as one JSON object")
 
+    detector = sub.add_parser("detector", help="train or evaluate the CNN handle detector")
+    detector.add_argument("action", choices=("train", "eval"))
+    detector.add_argument("--frames", type=_count, default=1500, help="train: rendered frames (default 1500)")
+    detector.add_argument("--epochs", type=_count, default=12, help="train: epochs (default 12)")
+    detector.add_argument("--scenes", type=_count, default=200, help="eval: held-out scenes (default 200)")
+    detector.add_argument("--seed", type=_seed, default=None,
+                          help="seed of the scenes (default: 1 to train, 100000 to evaluate: never the same)")
+    detector.add_argument("--weights", default=None, help="the weights file (default: the shipped one)")
+    detector.add_argument("--json", action="store_true", help="eval: print the figures as one JSON object")
+
     validate = sub.add_parser("validate", help="check tree files and report every problem")
     validate.add_argument("trees", nargs="+", help="tree files")
 
@@ -339,6 +349,36 @@ def _bench(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _detector(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from executive.detector_tools import EVAL_SEED, TRAIN_SEED, WEIGHTS, evaluate, train_detector
+
+    weights = Path(args.weights) if args.weights else WEIGHTS
+    if args.action == "train":
+        if weights.is_dir() or not weights.parent.exists():
+            raise InputError.at("--weights", f"cannot write {weights}: expected a file in an existing folder", line=0)
+        report = train_detector(args.frames, args.epochs, TRAIN_SEED if args.seed is None else args.seed, weights)
+        print(f"trained on {report['frames']} frames for {report['epochs']} epochs in {report['seconds']} s; "
+              f"final loss {report['loss'][-1]}; wrote {report['weights']}")
+        return EXIT_OK
+    if not weights.is_file():
+        raise InputError.at("--weights", f"no weights at {weights}; train them with `handlebt detector train`",
+                            line=0)
+    try:
+        figures = evaluate(args.scenes, EVAL_SEED if args.seed is None else args.seed, weights)
+    except ValueError as exc:
+        raise InputError.at("--weights", f"{weights}: {exc}", line=0) from None
+    if args.json:
+        print(json.dumps(figures, indent=2))
+    else:
+        per_class = ", ".join(f"{k} {v}" for k, v in figures["per_class"].items())
+        print(f"{figures['scenes']} held-out scenes: mAP@0.5 {figures['map50']} ({per_class}); 3D centre error "
+              f"median {figures['center_error_mm_median']} mm, p90 {figures['center_error_mm_p90']} mm; "
+              f"{figures['latency_ms_median']} ms per frame on one thread")
+    return EXIT_OK
+
+
 def _print_episode(result: Any, index: int, total: int) -> None:
     reason = ""
     if result.failure:
@@ -385,7 +425,8 @@ def _schema(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-COMMANDS = {"run": _run, "collect": _collect, "train": _train, "bench": _bench, "validate": _validate,
+COMMANDS = {"run": _run, "collect": _collect, "train": _train, "bench": _bench, "detector": _detector,
+            "validate": _validate,
             "show": _show, "schema": _schema, "nodes": _nodes}
 
 

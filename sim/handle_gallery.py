@@ -16,21 +16,24 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from models.detector import CLASSES  # the label order the detector is trained on
 from sim.bullet import connect, p
-from sim.camera import HeadCamera
+from sim.camera import Frame, HeadCamera
 
-CLASSES = ("horizontal_bar", "vertical_bar", "lever", "knob")
 MIN_PIXELS = 20  # a handle showing fewer pixels than this is not labelled (and not expected to be found)
 
 
 @dataclass
 class LabelledFrame:
-    """One rendered frame and its labels: boxes (N×4, x0 y0 x1 y1 in pixels) and class indices (N)."""
+    """One rendered frame and its labels: boxes (N×4, x0 y0 x1 y1 in pixels), class indices (N) and the
+    handles' true centres in the world (N×3); ``frame`` is the camera frame (depth, pose, intrinsics)."""
 
     rgb: np.ndarray
     depth: np.ndarray
     boxes: np.ndarray
     classes: np.ndarray
+    centres: np.ndarray
+    frame: Frame
     seed: int
 
 
@@ -114,13 +117,15 @@ def render_frames(seed: int, count: int, camera: HeadCamera | None = None) -> It
             frame = camera.capture(client, eye, Rotation.from_matrix(rotation).as_quat(), light_direction=light,
                                    light_ambient=float(rng.uniform(0.3, 0.8)),
                                    light_diffuse=float(rng.uniform(0.3, 0.7)))
-            boxes, classes = [], []
+            boxes, classes, centres = [], [], []
             for body, kind in handles.items():
                 rows, cols = np.nonzero(frame.segmentation == body)
                 if len(rows) >= MIN_PIXELS:
                     boxes.append([cols.min(), rows.min(), cols.max() + 1, rows.max() + 1])
                     classes.append(kind)
+                    centres.append(p.getBasePositionAndOrientation(body, physicsClientId=client)[0])
             yield LabelledFrame(frame.rgb, frame.depth, np.array(boxes, dtype=np.float32).reshape(-1, 4),
-                                np.array(classes, dtype=np.int64), seed)
+                                np.array(classes, dtype=np.int64), np.array(centres, dtype=float).reshape(-1, 3),
+                                frame, seed)
     finally:
         p.disconnect(client)

@@ -1,0 +1,84 @@
+"""``handlebt detector train|eval``: train the CNN handle detector on rendered frames, and measure it.
+
+Training renders labelled frames (``sim.handle_gallery``) from one seed and fits
+:class:`models.detector.HandleNet` reproducibly; evaluation renders held-out scenes from another seed
+and reports mAP@0.5 (overall and per class), the 3D centre error of the boxes placed from depth, and
+the inference latency on one thread.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from models import detector
+from models.detection_metrics import iou, mean_average_precision
+
+WEIGHTS = Path(detector.__file__).resolve().parent / "params" / "handle_detector.pt"
+TRAIN_SEED, EVAL_SEED = 1, 100_000  # training and evaluation scenes never share a seed
+
+
+def train_detector(frames: int = 1500, epochs: int = 12, seed: int = TRAIN_SEED, out: Path = WEIGHTS,
+                   progress: bool = True) -> dict[str, Any]:
+    import sys
+
+    from sim.handle_gallery import render_frames
+
+    torch.set_num_threads(2)
+    start = time.perf_counter()
+    rendered = []
+    for i, frame in enumerate(render_frames(seed, frames)):
+        rendered.append(frame)
+        if progress and (i + 1) % max(1, frames // 10) == 0:
+            print(f"detector: rendered {i + 1}/{frames} frames", file=sys.stderr, flush=True)
+    net = detector.HandleNet()
+
+    def report(epoch: int, value: float) -> None:
+        if progress:
+            elapsed = time.perf_counter() - start
+            print(f"detector: epoch {epoch + 1}/{epochs}, loss {value:.3f}, {elapsed:.0f} s", file=sys.stderr,
+                  flush=True)
+
+    history = detector.train(net, rendered, epochs, seed=seed, on_epoch=report)
+    detector.save_weights(net, out, {"frames": frames, "epochs": epochs, "seed": seed, "loss": history})
+    return {"weights": str(out), "frames": frames, "epochs": epochs, "loss": [round(v, 4) for v in history],
+            "seconds": round(time.perf_counter() - start, 1)}
+
+
+def evaluate(scenes: int = 200, seed: int = EVAL_SEED, weights: Path = WEIGHTS) -> dict[str, Any]:
+    from behaviours.perception import locate
+    from sim.handle_gallery import render_frames
+
+    net = detector.load_weights(weights)
+    torch.set_num_threads(1)
+    truth, found, latencies, errors = [], [], [], []
+    rng = np.random.default_rng(seed)
+    for labelled in render_frames(seed, scenes):
+        start = time.perf_counter()
+        detections = detector.detect(net, labelled.rgb)
+        latencies.append(1000 * (time.perf_counter() - start))
+        truth.append((labelled.boxes, labelled.classes))
+        found.append(detections)
+        for box, kind, centre in zip(labelled.boxes, labelled.classes, labelled.centres, strict=True):
+            mine = [d for d in detections if d["class"] == kind]
+            if not mine:
+                continue
+            overlaps = iou(box, np.array([d["box2d"] for d in mine]))
+            best = int(np.argmax(overlaps))
+            if overlaps[best] < 0.5:
+                continue
+            box3d = locate(labelled.frame, {"box2d": [round(v) for v in mine[best]["box2d"]]},
+                           np.zeros(labelled.depth.shape, dtype=bool), rng)
+            if box3d is not None:
+                errors.append(1000 * float(np.linalg.norm(box3d.centre - centre)))
+    overall, per_class = mean_average_precision(truth, found, len(detector.CLASSES))
+    return {"scenes": scenes, "map50": round(overall, 4),
+            "per_class": {name: (None if np.isnan(ap) else round(ap, 4)) for name, ap in zip(detector.CLASSES,
+                                                                                             per_class, strict=True)},
+            "center_error_mm_median": round(float(np.median(errors)), 2) if errors else None,
+            "center_error_mm_p90": round(float(np.percentile(errors, 90)), 2) if errors else None,
+            "latency_ms_median": round(float(np.median(latencies)), 2)}

@@ -1,0 +1,80 @@
+"""A user detects handles with the trained CNN, from the RGB image alone, and measures it."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from executive.cli import main
+from models import detector
+from models.detection_metrics import iou, mean_average_precision
+from sim.handle_gallery import render_frames
+
+
+def test_mean_average_precision_scores_perfect_missed_and_wrong_detections():
+    truth = [(np.array([[10, 10, 50, 20], [100, 100, 110, 160]], float), np.array([0, 1]))]
+    perfect = [[{"class": 0, "score": 0.9, "box2d": [10, 10, 50, 20]},
+                {"class": 1, "score": 0.8, "box2d": [100, 100, 110, 160]}]]
+    assert mean_average_precision(truth, perfect, 4)[0] == pytest.approx(1.0)
+    missed = [[perfect[0][0]]]
+    overall, per_class = mean_average_precision(truth, missed, 4)
+    assert per_class[0] == 1.0 and per_class[1] == 0.0 and overall == pytest.approx(0.5)
+    shifted = [[{"class": 0, "score": 0.9, "box2d": [40, 10, 80, 20]}, perfect[0][1]]]
+    assert mean_average_precision(truth, shifted, 4)[1][0] == 0.0  # IoU 0.14 < 0.5
+    assert iou([0, 0, 10, 10], np.array([[5, 0, 15, 10]]))[0] == pytest.approx(1 / 3)
+
+
+def test_a_short_training_run_learns_and_its_weights_round_trip(tmp_path):
+    frames = list(render_frames(seed=7, count=16))
+    net = detector.HandleNet()
+    losses = detector.train(net, frames, epochs=3, batch_size=8, seed=0)
+    assert losses[-1] < losses[0]
+    path = tmp_path / "weights.pt"
+    detector.save_weights(net, path)
+    again = detector.load_weights(path)
+    image = detector.to_tensor(frames[0].rgb).unsqueeze(0)
+    net.eval()
+    with torch.no_grad():
+        assert torch.allclose(net(image)[0], again(image)[0])
+    (tmp_path / "bogus.pt").write_bytes(b"not weights")
+    with pytest.raises(ValueError, match="not a handle detector weights file"):
+        detector.load_weights(tmp_path / "bogus.pt")
+
+
+def test_a_tree_asking_for_the_cnn_without_trained_weights_is_told_how_to_get_them(write_tree, monkeypatch,
+                                                                                   tmp_path, capsys):
+    import behaviours.perception
+    import executive.detector_tools
+
+    monkeypatch.setattr(executive.detector_tools, "WEIGHTS", tmp_path / "handle_detector.pt")
+    monkeypatch.setattr(behaviours.perception, "_networks", {})
+    path = write_tree("""
+        scene: {preset: drawer}
+        root: {detect_handle: {detector: cnn}}
+    """)
+    assert main(["run", str(path), "--no-record"]) == 2
+    err = capsys.readouterr().err
+    assert "cannot load the CNN detector" in err and "handlebt detector train" in err and "Traceback" not in err
+
+
+def test_cnn_detections_are_named_and_clipped_to_the_image(monkeypatch, tmp_path):
+    import behaviours.perception
+    import executive.detector_tools
+
+    weights = tmp_path / "handle_detector.pt"
+    detector.save_weights(detector.HandleNet(), weights)
+    monkeypatch.setattr(executive.detector_tools, "WEIGHTS", weights)
+    monkeypatch.setattr(behaviours.perception, "_networks", {})
+    raw = [{"class": 1, "score": 0.7, "box2d": [-5.5, 100.2, 12.4, 180.9]},
+           {"class": 3, "score": 0.4, "box2d": [330.0, 10.0, 340.0, 20.0]}]  # wholly outside: dropped
+    monkeypatch.setattr(detector, "detect", lambda net, rgb: raw)
+    frame = next(render_frames(seed=9, count=1)).frame
+    (found,) = behaviours.perception.cnn_detector(frame, [])
+    assert found["class"] == "vertical_bar" and found["score"] == 0.7 and found["mask"] is None
+    assert found["box2d"] == [0, 100, 13, 181]
+
+
+def test_evaluating_without_weights_is_a_clear_error(tmp_path, capsys):
+    assert main(["detector", "eval", "--weights", str(tmp_path / "none.pt")]) == 2
+    assert "--weights: no weights at" in capsys.readouterr().err
