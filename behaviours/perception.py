@@ -127,7 +127,8 @@ def false_detections(frame: Any, count: int, rng: np.random.Generator) -> list[t
 
 @node("detect_handle", category="perception", params=(
     Param("detector", "str", "Which detector finds handles in the image: cnn, the trained network, from the "
-                             "RGB image alone; oracle reads the simulator's segmentation mask (exact 2D boxes, "
+                             "RGB image alone (in progress: train it with `handlebt detector train`); "
+                             "oracle reads the simulator's segmentation mask (exact 2D boxes, "
                              "for tests and ablations). 3D boxes come from depth either way.",
           "oracle", choices=tuple(DETECTORS), blackboard=False),
     Param("stow_arm", "bool", "Fold the arm out of the camera's view before looking.", True),
