@@ -58,7 +58,7 @@ class Pull(MotionBehaviour):
         return [("pull", follow)]
 
     def monitor(self) -> Status | None:
-        if self.world.is_grasped(self.art):
+        if self.world.held is self.art:  # the world checks what the fingers hold every step
             self.lost_for = 0.0
             return None
         self.lost_for += self.world.control_dt

@@ -2,7 +2,7 @@
 
 ``detect_handle`` writes detections, ``select_handle`` one of them as ``handle``, ``sample_grasp`` a
 ``grasp``: plain mappings (lists, not arrays) so they print, compare and record well. Use
-:func:`handle_box` and :func:`grasp_target` to read them back with a clear error when a tree passes
+:func:`articulation_of` and :func:`grasp_target` to read them back with a clear error when a tree passes
 something else.
 """
 
@@ -27,11 +27,6 @@ def _box(value: Any, what: str) -> OrientedBox:
     if box.centre.shape != (3,) or box.rotation.shape != (3, 3) or box.half_extents.shape != (3,):
         raise ParameterError(f"{what}: its 'box' has the wrong shape")
     return box
-
-
-def handle_box(behaviour: Action, key: str = "handle") -> OrientedBox:
-    """The oriented box of the handle named by the behaviour's parameter ``key``."""
-    return _box(behaviour.param(key), f"parameter {key!r}")
 
 
 def grasp_target(behaviour: Action, key: str = "grasp") -> tuple[np.ndarray, OrientedBox]:

@@ -13,9 +13,9 @@ from typing import Any
 
 from executive.collect import run_many
 from executive.faults import no_faults
-from executive.tree_loader import load_tree
+from executive.tree_loader import SHIPPED_TREES, load_tree
 
-TREE = Path(__file__).resolve().parent.parent / "trees" / "open_drawer.yaml"
+TREE = SHIPPED_TREES / "open_drawer.yaml"
 LEVELS: tuple[tuple[str, dict[str, Any]], ...] = (
     ("none", {}),
     ("detector_miss=0.3", {"detector_miss": 0.3}),

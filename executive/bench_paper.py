@@ -15,12 +15,12 @@ from pathlib import Path
 from typing import Any
 
 from executive.collect import collect
-from executive.tree_loader import TreeSpec, load_tree
+from executive.tree_loader import SHIPPED_TREES, TreeSpec, load_tree
 from models import grasp_model
 from models.experience import ExperienceStore
 from models.grasp_model import WEIGHTINGS
 
-TREE = Path(__file__).resolve().parent.parent / "trees" / "grasp_and_pull.yaml"
+TREE = SHIPPED_TREES / "grasp_and_pull.yaml"
 HANDLES = {"drawer": "horizontal_bar", "fridge": "vertical_bar"}
 # The paper's Table I: successful grasp, successful pull, total success, of 50 rollouts.
 PAPER = {("drawer", "uniform"): (14, 7, 14), ("drawer", "gaussian"): (30, 11, 30),

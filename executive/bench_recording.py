@@ -15,9 +15,9 @@ from typing import Any
 
 from executive.recorder import Recorder
 from executive.runner import run_episodes
-from executive.tree_loader import load_tree
+from executive.tree_loader import SHIPPED_TREES, load_tree
 
-TREE = Path(__file__).resolve().parent.parent / "trees" / "open_drawer.yaml"
+TREE = SHIPPED_TREES / "open_drawer.yaml"
 
 
 class _Timed:

@@ -12,10 +12,10 @@ from pathlib import Path
 from typing import Any
 
 from executive.collect import collect
-from executive.tree_loader import load_tree
+from executive.tree_loader import SHIPPED_TREES, load_tree
 from models.experience import ExperienceStore
 
-TREE = Path(__file__).resolve().parent.parent / "trees" / "grasp_and_pull.yaml"
+TREE = SHIPPED_TREES / "grasp_and_pull.yaml"
 COMPARED = ("seed", "outcome", "gx", "gy", "gz", "opened", "attempts", "ticks")
 
 

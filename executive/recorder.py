@@ -104,8 +104,7 @@ class Recorder:
         self._send_columns()
         ctx, world = info.ctx, info.ctx.world
         self._ctx = ctx
-        self._statuses: dict[str, Status] = {}
-        self._last_statuses: list[Status] = []
+        self._statuses: list[Status] = []  # each node's status at the last tick, in tree order
         self._seen: dict[str, Any] = {}
         self._still: set[int] = set()  # links already sent that have not moved since
         self._frame = None
@@ -179,24 +178,18 @@ class Recorder:
     def _log_tree(self, tree: py_trees.trees.BehaviourTree) -> bool:
         """Log status transitions; whether any status changed this tick."""
         statuses = [node.status for node in self._nodes]
-        if statuses == self._last_statuses:
+        before = self._statuses or [Status.INVALID] * len(statuses)
+        if statuses == before:
             return False
-        self._last_statuses = statuses
-        changed = False
-        for node in self._nodes:
-            before = self._statuses.get(node.id, Status.INVALID)
-            if node.status != before:
-                changed = True
-                self._statuses[node.id] = node.status
-                if node.children and node.status == Status.INVALID:
-                    continue
-                message = f" — {node.feedback_message}" if node.feedback_message else ""
-                level = "WARN" if node.status == Status.FAILURE else "DEBUG" if node.children else "INFO"
-                self._log("log", rr.TextLog(f"{node.name}: {before.value} → {node.status.value}{message}",
-                                               level=level))
-        if changed:
-            self._log_node_colours()
-        return changed
+        self._statuses = statuses
+        for node, was, now in zip(self._nodes, before, statuses, strict=True):
+            if now == was or (node.children and now == Status.INVALID):
+                continue
+            message = f" — {node.feedback_message}" if node.feedback_message else ""
+            level = "WARN" if now == Status.FAILURE else "DEBUG" if node.children else "INFO"
+            self._log("log", rr.TextLog(f"{node.name}: {was.value} → {now.value}{message}", level=level))
+        self._log_node_colours()
+        return True
 
     # -- the blackboard and what behaviours perceived or sampled -----------------------------
 

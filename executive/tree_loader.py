@@ -19,6 +19,8 @@ from executive.params import as_blackboard_ref
 from executive.registry import Registry, default_registry, suggestion
 from executive.yaml_source import YNode, load_yaml_file, load_yaml_text
 
+SHIPPED_TREES = Path(__file__).resolve().parent.parent / "trees"  # the trees that come with the project
+
 TREE_KEYS = ("name", "description", "scene", "blackboard", "faults", "parameters", "root")
 SUBTREE_KEYS = ("name", "description", "parameters", "root")
 MAX_INCLUDE_DEPTH = 16

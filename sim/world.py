@@ -213,9 +213,9 @@ class SimWorld:
         return len(left), len(right)
 
     def is_grasped(self, art: Articulation | None = None) -> bool:
-        """Both fingers touch the bar and the fingers are not closed on nothing."""
-        left, right = self.finger_contacts(art)
-        return left > 0 and right > 0 and self.robot.finger_gap() > 0.004
+        """Both fingers touch the bar and the fingers are not closed on nothing (queried now; ``held`` is
+        the same fact as of the last step)."""
+        return self._held_now() is (art or self.target)
 
     def _held_now(self) -> Articulation | None:
         """The articulation whose handle both fingers touch now (two contact queries for all handles)."""
