@@ -21,6 +21,7 @@ from sim.motion import JointMove
 from sim.robot import STOW_POSE
 
 MIN_PIXELS = 30  # fewer handle pixels than this is too little to place a box from
+CNN_MIN_SCORE = 0.25  # weaker CNN peaks are mostly doors' edges (measured on the robot's scenes)
 ROI_PAD = 12  # pixels around a 2D box searched for the panel behind the handle
 MAX_POINTS = 1500  # points kept per region (subsampled) for the plane and box fits
 
@@ -45,26 +46,22 @@ _networks: dict[str, Any] = {}
 def cnn_detector(frame: Any, labels: list[Any]) -> list[dict[str, Any]]:
     """2D detections from the trained CNN (``models/params/handle_detector.pt``): boxes, classes, scores.
 
-    Sees only the RGB image; the simulator's labels are not used.
+    Sees the RGB-D image only; the simulator's labels are not used.
     """
+    from executive.detector_tools import WEIGHTS
     from models import detector
 
     net = _networks.get("cnn")
     if net is None:
-        from executive.detector_tools import WEIGHTS
-
         try:
             net = _networks["cnn"] = detector.load_weights(WEIGHTS)
         except (OSError, ValueError) as exc:
             raise InputError.at(str(WEIGHTS), f"cannot load the CNN detector: {exc}; train it with "
                                               "`handlebt detector train` or use detector: oracle") from None
-    height, width = frame.depth.shape
     found = []
-    for d in detector.detect(net, frame.rgb):
-        x0, y0, x1, y1 = d["box2d"]
-        box = [max(0, int(np.floor(x0))), max(0, int(np.floor(y0))), min(width, int(np.ceil(x1))),
-               min(height, int(np.ceil(y1)))]
-        if box[2] > box[0] and box[3] > box[1]:
+    for d in detector.detect(net, frame.rgb, frame.depth, threshold=CNN_MIN_SCORE):
+        box = detector.pixel_box(d["box2d"], frame.depth.shape)
+        if box is not None:
             found.append({"class": detector.CLASSES[d["class"]], "score": d["score"], "mask": None,
                           "pixels": (box[2] - box[0]) * (box[3] - box[1]), "box2d": box})
     return found
@@ -88,19 +85,26 @@ def locate(frame: Any, detection: dict[str, Any], handles_mask: np.ndarray, rng:
     """
     u0, v0, u1, v1 = detection["box2d"]
     height, width = frame.depth.shape
+    top, bottom = max(0, v0 - ROI_PAD), min(height, v1 + ROI_PAD)
+    left, right = max(0, u0 - ROI_PAD), min(width, u1 + ROI_PAD)
     roi = np.zeros(frame.depth.shape, dtype=bool)
-    roi[max(0, v0 - ROI_PAD):min(height, v1 + ROI_PAD), max(0, u0 - ROI_PAD):min(width, u1 + ROI_PAD)] = True
+    roi[top:bottom, left:right] = True
     valid = frame.depth < FAR * 0.99
     camera = frame.camera_to_world[:3, 3]
     if detection.get("mask") is None:
-        split = split_roi(_subsample(frame.back_project(roi & valid), rng), camera, rng)
+        grid = np.full((bottom - top, right - left, 3), np.nan)
+        grid[valid[top:bottom, left:right]] = frame.back_project(roi & valid)
+        inside = np.zeros(grid.shape[:2], dtype=bool)
+        inside[max(0, v0) - top:max(0, v1) - top, max(0, u0) - left:max(0, u1) - left] = True
+        split = split_roi(grid, inside, camera, rng)
         if split is None:
             return None
         handle, panel = split
+        handle = _subsample(handle, rng)
     else:
         handle = _subsample(frame.back_project(detection["mask"] & valid), rng)
         panel = _subsample(frame.back_project(roi & ~handles_mask & valid & (frame.segmentation >= 0)), rng)
-    return handle_box_from_points(handle, panel, camera, rng)
+    return handle_box_from_points(handle, panel, camera, rng, pixel_angle=1 / frame.intrinsics[0, 0])
 
 
 def false_detections(frame: Any, count: int, rng: np.random.Generator) -> list[tuple[dict[str, Any], Any]]:
@@ -126,11 +130,11 @@ def false_detections(frame: Any, count: int, rng: np.random.Generator) -> list[t
 
 
 @node("detect_handle", category="perception", params=(
-    Param("detector", "str", "Which detector finds handles in the image: cnn, the trained network, from the "
-                             "RGB image alone (in progress: train it with `handlebt detector train`); "
-                             "oracle reads the simulator's segmentation mask (exact 2D boxes, "
-                             "for tests and ablations). 3D boxes come from depth either way.",
-          "oracle", choices=tuple(DETECTORS), blackboard=False),
+    Param("detector", "str", "Which detector finds handles in the image: cnn, the shipped network "
+                             "(models/params/handle_detector.pt, from the RGB-D image alone); oracle reads the "
+                             "simulator's segmentation mask (exact 2D boxes and pixels, for tests and "
+                             "ablations). 3D boxes come from depth either way.",
+          "cnn", choices=tuple(DETECTORS), blackboard=False),
     Param("stow_arm", "bool", "Fold the arm out of the camera's view before looking.", True),
     Param("output", "str", "Blackboard key the list of detections is written to.", "detections",
           blackboard=False),
@@ -165,7 +169,8 @@ class DetectHandle(Action):
             found = []  # an injected fault: the detector misses this frame
         handles_mask = np.zeros(frame.depth.shape, dtype=bool)
         for detection in found:
-            handles_mask |= detection["mask"]
+            if detection.get("mask") is not None:  # the oracle's pixels; a learned detector gives boxes only
+                handles_mask |= detection["mask"]
         camera = frame.camera_to_world[:3, 3]
         boxes = [(detection, locate(frame, detection, handles_mask, self.ctx.rng)) for detection in found]
         if faults.get("false_positives", 0.0) > 0:

@@ -139,8 +139,10 @@ def _parser() -> argparse.ArgumentParser:
 
     detector = sub.add_parser("detector", help="train or evaluate the CNN handle detector")
     detector.add_argument("action", choices=("train", "eval"))
-    detector.add_argument("--frames", type=_count, default=1500, help="train: rendered frames (default 1500)")
-    detector.add_argument("--epochs", type=_count, default=12, help="train: epochs (default 12)")
+    detector.add_argument("--frames", type=_count, default=None,
+                          help="train: rendered frames (default 5000, as the shipped weights)")
+    detector.add_argument("--steps", type=_count, default=None,
+                          help="train: batches of 32 random crops (default 6000, as the shipped weights)")
     detector.add_argument("--scenes", type=_count, default=200, help="eval: held-out scenes (default 200)")
     detector.add_argument("--seed", type=_seed, default=None,
                           help="seed of the scenes (default: 1 to train, 100000 to evaluate: never the same)")
@@ -352,14 +354,15 @@ def _bench(args: argparse.Namespace) -> int:
 def _detector(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from executive.detector_tools import EVAL_SEED, TRAIN_SEED, WEIGHTS, evaluate, train_detector
+    from executive.detector_tools import EVAL_SEED, FRAMES, STEPS, TRAIN_SEED, WEIGHTS, evaluate, train_detector
 
     weights = Path(args.weights) if args.weights else WEIGHTS
     if args.action == "train":
         if weights.is_dir() or not weights.parent.exists():
             raise InputError.at("--weights", f"cannot write {weights}: expected a file in an existing folder", line=0)
-        report = train_detector(args.frames, args.epochs, TRAIN_SEED if args.seed is None else args.seed, weights)
-        print(f"trained on {report['frames']} frames for {report['epochs']} epochs in {report['seconds']} s; "
+        report = train_detector(args.frames or FRAMES, args.steps or STEPS,
+                                TRAIN_SEED if args.seed is None else args.seed, weights)
+        print(f"trained on {report['frames']} frames for {report['steps']} steps in {report['seconds']} s; "
               f"final loss {report['loss'][-1]}; wrote {report['weights']}")
         return EXIT_OK
     if not weights.is_file():

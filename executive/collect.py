@@ -9,6 +9,7 @@ so any number of workers, or Ray, gives the same set of rows for the same seeds.
 from __future__ import annotations
 
 import multiprocessing
+import os
 import signal
 import uuid
 from collections.abc import Callable, Iterator
@@ -25,9 +26,10 @@ def _episode(job: tuple[TreeSpec, int, dict[str, Any] | None, float, dict[str, A
     return run_episode(tree, seed, scene_override=scene_override, max_sim_time=max_sim_time, faults=faults)
 
 
-def _ignore_interrupts() -> None:
+def _start_worker() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides what an interrupt means
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    os.environ["OMP_NUM_THREADS"] = "1"  # one core per worker: the CNN's torch must not spread over all
 
 
 def run_many(tree: TreeSpec, seeds: list[int], workers: int = 1, scene_override: dict[str, Any] | None = None,
@@ -47,7 +49,7 @@ def run_many(tree: TreeSpec, seeds: list[int], workers: int = 1, scene_override:
             yield _episode(job)
         return
     context = multiprocessing.get_context("spawn")  # no PyBullet state is inherited
-    pool = context.Pool(min(workers, len(jobs)), initializer=_ignore_interrupts)
+    pool = context.Pool(min(workers, len(jobs)), initializer=_start_worker)
     try:
         yield from pool.imap_unordered(_episode, jobs)
         pool.close()

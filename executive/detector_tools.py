@@ -20,10 +20,12 @@ from models.detection_metrics import iou, mean_average_precision
 
 WEIGHTS = Path(detector.__file__).resolve().parent / "params" / "handle_detector.pt"
 TRAIN_SEED, EVAL_SEED = 1, 100_000  # training and evaluation scenes never share a seed
+FRAMES, STEPS = 5000, 6000  # the shipped weights' training: rendered frames, batches of crops
 
 
-def train_detector(frames: int = 1500, epochs: int = 12, seed: int = TRAIN_SEED, out: Path = WEIGHTS,
+def train_detector(frames: int = FRAMES, steps: int = STEPS, seed: int = TRAIN_SEED, out: Path = WEIGHTS,
                    progress: bool = True) -> dict[str, Any]:
+    """Render ``frames`` labelled frames from ``seed``, fit a fresh network in ``steps`` batches, write it."""
     import sys
 
     from sim.handle_gallery import render_frames
@@ -34,22 +36,34 @@ def train_detector(frames: int = 1500, epochs: int = 12, seed: int = TRAIN_SEED,
     for i, frame in enumerate(render_frames(seed, frames)):
         rendered.append(frame)
         if progress and (i + 1) % max(1, frames // 10) == 0:
-            print(f"detector: rendered {i + 1}/{frames} frames", file=sys.stderr, flush=True)
+            print(f"detector: rendered {i + 1}/{frames} frames, {time.perf_counter() - start:.0f} s", file=sys.stderr,
+                  flush=True)
+    torch.manual_seed(seed)  # the initial weights too: the same command writes the same file
     net = detector.HandleNet()
 
-    def report(epoch: int, value: float) -> None:
+    def report(step: int, value: float) -> None:
         if progress:
             elapsed = time.perf_counter() - start
-            print(f"detector: epoch {epoch + 1}/{epochs}, loss {value:.3f}, {elapsed:.0f} s", file=sys.stderr,
-                  flush=True)
+            print(f"detector: step {step}/{steps}, loss {value:.3f}, {elapsed:.0f} s", file=sys.stderr, flush=True)
 
-    history = detector.train(net, rendered, epochs, seed=seed, on_epoch=report)
-    detector.save_weights(net, out, {"frames": frames, "epochs": epochs, "seed": seed, "loss": history})
-    return {"weights": str(out), "frames": frames, "epochs": epochs, "loss": [round(v, 4) for v in history],
+    history = detector.train(net, rendered, steps, seed=seed, on_progress=report,
+                             report_every=max(1, min(100, steps // 10)))
+    detector.save_weights(net, out, {"frames": frames, "steps": steps, "seed": seed, "loss": history})
+    return {"weights": str(out), "frames": frames, "steps": steps, "loss": [round(v, 4) for v in history],
             "seconds": round(time.perf_counter() - start, 1)}
 
 
+def _truncated(box: np.ndarray, shape: tuple[int, int]) -> bool:
+    """Whether a 2D box touches the image's edge: part of its handle is out of view."""
+    return bool(box[0] <= 0 or box[1] <= 0 or box[2] >= shape[1] or box[3] >= shape[0])
+
+
 def evaluate(scenes: int = 200, seed: int = EVAL_SEED, weights: Path = WEIGHTS) -> dict[str, Any]:
+    """mAP@0.5 (overall, per class), 3D centre error and latency of a weights file on held-out scenes.
+
+    The centre error is over the handles found (IoU ≥ 0.5, right class) that lie wholly in view: the
+    centre of a handle the image cuts is not seen.
+    """
     from behaviours.perception import locate
     from sim.handle_gallery import render_frames
 
@@ -59,19 +73,19 @@ def evaluate(scenes: int = 200, seed: int = EVAL_SEED, weights: Path = WEIGHTS) 
     rng = np.random.default_rng(seed)
     for labelled in render_frames(seed, scenes):
         start = time.perf_counter()
-        detections = detector.detect(net, labelled.rgb)
+        detections = detector.detect(net, labelled.rgb, labelled.depth)
         latencies.append(1000 * (time.perf_counter() - start))
         truth.append((labelled.boxes, labelled.classes))
         found.append(detections)
         for box, kind, centre in zip(labelled.boxes, labelled.classes, labelled.centres, strict=True):
             mine = [d for d in detections if d["class"] == kind]
-            if not mine:
+            if not mine or _truncated(box, labelled.depth.shape):
                 continue
             overlaps = iou(box, np.array([d["box2d"] for d in mine]))
             best = int(np.argmax(overlaps))
             if overlaps[best] < 0.5:
                 continue
-            box3d = locate(labelled.frame, {"box2d": [round(v) for v in mine[best]["box2d"]]},
+            box3d = locate(labelled.frame, {"box2d": detector.pixel_box(mine[best]["box2d"], labelled.depth.shape)},
                            np.zeros(labelled.depth.shape, dtype=bool), rng)
             if box3d is not None:
                 errors.append(1000 * float(np.linalg.norm(box3d.centre - centre)))
@@ -81,4 +95,6 @@ def evaluate(scenes: int = 200, seed: int = EVAL_SEED, weights: Path = WEIGHTS) 
                                                                                              per_class, strict=True)},
             "center_error_mm_median": round(float(np.median(errors)), 2) if errors else None,
             "center_error_mm_p90": round(float(np.percentile(errors, 90)), 2) if errors else None,
+            "centres_measured": len(errors),
             "latency_ms_median": round(float(np.median(latencies)), 2)}
+

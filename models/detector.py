@@ -1,14 +1,17 @@
 """A small CenterNet-style handle detector (torch): class heat-maps, box sizes and offsets at stride 4.
 
-Use :func:`detect` on an RGB frame with a :class:`HandleNet`; :func:`train` fits one to labelled
-frames (``sim.handle_gallery`` renders them). Small enough to run on one CPU core in milliseconds.
-No PyBullet here, and nothing downloaded: the weights come from our own training only.
+Use :func:`detect` on an RGB-D frame with a :class:`HandleNet`; :func:`train` fits one to labelled
+frames (``sim.handle_gallery`` renders them). The network sees the colour image and the depth
+image's relief (how far each pixel stands in front of its surroundings): a handle stands off its
+door, whatever its colour. Small enough to run on one CPU core in milliseconds. No PyBullet here,
+and nothing downloaded: the weights come from our own training only.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 
+import cv2
 import numpy as np
 import torch
 from torch import nn
@@ -16,28 +19,48 @@ from torch.nn import functional as F
 
 STRIDE = 4
 CLASSES = ("horizontal_bar", "vertical_bar", "lever", "knob")  # the paper's handle classes, in label order
-WEIGHTS_FORMAT = "handlebt.handle_detector/1"
+WEIGHTS_FORMAT = "handlebt.handle_detector/2"
+CHANNELS = 4  # red, green, blue, depth relief
+RELIEF_WINDOW = 15  # pixels: the neighbourhood a pixel's depth is compared with
+RELIEF_SCALE = 0.05  # metres of standing out that reads as 1
 
 
-def _block(cin: int, cout: int, stride: int) -> nn.Sequential:
-    """A strided 3×3 convolution, then a depthwise-separable one: cheap on a CPU."""
-    return nn.Sequential(nn.Conv2d(cin, cout, 3, stride, 1, bias=False), nn.BatchNorm2d(cout), nn.ReLU(inplace=True),
-                         nn.Conv2d(cout, cout, 3, 1, 1, groups=cout, bias=False), nn.Conv2d(cout, cout, 1, bias=False),
-                         nn.BatchNorm2d(cout), nn.ReLU(inplace=True))
+def frame_input(rgb: np.ndarray, depth: np.ndarray) -> np.ndarray:
+    """The network's input for one frame, 4×H×W float32: colour in 0–1 and the depth relief in −1–1."""
+    depth = np.asarray(depth, dtype=np.float32)
+    out = np.empty((CHANNELS, *depth.shape), np.float32)
+    np.multiply(np.moveaxis(rgb, 2, 0), np.float32(1 / 255.0), out=out[:3])
+    relief = cv2.blur(depth, (RELIEF_WINDOW, RELIEF_WINDOW), borderType=cv2.BORDER_REPLICATE)
+    relief -= depth
+    np.clip(relief * np.float32(1 / RELIEF_SCALE), -1.0, 1.0, out=out[3])
+    return out
+
+
+def _down(cin: int, cout: int) -> nn.Sequential:
+    """Halve the resolution: a strided 3×3 convolution, then a depthwise-separable one."""
+    return nn.Sequential(nn.Conv2d(cin, cout, 3, 2, 1, bias=False), nn.BatchNorm2d(cout), nn.ReLU(inplace=True),
+                         *_separable(cout, cout))
+
+
+def _separable(cin: int, cout: int) -> list[nn.Module]:
+    """A pointwise then a depthwise 3×3 convolution: most of a 3×3's reach for a fraction of its cost."""
+    return [nn.Conv2d(cin, cout, 1, bias=False), nn.Conv2d(cout, cout, 3, 1, 1, groups=cout, bias=False),
+            nn.BatchNorm2d(cout), nn.ReLU(inplace=True)]
 
 
 class HandleNet(nn.Module):
-    """Image (3×H×W, values 0–1) → heat-maps (classes), sizes (2) and offsets (2), all at H/4 × W/4."""
+    """Input (4×H×W, see :func:`frame_input`) → class heat-maps, log box sizes (2) and centre offsets (2),
+    all at H/4 × W/4."""
 
-    def __init__(self, classes: int = 4, width: int = 12):
+    def __init__(self, classes: int = len(CLASSES), width: int = 12):
         super().__init__()
         self.classes, self.width = classes, width
-        self.stem = _block(3, width, 2)  # /2
-        self.down1 = _block(width, width * 2, 2)  # /4
-        self.down2 = _block(width * 2, width * 3, 2)  # /8
-        self.down3 = _block(width * 3, width * 4, 2)  # /16
-        self.up2 = _block(width * 4 + width * 3, width * 3, 1)
-        self.up1 = _block(width * 3 + width * 2, width * 2, 1)
+        self.stem = _down(CHANNELS, width)  # /2
+        self.down1 = _down(width, width * 2)  # /4
+        self.down2 = _down(width * 2, width * 3)  # /8
+        self.down3 = _down(width * 3, width * 4)  # /16
+        self.up2 = nn.Sequential(*_separable(width * 4 + width * 3, width * 3))
+        self.up1 = nn.Sequential(*_separable(width * 3 + width * 2, width * 2), *_separable(width * 2, width * 2))
         self.heat = nn.Conv2d(width * 2, classes, 1)
         self.size = nn.Conv2d(width * 2, 2, 1)
         self.offset = nn.Conv2d(width * 2, 2, 1)
@@ -53,7 +76,7 @@ class HandleNet(nn.Module):
 
 
 def targets(boxes: np.ndarray, classes: np.ndarray, shape: tuple[int, int], count: int) -> dict[str, np.ndarray]:
-    """Training targets for one frame: Gaussian heat-maps at box centres, sizes and offsets there."""
+    """Training targets for one frame: Gaussian heat-maps at box centres, log sizes and offsets there."""
     height, width = shape[0] // STRIDE, shape[1] // STRIDE
     heat = np.zeros((count, height, width), np.float32)
     size = np.zeros((2, height, width), np.float32)
@@ -66,14 +89,14 @@ def targets(boxes: np.ndarray, classes: np.ndarray, shape: tuple[int, int], coun
         ix, iy = min(int(cx), width - 1), min(int(cy), height - 1)
         sx, sy = max(w / 6, 0.5), max(h / 6, 0.5)
         heat[kind] = np.maximum(heat[kind], np.exp(-((xs - ix) ** 2 / (2 * sx**2) + (ys - iy) ** 2 / (2 * sy**2))))
-        size[:, iy, ix] = (w, h)
+        size[:, iy, ix] = (np.log(x1 - x0), np.log(y1 - y0))
         offset[:, iy, ix] = (cx - ix, cy - iy)
         mask[iy, ix] = 1.0
     return {"heat": heat, "size": size, "offset": offset, "mask": mask}
 
 
 def loss(outputs: tuple[torch.Tensor, ...], batch: dict[str, torch.Tensor]) -> torch.Tensor:
-    """Focal loss on the heat-maps plus L1 on sizes and offsets at the centres, per object."""
+    """Focal loss on the heat-maps plus L1 on log sizes and offsets at the centres, per object."""
     heat_logits, size, offset = outputs
     heat = torch.sigmoid(heat_logits).clamp(1e-4, 1 - 1e-4)
     target = batch["heat"]
@@ -81,20 +104,20 @@ def loss(outputs: tuple[torch.Tensor, ...], batch: dict[str, torch.Tensor]) -> t
     focal = -(positive * (1 - heat) ** 2 * torch.log(heat)
               + (1 - positive) * (1 - target) ** 4 * heat**2 * torch.log(1 - heat)).sum()
     centres = batch["mask"].unsqueeze(1)
-    regression = 0.1 * (torch.abs(size - batch["size"]) * centres).sum() + (
-        torch.abs(offset - batch["offset"]) * centres).sum()
+    regression = ((torch.abs(size - batch["size"]) + torch.abs(offset - batch["offset"])) * centres).sum()
     return (focal + regression) / centres.sum().clamp(min=1)
 
 
-def to_tensor(rgb: np.ndarray) -> torch.Tensor:
-    return torch.from_numpy(np.ascontiguousarray(rgb)).permute(2, 0, 1).float().div(255.0)
+def to_tensor(inputs: np.ndarray) -> torch.Tensor:
+    """C×H×W array (from :func:`frame_input`) → tensor."""
+    return torch.from_numpy(np.ascontiguousarray(inputs))
 
 
-@torch.no_grad()
-def detect(net: HandleNet, rgb: np.ndarray, threshold: float = 0.3, top: int = 20) -> list[dict]:
-    """Detections in one RGB frame: class index, score and box (x0, y0, x1, y1 in pixels)."""
+@torch.inference_mode()
+def detect(net: HandleNet, rgb: np.ndarray, depth: np.ndarray, threshold: float = 0.2, top: int = 20) -> list[dict]:
+    """Detections in one RGB-D frame: class index, score and box (x0, y0, x1, y1 in pixels)."""
     net.eval()
-    heat_logits, size, offset = net(to_tensor(rgb).unsqueeze(0))
+    heat_logits, size, offset = net(to_tensor(frame_input(rgb, depth)).unsqueeze(0))
     heat = torch.sigmoid(heat_logits)[0]
     peaks = (heat == F.max_pool2d(heat.unsqueeze(0), 3, 1, 1)[0]) & (heat > threshold)
     scores = heat[peaks]
@@ -102,43 +125,80 @@ def detect(net: HandleNet, rgb: np.ndarray, threshold: float = 0.3, top: int = 2
     found = []
     for i in torch.argsort(scores, descending=True)[:top].tolist():
         y, x = int(ys[i]), int(xs[i])
-        w, h = size[0, :, y, x].tolist()
+        w, h = size[0, :, y, x].clamp(-1.0, 6.0).exp().tolist()
         dx, dy = offset[0, :, y, x].tolist()
         cx, cy = (x + dx) * STRIDE, (y + dy) * STRIDE
-        half_w, half_h = max(w, 0.25) * STRIDE / 2, max(h, 0.25) * STRIDE / 2
         found.append({"class": int(kinds[i]), "score": float(scores[i]),
-                      "box2d": [cx - half_w, cy - half_h, cx + half_w, cy + half_h]})
+                      "box2d": [cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2]})
     return found
 
 
-def train(net: HandleNet, frames: Sequence, epochs: int, batch_size: int = 16, learning_rate: float = 3e-3,
-          seed: int = 0, on_epoch: Callable[[int, float], None] | None = None) -> list[float]:
-    """Fit ``net`` to labelled frames (rgb, boxes, classes), reproducibly for a seed; the mean loss per epoch."""
+def pixel_box(box: list[float], shape: tuple[int, int]) -> list[int] | None:
+    """A detector's sub-pixel box as whole pixels within the image (rounded outward); None if none is left."""
+    height, width = shape
+    x0, y0, x1, y1 = box
+    whole = [max(0, int(np.floor(x0))), max(0, int(np.floor(y0))), min(width, int(np.ceil(x1))),
+             min(height, int(np.ceil(y1)))]
+    return whole if whole[2] > whole[0] and whole[3] > whole[1] else None
+
+
+class _Crops:
+    """Random training crops of labelled frames, flipped and colour-jittered: many views of few renders."""
+
+    def __init__(self, frames: Sequence, crop: tuple[int, int], rng: np.random.Generator):
+        self.inputs = [frame_input(f.rgb, f.depth).astype(np.float16) for f in frames]
+        self.labels = [(np.asarray(f.boxes, np.float32).reshape(-1, 4), np.asarray(f.classes)) for f in frames]
+        self.crop, self.rng = crop, rng
+
+    def batch(self, size: int, classes: int) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
+        height, width = self.crop
+        images, made = [], []
+        for index in self.rng.integers(len(self.inputs), size=size):
+            full = self.inputs[index]
+            top = int(self.rng.integers(0, (full.shape[1] - height) // STRIDE + 1)) * STRIDE
+            left = int(self.rng.integers(0, (full.shape[2] - width) // STRIDE + 1)) * STRIDE
+            image = full[:, top:top + height, left:left + width].astype(np.float32)
+            boxes, kinds = self.labels[index]
+            boxes = boxes - [left, top, left, top]
+            boxes = np.clip(boxes, 0, [width, height, width, height])
+            keep = ((boxes[:, 2] - boxes[:, 0]) >= 1) & ((boxes[:, 3] - boxes[:, 1]) >= 1)
+            boxes, kinds = boxes[keep], kinds[keep]
+            if self.rng.random() < 0.5:  # a mirror image shows the same kinds of handle
+                image = image[:, :, ::-1]
+                boxes = np.column_stack([width - boxes[:, 2], boxes[:, 1], width - boxes[:, 0], boxes[:, 3]])
+            image[:3] = np.clip(image[:3] * self.rng.uniform(0.75, 1.25, (3, 1, 1))
+                                + self.rng.uniform(-0.1, 0.1), 0, 1)
+            images.append(to_tensor(image))
+            made.append(targets(boxes, kinds, (height, width), classes))
+        return torch.stack(images), {key: torch.from_numpy(np.stack([m[key] for m in made])) for key in made[0]}
+
+
+def train(net: HandleNet, frames: Sequence, steps: int, batch_size: int = 32, learning_rate: float = 4e-3,
+          crop: tuple[int, int] = (128, 128), seed: int = 0,
+          on_progress: Callable[[int, float], None] | None = None, report_every: int = 100) -> list[float]:
+    """Fit ``net`` to labelled frames (rgb, depth, boxes, classes) in ``steps`` batches of random crops,
+    reproducibly for a seed; the mean loss of each ``report_every`` steps."""
     torch.manual_seed(seed)
-    order_rng = np.random.default_rng(seed)
-    shape = frames[0].rgb.shape[:2]
-    images = torch.stack([to_tensor(f.rgb) for f in frames])
-    made = [targets(f.boxes, f.classes, shape, net.classes) for f in frames]
-    stacked = {key: torch.from_numpy(np.stack([m[key] for m in made])) for key in made[0]}
-    steps = epochs * ((len(frames) + batch_size - 1) // batch_size)
+    crops = _Crops(frames, crop, np.random.default_rng(seed))
     optimiser = torch.optim.AdamW(net.parameters(), lr=learning_rate, weight_decay=1e-4)
-    schedule = torch.optim.lr_scheduler.OneCycleLR(optimiser, learning_rate, total_steps=max(1, steps))
-    history = []
-    for epoch in range(epochs):
-        net.train()
-        order = order_rng.permutation(len(frames))
-        total = 0.0
-        for start in range(0, len(frames), batch_size):
-            index = torch.from_numpy(order[start:start + batch_size])
-            value = loss(net(images[index]), {key: v[index] for key, v in stacked.items()})
-            optimiser.zero_grad()
-            value.backward()
-            optimiser.step()
-            schedule.step()
-            total += value.item() * len(index)
-        history.append(total / len(frames))
-        if on_epoch:
-            on_epoch(epoch, history[-1])
+    schedule = torch.optim.lr_scheduler.OneCycleLR(optimiser, learning_rate, total_steps=max(1, steps),
+                                                   pct_start=0.1)
+    history, total = [], 0.0
+    net.train()
+    for step in range(steps):
+        images, batch = crops.batch(batch_size, net.classes)
+        value = loss(net(images), batch)
+        optimiser.zero_grad()
+        value.backward()
+        optimiser.step()
+        schedule.step()
+        total += value.item()
+        if (step + 1) % report_every == 0 or step + 1 == steps:
+            history.append(total / ((step % report_every) + 1))
+            total = 0.0
+            if on_progress:
+                on_progress(step + 1, history[-1])
+    net.eval()
     return history
 
 

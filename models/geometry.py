@@ -66,33 +66,44 @@ def fit_plane(points: np.ndarray, rng: np.random.Generator, threshold: float = 0
 
 
 def handle_box_from_points(handle: np.ndarray, panel: np.ndarray, camera: np.ndarray,
-                           rng: np.random.Generator) -> OrientedBox | None:
+                           rng: np.random.Generator, pixel_angle: float = 0.0) -> OrientedBox | None:
     """An oriented box around a handle seen from one viewpoint.
 
     ``handle`` are the world points on the handle's visible surface, ``panel`` points on the door or
     drawer front around it (for its normal), ``camera`` the viewpoint. One view sees only the bar's
     front half, which biases a box toward the camera; each point is pushed one bar radius along its
-    viewing ray to remove that. ``None`` when there are too few points to say anything.
+    viewing ray to remove that. ``pixel_angle`` (radians a pixel spans, 1/f) widens the extents by
+    the pixel the outermost points stand for. ``None`` when there are too few points to say anything.
     """
     if len(handle) < 8:
         return None
     camera = np.asarray(camera, dtype=float)
     normal = _panel_normal(handle, panel, camera, rng)
+    mean = handle.mean(axis=0)
     in_plane = handle - np.outer(handle @ normal, normal)
     centred = in_plane - in_plane.mean(axis=0)
     long_axis = np.linalg.svd(centred, full_matrices=False)[2][0]
     long_axis -= normal * (long_axis @ normal)
     long_axis /= np.linalg.norm(long_axis)
     short_axis = np.cross(normal, long_axis)
-    along = centred @ long_axis
-    across = centred @ short_axis
-    length = np.percentile(along, 99) - np.percentile(along, 1)
+    along, across, height = centred @ long_axis, centred @ short_axis, (handle - mean) @ normal
+    footprint = pixel_angle * float(np.linalg.norm(mean - camera))
+    length = np.percentile(along, 99) - np.percentile(along, 1) + footprint
     width = np.percentile(across, 98) - np.percentile(across, 2)
     radius = max(width / 2, 0.002)
-    rays = handle - camera
-    rays /= np.linalg.norm(rays, axis=1, keepdims=True)
-    corrected = handle + radius * rays
-    elongated = length > 2 * width
+    elongated = length > 2 * (width + footprint)
+    # a bar's cross-section is a circle, a knob a sphere: fit one to the seen surface (its centre is the
+    # axis); where that fails (a flat lever, too few pixels across), push each point one radius along
+    # its viewing ray instead (the seen half's bias toward the camera) and take the mean
+    section = _fit_sphere(np.column_stack([across, height]) if elongated else np.column_stack([along, across, height]))
+    if section is not None and 0.6 * radius < section[1] < 2.0 * radius + footprint:
+        offset, radius = section
+        axis_point = mean + (offset[-2] * short_axis + offset[-1] * normal
+                             + (0.0 if elongated else offset[0] * long_axis))
+    else:
+        rays = handle - camera
+        rays /= np.linalg.norm(rays, axis=1, keepdims=True)
+        axis_point = (handle + radius * rays).mean(axis=0)
     x_axis = normal
     if elongated and abs(long_axis @ UP) > 0.7:  # a vertical bar: y runs up along it
         y_axis = long_axis if long_axis @ UP > 0 else -long_axis
@@ -104,14 +115,30 @@ def handle_box_from_points(handle: np.ndarray, panel: np.ndarray, camera: np.nda
         z_axis /= np.linalg.norm(z_axis)
         y_axis = np.cross(z_axis, x_axis)
     rotation = np.column_stack([x_axis, y_axis, z_axis])
-    local = (corrected - corrected.mean(axis=0)) @ rotation
-    low, high = np.percentile(local, 1, axis=0), np.percentile(local, 99, axis=0)
+    local = (handle - axis_point) @ rotation
+    low = np.percentile(local, 1, axis=0) - footprint / 2
+    high = np.percentile(local, 99, axis=0) + footprint / 2
     mid = (low + high) / 2
-    mid[0] = 0.0  # depth: the corrected points' mean is the bar's axis
-    centre = corrected.mean(axis=0) + rotation @ mid
+    mid[0] = 0.0  # depth: the axis point is on the axis
+    if not elongated:
+        mid[:] = 0.0 if section is not None else mid  # a fitted knob's centre is the sphere's
+    centre = axis_point + rotation @ mid
     half = np.maximum((high - low) / 2, radius)
     half[0] = radius
     return OrientedBox(centre, rotation, half)
+
+
+def _fit_sphere(points: np.ndarray) -> tuple[np.ndarray, float] | None:
+    """The circle (2D points) or sphere (3D) through points by algebraic least squares: centre, radius."""
+    if len(points) < 2 * points.shape[1] + 2:
+        return None
+    design = np.column_stack([2 * points, np.ones(len(points))])
+    solution, *_ = np.linalg.lstsq(design, (points**2).sum(axis=1), rcond=None)
+    centre = solution[:-1]
+    squared = solution[-1] + centre @ centre
+    if not np.isfinite(squared) or squared <= 0:
+        return None
+    return centre, float(np.sqrt(squared))
 
 
 def _panel_normal(handle: np.ndarray, panel: np.ndarray, camera: np.ndarray,
@@ -126,25 +153,39 @@ def _panel_normal(handle: np.ndarray, panel: np.ndarray, camera: np.ndarray,
     return normal / np.linalg.norm(normal)
 
 
-def split_roi(points: np.ndarray, camera: np.ndarray, rng: np.random.Generator,
-              in_front: float = 0.008, depth_of_bar: float = 0.03) -> tuple[np.ndarray, np.ndarray] | None:
-    """Split the points of a detection's region (no mask) into the handle's and the panel's behind it.
+def split_roi(grid: np.ndarray, inside: np.ndarray, camera: np.ndarray, rng: np.random.Generator,
+              in_front: float = 0.008, depth_of_bar: float = 0.03, grow: int = 4,
+              max_points: int = 1500) -> tuple[np.ndarray, np.ndarray] | None:
+    """Split a detection's region (no mask) into the handle's points and the panel's behind it.
 
-    The panel is the dominant plane (RANSAC); the handle is what stands more than ``in_front`` in
-    front of it, keeping only the outermost ``depth_of_bar`` (the bar, not the posts holding it).
+    ``grid`` are the world points of the padded box around the detection, one per pixel (H×W×3, NaN
+    where there is no depth), ``inside`` marks the detection's own box in it. The panel is the
+    region's dominant plane (RANSAC); the handle is what stands more than ``in_front`` in front of it
+    and touches the box, up to ``grow`` pixels beyond it (a tight box does not cut the bar, a
+    neighbour in the padding is not taken for it), keeping only the outermost ``depth_of_bar`` (the
+    bar, not the posts holding it).
     ``None`` when there is no plane or nothing stands in front of it.
     """
-    plane = fit_plane(points, rng)
+    import cv2
+
+    valid = np.isfinite(grid[..., 0])
+    region = grid[valid]
+    sample = region if len(region) <= max_points else region[rng.choice(len(region), max_points, replace=False)]
+    plane = fit_plane(sample, rng)
     if plane is None:
         return None
     normal, offset = plane
     if normal @ np.asarray(camera, dtype=float) - offset < 0:
         normal, offset = -normal, -offset
-    height = points @ normal - offset
-    panel = points[np.abs(height) < 0.004]
-    front = height > in_front
-    if front.sum() < 8:
+    height = np.where(valid, np.nan_to_num(grid) @ normal - offset, -np.inf)
+    front = (height > in_front).astype(np.uint8)
+    _, parts = cv2.connectedComponents(front, connectivity=8)
+    touching = np.unique(parts[inside & (front > 0)])
+    near = cv2.dilate(inside.astype(np.uint8), np.ones((2 * grow + 1, 2 * grow + 1), np.uint8)) > 0
+    handle_pixels = np.isin(parts, touching[touching > 0]) & near
+    if handle_pixels.sum() < 8:
         return None
-    outermost = np.percentile(height[front], 98)
-    handle = points[front & (height > outermost - depth_of_bar)]
+    outermost = np.percentile(height[handle_pixels], 98)
+    handle = grid[handle_pixels & (height > outermost - depth_of_bar)]
+    panel = sample[np.abs(sample @ normal - offset) < 0.004]
     return handle, panel

@@ -30,7 +30,7 @@ class Frame:
         v, u = np.nonzero(mask)
         z = self.depth[v, u]
         fx, fy, cx, cy = self.intrinsics[0, 0], self.intrinsics[1, 1], self.intrinsics[0, 2], self.intrinsics[1, 2]
-        cam = np.stack([(u + 0.5 - cx) * z / fx, (v + 0.5 - cy) * z / fy, z, np.ones_like(z)], axis=1)
+        cam = np.stack([(u - cx) * z / fx, (v - cy) * z / fy, z, np.ones_like(z)], axis=1)
         return (self.camera_to_world @ cam.T).T[:, :3]
 
     def link_mask(self, body: int, link: int) -> np.ndarray:
@@ -44,7 +44,10 @@ class HeadCamera:
         self.width, self.height = width, height
         self.fov = vertical_fov_deg
         fy = (height / 2) / np.tan(np.radians(vertical_fov_deg) / 2)
-        self.intrinsics = np.array([[fy, 0, width / 2], [0, fy, height / 2], [0, 0, 1.0]])
+        # OpenCV convention (a pixel's centre at integer coordinates). PyBullet's TinyRenderer samples
+        # each pixel at its lower-left corner (measured: masks sit half a pixel right of and above where
+        # a centre-sampled pinhole puts them), hence the principal point at (W/2, H/2 - 1).
+        self.intrinsics = np.array([[fy, 0, width / 2], [0, fy, height / 2 - 1], [0, 0, 1.0]])
         self.projection = p.computeProjectionMatrixFOV(vertical_fov_deg, width / height, NEAR, FAR)
 
     def capture(self, client: int, position: np.ndarray, orientation: np.ndarray,

@@ -1,8 +1,10 @@
 """Labelled RGB-D frames of randomised handles, for training and evaluating a handle detector.
 
 Use :func:`render_frames` with a seed: each frame is a fresh scene — a wall or cabinet front of random
-colour, one to five handles of the paper's classes (horizontal and vertical fixed bars, levers, round
-knobs) with random sizes and colours, distractor objects that are not handles, random light — seen by
+colour or a free-standing cabinet's front, one to five handles of the paper's classes (horizontal and
+vertical fixed bars on posts, levers, round knobs) with random sizes and colours, distractor objects
+that are not handles (seams, boxes on the floor, things close below the camera as the robot's own arm
+is), random light — seen by
 the head camera's optics from 0.6 to 2.5 m at a random angle. Labels (2D boxes and classes) come
 from the segmentation mask. The same seed gives the same frames; use disjoint seeds for training and
 evaluation.
@@ -12,8 +14,10 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
+import pybullet_data
 from scipy.spatial.transform import Rotation
 
 from models.detector import CLASSES  # the label order the detector is trained on
@@ -49,16 +53,30 @@ def _box(client: int, half, colour) -> int:
     return p.createVisualShape(p.GEOM_BOX, halfExtents=list(half), rgbaColor=colour, physicsClientId=client)
 
 
+def _bar(client: int, kind: str, centre: np.ndarray, rng: np.random.Generator, colour: list[float]) -> int:
+    """A fixed bar on two posts standing it off the wall (the wall's normal is -x), as one body."""
+    length, radius, gap = rng.uniform(0.10, 0.35), rng.uniform(0.006, 0.014), rng.uniform(0.03, 0.05)
+    bar = p.createVisualShape(p.GEOM_CYLINDER, radius=radius, length=length, rgbaColor=colour,
+                              physicsClientId=client)
+    post = _box(client, [gap / 2, 0.006, 0.006], colour)
+    # a cylinder's axis is its z: turned about x it lies along the wall, else it stands up; either way
+    # its x points into the wall, along which the posts run
+    orientation = Rotation.from_euler("x", 90, degrees=True).as_quat() if kind == "horizontal_bar" else (0, 0, 0, 1)
+    ends = [[gap / 2, 0, sign * (length / 2 - 0.012)] for sign in (-1, 1)]
+    return p.createMultiBody(0, -1, bar, (centre - [gap, 0, 0]).tolist(), list(orientation), linkMasses=[0, 0],
+                             linkCollisionShapeIndices=[-1, -1], linkVisualShapeIndices=[post, post],
+                             linkPositions=ends, linkOrientations=[[0, 0, 0, 1]] * 2,
+                             linkInertialFramePositions=[[0, 0, 0]] * 2,
+                             linkInertialFrameOrientations=[[0, 0, 0, 1]] * 2, linkParentIndices=[0, 0],
+                             linkJointTypes=[p.JOINT_FIXED] * 2, linkJointAxis=[[0, 0, 1]] * 2,
+                             physicsClientId=client)
+
+
 def _handle(client: int, kind: str, centre: np.ndarray, rng: np.random.Generator) -> int:
     """One handle standing off the wall (the wall's normal is -x), as its own body."""
     colour = _colour(rng)
     if kind in ("horizontal_bar", "vertical_bar"):
-        length, radius = rng.uniform(0.10, 0.35), rng.uniform(0.006, 0.014)
-        shape = p.createVisualShape(p.GEOM_CYLINDER, radius=radius, length=length, rgbaColor=colour,
-                                    physicsClientId=client)
-        # a cylinder's axis is its z: turned about x it lies along the wall, else it stands up
-        orientation = Rotation.from_euler("x", 90, degrees=True).as_quat() if kind == "horizontal_bar" else (0, 0, 0, 1)
-        return _body(client, shape, centre - [rng.uniform(0.03, 0.05), 0, 0], orientation)
+        return _bar(client, kind, centre, rng, colour)
     if kind == "lever":
         half = [rng.uniform(0.008, 0.012), rng.uniform(0.04, 0.07), rng.uniform(0.007, 0.012)]
         yaw = Rotation.from_euler("x", rng.uniform(-20, 20), degrees=True).as_quat()
@@ -68,21 +86,34 @@ def _handle(client: int, kind: str, centre: np.ndarray, rng: np.random.Generator
     return _body(client, shape, centre - [radius + 0.01, 0, 0])
 
 
-def _scene(client: int, rng: np.random.Generator) -> dict[int, int]:
-    """Build one random scene; return the handle bodies with their class index."""
+def _scene(client: int, rng: np.random.Generator) -> tuple[dict[int, int], tuple[float, float]]:
+    """Build one random scene; return the handle bodies with their class index, and the front's half
+    width and height.
+
+    The handles are on a wall filling the view, or on a cabinet's or fridge's front with the floor
+    and the void around it; the floor is plain or PyBullet's checkered plane (the robot's world).
+    """
     p.resetSimulation(physicsClientId=client)
-    _body(client, _box(client, [2.0, 2.0, 0.01], _colour(rng, 0.2, 0.8)), [1.0, 0, -0.01])  # floor
-    wall = _colour(rng)
-    _body(client, _box(client, [0.05, 1.2, 1.0], wall), [0.05, 0, 1.0])  # the wall or front, face at x = 0
+    if rng.random() < 0.5:
+        p.loadURDF(str(Path(pybullet_data.getDataPath()) / "plane.urdf"), physicsClientId=client)
+    else:
+        _body(client, _box(client, [2.0, 2.0, 0.01], _colour(rng, 0.2, 0.8)), [1.0, 0, -0.01])
+    if rng.random() < 0.5:  # a wall
+        half_width, top, depth = 1.2, 2.0, 0.05
+    else:  # a free-standing cabinet or fridge
+        half_width, top, depth = rng.uniform(0.25, 0.7), rng.uniform(0.6, 2.0), rng.uniform(0.2, 0.35)
+    _body(client, _box(client, [depth, half_width, top / 2], _colour(rng)), [depth, 0, top / 2])  # face at x = 0
     for _ in range(rng.integers(0, 4)):  # panel seams and doors' edges: lines that are not handles
-        seam = [0.002, rng.uniform(0.1, 0.8), 0.003] if rng.random() < 0.5 else [0.002, 0.003, rng.uniform(0.1, 0.8)]
-        _body(client, _box(client, seam, _colour(rng, 0.0, 0.3)), [-0.001, rng.uniform(-0.8, 0.8),
-                                                                   rng.uniform(0.3, 1.7)])
+        span = rng.uniform(0.1, 0.8)
+        seam = [0.002, span * half_width / 1.2, 0.003] if rng.random() < 0.5 else [0.002, 0.003, span * top / 2]
+        _body(client, _box(client, seam, _colour(rng, 0.0, 0.3)), [-0.001, rng.uniform(-0.8, 0.8) * half_width,
+                                                                   rng.uniform(0.15, 0.85) * top])
     handles = {}
     placed: list[np.ndarray] = []
     for _ in range(rng.integers(1, 6)):
         for _try in range(20):
-            centre = np.array([0.0, rng.uniform(-0.7, 0.7), rng.uniform(0.4, 1.6)])
+            centre = np.array([0.0, rng.uniform(-0.7, 0.7) * half_width / 1.2 + 0.0,
+                               rng.uniform(0.4, 1.6) * min(1.0, top / 2.0)])
             if all(np.linalg.norm(centre - other) > 0.22 for other in placed):
                 break
         else:
@@ -93,7 +124,22 @@ def _scene(client: int, rng: np.random.Generator) -> dict[int, int]:
     for _ in range(rng.integers(0, 4)):  # distractors on the floor in front of the wall
         half = rng.uniform(0.03, 0.15, 3)
         _body(client, _box(client, half, _colour(rng)), [rng.uniform(-1.5, -0.3), rng.uniform(-0.8, 0.8), half[2]])
-    return handles
+    return handles, (half_width, top)
+
+
+def _foreground(client: int, eye: np.ndarray, rotation: np.ndarray, rng: np.random.Generator) -> None:
+    """Things close below the camera, as the robot's own stowed arm and hand are: not handles."""
+    forward, left, up = rotation.T
+    for _ in range(rng.integers(1, 3)):
+        at = eye + rng.uniform(0.25, 0.6) * forward + rng.uniform(-0.15, 0.15) * left - rng.uniform(0.12, 0.3) * up
+        grey = float(rng.uniform(0.1, 1.0))
+        colour = [grey, grey, grey, 1.0] if rng.random() < 0.7 else _colour(rng)
+        if rng.random() < 0.5:
+            shape = p.createVisualShape(p.GEOM_CYLINDER, radius=rng.uniform(0.03, 0.07),
+                                        length=rng.uniform(0.05, 0.2), rgbaColor=colour, physicsClientId=client)
+        else:
+            shape = _box(client, rng.uniform(0.02, 0.08, 3), colour)
+        _body(client, shape, at, Rotation.random(random_state=int(rng.integers(2**31))).as_quat())
 
 
 def render_frames(seed: int, count: int, camera: HeadCamera | None = None) -> Iterator[LabelledFrame]:
@@ -103,23 +149,25 @@ def render_frames(seed: int, count: int, camera: HeadCamera | None = None) -> It
     try:
         for index in range(count):
             rng = np.random.default_rng([seed, index])
-            handles = _scene(client, rng)
+            handles, (half_width, top) = _scene(client, rng)
             distance = rng.uniform(0.6, 2.5)
             yaw, pitch = np.radians(rng.uniform(-30, 30)), np.radians(rng.uniform(-25, 25))
-            target = np.array([0.0, rng.uniform(-0.4, 0.4), rng.uniform(0.7, 1.3)])
+            target = np.array([0.0, rng.uniform(-0.4, 0.4) * half_width / 1.2, rng.uniform(0.35, 0.65) * top])
             eye = target + distance * np.array([-np.cos(pitch) * np.cos(yaw), np.cos(pitch) * np.sin(yaw),
                                                 np.sin(pitch)])
             forward = (target - eye) / np.linalg.norm(target - eye)
             left = np.cross([0.0, 0.0, 1.0], forward)
             left /= np.linalg.norm(left)
             rotation = np.column_stack([forward, left, np.cross(forward, left)])
+            if rng.random() < 0.4:
+                _foreground(client, eye, rotation, rng)
             light = [float(v) for v in rng.uniform([-1, -1, 0.5], [1, 1, 2])]
             frame = camera.capture(client, eye, Rotation.from_matrix(rotation).as_quat(), light_direction=light,
                                    light_ambient=float(rng.uniform(0.3, 0.8)),
                                    light_diffuse=float(rng.uniform(0.3, 0.7)))
             boxes, classes, centres = [], [], []
             for body, kind in handles.items():
-                rows, cols = np.nonzero(frame.segmentation == body)
+                rows, cols = np.nonzero((frame.segmentation >= 0) & (frame.segmentation & 0xFFFFFF == body))
                 if len(rows) >= MIN_PIXELS:
                     boxes.append([cols.min(), rows.min(), cols.max() + 1, rows.max() + 1])
                     classes.append(kind)

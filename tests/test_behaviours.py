@@ -28,17 +28,19 @@ def run_watching(path, seed=0, **kwargs):
     return result, seen
 
 
+@pytest.mark.parametrize("detector", ["cnn", "oracle"])
 @pytest.mark.parametrize(("preset", "handle_class", "owner"), [("drawer", "horizontal_bar", "drawer"),
                                                               ("fridge", "vertical_bar", "door")])
-def test_detect_handle_places_a_3d_box_on_the_true_handle(write_tree, preset, handle_class, owner):
+def test_detect_handle_places_a_3d_box_on_the_true_handle(write_tree, preset, handle_class, owner, detector):
     path = write_tree(f"""
         scene: {{preset: {preset}}}
-        root: {{detect_handle: {{}}}}
+        root: {{detect_handle: {{detector: {detector}}}}}
     """)
     result, seen = run_watching(path, seed=5)
     assert result.status == "SUCCESS"
-    (detection,) = seen["blackboard"]["detections"]
-    assert detection["class"] == handle_class and detection["articulation"] == owner
+    on_owner = [d for d in seen["blackboard"]["detections"] if d["articulation"] == owner]
+    (detection,) = on_owner  # one detection on the handle (a learned detector may see other things too)
+    assert detection["class"] == handle_class
     truth = seen["truth"][owner]
     centre = np.array(detection["box"]["centre"])
     rotation = np.array(detection["box"]["rotation"])
@@ -82,7 +84,7 @@ def test_select_handle_picks_by_the_stated_policy(write_tree, selection, expecte
     path = write_tree(f"""
         scene: {{preset: cabinet, drawers: 3, decoys: 2, randomize: false}}
         root:
-          sequence: [{{detect_handle: {{}}}}, {{select_handle: {selection}}}]
+          sequence: [{{detect_handle: {{detector: oracle}}}}, {{select_handle: {selection}}}]  # exact boxes
     """)
     result, seen = run_watching(path)
     assert result.status == "SUCCESS"

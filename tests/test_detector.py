@@ -1,4 +1,4 @@
-"""A user detects handles with the trained CNN, from the RGB image alone, and measures it."""
+"""A user detects handles with the shipped CNN (RGB-D in, 2D boxes out), retrains it, and measures it."""
 
 from __future__ import annotations
 
@@ -28,18 +28,44 @@ def test_mean_average_precision_scores_perfect_missed_and_wrong_detections():
 def test_a_short_training_run_learns_and_its_weights_round_trip(tmp_path):
     frames = list(render_frames(seed=7, count=16))
     net = detector.HandleNet()
-    losses = detector.train(net, frames, epochs=3, batch_size=8, seed=0)
-    assert losses[-1] < losses[0]
+    losses = detector.train(net, frames, steps=40, batch_size=8, crop=(96, 96), seed=0, report_every=10)
+    assert len(losses) == 4 and losses[-1] < losses[0]
     path = tmp_path / "weights.pt"
     detector.save_weights(net, path)
     again = detector.load_weights(path)
-    image = detector.to_tensor(frames[0].rgb).unsqueeze(0)
+    image = detector.to_tensor(detector.frame_input(frames[0].rgb, frames[0].depth)).unsqueeze(0)
     net.eval()
     with torch.no_grad():
         assert torch.allclose(net(image)[0], again(image)[0])
     (tmp_path / "bogus.pt").write_bytes(b"not weights")
     with pytest.raises(ValueError, match="not a handle detector weights file"):
         detector.load_weights(tmp_path / "bogus.pt")
+
+
+def test_training_is_reproducible_for_a_seed():
+    frames = list(render_frames(seed=8, count=6))
+    torch.manual_seed(3)
+    first = detector.HandleNet()
+    torch.manual_seed(3)
+    second = detector.HandleNet()
+    detector.train(first, frames, steps=3, batch_size=4, crop=(64, 64), seed=3)
+    detector.train(second, frames, steps=3, batch_size=4, crop=(64, 64), seed=3)
+    for a, b in zip(first.state_dict().values(), second.state_dict().values(), strict=True):
+        assert torch.equal(a, b)
+
+
+def test_the_shipped_weights_find_handles_in_scenes_never_trained_on():
+    from executive.detector_tools import EVAL_SEED, WEIGHTS
+
+    net = detector.load_weights(WEIGHTS)
+    found = total = 0
+    for frame in render_frames(seed=EVAL_SEED + 77, count=12):
+        detections = detector.detect(net, frame.rgb, frame.depth)
+        for box, kind in zip(frame.boxes, frame.classes, strict=True):
+            total += 1
+            mine = [d["box2d"] for d in detections if d["class"] == kind]
+            found += bool(mine) and iou(box, np.array(mine)).max() >= 0.5
+    assert total >= 20 and found / total >= 0.9
 
 
 def test_a_tree_asking_for_the_cnn_without_trained_weights_is_told_how_to_get_them(write_tree, monkeypatch,
@@ -68,7 +94,7 @@ def test_cnn_detections_are_named_and_clipped_to_the_image(monkeypatch, tmp_path
     monkeypatch.setattr(behaviours.perception, "_networks", {})
     raw = [{"class": 1, "score": 0.7, "box2d": [-5.5, 100.2, 12.4, 180.9]},
            {"class": 3, "score": 0.4, "box2d": [330.0, 10.0, 340.0, 20.0]}]  # wholly outside: dropped
-    monkeypatch.setattr(detector, "detect", lambda net, rgb: raw)
+    monkeypatch.setattr(detector, "detect", lambda net, rgb, depth, threshold: raw)
     frame = next(render_frames(seed=9, count=1)).frame
     (found,) = behaviours.perception.cnn_detector(frame, [])
     assert found["class"] == "vertical_bar" and found["score"] == 0.7 and found["mask"] is None

@@ -36,3 +36,18 @@ def test_a_box_alone_gives_a_3d_box_on_the_true_handle(preset):
         assert located == len(world.articulations)
     finally:
         world.close()
+
+
+def test_exact_2d_boxes_of_rendered_handles_give_their_true_centres():
+    from sim.handle_gallery import CLASSES, render_frames
+
+    rng = np.random.default_rng(0)
+    errors = {name: [] for name in CLASSES}
+    for frame in render_frames(seed=31, count=25):
+        for box, kind, centre in zip(frame.boxes.astype(int).tolist(), frame.classes, frame.centres, strict=True):
+            if box[0] > 0 and box[1] > 0 and box[2] < 320 and box[3] < 240:
+                located = locate(frame.frame, {"box2d": box}, np.zeros(frame.depth.shape, dtype=bool), rng)
+                errors[CLASSES[kind]].append(np.linalg.norm(located.centre - centre))
+    assert np.median(np.concatenate(list(errors.values()))) < 0.003
+    assert np.median(errors["knob"]) < 0.001  # a sphere fitted to a knob's seen cap: its centre, from one view
+    assert max(np.percentile(e, 90) for e in errors.values()) < 0.012

@@ -4,6 +4,8 @@
 # `margin`), reach, close, check, pull, and check it opened. No retries: each episode is one grasp
 # attempt and its outcome, the data `handlebt train` fits and `handlebt bench paper` scores.
 # Works on the drawer and the fridge (`--scene fridge`): pull uses the distance or the angle.
+# It looks with the oracle detector on purpose: the paper benchmark measures where to grasp, and
+# exact boxes keep detection errors out of that measurement (the other trees use the CNN).
 name: grasp-and-pull
 scene: {preset: drawer}
 parameters:
