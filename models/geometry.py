@@ -96,7 +96,8 @@ def handle_box_from_points(handle: np.ndarray, panel: np.ndarray, camera: np.nda
     # axis); where that fails (a flat lever, too few pixels across), push each point one radius along
     # its viewing ray instead (the seen half's bias toward the camera) and take the mean
     section = _fit_sphere(np.column_stack([across, height]) if elongated else np.column_stack([along, across, height]))
-    if section is not None and 0.6 * radius < section[1] < 2.0 * radius + footprint:
+    fitted = section is not None and 0.6 * radius < section[1] < 2.0 * radius + footprint
+    if fitted:
         offset, radius = section
         axis_point = mean + (offset[-2] * short_axis + offset[-1] * normal
                              + (0.0 if elongated else offset[0] * long_axis))
@@ -120,8 +121,8 @@ def handle_box_from_points(handle: np.ndarray, panel: np.ndarray, camera: np.nda
     high = np.percentile(local, 99, axis=0) + footprint / 2
     mid = (low + high) / 2
     mid[0] = 0.0  # depth: the axis point is on the axis
-    if not elongated:
-        mid[:] = 0.0 if section is not None else mid  # a fitted knob's centre is the sphere's
+    if fitted and not elongated:
+        mid[:] = 0.0  # a fitted knob's centre is its sphere's
     centre = axis_point + rotation @ mid
     half = np.maximum((high - low) / 2, radius)
     half[0] = radius
