@@ -15,7 +15,7 @@ from executive.behaviour import MISSING_INPUT, NO_DETECTION, Action, ParameterEr
 from executive.diagnostics import InputError
 from executive.params import Param
 from executive.registry import node
-from models.geometry import OrientedBox, handle_box_from_points, split_roi
+from models.geometry import OrientedBox, handle_box_from_points, split_roi, subsample
 from sim.camera import FAR
 from sim.motion import JointMove
 from sim.robot import STOW_POSE
@@ -23,7 +23,6 @@ from sim.robot import STOW_POSE
 MIN_PIXELS = 30  # fewer handle pixels than this is too little to place a box from
 CNN_MIN_SCORE = 0.25  # weaker CNN peaks are mostly doors' edges (measured on the robot's scenes)
 ROI_PAD = 12  # pixels around a 2D box searched for the panel behind the handle
-MAX_POINTS = 1500  # points kept per region (subsampled) for the plane and box fits
 
 
 def oracle_detector(frame: Any, labels: list[Any]) -> list[dict[str, Any]]:
@@ -70,12 +69,6 @@ def cnn_detector(frame: Any, labels: list[Any]) -> list[dict[str, Any]]:
 DETECTORS = {"cnn": cnn_detector, "oracle": oracle_detector}
 
 
-def _subsample(points: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-    if len(points) <= MAX_POINTS:
-        return points
-    return points[rng.choice(len(points), MAX_POINTS, replace=False)]
-
-
 def locate(frame: Any, detection: dict[str, Any], handles_mask: np.ndarray, rng: np.random.Generator) -> Any:
     """The 3D box of one 2D detection, or None.
 
@@ -100,10 +93,10 @@ def locate(frame: Any, detection: dict[str, Any], handles_mask: np.ndarray, rng:
         if split is None:
             return None
         handle, panel = split
-        handle = _subsample(handle, rng)
+        handle = subsample(handle, rng)
     else:
-        handle = _subsample(frame.back_project(detection["mask"] & valid), rng)
-        panel = _subsample(frame.back_project(roi & ~handles_mask & valid & (frame.segmentation >= 0)), rng)
+        handle = subsample(frame.back_project(detection["mask"] & valid), rng)
+        panel = subsample(frame.back_project(roi & ~handles_mask & valid & (frame.segmentation >= 0)), rng)
     return handle_box_from_points(handle, panel, camera, rng, pixel_angle=1 / frame.intrinsics[0, 0])
 
 

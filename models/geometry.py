@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import cv2
 import numpy as np
 
 UP = np.array([0.0, 0.0, 1.0])
@@ -39,6 +40,16 @@ class OrientedBox:
     def from_dict(cls, data: dict) -> OrientedBox:
         return cls(np.asarray(data["centre"], dtype=float), np.asarray(data["rotation"], dtype=float),
                    np.asarray(data["half_extents"], dtype=float))
+
+
+MAX_POINTS = 1500  # points a fit works on (a random subset of a larger region): plenty, and fast
+
+
+def subsample(points: np.ndarray, rng: np.random.Generator, limit: int = MAX_POINTS) -> np.ndarray:
+    """At most ``limit`` of ``points``, drawn at random: use before a fit on a region of many pixels."""
+    if len(points) <= limit:
+        return points
+    return points[rng.choice(len(points), limit, replace=False)]
 
 
 def fit_plane(points: np.ndarray, rng: np.random.Generator, threshold: float = 0.004,
@@ -156,7 +167,7 @@ def _panel_normal(handle: np.ndarray, panel: np.ndarray, camera: np.ndarray,
 
 def split_roi(grid: np.ndarray, inside: np.ndarray, camera: np.ndarray, rng: np.random.Generator,
               in_front: float = 0.008, depth_of_bar: float = 0.03, grow: int = 4,
-              max_points: int = 1500) -> tuple[np.ndarray, np.ndarray] | None:
+              max_points: int = MAX_POINTS) -> tuple[np.ndarray, np.ndarray] | None:
     """Split a detection's region (no mask) into the handle's points and the panel's behind it.
 
     ``grid`` are the world points of the padded box around the detection, one per pixel (H×W×3, NaN
@@ -167,11 +178,8 @@ def split_roi(grid: np.ndarray, inside: np.ndarray, camera: np.ndarray, rng: np.
     bar, not the posts holding it).
     ``None`` when there is no plane or nothing stands in front of it.
     """
-    import cv2
-
     valid = np.isfinite(grid[..., 0])
-    region = grid[valid]
-    sample = region if len(region) <= max_points else region[rng.choice(len(region), max_points, replace=False)]
+    sample = subsample(grid[valid], rng, max_points)
     plane = fit_plane(sample, rng)
     if plane is None:
         return None

@@ -112,7 +112,7 @@ def _scene(client: int, rng: np.random.Generator) -> tuple[dict[int, int], tuple
     placed: list[np.ndarray] = []
     for _ in range(rng.integers(1, 6)):
         for _try in range(20):
-            centre = np.array([0.0, rng.uniform(-0.7, 0.7) * half_width / 1.2 + 0.0,
+            centre = np.array([0.0, rng.uniform(-0.7, 0.7) * half_width / 1.2,
                                rng.uniform(0.4, 1.6) * min(1.0, top / 2.0)])
             if all(np.linalg.norm(centre - other) > 0.22 for other in placed):
                 break
