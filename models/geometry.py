@@ -106,7 +106,10 @@ def handle_box_from_points(handle: np.ndarray, panel: np.ndarray, camera: np.nda
     # a bar's cross-section is a circle, a knob a sphere: fit one to the seen surface (its centre is the
     # axis); where that fails (a flat lever, too few pixels across), push each point one radius along
     # its viewing ray instead (the seen half's bias toward the camera) and take the mean
-    section = _fit_sphere(np.column_stack([across, height]) if elongated else np.column_stack([along, across, height]))
+    # (on the points within a diameter of the front: not the posts or the panel behind the bar)
+    front = height > np.percentile(height, 98) - 2 * radius - footprint
+    seen = np.column_stack([across, height]) if elongated else np.column_stack([along, across, height])
+    section = _fit_sphere(seen[front])
     fitted = section is not None and 0.6 * radius < section[1] < 2.0 * radius + footprint
     if fitted:
         offset, radius = section

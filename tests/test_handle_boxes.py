@@ -32,6 +32,7 @@ def test_a_box_alone_gives_a_3d_box_on_the_true_handle(preset):
             assert np.linalg.norm(box.centre - truth.centre) < 0.006
             assert np.degrees(np.arccos(np.clip(np.diag(box.rotation.T @ truth.rotation), -1, 1))).max() < 3
             assert box.half_extents[1] == pytest.approx(truth.half_extents[1], abs=0.015)
+            assert box.half_extents[0] == pytest.approx(truth.half_extents[0], abs=0.002)  # the bar, not its posts
             located += 1
         assert located == len(world.articulations)
     finally:
