@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from executive.runner import TickInfo, run_episode
 from executive.tree_loader import load_tree
 from sim.robot import STOW_POSE
+from sim.world import build_world
 
 FIXED_DRAWER = "{preset: drawer, randomize: false}"
 
@@ -71,6 +74,23 @@ def test_nothing_to_detect_fails_with_a_typed_reason(write_tree):
     result, _ = run_watching(path)
     assert result.status == "FAILURE"
     assert result.failure["reason"] == "no_detection" and result.failure["node"] == "detect_handle"
+
+
+def test_a_robot_that_sees_no_handle_steps_back_between_looks(write_tree):
+    look = Path(__file__).resolve().parent.parent / "trees" / "subtrees" / "look.yaml"
+    path = write_tree(f"""
+        scene: {FIXED_DRAWER}
+        faults: {{detector_miss: 1.0}}
+        root: {{include: {{file: {look}, with: {{attempts: 3, forward: -0.1}}}}}}
+    """)
+    start = build_world({"preset": "drawer", "randomize": False}, 0)
+    before = start.robot.base_pose.copy()
+    start.close()
+    result, seen = run_watching(path)
+    assert result.status == "FAILURE" and result.failure["reason"] == "no_detection"
+    assert sum(event.startswith("detect_handle: no_detection") for event in result.events) == 3
+    heading = np.array([np.cos(before[2]), np.sin(before[2])])
+    assert (seen["base"][:2] - before[:2]) @ heading == pytest.approx(-0.3, abs=0.02)  # three looks, three steps
 
 
 @pytest.mark.parametrize(("selection", "expected"), [

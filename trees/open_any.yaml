@@ -19,7 +19,7 @@ root:
       sequence:
         name: open the chosen drawer
         children:
-          - retry: {name: look up to three times, attempts: 3, child: {detect_handle: {}}}
+          - include: subtrees/look.yaml
           - select_handle: {policy: "${policy}", handle_class: "${handle_class}", index: "${index}"}
           - retry:
               name: up to three grasps

@@ -15,7 +15,7 @@ root:
       sequence:
         name: open the drawer
         children:
-          - retry: {name: look up to three times, attempts: 3, child: {detect_handle: {}}}
+          - include: subtrees/look.yaml
           - select_handle: {policy: nearest}
           - retry:
               name: up to three grasps
