@@ -47,15 +47,14 @@ def cnn_detector(frame: Any, labels: list[Any]) -> list[dict[str, Any]]:
 
     Sees the RGB-D image only; the simulator's labels are not used.
     """
-    from executive.detector_tools import WEIGHTS
     from models import detector
 
     net = _networks.get("cnn")
     if net is None:
         try:
-            net = _networks["cnn"] = detector.load_weights(WEIGHTS)
+            net = _networks["cnn"] = detector.load_weights(detector.WEIGHTS)
         except (OSError, ValueError) as exc:
-            raise InputError.at(str(WEIGHTS), f"cannot load the CNN detector: {exc}; train it with "
+            raise InputError.at(str(detector.WEIGHTS), f"cannot load the CNN detector: {exc}; train it with "
                                               "`handlebt detector train` or use detector: oracle") from None
     found = []
     for d in detector.detect(net, frame.rgb, frame.depth, threshold=CNN_MIN_SCORE):

@@ -354,7 +354,8 @@ def _bench(args: argparse.Namespace) -> int:
 def _detector(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from executive.detector_tools import EVAL_SEED, FRAMES, STEPS, TRAIN_SEED, WEIGHTS, evaluate, train_detector
+    from executive.detector_tools import EVAL_SEED, FRAMES, STEPS, TRAIN_SEED, evaluate, train_detector
+    from models.detector import WEIGHTS
 
     weights = Path(args.weights) if args.weights else WEIGHTS
     if args.action == "train":

@@ -18,12 +18,11 @@ import torch
 from models import detector
 from models.detection_metrics import iou, mean_average_precision
 
-WEIGHTS = Path(detector.__file__).resolve().parent / "params" / "handle_detector.pt"
 TRAIN_SEED, EVAL_SEED = 1, 100_000  # training and evaluation scenes never share a seed
 FRAMES, STEPS = 5000, 6000  # the shipped weights' training: rendered frames, batches of crops
 
 
-def train_detector(frames: int = FRAMES, steps: int = STEPS, seed: int = TRAIN_SEED, out: Path = WEIGHTS,
+def train_detector(frames: int = FRAMES, steps: int = STEPS, seed: int = TRAIN_SEED, out: Path = detector.WEIGHTS,
                    progress: bool = True) -> dict[str, Any]:
     """Render ``frames`` labelled frames from ``seed``, fit a fresh network in ``steps`` batches, write it."""
     import sys
@@ -58,7 +57,7 @@ def _truncated(box: np.ndarray, shape: tuple[int, int]) -> bool:
     return bool(box[0] <= 0 or box[1] <= 0 or box[2] >= shape[1] or box[3] >= shape[0])
 
 
-def evaluate(scenes: int = 200, seed: int = EVAL_SEED, weights: Path = WEIGHTS) -> dict[str, Any]:
+def evaluate(scenes: int = 200, seed: int = EVAL_SEED, weights: Path = detector.WEIGHTS) -> dict[str, Any]:
     """mAP@0.5 (overall, per class), 3D centre error and latency of a weights file on held-out scenes.
 
     The centre error is over the handles found (IoU ≥ 0.5, right class) that lie wholly in view: the

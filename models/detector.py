@@ -10,6 +10,7 @@ and nothing downloaded: the weights come from our own training only.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from pathlib import Path
 
 import cv2
 import numpy as np
@@ -20,6 +21,7 @@ from torch.nn import functional as F
 STRIDE = 4
 CLASSES = ("horizontal_bar", "vertical_bar", "lever", "knob")  # the paper's handle classes, in label order
 WEIGHTS_FORMAT = "handlebt.handle_detector/2"
+WEIGHTS = Path(__file__).resolve().parent / "params" / "handle_detector.pt"  # the shipped, trained weights
 CHANNELS = 4  # red, green, blue, depth relief
 RELIEF_WINDOW = 15  # pixels: the neighbourhood a pixel's depth is compared with
 RELIEF_SCALE = 0.05  # metres of standing out that reads as 1
@@ -204,8 +206,6 @@ def train(net: HandleNet, frames: Sequence, steps: int, batch_size: int = 32, le
 
 def save_weights(net: HandleNet, path, meta: dict | None = None) -> None:
     """Write the network's weights with what is needed to rebuild it (atomically)."""
-    from pathlib import Path
-
     path = Path(path)
     partial = path.with_name(path.name + ".partial")
     torch.save({"format": WEIGHTS_FORMAT, "width": net.width, "classes": list(CLASSES),

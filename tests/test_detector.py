@@ -55,9 +55,9 @@ def test_training_is_reproducible_for_a_seed():
 
 
 def test_the_shipped_weights_find_handles_in_scenes_never_trained_on():
-    from executive.detector_tools import EVAL_SEED, WEIGHTS
+    from executive.detector_tools import EVAL_SEED
 
-    net = detector.load_weights(WEIGHTS)
+    net = detector.load_weights(detector.WEIGHTS)
     found = total = 0
     for frame in render_frames(seed=EVAL_SEED + 77, count=12):
         detections = detector.detect(net, frame.rgb, frame.depth)
@@ -71,9 +71,8 @@ def test_the_shipped_weights_find_handles_in_scenes_never_trained_on():
 def test_a_tree_asking_for_the_cnn_without_trained_weights_is_told_how_to_get_them(write_tree, monkeypatch,
                                                                                    tmp_path, capsys):
     import behaviours.perception
-    import executive.detector_tools
 
-    monkeypatch.setattr(executive.detector_tools, "WEIGHTS", tmp_path / "handle_detector.pt")
+    monkeypatch.setattr(detector, "WEIGHTS", tmp_path / "handle_detector.pt")
     monkeypatch.setattr(behaviours.perception, "_networks", {})
     path = write_tree("""
         scene: {preset: drawer}
@@ -86,11 +85,10 @@ def test_a_tree_asking_for_the_cnn_without_trained_weights_is_told_how_to_get_th
 
 def test_cnn_detections_are_named_and_clipped_to_the_image(monkeypatch, tmp_path):
     import behaviours.perception
-    import executive.detector_tools
 
     weights = tmp_path / "handle_detector.pt"
     detector.save_weights(detector.HandleNet(), weights)
-    monkeypatch.setattr(executive.detector_tools, "WEIGHTS", weights)
+    monkeypatch.setattr(detector, "WEIGHTS", weights)
     monkeypatch.setattr(behaviours.perception, "_networks", {})
     raw = [{"class": 1, "score": 0.7, "box2d": [-5.5, 100.2, 12.4, 180.9]},
            {"class": 3, "score": 0.4, "box2d": [330.0, 10.0, 340.0, 20.0]}]  # wholly outside: dropped
