@@ -7,16 +7,20 @@ hand along that path by driving the base, the arm held still.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from py_trees.common import Status
 from scipy.spatial.transform import Rotation
 
 from behaviours.handles import articulation_of
 from behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
-from executive.behaviour import MISSED, SLIPPED
-from executive.params import Param
-from executive.registry import node
-from sim.motion import FollowWithBase, door_path, drawer_path
+from behaviours.motions import FollowWithBase, door_path, drawer_path
+from executive.core.behaviour import FailureReason
+from executive.core.context import EpisodeContext
+from executive.core.params import Param
+from executive.core.registry import node
+from models.task import ArticulationKind, format_opening
 
 
 @node("pull", category="articulation", params=(
@@ -34,6 +38,11 @@ class Pull(MotionBehaviour):
     escapes the fingers on the way.
     """
 
+    def __init__(self, name: str, params: dict[str, Any], ctx: EpisodeContext):
+        super().__init__(name, params, ctx)
+        self.art: Any = None
+        self.lost_for = 0.0
+
     def phases(self) -> list[Phase]:
         box, self.art = articulation_of(self)
         self.lost_for = 0.0
@@ -41,12 +50,12 @@ class Pull(MotionBehaviour):
         def follow():
             art = self.art
             if art is None:
-                raise PhaseFailure(MISSED, "the handle belongs to nothing that opens")
+                raise PhaseFailure(FailureReason.MISSED, "the handle belongs to nothing that opens")
             if not self.world.is_grasped(art):
-                raise PhaseFailure(MISSED, f"the hand is not holding the {art.name}'s handle")
+                raise PhaseFailure(FailureReason.MISSED, f"the hand is not holding the {art.name}'s handle")
             hand_position, hand_orientation = self.world.robot.ee_pose()
             hand_rotation = Rotation.from_quat(hand_orientation).as_matrix()
-            if art.kind == "drawer":
+            if art.kind == ArticulationKind.DRAWER:
                 path = drawer_path(hand_position, hand_rotation, box.rotation[:, 0])
                 length = self.param("distance")
             else:
@@ -65,6 +74,6 @@ class Pull(MotionBehaviour):
         if self.lost_for > self.param("slip_time"):
             self._motion.stop()
             opening = self.world.opening(self.art)
-            shown = f"{opening:.3f} m" if self.art.kind == "drawer" else f"{np.degrees(opening):.0f} deg"
-            return self.fail(SLIPPED, f"the handle slipped out of the fingers at {shown} open")
+            return self.fail(FailureReason.SLIPPED, f"the handle slipped out of the fingers at "
+                                                    f"{format_opening(opening, self.art.kind)} open")
         return None

@@ -1,9 +1,9 @@
 """Grasping skills: where to grasp, reaching it, closing the hand, checking, letting go, backing off.
 
 A grasp attempt is ``sample_grasp`` → ``approach`` → ``grasp`` → ``verify: {check: grasp}``. Each
-sample starts a new attempt in the episode's record; its outcome (``fail``, ``grasp``, ``grasp+pull``)
-is scored from the simulator's contacts and joint opening when the attempt is over, never from what
-the tree believed.
+sample starts a new :class:`~models.task.GraspAttempt` in the episode's record; the world's referee
+scores its outcome (``fail``, ``grasp``, ``grasp+pull``) from ground truth when it is over, never from
+what the tree believed.
 """
 
 from __future__ import annotations
@@ -16,35 +16,22 @@ from py_trees.common import Status
 from scipy.spatial.transform import Rotation
 
 from behaviours.handles import articulation_of, grasp_target
+from behaviours.model_files import load_grasp_model
 from behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
-from executive.behaviour import MISSED, NOT_OPENED, UNREACHABLE, Action
-from executive.params import Param
-from executive.registry import node
-from models import grasp_model
+from behaviours.motions import (
+    BaseMove,
+    CartesianMove,
+    GripperMove,
+    JointMove,
+    MotionState,
+    grasp_orientation,
+    standing_pose,
+)
+from executive.core.behaviour import Action, FailureReason
+from executive.core.params import Param
+from executive.core.registry import node
 from models.grasp_model import MIN_SAMPLES, GraspModel
-from sim.motion import BaseMove, CartesianMove, GripperMove, JointMove, grasp_orientation, standing_pose
-from sim.robot import FINGER_OPEN, READY_POSE
-from sim.world import OPEN_ENOUGH
-
-HELD_FOR = 0.05  # s: both fingers on the handle at least this long counts as a grasp
-
-
-def _attempt_scorer(world: Any, art: Any):
-    """Score an attempt from ground truth: held how long, opened how far, since it began."""
-    held_before = world.held_ticks[art.name] if art else 0
-    opening_before = world.opening(art) if art else 0.0
-
-    def settle(grasp: dict[str, Any]) -> None:
-        if art is None:
-            grasp["outcome"] = "fail"
-            return
-        held = (world.held_ticks[art.name] - held_before) * world.control_dt
-        opened = world.opening(art) - opening_before
-        grasp.update(articulation=art.name, held_s=round(held, 3), opened=round(opened, 4))
-        if held >= HELD_FOR:
-            grasp["outcome"] = "grasp+pull" if opened >= OPEN_ENOUGH[art.kind] else "grasp"
-
-    return settle
+from models.task import OPEN_ENOUGH, ArticulationKind, GraspAttempt, format_opening
 
 
 @node("sample_grasp", category="grasping", params=(
@@ -80,7 +67,7 @@ class SampleGrasp(Action):
             path = self.ctx.resolve_path(written)
             if not path.is_file() and not Path(written).is_absolute() and Path(written).is_file():
                 path = Path(written)
-            self._models[written] = grasp_model.load(path, written) if path.is_file() else None
+            self._models[written] = load_grasp_model(path, written) if path.is_file() else None
         return self._models[written]
 
     def _choose_model(self, handle_class: str | None) -> tuple[GraspModel | None, str]:
@@ -96,26 +83,27 @@ class SampleGrasp(Action):
         return (model, "") if usable else (None, f"{written} was {why_not}")
 
     def step(self) -> Status:
-        box, art = articulation_of(self)
+        box, _ = articulation_of(self)
         bounds = box.half_extents + self.param("margin")
         handle = self.param("handle")
         model, why_not = self._choose_model(handle.get("class"))
         if model is not None:
             local = model.sample(self.ctx.rng, bounds, self.param("spread"))
-            source = {"source": "gaussian", "model_id": model.model_id}
         else:
             local = self.ctx.rng.uniform(-bounds, bounds)
-            source = {"source": "uniform", "fallback": why_not}
-        world_position = box.to_world(local)
-        attempt = {"position": local.round(5).tolist(), "world": world_position.round(5).tolist(), **source,
-                   "handle_class": handle.get("class")}
-        self.ctx.record.begin_attempt(dict(attempt), _attempt_scorer(self.world, art))
-        written = {**attempt, "box": box.as_dict()}
+        attempt = GraspAttempt(position=local.round(5).tolist(), world=box.to_world(local).round(5).tolist(),
+                               source="gaussian" if model is not None else "uniform",
+                               handle_class=handle.get("class"),
+                               model_id=model.model_id if model is not None else None,
+                               fallback=None if model is not None else why_not)
+        self.ctx.record.begin_attempt(attempt)
+        written = {**attempt.to_json(), "box": box.as_dict()}
+        del written["outcome"]  # the referee's, not the robot's
         if model is not None:
             written["gaussian"] = {"mean": model.mean.tolist(), "covariance": model.covariance.tolist()}
         self.ctx.blackboard.set(self.params["output"], written)
         x, y, z = (100 * local).round(1)
-        self.feedback_message = f"{source['source']} sample at ({x}, {y}, {z}) cm in the handle frame"
+        self.feedback_message = f"{attempt.source} sample at ({x}, {y}, {z}) cm in the handle frame"
         return Status.SUCCESS
 
 
@@ -141,20 +129,22 @@ class Approach(MotionBehaviour):
         pre_grasp = target + self.param("pre_grasp") * out
         robot = self.world.robot
 
+        ready = robot.posture("ready")
+
         def open_hand():
-            return None if robot.finger_gap() > 2 * FINGER_OPEN - 0.005 else GripperMove(self.world, close=False)
+            return None if robot.finger_gap() > 2 * robot.finger_open - 0.005 else GripperMove(self.world, close=False)
 
         def reposition():
             if not self.param("reposition"):
                 return None
-            pose = standing_pose(robot, target, orientation, out, self.param("pre_grasp"), READY_POSE)
+            pose = standing_pose(robot, target, orientation, out, self.param("pre_grasp"), ready)
             if pose is None:
-                raise PhaseFailure(UNREACHABLE, "no standing pose puts the grasp within the arm's reach")
+                raise PhaseFailure(FailureReason.UNREACHABLE, "no standing pose puts the grasp within the arm's reach")
             return BaseMove(self.world, pose)
 
         return [
             ("open hand", open_hand),
-            ("ready posture", lambda: JointMove(self.world, READY_POSE)),
+            ("ready posture", lambda: JointMove(self.world, ready)),
             ("reposition base", reposition),
             ("pre-grasp", lambda: CartesianMove(self.world, pre_grasp, orientation, speed=0.4)),
             ("approach", lambda: CartesianMove(self.world, target, orientation, speed=self.param("speed"),
@@ -196,7 +186,7 @@ class Retreat(MotionBehaviour):
             distance = self.param("distance")
             move = CartesianMove(self.world, position - distance * approach_axis, orientation,
                                  speed=self.param("speed"))
-            if move.state != "failed":
+            if move.state != MotionState.FAILED:
                 return move
             x, y, yaw = robot.base_pose
             return BaseMove(self.world, (x - distance * np.cos(yaw), y - distance * np.sin(yaw), yaw),
@@ -212,10 +202,10 @@ CHECKS = ("grasp", "opened")
     Param("check", "str", "grasp: both fingers touch the handle with a plausible gap; opened: the handle's "
                           "drawer or door is open at least min_distance / min_angle.", choices=CHECKS),
     Param("handle", "mapping", "The handle whose grasp or opening is checked.", "{handle}"),
-    Param("min_distance", "float", "How far a drawer must be open for 'opened'.", OPEN_ENOUGH["drawer"],
-          unit="m", minimum=0.0, maximum=1.0),
+    Param("min_distance", "float", "How far a drawer must be open for 'opened'.",
+          OPEN_ENOUGH[ArticulationKind.DRAWER], unit="m", minimum=0.0, maximum=1.0),
     Param("min_angle", "float", "How far a door must be open for 'opened'.",
-          round(float(np.degrees(OPEN_ENOUGH["door"])), 6), unit="deg", minimum=0.0, maximum=180.0),
+          round(float(np.degrees(OPEN_ENOUGH[ArticulationKind.DOOR])), 6), unit="deg", minimum=0.0, maximum=180.0),
 ))
 class Verify(Action):
     """Check a physical condition now: the grasp holds (``missed`` if not) or the handle opened (``not_opened``)."""
@@ -223,22 +213,23 @@ class Verify(Action):
     def step(self) -> Status:
         _, art = articulation_of(self)
         if art is None:
-            return self.fail(MISSED, "the handle belongs to nothing that opens")
+            return self.fail(FailureReason.MISSED, "the handle belongs to nothing that opens")
         if self.param("check") == "grasp":
             left, right = self.world.finger_contacts(art)
             gap = self.world.robot.finger_gap()
             if self.world.is_grasped(art):
                 self.feedback_message = f"holding the handle (gap {gap * 1000:.0f} mm)"
                 return Status.SUCCESS
-            return self.fail(MISSED, f"fingers on the handle: left {left}, right {right} contacts; gap "
+            return self.fail(FailureReason.MISSED, f"fingers on the handle: left {left}, right {right} contacts; gap "
                                      f"{gap * 1000:.0f} mm")
         opening = self.world.opening(art)
-        if art.kind == "drawer":
-            needed, shown, unit = self.param("min_distance"), opening, "m"
+        if art.kind == ArticulationKind.DRAWER:
+            needed = self.param("min_distance")
         else:
-            needed, shown, unit = np.radians(self.param("min_angle")), np.degrees(opening), "deg"
-        wanted = needed if art.kind == "drawer" else np.degrees(needed)
+            needed = np.radians(self.param("min_angle"))
+        shown = format_opening(opening, art.kind)
         if opening >= needed - 1e-9:
-            self.feedback_message = f"{art.name} open {shown:.3g} {unit}"
+            self.feedback_message = f"{art.name} open {shown}"
             return Status.SUCCESS
-        return self.fail(NOT_OPENED, f"{art.name} open {shown:.3g} {unit}, needed {wanted:.3g} {unit}")
+        return self.fail(FailureReason.NOT_OPENED, f"{art.name} open {shown}, needed "
+                                                   f"{format_opening(needed, art.kind)}")

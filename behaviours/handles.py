@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from executive.behaviour import Action, ParameterError
+from executive.core.behaviour import Action, ParameterError
 from models.geometry import OrientedBox
 
 

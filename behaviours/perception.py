@@ -11,14 +11,13 @@ from typing import Any
 import numpy as np
 from py_trees.common import Status
 
-from executive.behaviour import MISSING_INPUT, NO_DETECTION, Action, ParameterError
-from executive.diagnostics import InputError
-from executive.params import Param
-from executive.registry import node
+from behaviours.motions import JointMove, MotionState
+from executive.core.behaviour import Action, FailureReason, ParameterError
+from executive.core.context import EpisodeContext
+from executive.core.diagnostics import InputError
+from executive.core.params import Param
+from executive.core.registry import node
 from models.geometry import OrientedBox, handle_box_from_points, split_roi, subsample
-from sim.camera import FAR
-from sim.motion import JointMove
-from sim.robot import STOW_POSE
 
 MIN_PIXELS = 30  # fewer handle pixels than this is too little to place a box from
 CNN_MIN_SCORE = 0.25  # weaker CNN peaks are mostly doors' edges (measured on the robot's scenes)
@@ -81,7 +80,7 @@ def locate(frame: Any, detection: dict[str, Any], handles_mask: np.ndarray, rng:
     left, right = max(0, u0 - ROI_PAD), min(width, u1 + ROI_PAD)
     roi = np.zeros(frame.depth.shape, dtype=bool)
     roi[top:bottom, left:right] = True
-    valid = frame.depth < FAR * 0.99
+    valid = frame.valid_depth()
     camera = frame.camera_to_world[:3, 3]
     if detection.get("mask") is None:
         grid = np.full((bottom - top, right - left, 3), np.nan)
@@ -102,14 +101,15 @@ def locate(frame: Any, detection: dict[str, Any], handles_mask: np.ndarray, rng:
 def false_detections(frame: Any, count: int, rng: np.random.Generator) -> list[tuple[dict[str, Any], Any]]:
     """Spurious bar detections on surfaces in view (an injected fault): boxes that belong to nothing."""
     height, width = frame.depth.shape
+    valid = frame.valid_depth()
     made = []
     for _ in range(count):
         v, u = int(rng.integers(20, height - 20)), int(rng.integers(30, width - 30))
-        if frame.depth[v, u] >= FAR * 0.99:
+        if not valid[v, u]:
             continue
         mask = np.zeros(frame.depth.shape, dtype=bool)
         mask[v - 2:v + 3, u - 25:u + 26] = True
-        points = frame.back_project(mask & (frame.depth < FAR * 0.99))
+        points = frame.back_project(mask & valid)
         forward = frame.camera_to_world[:3, 2]
         out = -np.array([forward[0], forward[1], 0.0])
         out /= np.linalg.norm(out)
@@ -139,17 +139,22 @@ class DetectHandle(Action):
     scene (``articulation``; null for a handle on nothing that opens).
     """
 
+    def __init__(self, name: str, params: dict[str, Any], ctx: EpisodeContext):
+        super().__init__(name, params, ctx)
+        self.stowing: JointMove | None = None
+
     def start(self) -> None:
         self.stowing = None
         if self.param("stow_arm"):
-            arm = self.world.robot.arm_positions
-            if np.max(np.abs(arm - np.array(STOW_POSE))) > 0.02:
-                self.stowing = JointMove(self.world, STOW_POSE)
+            robot = self.world.robot
+            stow = robot.posture("stow")
+            if np.max(np.abs(robot.arm_positions - stow)) > 0.02:
+                self.stowing = JointMove(self.world, stow)
 
     def step(self) -> Status:
         if self.stowing is not None:
             state = self.stowing.step()
-            if state == "running":
+            if state == MotionState.RUNNING:
                 self.feedback_message = "stowing the arm"
                 return Status.RUNNING
             self.stowing = None
@@ -185,7 +190,7 @@ class DetectHandle(Action):
             detection["index"] = index
         self.ctx.blackboard.set(self.params["output"], detections)
         if not detections:
-            return self.fail(NO_DETECTION, f"the {self.params['detector']} detector found no handle")
+            return self.fail(FailureReason.NO_DETECTION, f"the {self.params['detector']} detector found no handle")
         classes = ", ".join(d["class"] for d in detections)
         self.feedback_message = f"{len(detections)} handle(s): {classes}"
         return Status.SUCCESS
@@ -218,7 +223,7 @@ class SelectHandle(Action):
         if not isinstance(detections, list) or not all(isinstance(d, dict) for d in detections):
             raise ParameterError("detections must be the list detect_handle writes")
         if not detections:
-            return self.fail(MISSING_INPUT, "there are no detections to choose from")
+            return self.fail(FailureReason.MISSING_INPUT, "there are no detections to choose from")
         policy = self.param("policy")
         chosen = None
         if policy == "nearest":
@@ -232,12 +237,13 @@ class SelectHandle(Action):
             matching = [d for d in detections if d.get("class") == wanted]
             if not matching:
                 seen = ", ".join(sorted({str(d.get("class")) for d in detections}))
-                return self.fail(NO_DETECTION, f"no {wanted!r} handle among the detections ({seen})")
+                return self.fail(FailureReason.NO_DETECTION, f"no {wanted!r} handle among the detections ({seen})")
             chosen = min(matching, key=lambda d: d.get("distance", np.inf))
         else:
             index = self.param("index")
             if index >= len(detections):
-                return self.fail(NO_DETECTION, f"index {index} asked for, but only {len(detections)} detected")
+                return self.fail(FailureReason.NO_DETECTION,
+                                 f"index {index} asked for, but only {len(detections)} detected")
             chosen = detections[index]
         self.ctx.blackboard.set(self.params["output"], chosen)
         self.feedback_message = f"{policy}: {chosen.get('class')} #{chosen.get('index', '?')}"

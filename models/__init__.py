@@ -1,1 +1,6 @@
-"""Learned and estimated models: handle boxes from depth, grasp distributions, detectors (no PyBullet)."""
+"""Learned and estimated models, and the task's vocabulary: no PyBullet, no behaviour trees.
+
+:mod:`.task` (a grasp attempt, its outcome levels, what counts as opened), :mod:`.grasp_model` (the
+W-MLE Gaussian), :mod:`.experience` (the store of rollouts), :mod:`.detector` and
+:mod:`.detection_metrics` (the CNN handle detector), :mod:`.geometry` (handle boxes from depth).
+"""

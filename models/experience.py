@@ -17,7 +17,7 @@ from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from typing import Any
 
-from executive.diagnostics import InputError
+from models.task import EpisodeReport, GraspAttempt
 
 COLUMNS = {
     "id": "INTEGER PRIMARY KEY",
@@ -46,7 +46,10 @@ COLUMNS = {
 }
 SCHEMA = ("CREATE TABLE IF NOT EXISTS rollouts (" + ", ".join(f"{k} {v}" for k, v in COLUMNS.items()) + ");"
           "CREATE INDEX IF NOT EXISTS rollouts_by_class ON rollouts(handle_class);")
-OUTCOME_ORDER = ("fail", "grasp", "grasp+pull")
+
+
+class StoreError(ValueError):
+    """The path cannot be, or does not hold, an experience store (the message says which)."""
 
 
 def project_version() -> str:
@@ -59,14 +62,13 @@ def project_version() -> str:
 class ExperienceStore:
     """A SQLite file of finished episodes (table ``rollouts``). Open it, add episodes, read attempts."""
 
-    def __init__(self, path: str | Path, display: str = "--store"):
+    def __init__(self, path: str | Path):
         self.path = Path(path)
-        self.display = display
         if self.path.is_dir():
-            raise InputError.at(display, f"{self.path} is a directory; expected a database file "
-                                         "such as runs/experience.sqlite", line=0)
+            raise StoreError(f"{self.path} is a directory; expected a database file such as "
+                             "runs/experience.sqlite")
         if not self.path.parent.exists():
-            raise InputError.at(display, f"folder {self.path.parent} does not exist", line=0)
+            raise StoreError(f"folder {self.path.parent} does not exist")
         try:
             self.db = sqlite3.connect(self.path, timeout=60.0, isolation_level=None)
             self.db.execute("PRAGMA journal_mode=WAL")
@@ -74,12 +76,12 @@ class ExperienceStore:
             self.db.executescript(SCHEMA)
             found = {row[1] for row in self.db.execute("PRAGMA table_info(rollouts)")}
         except sqlite3.DatabaseError as exc:
-            raise InputError.at(display, f"{self.path} is not a handlebt experience store ({exc})", line=0) from None
+            raise StoreError(f"{self.path} is not a handlebt experience store ({exc})") from None
         missing = set(COLUMNS) - found
         if missing:
             self.db.close()
-            raise InputError.at(display, f"{self.path} has a `rollouts` table without the columns "
-                                         f"{', '.join(sorted(missing))}: not a handlebt experience store", line=0)
+            raise StoreError(f"{self.path} has a `rollouts` table without the columns "
+                             f"{', '.join(sorted(missing))}: not a handlebt experience store")
 
     def close(self) -> None:
         self.db.close()
@@ -101,20 +103,22 @@ class ExperienceStore:
         self.db.execute("COMMIT")
 
     def add(self, result: Any, tree: Any, batch: str) -> int:
-        """Append one finished episode (an :class:`~executive.runner.EpisodeResult`); return its row id."""
-        best = _best_attempt(result.grasps)
-        local = best.get("position") or [None] * 3
-        world = best.get("world") or [None] * 3
+        """Append one finished episode (an ``EpisodeResult`` with the referee's report); return its row id."""
+        report: EpisodeReport = result.report
+        best = report.best_attempt()
+        local = best.position if best else [None] * 3
+        world = best.world if best else [None] * 3
         row = {
             "recorded_at": _dt.datetime.now(_dt.UTC).isoformat(timespec="milliseconds"),
-            "batch": batch, "tree": tree.name, "tree_path": str(tree.path), "scene": json.dumps(result.scene),
-            "seed": result.seed, "handle_class": best.get("handle_class"),
+            "batch": batch, "tree": tree.name, "tree_path": str(tree.path), "scene": json.dumps(report.scene),
+            "seed": result.seed, "handle_class": best.handle_class if best else None,
             "gx": local[0], "gy": local[1], "gz": local[2], "wx": world[0], "wy": world[1], "wz": world[2],
-            "source": best.get("source"), "model_id": best.get("model_id"), "outcome": result.outcome,
-            "status": result.status, "failure_reason": (result.failure or {}).get("reason"),
-            "opened": result.opened, "kind": result.kind, "attempts": result.attempts,
-            "grasps": json.dumps(result.grasps), "ticks": result.ticks, "sim_time": result.sim_time,
-            "wall_time": result.wall_time, "version": project_version(),
+            "source": best.source if best else None, "model_id": best.model_id if best else None,
+            "outcome": str(report.outcome), "status": result.status,
+            "failure_reason": (result.failure or {}).get("reason"), "opened": report.opened, "kind": report.kind,
+            "attempts": result.attempts, "grasps": json.dumps([a.to_json() for a in report.grasps]),
+            "ticks": result.ticks, "sim_time": result.sim_time, "wall_time": result.wall_time,
+            "version": project_version(),
         }
         names = ", ".join(row)
         marks = ", ".join("?" for _ in row)
@@ -138,13 +142,13 @@ class ExperienceStore:
         names = [c[0] for c in cursor.description]
         return [dict(zip(names, row, strict=True)) for row in cursor]
 
-    def attempts(self, handle_class: str, batch: str | None = None) -> list[dict[str, Any]]:
+    def attempts(self, handle_class: str, batch: str | None = None) -> list[GraspAttempt]:
         """Every grasp attempt on a handle class (all attempts of every episode), for fitting."""
         found = []
         for row in self.rows(None, batch):
             for attempt in json.loads(row["grasps"]):
                 if attempt.get("handle_class") == handle_class and attempt.get("position") is not None:
-                    found.append(attempt)
+                    found.append(GraspAttempt.from_json(attempt))
         return found
 
     def classes(self) -> dict[str, int]:
@@ -158,10 +162,3 @@ class ExperienceStore:
 
     def count(self) -> int:
         return int(self.db.execute("SELECT COUNT(*) FROM rollouts").fetchone()[0])
-
-
-def _best_attempt(grasps: list[dict[str, Any]]) -> dict[str, Any]:
-    """The earliest attempt with the episode's best outcome (an empty mapping when there was none)."""
-    if not grasps:
-        return {}
-    return max(enumerate(grasps), key=lambda item: (OUTCOME_ORDER.index(item[1]["outcome"]), -item[0]))[1]

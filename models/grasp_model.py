@@ -1,7 +1,8 @@
 """Where to grasp a handle: a 3D Gaussian over grasp positions in the handle's frame, fitted by W-MLE.
 
-Use :func:`fit` on the positions and outcomes of past attempts (the experience store has them) and
-:func:`save` the result; ``sample_grasp: {model: PATH}`` then draws from it with :meth:`GraspModel.sample`.
+Use :func:`fit` on past :class:`~models.task.GraspAttempt` s (the experience store has them) and
+:func:`save` the result; ``sample_grasp: {model: PATH}`` then reads it (``behaviours.model_files``,
+which checks the file against the fields declared here) and draws from it with :meth:`GraspModel.sample`.
 The fit is the paper's Algorithm 1: each attempt counts with a weight by its outcome (``grasp+pull``
 5, ``grasp`` 3, ``fail`` 1 by default), and the Gaussian is the exact weighted maximum-likelihood
 estimate (weighted mean and covariance), which equals duplicating each sample weight-many times.
@@ -10,46 +11,80 @@ estimate (weighted mean and covariance), which equals duplicating each sample we
 from __future__ import annotations
 
 import datetime as _dt
-import hashlib
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import MISSING, dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import yaml
 
-from executive.diagnostics import InputError
-from executive.yaml_source import YNode, load_yaml_file
+from models.task import GraspAttempt, Outcome
 
-OUTCOMES = ("grasp+pull", "grasp", "fail")
+OUTCOMES = tuple(o.value for o in sorted(Outcome, key=lambda o: -o.level))
+"""The outcome levels best first: the order weights are written in (``5,3,1``, the paper's)."""
 FRAME = "handle"  # positions are in the handle frame: x out of the panel, y along the bar
 FORMAT = "handlebt.grasp_model/1"
 
-WEIGHTINGS: dict[str, dict[str, float]] = {
-    "paper": {"grasp+pull": 5.0, "grasp": 3.0, "fail": 1.0},  # Algorithm 1
-    "no_fail": {"grasp+pull": 5.0, "grasp": 3.0, "fail": 0.0},
-    "success_only": {"grasp+pull": 1.0, "grasp": 0.0, "fail": 0.0},  # only what opened the handle
+WEIGHTINGS: dict[str, dict[str, float]] = {  # weights of grasp+pull, grasp, fail
+    "paper": dict(zip(OUTCOMES, (5.0, 3.0, 1.0), strict=True)),  # Algorithm 1
+    "no_fail": dict(zip(OUTCOMES, (5.0, 3.0, 0.0), strict=True)),
+    "success_only": dict(zip(OUTCOMES, (1.0, 0.0, 0.0), strict=True)),  # only what opened the handle
 }
 DEFAULT_FLOOR = 0.002  # m: no axis of the Gaussian narrower than this standard deviation
 MIN_SAMPLES = 10  # attempts a model must be fitted on before sample_grasp trusts it
 MIN_WEIGHTED = 3  # and at least this many with a positive weight
 
 
+def _declared(doc: str, default: Any = MISSING, **facts: Any) -> Any:
+    """A field of the model file, declared once: the executive validates, lists and describes it from this."""
+    return field(default=default, metadata={"doc": doc, **facts})
+
+
+class ModelFileError(ValueError):
+    """A model file's fields are each well-formed but do not make a model (``field`` names the culprit)."""
+
+    def __init__(self, field_name: str, message: str):
+        super().__init__(message)
+        self.field = field_name
+
+
 @dataclass
 class GraspModel:
-    """A fitted Gaussian over grasp positions (handle frame, metres) for one handle class."""
+    """A fitted Gaussian over grasp positions (handle frame, metres) for one handle class.
 
-    handle_class: str
-    mean: np.ndarray
-    covariance: np.ndarray
-    weights: dict[str, float]
-    samples: int
-    outcomes: dict[str, int]
-    floor: float = DEFAULT_FLOOR
-    fitted_at: str = ""
-    rounds: int = 1
-    model_id: str = field(default="", compare=False)
+    Its fields are the model file's (see :func:`save`); the metadata beside each says what the file
+    may hold there.
+    """
+
+    handle_class: str = _declared("The handle class the model is for, e.g. horizontal_bar.")
+    mean: np.ndarray = _declared("The Gaussian's mean, in the handle frame.", type="vec3", unit="m")
+    covariance: np.ndarray = _declared("The Gaussian's covariance (symmetric positive definite).", type="matrix3",
+                                       unit="m²")
+    weights: dict[str, float] = _declared("The weight each outcome had in the fit.", type="mapping",
+                                          keys=OUTCOMES, values="float", min=0.0)
+    samples: int = _declared("How many attempts it was fitted on.", min=0)
+    outcomes: dict[str, int] = _declared("How many of those attempts had each outcome.", type="mapping",
+                                         keys=OUTCOMES, values="int", min=0)
+    floor: float = _declared("No axis of the Gaussian is narrower than this standard deviation.", DEFAULT_FLOOR,
+                             unit="m", min=0.0, max=0.999)
+    fitted_at: str = _declared("When it was fitted (UTC, ISO 8601).", "")
+    rounds: int = _declared("Fits it took: the first on the given attempts, each later one on fresh rollouts "
+                            "that sampled the model before it.", 1, min=1)
+    format: str = _declared("The file format.", FORMAT, choices=(FORMAT,))
+    frame: str = _declared("The frame positions are in: the handle's (x out of the panel, y along the bar).",
+                           FRAME, choices=(FRAME,))
+    model_id: str = field(default="", compare=False)  # a digest of the file it was read from
+
+    def __post_init__(self) -> None:
+        self.mean = np.asarray(self.mean, dtype=float)
+        self.covariance = np.asarray(self.covariance, dtype=float)
+        if not self.handle_class:
+            raise ModelFileError("handle_class", "handle_class must be a class name such as horizontal_bar")
+        if (not np.allclose(self.covariance, self.covariance.T, atol=1e-12)
+                or np.linalg.eigvalsh(self.covariance).min() <= 0):
+            raise ModelFileError("covariance", "covariance must be symmetric positive definite")
+        self.weights = {k: float(v) for k, v in self.weights.items()}
 
     def usable(self, min_samples: int = MIN_SAMPLES) -> tuple[bool, str]:
         """Whether there is enough data behind the fit; the reason when not."""
@@ -125,16 +160,14 @@ def parse_weights(text: str) -> dict[str, float]:
     return dict(zip(OUTCOMES, values, strict=True))
 
 
-def fit(handle_class: str, attempts: Iterable[Mapping[str, Any]], weights: Mapping[str, float] | None = None,
+def fit(handle_class: str, attempts: Iterable[GraspAttempt], weights: Mapping[str, float] | None = None,
         floor: float = DEFAULT_FLOOR, rounds: int = 1) -> GraspModel:
-    """Fit the W-MLE Gaussian to attempts (each with ``position`` [x, y, z] and ``outcome``)."""
+    """Fit the W-MLE Gaussian to scored attempts (their ``position`` in the handle frame and ``outcome``)."""
     weights = dict(weights or WEIGHTINGS["paper"])
     positions, outcomes = [], []
     for attempt in attempts:
-        if attempt["outcome"] not in OUTCOMES:
-            raise ValueError(f"unknown outcome {attempt['outcome']!r}; expected one of {', '.join(OUTCOMES)}")
-        positions.append([float(v) for v in attempt["position"]])
-        outcomes.append(attempt["outcome"])
+        positions.append([float(v) for v in attempt.position])
+        outcomes.append(str(Outcome(attempt.outcome)))
     if not positions:
         raise ValueError(f"no attempts on a {handle_class!r} handle to fit")
     w = np.array([weights.get(o, 0.0) for o in outcomes])
@@ -156,84 +189,3 @@ def save(model: GraspModel, path: str | Path) -> None:
     partial = path.with_name(path.name + ".partial")
     partial.write_text(text, encoding="utf-8")
     partial.replace(path)
-
-
-def load(path: str | Path, display: str | None = None) -> GraspModel:
-    """Read a model file; raise :class:`InputError` (``file:line:col``) when it is malformed."""
-    display = display or str(path)
-    doc = load_yaml_file(path, display)
-    if doc is None or not doc.is_map:
-        raise InputError.at(display, "a grasp model file is a mapping written by `handlebt train`")
-
-    def field_of(key: str) -> YNode:
-        if key not in doc.value:
-            raise InputError.at(display, f"missing `{key}`; expected a file written by `handlebt train`")
-        return doc.value[key]
-
-    def wrong(node: YNode, message: str) -> InputError:
-        return InputError.at(node.loc.file, message, node.loc.line, node.loc.column)
-
-    fmt = field_of("format")
-    if fmt.value != FORMAT:
-        raise wrong(fmt, f"format is {fmt.value!r}; expected {FORMAT!r}")
-    frame = field_of("frame")
-    if frame.value != FRAME:
-        raise wrong(frame, f"frame is {frame.value!r}; expected {FRAME!r} (positions in the handle frame)")
-    cls = field_of("handle_class")
-    if not isinstance(cls.value, str) or not cls.value:
-        raise wrong(cls, "handle_class must be a class name such as horizontal_bar")
-    mean_node = field_of("mean")
-    mean = _numbers(mean_node.plain(), (3,))
-    if mean is None:
-        raise wrong(mean_node, "mean must be a list of three finite numbers (m)")
-    cov_node = field_of("covariance")
-    covariance = _numbers(cov_node.plain(), (3, 3))
-    if covariance is None:
-        raise wrong(cov_node, "covariance must be a 3×3 list of finite numbers (m²)")
-    if not np.allclose(covariance, covariance.T, atol=1e-12) or np.linalg.eigvalsh(covariance).min() <= 0:
-        raise wrong(cov_node, "covariance must be symmetric positive definite")
-    weights_node = field_of("weights")
-    weights = weights_node.plain()
-    if (not isinstance(weights, dict) or set(weights) - set(OUTCOMES)
-            or not all(isinstance(v, int | float) and not isinstance(v, bool) and v >= 0 for v in weights.values())):
-        raise wrong(weights_node, f"weights must map {', '.join(OUTCOMES)} to non-negative numbers")
-    samples_node = field_of("samples")
-    if not isinstance(samples_node.value, int) or isinstance(samples_node.value, bool) or samples_node.value < 0:
-        raise wrong(samples_node, "samples must be a non-negative integer")
-    outcomes_node = field_of("outcomes")
-    outcomes = outcomes_node.plain()
-    if (not isinstance(outcomes, dict) or set(outcomes) - set(OUTCOMES)
-            or not all(isinstance(v, int) and not isinstance(v, bool) and v >= 0 for v in outcomes.values())):
-        raise wrong(outcomes_node, f"outcomes must map {', '.join(OUTCOMES)} to counts")
-    floor, rounds, fitted_at = DEFAULT_FLOOR, 1, ""
-    if "floor" in doc.value:
-        node = doc.value["floor"]
-        if not _is_number(node.value) or not 0 <= node.value < 1:
-            raise wrong(node, "floor must be a standard deviation in metres, in [0, 1)")
-        floor = float(node.value)
-    if "rounds" in doc.value:
-        node = doc.value["rounds"]
-        if not isinstance(node.value, int) or isinstance(node.value, bool) or node.value < 1:
-            raise wrong(node, "rounds must be a positive integer")
-        rounds = node.value
-    if "fitted_at" in doc.value:
-        fitted_at = str(doc.value["fitted_at"].value)
-    digest = hashlib.sha256(Path(path).read_bytes()).hexdigest()[:12]
-    return GraspModel(cls.value, mean, covariance, {k: float(v) for k, v in weights.items()}, samples_node.value,
-                      outcomes, float(floor), str(fitted_at), int(rounds), digest)
-
-
-def _is_number(value: Any) -> bool:
-    return isinstance(value, int | float) and not isinstance(value, bool) and bool(np.isfinite(value))
-
-
-def _numbers(value: Any, shape: tuple[int, ...]) -> np.ndarray | None:
-    try:
-        array = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        return None
-    if array.shape != shape or not np.all(np.isfinite(array)):
-        return None
-    if any(isinstance(v, bool) for v in np.asarray(value, dtype=object).ravel()):
-        return None
-    return array

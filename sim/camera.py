@@ -24,6 +24,11 @@ class Frame:
     segmentation: np.ndarray  # (H, W) int32: body + ((link + 1) << 24), -1 for background
     intrinsics: np.ndarray  # 3×3 K
     camera_to_world: np.ndarray  # 4×4; camera frame x right, y down, z forward (OpenCV)
+    far: float = FAR  # m: the far clip; a pixel this deep saw nothing
+
+    def valid_depth(self) -> np.ndarray:
+        """Pixels with a depth reading (nearer than the far clip)."""
+        return self.depth < self.far * 0.99
 
     def back_project(self, mask: np.ndarray) -> np.ndarray:
         """World points (N×3) of the pixels where ``mask`` is true."""

@@ -7,6 +7,7 @@ targets) are set once and tracked by PyBullet's motors while the world steps; no
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -40,6 +41,10 @@ class IKResult:
 
 class MobileManipulator:
     """The robot's joints and commands on one PyBullet client, plus an IK copy on another."""
+
+    POSTURES: ClassVar[dict[str, tuple[float, ...]]] = {"stow": STOW_POSE, "ready": READY_POSE}
+    """Named arm postures: stow folds the arm out of the camera's view, ready holds the hand level, forward."""
+    finger_open = FINGER_OPEN  # m: each finger's travel when the hand is fully open
 
     def __init__(self, client: int, base_pose: tuple[float, float, float]):
         self.client = client
@@ -82,6 +87,10 @@ class MobileManipulator:
         self.command_base(base_pose)
         self.command_arm(np.array(arm))
         self.command_gripper(FINGER_OPEN, 20.0)
+
+    def posture(self, name: str) -> np.ndarray:
+        """The arm's joint positions in a named posture (see :attr:`POSTURES`)."""
+        return np.array(self.POSTURES[name])
 
     def joint_positions(self, joints: list[int]) -> np.ndarray:
         states = p.getJointStates(self.body, joints, physicsClientId=self.client)

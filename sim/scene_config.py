@@ -1,15 +1,16 @@
 """Scene parameters: every scene is built from one of these dataclasses.
 
-Use :func:`scene_from_dict` to turn a tree's ``scene:`` block into a config. Each field's metadata
-gives its unit, its allowed range and the range a seed randomises it in; values written in the block
-are kept as written, the others are drawn from their randomisation range when ``randomize`` is true.
-Importing this module does not import PyBullet.
+Use :func:`scene_from_dict` to turn a tree's ``scene:`` block into a config. Each field is declared
+once, here: its metadata gives its description (``doc``), unit, allowed range (``min``, ``max``) and
+the range a seed randomises it in (``rand``), the keys the executive reads into its declared
+parameters (``executive.core.params.params_of``) to validate, list and describe scene blocks. Values
+written in the block are kept as written, the others are drawn from their randomisation range when
+``randomize`` is true. Importing this module does not import PyBullet.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -57,8 +58,8 @@ class DrawerScene(RobotStart, HandleParams):
                                rand=(4.0, 8.0))
     decoys: int = _f(0, "Visual-only round knobs and levers on the carcass (perception's other classes).",
                      lo=0, hi=4)
-    panel_color: tuple[float, float, float] = _f((0.76, 0.66, 0.52), "RGB colour of the cabinet.")
-    handle_color: tuple[float, float, float] = _f((0.55, 0.57, 0.60), "RGB colour of the handle.")
+    panel_color: tuple[float, float, float] = _f((0.76, 0.66, 0.52), "RGB colour of the cabinet.", lo=0.0, hi=1.0)
+    handle_color: tuple[float, float, float] = _f((0.55, 0.57, 0.60), "RGB colour of the handle.", lo=0.0, hi=1.0)
 
 
 @dataclass
@@ -75,8 +76,8 @@ class FridgeScene(RobotStart, HandleParams):
                              lo=0.03, hi=0.2)
     joint_friction: float = _f(1.0, "Torque resisting the door's motion.", unit="N·m", lo=0.0, hi=30.0,
                                rand=(0.6, 1.4))
-    panel_color: tuple[float, float, float] = _f((0.92, 0.92, 0.94), "RGB colour of the fridge.")
-    handle_color: tuple[float, float, float] = _f((0.35, 0.36, 0.40), "RGB colour of the handle.")
+    panel_color: tuple[float, float, float] = _f((0.92, 0.92, 0.94), "RGB colour of the fridge.", lo=0.0, hi=1.0)
+    handle_color: tuple[float, float, float] = _f((0.35, 0.36, 0.40), "RGB colour of the handle.", lo=0.0, hi=1.0)
     bar_length: float = _f(0.24, "Length of the bar.", unit="m", lo=0.06, hi=0.40, rand=(0.20, 0.28))
 
 
@@ -97,8 +98,8 @@ class CabinetScene(RobotStart, HandleParams):
                                rand=(4.0, 8.0))
     decoys: int = _f(0, "Visual-only round knobs and levers on the carcass (perception's other classes).",
                      lo=0, hi=4)
-    panel_color: tuple[float, float, float] = _f((0.60, 0.45, 0.35), "RGB colour of the cabinet.")
-    handle_color: tuple[float, float, float] = _f((0.80, 0.80, 0.82), "RGB colour of the handles.")
+    panel_color: tuple[float, float, float] = _f((0.60, 0.45, 0.35), "RGB colour of the cabinet.", lo=0.0, hi=1.0)
+    handle_color: tuple[float, float, float] = _f((0.80, 0.80, 0.82), "RGB colour of the handles.", lo=0.0, hi=1.0)
 
 
 PRESETS: dict[str, type] = {"drawer": DrawerScene, "fridge": FridgeScene, "cabinet": CabinetScene}
@@ -107,33 +108,6 @@ DEFAULT_PRESET = "drawer"
 
 def scene_fields(preset: str) -> dict[str, dataclasses.Field]:
     return {f.name: f for f in dataclasses.fields(PRESETS[preset])}
-
-
-def check_value(spec: dataclasses.Field, value: Any) -> str | None:
-    """A problem with ``value`` for this field, or ``None``. Used to validate ``scene:`` blocks."""
-    meta = spec.metadata
-    default = spec.default
-    if isinstance(default, bool):
-        return None if isinstance(value, bool) else "expected true or false"
-    if isinstance(default, int | float):
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            return "expected a number"
-        if isinstance(default, int) and not isinstance(value, int):
-            return "expected a whole number"
-        if not math.isfinite(value):
-            return "expected a finite number"
-        lo, hi = meta.get("min"), meta.get("max")
-        if (lo is not None and value < lo) or (hi is not None and value > hi):
-            unit = f" {meta['unit']}" if meta.get("unit") else ""
-            return f"expected a value in [{lo:g}, {hi:g}]{unit}"
-        return None
-    if isinstance(default, tuple):
-        ok = (isinstance(value, list | tuple) and len(value) == len(default)
-              and all(isinstance(v, int | float) and not isinstance(v, bool) and 0 <= v <= 1 for v in value))
-        return None if ok else f"expected a list of {len(default)} numbers in [0, 1]"
-    if isinstance(default, str):
-        return None if isinstance(value, str) else "expected a string"
-    return None
 
 
 def scene_from_dict(block: dict[str, Any], seed: int) -> Any:

@@ -1,14 +1,13 @@
 """The simulated world an episode runs in: physics client, scene, robot, camera and probes.
 
 Use :func:`build_world` with a ``scene:`` block and a seed; the same block and seed always build
-the same world. The probes (contacts, finger gap, opening, handle box) are ground truth for
-behaviours that verify physical conditions and for scoring; whether a grasp holds is decided by
-PyBullet's contacts and friction alone.
+the same world. The probes (contacts, finger gap, opening, handle box) are ground truth: the
+:class:`~sim.referee.Referee` scores from them; whether a grasp holds is decided by PyBullet's
+contacts and friction alone.
 """
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
@@ -16,16 +15,16 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from models.geometry import OrientedBox
+from models.task import EpisodeReport, GraspAttempt
 from sim.bullet import connect, p
 from sim.camera import Frame, HeadCamera
+from sim.referee import Referee
 from sim.robot import MobileManipulator
 from sim.scene_config import scene_from_dict
 from sim.scenes import Articulation, build_scene
 
 PHYSICS_HZ = 240
 SUBSTEPS = 4  # one control step = 1/60 s
-# What counts as opened (the task's success): drawers in metres, doors in radians.
-OPEN_ENOUGH = {"drawer": 0.25, "door": float(np.radians(60.0))}
 
 
 @dataclass(frozen=True)
@@ -83,6 +82,7 @@ class SimWorld:
         self.held: Articulation | None = None
         self.stall_rate, self.stall_time, self.stalled_until, self.stalls = 0.0, 1.0, -1.0, 0
         self.fault_rng: np.random.Generator | None = None
+        self.referee = Referee(self)
 
     # -- time --------------------------------------------------------------------------------
 
@@ -231,14 +231,15 @@ class SimWorld:
         """How far each articulation is open, by name (metres or radians)."""
         return {art.name: self.opening(art) for art in self.articulations}
 
-    def outcome(self) -> dict[str, Any]:
-        """Ground truth at the end of an episode: the most-opened articulation and whether it was grasped."""
-        openings = self.openings()
-        art = max(self.articulations, key=lambda a: openings[a.name] / OPEN_ENOUGH[a.kind])
-        return {"grasped": any(self.held_ticks.values()), "grasped_now": self.held is not None,
-                "opened": openings[art.name], "articulation": art.name, "kind": art.kind,
-                "opened_enough": openings[art.name] >= OPEN_ENOUGH[art.kind], "openings": openings,
-                "scene": dataclasses.asdict(self.config)}
+    # -- the referee ---------------------------------------------------------------------------
+
+    def attempt_started(self, attempt: GraspAttempt) -> None:
+        """A skill began a grasp attempt: the referee scores it from ground truth when it is over."""
+        self.referee.attempt_started(attempt)
+
+    def report(self) -> EpisodeReport:
+        """The referee's account of the episode (call it once the episode has ended)."""
+        return self.referee.report()
 
 
 def build_world(scene: dict[str, Any], seed: int, gui: bool = False) -> SimWorld:

@@ -7,8 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from executive.runner import TickInfo, run_episode
-from executive.tree_loader import load_tree
+from executive.core.observer import Observer, TickInfo
+from executive.core.runner import run_episode
+from executive.core.tree_loader import load_tree
+from executive.simulation import simulated_world
 from sim.robot import STOW_POSE
 from sim.world import build_world
 
@@ -19,15 +21,16 @@ def run_watching(path, seed=0, **kwargs):
     """Run a tree on the simulator; return its result and what the last tick saw (blackboard, world probes)."""
     seen = {"hand_path": []}
 
-    def watch(info: TickInfo) -> None:
-        world = info.ctx.world
-        seen["hand_path"].append(world.robot.ee_pose()[0].copy())
-        seen.update(blackboard=dict(info.ctx.blackboard.items()), base=world.robot.base_pose.copy(),
-                    arm=world.robot.arm_positions.copy(), hand=world.robot.ee_pose()[0].copy(),
-                    truth={a.name: world.handle_box(a) for a in world.articulations},
-                    openings=world.openings())
+    class Watch(Observer):
+        def tick(self, info: TickInfo) -> None:
+            world = info.ctx.world
+            seen["hand_path"].append(world.robot.ee_pose()[0].copy())
+            seen.update(blackboard=dict(info.ctx.blackboard.items()), base=world.robot.base_pose.copy(),
+                        arm=world.robot.arm_positions.copy(), hand=world.robot.ee_pose()[0].copy(),
+                        truth={a.name: world.handle_box(a) for a in world.articulations},
+                        openings=world.openings())
 
-    result = run_episode(load_tree(path), seed, observers=(watch,), **kwargs)
+    result = run_episode(load_tree(path), seed, simulated_world, observers=(Watch(),), **kwargs)
     return result, seen
 
 
@@ -140,14 +143,14 @@ def test_sample_grasp_draws_inside_the_inflated_box_in_the_handle_frame(write_tr
     assert result.status == "SUCCESS" and result.attempts == 40
     box = seen["blackboard"]["handle"]["box"]
     half = np.array(box["half_extents"]) + 0.02
-    positions = np.array([g["position"] for g in result.grasps])
+    positions = np.array([g.position for g in result.report.grasps])
     assert np.all(np.abs(positions) <= half + 1e-9)
     assert np.all(positions.max(axis=0) - positions.min(axis=0) > half)  # spread over the box, not a point
     centre, rotation = np.array(box["centre"]), np.array(box["rotation"])
-    world = np.array([g["world"] for g in result.grasps])
+    world = np.array([g.world for g in result.report.grasps])
     assert np.allclose(world, centre + positions @ rotation.T, atol=1e-4)
-    assert {g["source"] for g in result.grasps} == {"uniform"}
-    assert {g["outcome"] for g in result.grasps} == {"fail"}  # nothing was grasped
+    assert {g.source for g in result.report.grasps} == {"uniform"}
+    assert {g.outcome for g in result.report.grasps} == {"fail"}  # nothing was grasped
 
 
 # look, choose, sample inside the true-size box, reach, close, check (a YAML flow list's items)
@@ -163,8 +166,8 @@ def test_a_grasp_inside_the_handle_box_holds_from_a_randomised_start(write_tree)
     """)
     result, seen = run_watching(path, seed=3)
     assert result.status == "SUCCESS", result.failure
-    assert result.grasped
-    assert result.grasps[0]["outcome"] == "grasp"  # held, not yet pulled
+    assert result.report.grasped
+    assert result.report.grasps[0].outcome == "grasp"  # held, not yet pulled
     grasp = np.array(seen["blackboard"]["grasp"]["world"])
     assert np.linalg.norm(seen["hand"] - grasp) < 0.02
 
@@ -179,7 +182,7 @@ def test_pull_opens_the_drawer_and_verify_confirms_it(write_tree):
     result, seen = run_watching(path)
     assert result.status == "SUCCESS", result.failure
     assert seen["openings"]["drawer"] == pytest.approx(0.30, abs=0.02)
-    assert result.outcome == "grasp+pull" and result.grasps[0]["outcome"] == "grasp+pull"
+    assert result.report.outcome == "grasp+pull" and result.report.grasps[0].outcome == "grasp+pull"
 
 
 def test_pull_swings_the_fridge_door_along_its_hinge(write_tree):
@@ -191,7 +194,7 @@ def test_pull_swings_the_fridge_door_along_its_hinge(write_tree):
     result, seen = run_watching(path)
     assert result.status == "SUCCESS", result.failure
     assert np.degrees(seen["openings"]["door"]) == pytest.approx(70, abs=4)
-    assert result.kind == "door"
+    assert result.report.kind == "door"
 
 
 def test_a_slippery_handle_slips_during_the_pull(write_tree):
@@ -203,7 +206,7 @@ def test_a_slippery_handle_slips_during_the_pull(write_tree):
     result, _ = run_watching(path)
     assert result.status == "FAILURE"
     assert result.failure["reason"] == "slipped" and result.failure["node"] == "pull"
-    assert result.grasps[0]["outcome"] == "grasp"  # held, then lost: the paper's middle outcome level
+    assert result.report.grasps[0].outcome == "grasp"  # held, then lost: the paper's middle outcome level
 
 
 def test_verify_reports_a_missed_grasp(write_tree):
@@ -275,4 +278,4 @@ def test_release_and_retreat_let_go_and_back_the_hand_out(write_tree):
     box = seen["truth"]["drawer"]
     out_of_the_panel = box.rotation[:, 0]
     assert (seen["hand"] - grasp) @ out_of_the_panel == pytest.approx(0.10, abs=0.015)
-    assert result.grasps[0]["outcome"] == "grasp" and seen["openings"]["drawer"] < 0.01
+    assert result.report.grasps[0].outcome == "grasp" and seen["openings"]["drawer"] < 0.01

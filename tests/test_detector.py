@@ -55,7 +55,7 @@ def test_training_is_reproducible_for_a_seed():
 
 
 def test_the_shipped_weights_find_handles_in_scenes_never_trained_on():
-    from executive.detector_tools import EVAL_SEED
+    from executive.learning.detector_training import EVAL_SEED
 
     net = detector.load_weights(detector.WEIGHTS)
     found = total = 0

@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 
 from executive.cli import main
-from executive.diagnostics import InputError
-from executive.tree_loader import load_tree
+from executive.core.diagnostics import InputError
+from executive.core.tree_loader import load_tree
 
 TREES = Path(__file__).resolve().parent.parent / "trees"
 OPEN_DRAWER = str(TREES / "open_drawer.yaml")

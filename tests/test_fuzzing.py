@@ -12,12 +12,14 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from behaviours.model_files import load_grasp_model
 from executive.cli import main
-from executive.diagnostics import InputError
-from executive.registry import default_registry
-from executive.scene_check import validate_scene
-from executive.tree_loader import load_tree
+from executive.core.diagnostics import InputError
+from executive.core.registry import default_registry
+from executive.core.tree_loader import load_tree
+from executive.simulation import validate_scene
 from models import grasp_model
+from models.task import GraspAttempt, Outcome
 
 TREES = Path(__file__).resolve().parent.parent / "trees"
 SHIPPED = sorted(p for p in TREES.rglob("*.yaml"))
@@ -113,12 +115,13 @@ def test_random_scene_blocks_validate_or_fail_cleanly(tmp_path, scene):
 @FUZZ
 @given(data=st.data())
 def test_mangled_model_files_load_or_fail_cleanly(tmp_path, data):
-    attempts = [{"position": [0.001 * i, 0.0, 0.0], "outcome": "grasp+pull" if i % 2 else "fail"} for i in range(12)]
+    attempts = [GraspAttempt([0.001 * i, 0.0, 0.0], [0.6, 0.0, 0.9], "uniform", "horizontal_bar",
+                             outcome=Outcome.GRASP_PULL if i % 2 else Outcome.FAIL) for i in range(12)]
     path = tmp_path / "model.yaml"
     grasp_model.save(grasp_model.fit("horizontal_bar", attempts), path)
     path.write_text(mutate(path.read_text(encoding="utf-8"), data), encoding="utf-8")
     try:
-        model = grasp_model.load(path)
+        model = load_grasp_model(path)
     except InputError as error:
         assert_clean(error)
     else:

@@ -15,11 +15,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from behaviours.model_files import load_grasp_model
 from executive.cli import main
-from executive.diagnostics import InputError
-from executive.runner import EpisodeResult
+from executive.core.diagnostics import InputError
+from executive.core.runner import EpisodeResult
 from models import grasp_model
 from models.experience import ExperienceStore
+from models.task import EpisodeReport, GraspAttempt, Outcome
 
 TREES = Path(__file__).resolve().parent.parent / "trees"
 GRASP_ONCE = str(TREES / "grasp_and_pull.yaml")
@@ -45,10 +47,14 @@ def test_frequency_duplication_is_the_same_estimator():
     assert covariance == pytest.approx(np.cov(duplicated.T, bias=True))
 
 
+def attempt(position, outcome="grasp+pull") -> GraspAttempt:
+    """A scored attempt on a horizontal bar at ``position`` in the handle frame."""
+    return GraspAttempt(list(position), [0.6, 0.0, 0.9], "uniform", "horizontal_bar", outcome=Outcome(outcome))
+
+
 def attempts_around(centre, n=20, spread=0.002, outcome="grasp+pull", seed=0):
     rng = np.random.default_rng(seed)
-    return [{"position": (np.asarray(centre) + rng.normal(0, spread, 3)).tolist(), "outcome": outcome}
-            for _ in range(n)]
+    return [attempt((np.asarray(centre) + rng.normal(0, spread, 3)).tolist(), outcome) for _ in range(n)]
 
 
 def test_the_fit_weights_by_outcome_and_never_collapses():
@@ -57,7 +63,7 @@ def test_the_fit_weights_by_outcome_and_never_collapses():
     assert paper.mean[0] == pytest.approx(0.03 / 6, abs=0.002)
     only = grasp_model.fit("horizontal_bar", data, grasp_model.WEIGHTINGS["success_only"])
     assert abs(only.mean[0]) < 0.002
-    same_point = [{"position": [0.01, 0.0, 0.0], "outcome": "grasp"}] * 12
+    same_point = [attempt([0.01, 0.0, 0.0], "grasp")] * 12
     floored = grasp_model.fit("horizontal_bar", same_point, floor=0.003)
     assert np.linalg.eigvalsh(floored.covariance).min() == pytest.approx(0.003**2)
     with pytest.raises(ValueError, match="positive weight"):
@@ -78,7 +84,7 @@ def test_a_model_file_round_trips_and_reads_as_yaml(tmp_path):
                             attempts_around([0.02, 0.0, 0.0], 5, outcome="grasp"))
     path = tmp_path / "fridge.yaml"
     grasp_model.save(model, path)
-    loaded = grasp_model.load(path)
+    loaded = load_grasp_model(path)
     assert loaded.handle_class == "vertical_bar" and loaded.samples == 20
     assert loaded.outcomes == {"grasp+pull": 15, "grasp": 5, "fail": 0}
     assert loaded.mean == pytest.approx(model.mean, abs=1e-6)
@@ -88,10 +94,10 @@ def test_a_model_file_round_trips_and_reads_as_yaml(tmp_path):
 
 
 @pytest.mark.parametrize(("edit", "message"), [
-    (("mean: [", "mean: [0.0, "), "mean must be a list of three finite numbers"),
+    (("mean: [", "mean: [0.0, "), "mean is a list of 4 items; expected a list of three numbers (m)"),
     (("format: handlebt.grasp_model/1", "format: other/2"), "format is 'other/2'"),
     (("frame: handle", "frame: world"), "frame is 'world'"),
-    (("samples: 20", "samples: -3"), "samples must be a non-negative integer"),
+    (("samples: 20", "samples: -3"), "samples is -3, below the minimum; expected an integer ≥ 0"),
 ])
 def test_a_malformed_model_file_is_a_located_error(tmp_path, edit, message):
     path = tmp_path / "bad.yaml"
@@ -100,7 +106,7 @@ def test_a_malformed_model_file_is_a_located_error(tmp_path, edit, message):
     assert edit[0] in text
     path.write_text(text.replace(edit[0], edit[1], 1))
     with pytest.raises(InputError) as caught:
-        grasp_model.load(path)
+        load_grasp_model(path)
     assert message in str(caught.value)
     assert str(caught.value).startswith(f"{path}:")
 
@@ -125,34 +131,35 @@ def sample_sources(write_tree, model: str) -> list[dict]:
             - select_handle: {{}}
             - repeat: {{times: 30, child: {{sample_grasp: {{model: {model}, margin: 0.02}}}}}}
     """)
-    from executive.runner import run_episode
-    from executive.tree_loader import load_tree
+    from executive.core.runner import run_episode
+    from executive.core.tree_loader import load_tree
+    from executive.simulation import simulated_world
 
-    return run_episode(load_tree(path), 0).grasps
+    return run_episode(load_tree(path), 0, simulated_world).report.grasps
 
 
 def test_sample_grasp_switches_from_uniform_to_the_model_once_a_file_exists(write_tree, tmp_path):
     before = sample_sources(write_tree, "drawer.yaml")
-    assert {g["source"] for g in before} == {"uniform"}
-    assert "no model file at drawer.yaml" in before[0]["fallback"]
+    assert {g.source for g in before} == {"uniform"}
+    assert "no model file at drawer.yaml" in before[0].fallback
     model = grasp_model.fit("horizontal_bar", attempts_around([-0.005, 0.01, 0.0], 30, spread=0.001))
     grasp_model.save(model, tmp_path / "drawer.yaml")
     after = sample_sources(write_tree, "drawer.yaml")
-    assert {g["source"] for g in after} == {"gaussian"}
-    positions = np.array([g["position"] for g in after])
+    assert {g.source for g in after} == {"gaussian"}
+    positions = np.array([g.position for g in after])
     assert np.abs(positions.mean(axis=0) - [-0.005, 0.01, 0.0]).max() < 0.002
     assert positions.std(axis=0).max() < 0.004  # narrow like the model, not spread over the box
     grasp_model.save(grasp_model.fit("vertical_bar", attempts_around([0, 0, 0], 30)), tmp_path / "fridge.yaml")
     other = sample_sources(write_tree, "fridge.yaml")
-    assert {g["source"] for g in other} == {"uniform"}
-    assert "is for vertical_bar handles" in other[0]["fallback"]
+    assert {g.source for g in other} == {"uniform"}
+    assert "is for vertical_bar handles" in other[0].fallback
 
 
 def fake_result(seed: int) -> EpisodeResult:
-    grasp = {"position": [0.001 * seed, 0.0, 0.0], "world": [0.6, 0.0, 0.9], "source": "uniform",
-             "handle_class": "horizontal_bar", "outcome": "grasp+pull" if seed % 2 else "fail"}
-    return EpisodeResult(seed, "SUCCESS" if seed % 2 else "FAILURE", bool(seed % 2), 0.3, 1, 100, 1.6, 0.2,
-                         grasps=[grasp], outcome=grasp["outcome"], kind="drawer", scene={"preset": "drawer"})
+    grasp = attempt([0.001 * seed, 0.0, 0.0], "grasp+pull" if seed % 2 else "fail")
+    report = EpisodeReport(grasped=bool(seed % 2), opened=0.3, kind="drawer", scene={"preset": "drawer"},
+                           grasps=[grasp])
+    return EpisodeResult(seed, "SUCCESS" if seed % 2 else "FAILURE", 1, 100, 1.6, 0.2, report=report)
 
 
 class FakeTree:
@@ -225,7 +232,7 @@ def test_an_interrupted_collect_keeps_every_finished_episode(tmp_path, how):
 
 
 def test_one_worker_or_two_give_the_same_rows(tmp_path):
-    from executive.bench_workers import bench_workers
+    from executive.bench.workers import bench_workers
 
     figures = bench_workers(episodes=4, workers=2, seed=30)
     assert figures["same_rows"]
@@ -254,7 +261,7 @@ def test_collect_train_and_refine_from_the_command_line(tmp_path, capsys):
                  "--rounds", "2", "--tree", GRASP_ONCE, "--batch", "4"]) == 0
     out = capsys.readouterr().out
     assert "round 1: 12 attempts" in out and "round 2: 4 attempts" in out
-    fitted = grasp_model.load(model)
+    fitted = load_grasp_model(model)
     assert fitted.rounds == 2 and fitted.samples == 4
     with ExperienceStore(store) as db:
         sources = [r["source"] for r in db.rows()]

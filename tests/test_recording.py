@@ -72,12 +72,23 @@ def test_recording_is_on_by_default_and_can_be_turned_off(tmp_path, monkeypatch,
     assert "is a folder" in capsys.readouterr().err
 
 
-def test_a_live_viewer_without_a_display_falls_back_to_the_file(tmp_path, monkeypatch, capsys):
+@pytest.mark.parametrize(("viewer_installed", "said"), [(True, "no display for a live viewer"),
+                                                        (False, "no rerun viewer on PATH")])
+def test_a_live_viewer_that_cannot_start_falls_back_to_the_file(tmp_path, monkeypatch, capsys, viewer_installed,
+                                                                said):
+    """Whether or not this machine has the viewer, --spawn without a display records to the file."""
+    bin_dir = tmp_path / "bin"
+    bin_dir.mkdir()
+    if viewer_installed:  # a stand-in viewer: never started, since there is no display to start it on
+        viewer = bin_dir / "rerun"
+        viewer.write_text("#!/bin/sh\nexit 1\n")
+        viewer.chmod(0o755)
+    monkeypatch.setenv("PATH", str(bin_dir))
     monkeypatch.delenv("DISPLAY", raising=False)
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
     path = tmp_path / "live.rrd"
     assert main(["run", str(ROOT / "trees" / "smoke.yaml"), "--spawn", "--record", str(path)]) == 0
-    assert "no display for a live viewer" in capsys.readouterr().err
+    assert said in capsys.readouterr().err
     assert rows_by_entity(path)[0]["/log"] >= 2
 
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from executive.runner import run_episode
-from executive.tree_loader import load_tree
+from executive.core.runner import run_episode
+from executive.core.tree_loader import load_tree
 
 
 def run(path, fake_world, **kwargs):

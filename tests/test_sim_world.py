@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from executive.bench.scripted import scripted_open
 from sim.scene_config import scene_from_dict
-from sim.scripted import scripted_open
 from sim.world import build_world
 
 

@@ -6,9 +6,9 @@ import time
 
 import pytest
 
-from executive.diagnostics import InputError
-from executive.scene_check import validate_scene
-from executive.tree_loader import load_tree
+from executive.core.diagnostics import InputError
+from executive.core.tree_loader import load_tree
+from executive.simulation import validate_scene
 
 
 def problems(path) -> list[str]:
@@ -106,7 +106,7 @@ def test_scene_parameters_are_checked_against_the_preset(write_tree):
     """)
     found = problems(path)
     assert "unknown parameter 'handle_fricton' for scene 'fridge' (did you mean 'handle_friction'?)" in found[0]
-    assert "scene parameter door_width is 5.0: expected a value in [0.3, 0.9] m" in found[1]
+    assert "scene parameter door_width is 5.0, above the maximum; expected a number in [0.3, 0.9] (m)" in found[1]
 
 
 BAD_INPUTS = {

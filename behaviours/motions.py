@@ -1,0 +1,270 @@
+"""Non-blocking motions of the robot, advanced one control step at a time, through its commands alone.
+
+Use a motion by creating it, then calling :meth:`Motion.step` once per control tick until its
+``state`` is ``done`` or ``failed`` (with a typed ``reason``: ``unreachable``, ``timeout``, and a
+``detail``). They command the robot only as a real one is commanded (joint and base setpoints, the
+gripper, IK on its kinematic model) and read only its joint states. Behaviours wrap these; scripted
+episodes (benchmarks, sweeps) drive them in a plain loop.
+"""
+
+from __future__ import annotations
+
+from enum import StrEnum
+
+import numpy as np
+from scipy.spatial.transform import Rotation, Slerp
+
+from executive.core.behaviour import FailureReason
+
+
+class MotionState(StrEnum):
+    RUNNING = "running"
+    DONE = "done"
+    FAILED = "failed"
+
+
+TRACKING_LAG = 0.015  # m: a path advances only while the robot is within this of where it should be
+
+
+class Motion:
+    """Base class: ``state`` is running, done or failed; ``reason`` and ``detail`` say why it failed."""
+
+    def __init__(self, world, timeout: float):
+        self.world = world
+        self.robot = world.robot
+        self.state = MotionState.RUNNING
+        self.reason: FailureReason | None = None
+        self.detail = ""
+        self.elapsed = 0.0
+        self.timeout = timeout
+
+    @property
+    def finished(self) -> bool:
+        return self.state != MotionState.RUNNING
+
+    def fail(self, reason: FailureReason, detail: str = "") -> MotionState:
+        self.state, self.reason, self.detail = MotionState.FAILED, reason, detail
+        return self.state
+
+    def step(self) -> MotionState:
+        if self.state != MotionState.RUNNING:
+            return self.state
+        self.elapsed += self.world.control_dt
+        if self.elapsed > self.timeout:
+            return self.fail(FailureReason.TIMEOUT, f"not finished after {self.timeout:g} s")
+        return self._step()
+
+    def _step(self) -> MotionState:
+        raise NotImplementedError
+
+    def stop(self) -> None:
+        """Hold where the robot is now (called when a motion is interrupted)."""
+        self.robot.command_arm(self.robot.arm_positions)
+        self.robot.command_base(self.robot.base_pose)
+
+
+def grasp_orientation(rotation: np.ndarray) -> np.ndarray:
+    """The hand quaternion that approaches a handle along its -x axis, fingers closing along its z.
+
+    A parallel gripper closes the same either way round; of the two, take the one whose finger axis
+    points down (as in the ready posture), so reaching a grasp never twists the wrist half a turn.
+    """
+    approach = -rotation[:, 0]
+    fingers = rotation[:, 2] if rotation[2, 2] <= 0 else -rotation[:, 2]
+    return Rotation.from_matrix(np.column_stack([np.cross(fingers, approach), fingers, approach])).as_quat()
+
+
+class CartesianMove(Motion):
+    """Move the grasp point in a straight line to a pose at ``speed`` m/s."""
+
+    def __init__(self, world, position, orientation, speed: float = 0.2, tolerance: float = 0.004,
+                 timeout: float = 8.0):
+        super().__init__(world, timeout)
+        self.goal = np.asarray(position, dtype=float)
+        self.goal_orn = np.asarray(orientation, dtype=float)
+        self.start, start_orn = self.robot.ee_pose()
+        self.distance = float(np.linalg.norm(self.goal - self.start))
+        self.slerp = Slerp([0.0, 1.0], Rotation.from_quat([start_orn, self.goal_orn]))
+        turn = float((Rotation.from_quat(self.goal_orn) * Rotation.from_quat(start_orn).inv()).magnitude())
+        self.duration = max(self.distance / speed, turn / 1.0, world.control_dt)  # 1 rad/s for turning
+        self.speed = speed
+        self.tolerance = tolerance
+        self.progress = 0.0
+        final = self.robot.reachable(self.goal, self.goal_orn)
+        if not final.ok:
+            self.fail(FailureReason.UNREACHABLE, f"IK residual {final.position_error * 1000:.0f} mm" if np.isfinite(
+                final.position_error) else "no IK solution")
+
+    def _step(self) -> MotionState:
+        hand, _ = self.robot.ee_pose()
+        lag = np.linalg.norm(hand - (self.start + self.progress * (self.goal - self.start)))
+        if lag < TRACKING_LAG:  # the path waits for a hand that has fallen behind (a stalled controller)
+            self.progress = min(1.0, self.progress + self.world.control_dt / self.duration)
+        waypoint = self.start + self.progress * (self.goal - self.start)
+        orientation = self.slerp([self.progress])[0].as_quat()
+        solution = self.robot.solve_ik(waypoint, orientation)
+        if not solution.ok:
+            return self.fail(FailureReason.UNREACHABLE, "no IK solution along the path")
+        self.robot.command_arm(solution.joints)
+        if self.progress >= 1.0:
+            position, _ = self.robot.ee_pose()
+            if np.linalg.norm(position - self.goal) < self.tolerance:
+                self.state = MotionState.DONE
+        return self.state
+
+
+class JointMove(Motion):
+    """Drive the arm's joints to a posture (stowing for perception, the ready pose before reaching)."""
+
+    def __init__(self, world, joints, max_velocity: float = 1.5, tolerance: float = 0.01, timeout: float = 6.0):
+        super().__init__(world, timeout)
+        self.goal = np.asarray(joints, dtype=float)
+        self.tolerance, self.max_velocity = tolerance, max_velocity
+        self.robot.command_arm(self.goal, max_velocity=max_velocity)
+
+    def _step(self) -> MotionState:
+        if np.max(np.abs(self.robot.arm_positions - self.goal)) < self.tolerance:
+            self.state = MotionState.DONE
+        else:
+            self.robot.command_arm(self.goal, max_velocity=self.max_velocity)  # a setpoint is held, not sent once
+        return self.state
+
+
+class BaseMove(Motion):
+    """Drive the holonomic base to a planar pose (x, y, yaw) in the world, the arm held still."""
+
+    def __init__(self, world, pose, speed: float = 0.3, tolerance: float = 0.005, timeout: float = 15.0):
+        super().__init__(world, timeout)
+        goal = np.asarray(pose, dtype=float).copy()
+        yaw = self.robot.base_pose[2]
+        goal[2] = yaw + (goal[2] - yaw + np.pi) % (2 * np.pi) - np.pi  # turn the short way
+        self.goal, self.tolerance, self.speed = goal, tolerance, speed
+        self.hold = self.robot.arm_positions
+        self.robot.command_base(goal, max_velocity=speed)
+        self.robot.command_arm(self.hold)
+
+    def _step(self) -> MotionState:
+        error = self.robot.base_pose - self.goal
+        if np.hypot(error[0], error[1]) < self.tolerance and abs(error[2]) < 0.01:
+            self.state = MotionState.DONE
+        else:
+            self.robot.command_base(self.goal, max_velocity=self.speed)
+            self.robot.command_arm(self.hold)
+        return self.state
+
+
+STANDING_DISTANCES = (0.67, 0.62, 0.72, 0.57, 0.52, 0.77)  # grasp point ahead of the base origin, m
+
+
+def standing_pose(robot, grasp, orientation, out_axis, pre_grasp: float, seed_posture) -> np.ndarray | None:
+    """A base pose facing the handle from which the pre-grasp and the grasp are both within reach.
+
+    Tries standing distances nearest the nominal first; ``None`` when none of them reaches.
+    """
+    grasp = np.asarray(grasp, dtype=float)
+    out = np.asarray(out_axis, dtype=float)
+    ahead = -np.array([out[0], out[1], 0.0])
+    if np.linalg.norm(ahead) < 1e-6:
+        return None
+    ahead /= np.linalg.norm(ahead)
+    yaw = float(np.arctan2(ahead[1], ahead[0]))
+    for distance in STANDING_DISTANCES:
+        base = np.array([grasp[0] - distance * ahead[0], grasp[1] - distance * ahead[1], yaw])
+        if all(robot.solve_ik(target, orientation, base_pose=base, seed=seed_posture).ok
+               for target in (grasp + pre_grasp * out, grasp)):
+            return base
+    return None
+
+
+class GripperMove(Motion):
+    """Open or close the fingers with a force limit; done when the fingers stop moving."""
+
+    def __init__(self, world, close: bool, force: float = 40.0, timeout: float = 2.0):
+        super().__init__(world, timeout)
+        self.robot.command_gripper(0.0 if close else 0.08, force)
+        self.last_gap = self.robot.finger_gap()
+        self.still = 0
+
+    def step(self) -> MotionState:
+        # Fingers still creeping after the timeout have closed as far as they will: whether they
+        # hold is for the grasp check to say, so running out of time is not a failure here.
+        if self.state == MotionState.RUNNING and self.elapsed + self.world.control_dt > self.timeout:
+            self.state = MotionState.DONE
+            return self.state
+        return super().step()
+
+    def _step(self) -> MotionState:
+        gap = self.robot.finger_gap()
+        self.still = self.still + 1 if abs(gap - self.last_gap) < 2e-5 else 0
+        self.last_gap = gap
+        if self.elapsed > 0.15 and self.still >= 6:
+            self.state = MotionState.DONE
+        return self.state
+
+    def stop(self) -> None:
+        pass
+
+
+class FollowWithBase(Motion):
+    """Carry the hand along a path by moving the base, the arm held still (pulls and door arcs).
+
+    ``path(s)`` gives the hand's world pose (position, rotation matrix) after ``s`` metres.
+    """
+
+    def __init__(self, world, path, length: float, speed: float, timeout: float = 20.0):
+        super().__init__(world, timeout)
+        self.path, self.length, self.speed = path, length, speed
+        base = self.robot.base_pose
+        hand_pos, hand_orn = self.robot.ee_pose()
+        self.base_in_hand = np.linalg.inv(_pose(hand_pos, Rotation.from_quat(hand_orn).as_matrix())) @ _planar(base)
+        self.hold = self.robot.arm_positions
+        self.s = 0.0
+        self.target: np.ndarray | None = None
+
+    def _step(self) -> MotionState:
+        if self.target is None or np.linalg.norm(self.robot.base_pose[:2] - self.target[:2]) < TRACKING_LAG:
+            self.s = min(self.length, self.s + self.speed * self.world.control_dt)  # else wait for the base
+        position, rotation = self.path(self.s)
+        base = _pose(position, rotation) @ self.base_in_hand
+        yaw = float(np.arctan2(base[1, 0], base[0, 0]))
+        current_yaw = self.robot.base_pose[2]
+        yaw = current_yaw + (yaw - current_yaw + np.pi) % (2 * np.pi) - np.pi
+        self.target = np.array([base[0, 3], base[1, 3], yaw])
+        self.robot.command_base(self.target, max_velocity=1.0)
+        self.robot.command_arm(self.hold)
+        if self.s >= self.length:
+            self.state = MotionState.DONE
+        return self.state
+
+
+def _pose(position, rotation) -> np.ndarray:
+    out = np.eye(4)
+    out[:3, :3] = rotation
+    out[:3, 3] = position
+    return out
+
+
+def _planar(base) -> np.ndarray:
+    x, y, yaw = base
+    return _pose((x, y, 0.0), Rotation.from_euler("z", yaw).as_matrix())
+
+
+def drawer_path(start_position, start_rotation, direction):
+    """A straight pull along ``direction`` (unit vector, world)."""
+    direction = np.asarray(direction, dtype=float) / np.linalg.norm(direction)
+    return lambda s: (np.asarray(start_position) + s * direction, start_rotation)
+
+
+def door_path(start_position, start_rotation, hinge_point, hinge_axis):
+    """An arc about the hinge; ``s`` is arc length at the hand's radius."""
+    hinge_point = np.asarray(hinge_point, dtype=float)
+    offset = np.asarray(start_position) - hinge_point
+    axis = np.asarray(hinge_axis, dtype=float) / np.linalg.norm(hinge_axis)
+    radius = float(np.linalg.norm(offset - axis * (offset @ axis)))
+
+    def path(s: float):
+        turn = Rotation.from_rotvec(axis * (s / radius)).as_matrix()
+        return hinge_point + turn @ offset, turn @ start_rotation
+
+    path.radius = radius
+    return path

@@ -1,0 +1,53 @@
+"""``handlebt bench faults``: how often a tree still succeeds under each injected fault.
+
+Runs the same seeds with no fault and with each fault at a stated level, and prints the success
+rate, the typed reasons of the failures, and how many failures were internal errors (there must be
+none: every failure ends with a typed reason).
+"""
+
+from __future__ import annotations
+
+import collections
+from pathlib import Path
+from typing import Any
+
+from executive.bench import SHIPPED_TREES
+from executive.core.faults import no_faults
+from executive.core.tree_loader import load_tree
+from executive.learning.collect import run_many
+
+TREE = SHIPPED_TREES / "open_drawer.yaml"
+LEVELS: tuple[tuple[str, dict[str, Any]], ...] = (
+    ("none", {}),
+    ("detector_miss=0.3", {"detector_miss": 0.3}),
+    ("false_positives=1", {"false_positives": 1.0}),
+    ("box_noise=0.005", {"box_noise": 0.005}),
+    ("box_noise=0.01", {"box_noise": 0.01}),
+    ("slippery=0.3", {"slippery": 0.3}),
+    ("slippery=0.1", {"slippery": 0.1}),
+    ("ik_failure=0.3", {"ik_failure": 0.3}),
+    ("stall=0.3", {"stall": 0.3, "stall_time": 1.0}),
+)
+
+
+def bench_faults(episodes: int = 20, seed: int = 0, workers: int = 2, tree_path: Path = TREE) -> dict[str, Any]:
+    tree = load_tree(tree_path)
+    rows = []
+    for label, injected in LEVELS:
+        faults = {**no_faults(), **injected}
+        results = list(run_many(tree, [seed + i for i in range(episodes)], workers, faults=faults))
+        reasons = collections.Counter((r.failure or {}).get("reason", "?") for r in results if not r.succeeded)
+        rows.append({"fault": label, "episodes": len(results),
+                     "success_rate": round(sum(r.succeeded for r in results) / len(results), 4),
+                     "mean_attempts": round(sum(r.attempts for r in results) / len(results), 2),
+                     "failures": dict(reasons), "internal_errors": reasons.get("internal_error", 0)})
+    return {"tree": tree.name, "rows": rows}
+
+
+def format_table(report: dict[str, Any]) -> str:
+    lines = [f"{report['tree']}: success under injected faults",
+             f"{'fault':22} {'success':>8} {'attempts':>9}  failures (typed reasons)"]
+    for row in report["rows"]:
+        failures = ", ".join(f"{k} {v}" for k, v in sorted(row["failures"].items())) or "-"
+        lines.append(f"{row['fault']:22} {row['success_rate']:>8.0%} {row['mean_attempts']:>9}  {failures}")
+    return "\n".join(lines)

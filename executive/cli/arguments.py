@@ -1,0 +1,100 @@
+"""What every command shares: argument types, the options of commands that run episodes, loading a tree.
+
+Use these when adding a command so that its options read and fail like the others' (``--option:
+message``, exit 2).
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from executive.core.diagnostics import InputError
+
+EXIT_OK, EXIT_FAILED, EXIT_INPUT = 0, 1, 2
+
+
+def _whole_number(text: str, lowest: int, below: int | None, rule: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < lowest or (below is not None and value >= below):
+        raise argparse.ArgumentTypeError(f"must be {rule}, got {value}")
+    return value
+
+
+def count(text: str) -> int:
+    """A whole number ≥ 1 (episodes, workers, steps)."""
+    return _whole_number(text, 1, None, "at least 1")
+
+
+def seed(text: str) -> int:
+    return _whole_number(text, 0, 2**31, "in [0, 2^31)")
+
+
+def seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
+    if not 0 < value < 1e6:
+        raise argparse.ArgumentTypeError(f"must be a positive number of seconds, got {text}")
+    return value
+
+
+def assignment(text: str) -> tuple[str, str]:
+    name, sep, value = text.partition("=")
+    if not sep or not name.strip():
+        raise argparse.ArgumentTypeError(f"expected NAME=VALUE, got {text!r}")
+    return name.strip(), value
+
+
+def episode_options(command: argparse.ArgumentParser) -> None:
+    """The options of every command that runs episodes of a tree."""
+    command.add_argument("tree", help="the tree file (YAML)")
+    command.add_argument("--seed", type=seed, default=0, help="seed of the first episode (default 0)")
+    command.add_argument("--scene", metavar="PRESET", help="scene preset, overriding the tree's scene: block")
+    command.add_argument("--set", type=assignment, action="append", default=[], metavar="NAME=VALUE",
+                         help="set one of the tree's parameters: (repeatable), e.g. --set policy=index")
+    command.add_argument("--inject", type=assignment, action="append", default=[], metavar="FAULT=LEVEL",
+                         help="inject a fault (repeatable), e.g. --inject detector_miss=0.3; see README")
+    command.add_argument("--max-sim-time", type=seconds, default=None, metavar="S",
+                         help="sim-time limit per episode in seconds (default 120)")
+
+
+def scene_override(args: argparse.Namespace) -> dict[str, Any] | None:
+    """``--scene PRESET`` as a scene override (None without it); an unknown preset is an input error."""
+    if not args.scene:
+        return None
+    from executive.simulation import check_preset
+
+    check_preset(args.scene, "--scene")
+    return {"preset": args.scene}
+
+
+def load(path: str, overrides: dict[str, str] | None = None) -> Any:
+    """A tree file, validated against the registry and the simulator's scenes (InputError if not)."""
+    from executive.core.tree_loader import load_tree
+    from executive.simulation import validate_scene
+
+    return load_tree(path, scene_validator=validate_scene, overrides=overrides)
+
+
+def option_error(option: str, message: str) -> InputError:
+    """An error in a command-line option, printed as ``--option: message``."""
+    return InputError.at(option, message, line=0)
+
+
+def file_safe(name: str) -> str:
+    return "".join(c if c.isalnum() or c in "-_." else "_" for c in name) or "tree"
+
+
+def open_store(path: str) -> Any:
+    """The experience store at ``path`` (created if new); a path that cannot be one is a ``--store`` error."""
+    from models.experience import ExperienceStore, StoreError
+
+    try:
+        return ExperienceStore(path)
+    except StoreError as exc:
+        raise option_error("--store", str(exc)) from None

@@ -1,0 +1,99 @@
+"""``handlebt bench``: benchmarks that print measured figures (the README's tables come from these)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any
+
+from executive.cli.arguments import EXIT_OK, count, load, option_error, seed
+
+BENCHES = {
+    "paper": "the reference paper's table, reproduced",
+    "workers": "collection speed-up of a process pool",
+    "recording": "what a rerun recording costs",
+    "faults": "success under each injected fault",
+    "physics": "physics steps per second and the CPU time of scripted episodes (no tree)",
+    "sweep": "what a scripted grasp offset along each handle axis achieves (no tree)",
+}
+
+
+def register(sub: Any) -> None:
+    bench = sub.add_parser("bench", help="benchmarks that print measured figures")
+    bench.add_argument("which", choices=tuple(BENCHES), help="; ".join(f"{k}: {v}" for k, v in BENCHES.items()))
+    bench.add_argument("--tree", help="faults: the tree to run (default trees/open_drawer.yaml)")
+    bench.add_argument("--episodes", type=count, default=None,
+                       help="rollouts per row (paper: default 50, the paper's; faults: 20) or per timing "
+                            "(workers: 24, recording: 3, physics: 5)")
+    bench.add_argument("--seed", type=seed, default=0, help="first seed (default 0)")
+    bench.add_argument("--workers", type=count, default=2, help="processes running episodes (default 2)")
+    bench.add_argument("--out", default="runs/bench-paper", help="folder for the store, models and figures")
+    bench.add_argument("--json", action="store_true", help="print the rows as one JSON object")
+    bench.set_defaults(handler=bench_command)
+
+
+def bench_command(args: argparse.Namespace) -> int:
+    return {"paper": _paper, "workers": _workers, "recording": _recording, "faults": _faults,
+            "physics": _physics, "sweep": _sweep}[args.which](args)
+
+
+def _print(args: argparse.Namespace, figures: dict[str, Any], text: str) -> int:
+    print(json.dumps(figures, indent=2) if args.json else text)
+    return EXIT_OK
+
+
+def _faults(args: argparse.Namespace) -> int:
+    from executive.bench.faults import TREE, bench_faults, format_table
+
+    tree = Path(args.tree) if args.tree else TREE
+    load(str(tree))
+    report = bench_faults(args.episodes or 20, args.seed, args.workers, tree)
+    return _print(args, report, format_table(report))
+
+
+def _recording(args: argparse.Namespace) -> int:
+    from executive.bench.recording import bench_recording
+
+    figures = bench_recording(args.episodes or 3, args.seed)
+    return _print(args, figures, (
+        f"{figures['tree']}, {figures['episodes']} episodes, best of {figures['repeats']}: "
+        f"{figures['seconds_without']} s without a recording, {figures['seconds_with']} s with "
+        f"({figures['recording_mb']} MB; wall ratio {figures['wall_ratio']}); the recorder itself "
+        f"takes {figures['recorder_share']:.1%} of the run's time (median run)"))
+
+
+def _workers(args: argparse.Namespace) -> int:
+    from executive.bench.workers import bench_workers
+
+    figures = bench_workers(args.episodes or 24, max(2, args.workers), args.seed)
+    n = figures["workers"]
+    return _print(args, figures, (
+        f"collect {figures['episodes']} episodes: 1 worker {figures['seconds_1']} s, {n} workers "
+        f"{figures[f'seconds_{n}']} s: {figures['speedup']}x faster; same rows: {figures['same_rows']}"))
+
+
+def _physics(args: argparse.Namespace) -> int:
+    from executive.bench.physics import speed
+
+    speed(args.episodes or 5)
+    return EXIT_OK
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from executive.bench.physics import sweep
+
+    sweep()
+    return EXIT_OK
+
+
+def _paper(args: argparse.Namespace) -> int:
+    from executive.bench.paper import bench_paper, format_table
+
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise option_error("--out", f"{out} is a file; expected a folder")
+    report = bench_paper(args.episodes or 50, args.seed, args.workers, out)
+    summary = {"rows": [r.to_json() for r in report["rows"]], "figures": report["figures"],
+               "models": report["models"], "store": report["store"]}
+    return _print(args, summary, f"{format_table(report['rows'])}\nfigures: {', '.join(report['figures'])}")

@@ -1,0 +1,54 @@
+"""``handlebt detector``: train the CNN handle detector from rendered frames, or evaluate a weights file."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any
+
+from executive.cli.arguments import EXIT_OK, count, option_error, seed
+
+
+def register(sub: Any) -> None:
+    detector = sub.add_parser("detector", help="train or evaluate the CNN handle detector")
+    detector.add_argument("action", choices=("train", "eval"))
+    detector.add_argument("--frames", type=count, default=None,
+                          help="train: rendered frames (default 5000, as the shipped weights)")
+    detector.add_argument("--steps", type=count, default=None,
+                          help="train: batches of 32 random crops (default 6000, as the shipped weights)")
+    detector.add_argument("--scenes", type=count, default=200, help="eval: held-out scenes (default 200)")
+    detector.add_argument("--seed", type=seed, default=None,
+                          help="seed of the scenes (default: 1 to train, 100000 to evaluate: never the same)")
+    detector.add_argument("--weights", default=None, help="the weights file (default: the shipped one)")
+    detector.add_argument("--json", action="store_true", help="eval: print the figures as one JSON object")
+    detector.set_defaults(handler=detector_command)
+
+
+def detector_command(args: argparse.Namespace) -> int:
+    from executive.learning.detector_training import EVAL_SEED, FRAMES, STEPS, TRAIN_SEED, evaluate, train_detector
+    from models.detector import WEIGHTS
+
+    weights = Path(args.weights) if args.weights else WEIGHTS
+    if args.action == "train":
+        if weights.is_dir() or not weights.parent.exists():
+            raise option_error("--weights", f"cannot write {weights}: expected a file in an existing folder")
+        report = train_detector(args.frames or FRAMES, args.steps or STEPS,
+                                TRAIN_SEED if args.seed is None else args.seed, weights)
+        print(f"trained on {report['frames']} frames for {report['steps']} steps in {report['seconds']} s; "
+              f"final loss {report['loss'][-1]}; wrote {report['weights']}")
+        return EXIT_OK
+    if not weights.is_file():
+        raise option_error("--weights", f"no weights at {weights}; train them with `handlebt detector train`")
+    try:
+        figures = evaluate(args.scenes, EVAL_SEED if args.seed is None else args.seed, weights)
+    except ValueError as exc:
+        raise option_error("--weights", f"{weights}: {exc}") from None
+    if args.json:
+        print(json.dumps(figures, indent=2))
+    else:
+        per_class = ", ".join(f"{k} {v}" for k, v in figures["per_class"].items())
+        print(f"{figures['scenes']} held-out scenes: mAP@0.5 {figures['map50']} ({per_class}); 3D centre error "
+              f"median {figures['center_error_mm_median']} mm, p90 {figures['center_error_mm_p90']} mm; "
+              f"{figures['latency_ms_median']} ms per frame on one thread")
+    return EXIT_OK

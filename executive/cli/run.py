@@ -1,0 +1,111 @@
+"""``handlebt run``: episodes of a tree on the simulated robot, printed, recorded for rerun."""
+
+from __future__ import annotations
+
+import argparse
+import functools
+import json
+import os
+import shutil
+import sys
+from pathlib import Path
+from typing import Any
+
+from executive.cli.arguments import (
+    EXIT_FAILED,
+    EXIT_OK,
+    count,
+    episode_options,
+    file_safe,
+    load,
+    option_error,
+    scene_override,
+)
+
+
+def register(sub: Any) -> None:
+    run = sub.add_parser("run", help="run a tree on the simulated robot")
+    run.add_argument("--episodes", type=count, default=1, help="episodes to run, seeds seed..seed+N-1")
+    episode_options(run)
+    run.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    run.add_argument("--gui", action="store_true", help="show PyBullet's window (needs a display)")
+    run.add_argument("--record", metavar="PATH", help="the rerun recording to write (default runs/TREE-SEED.rrd)")
+    run.add_argument("--no-record", action="store_true", help="write no recording")
+    run.add_argument("--spawn", action="store_true", help="also stream to a live rerun viewer (if installed)")
+    run.set_defaults(handler=run_command)
+
+
+def run_command(args: argparse.Namespace) -> int:
+    from executive.core.faults import active, parse_injections
+    from executive.core.runner import DEFAULT_MAX_SIM_TIME, run_episodes
+    from executive.simulation import simulated_world
+
+    tree = load(args.tree, dict(args.set))
+    override = scene_override(args)
+    world_factory = simulated_world
+    if args.gui:
+        if sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
+            raise option_error("--gui", "no display (DISPLAY is not set); run without --gui for headless mode")
+        world_factory = functools.partial(simulated_world, gui=True)
+    faults = parse_injections(args.inject, tree.faults)
+    recorder = _recorder(args, tree)
+    results = []
+    try:
+        for result in run_episodes(tree, args.seed, args.episodes, world_factory, scene_override=override,
+                                   max_sim_time=args.max_sim_time or DEFAULT_MAX_SIM_TIME,
+                                   observers=(recorder,) if recorder else (), faults=faults):
+            results.append(result)
+            if not args.json:
+                print(f"episode {len(results)}/{args.episodes} {result.summary()}", flush=True)
+    finally:
+        if recorder is not None:
+            recorder.close()
+            if not args.json:
+                print(f"recording: {recorder.path} (open it with: rerun {recorder.path})", flush=True)
+    succeeded = sum(r.succeeded for r in results)
+    rate = succeeded / len(results)
+    first = sum(r.report is not None and r.report.first_attempt_opened for r in results)
+    attempts = sum(r.attempts for r in results) / len(results)
+    if args.json:
+        print(json.dumps({"tree": tree.name, "episodes": [r.to_json() for r in results],
+                          "success_rate": rate, "first_attempt_rate": first / len(results),
+                          "mean_attempts": attempts, "recording": str(recorder.path) if recorder else None,
+                          "faults": active(faults)},
+                         indent=2))
+    else:
+        grasping = (f"; the first grasp attempt opened it in {first}/{len(results)}; {attempts:.1f} attempts per "
+                    "episode") if attempts else ""
+        print(f"{tree.name}: {succeeded}/{len(results)} episodes succeeded ({rate:.0%}){grasping}")
+    return EXIT_OK if succeeded == len(results) else EXIT_FAILED
+
+
+def _recorder(args: argparse.Namespace, tree: Any) -> Any:
+    """The run's recorder, or None with --no-record; its file's folder is made, problems are input errors."""
+    if args.no_record:
+        if args.record or args.spawn:
+            raise option_error("--no-record", "cannot be combined with --record or --spawn")
+        return None
+    from executive.observers.recorder import Recorder
+
+    path = Path(args.record) if args.record else Path("runs") / f"{file_safe(tree.name)}-{args.seed}.rrd"
+    if path.is_dir():
+        raise option_error("--record", f"{path} is a folder; expected a file such as run.rrd")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.touch()
+    except OSError as exc:
+        raise option_error("--record", f"cannot write {path}: {exc.strerror}") from None
+    return Recorder(path, application=f"handlebt-{file_safe(tree.name)}", spawn=args.spawn and _can_spawn())
+
+
+def _can_spawn() -> bool:
+    """Whether a live viewer can start here; says why not on stderr (the file is recorded either way)."""
+    if shutil.which("rerun") is None:
+        print("handlebt: no rerun viewer on PATH (pip install rerun-sdk); recording to the file only",
+              file=sys.stderr)
+        return False
+    if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        print("handlebt: no display for a live viewer (DISPLAY is not set); recording to the file only",
+              file=sys.stderr)
+        return False
+    return True

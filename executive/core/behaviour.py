@@ -1,0 +1,115 @@
+"""The base class for leaf behaviours: parameters resolved at tick time and typed failures.
+
+Subclass :class:`Action` for any leaf node. Implement ``start()`` (once when the node begins) and
+``step()`` (every tick, returning a status); return ``self.fail(reason, message)`` on failure so
+recovery branches and the summary can read ``failure.reason`` from the blackboard.
+"""
+
+from __future__ import annotations
+
+import traceback
+from enum import StrEnum
+from pathlib import Path
+from typing import Any, ClassVar
+
+import py_trees
+from py_trees.common import Status
+
+from executive.core.context import EpisodeContext
+from executive.core.diagnostics import InputError
+from executive.core.params import BlackboardRef, Param
+
+
+class FailureReason(StrEnum):
+    """Typed failure reasons a tree can branch on (``condition: {key: failure.reason, ...}``)."""
+
+    NO_DETECTION = "no_detection"
+    UNREACHABLE = "unreachable"
+    MISSED = "missed"
+    SLIPPED = "slipped"
+    TIMEOUT = "timeout"
+    NOT_OPENED = "not_opened"
+    BAD_PARAMETER = "bad_parameter"
+    MISSING_INPUT = "missing_input"
+    CONDITION_FALSE = "condition_false"
+    SCRIPTED = "scripted"  # a `failure` node
+    EPISODE_TIMEOUT = "episode_timeout"  # the runner's sim-time limit
+    INTERNAL_ERROR = "internal_error"  # a behaviour raised: a bug, reported as a failure with where it happened
+
+
+class ParameterError(Exception):
+    """A parameter read from the blackboard is missing or of the wrong kind."""
+
+
+class Action(py_trees.behaviour.Behaviour):
+    """A leaf node built from validated parameters and an :class:`EpisodeContext`."""
+
+    declared_params: ClassVar[dict[str, Param]] = {}
+
+    def __init__(self, name: str, params: dict[str, Any], ctx: EpisodeContext):
+        super().__init__(name=name)
+        self.params = params
+        self.ctx = ctx
+        self._start_error: ParameterError | None = None
+
+    @property
+    def world(self) -> Any:
+        return self.ctx.world
+
+    def param(self, key: str) -> Any:
+        """The parameter's value, read from the blackboard when written as ``"{key}"``."""
+        value = self.params[key]
+        if not isinstance(value, BlackboardRef):
+            return value
+        if not self.ctx.blackboard.exists(value.key):
+            raise ParameterError(f"parameter {key!r} refers to blackboard key {value.key!r}, which is not set")
+        raw = self.ctx.blackboard.get(value.key)
+        declared = self.declared_params.get(key)
+        if declared is None:
+            return raw
+        checked, problem = declared.check(raw)
+        if problem:
+            raise ParameterError(f"from blackboard {value}: {problem}")
+        return checked
+
+    def fail(self, reason: FailureReason, message: str) -> Status:
+        """Record a typed failure on the blackboard and return FAILURE."""
+        self.feedback_message = f"{reason}: {message}"
+        self.ctx.blackboard.set("failure", {"reason": str(reason), "node": self.name, "message": message})
+        self.ctx.record.events.append(f"{self.name}: {reason}: {message}")
+        return Status.FAILURE
+
+    def start(self) -> None:
+        """Called when the node starts running; override to read parameters and send commands."""
+
+    def step(self) -> Status:
+        """Called every tick while the node runs; override to return RUNNING, SUCCESS or FAILURE."""
+        return Status.SUCCESS
+
+    def initialise(self) -> None:
+        self.feedback_message = ""
+        self._start_error = None
+        try:
+            self.start()
+        except ParameterError as exc:
+            self._start_error = exc
+        except InputError:
+            raise
+        except Exception as exc:
+            where = traceback.extract_tb(exc.__traceback__)[-1]
+            self._start_error = ParameterError(f"{type(exc).__name__} while starting: {exc} (at "
+                                               f"{Path(where.filename).name}:{where.lineno})")
+
+    def update(self) -> Status:
+        if self._start_error is not None:
+            return self.fail(FailureReason.BAD_PARAMETER, str(self._start_error))
+        try:
+            return self.step()
+        except ParameterError as exc:
+            return self.fail(FailureReason.BAD_PARAMETER, str(exc))
+        except InputError:
+            raise  # bad input (a malformed model file) stops the run with its location
+        except Exception as exc:  # a bug must end the episode with a reason, not take the run down
+            where = traceback.extract_tb(exc.__traceback__)[-1]
+            return self.fail(FailureReason.INTERNAL_ERROR, f"{type(exc).__name__}: {exc} (at "
+                                                           f"{Path(where.filename).name}:{where.lineno})")

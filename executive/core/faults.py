@@ -1,0 +1,79 @@
+"""Injected faults: what goes wrong on purpose, to show that trees recover and fail with a reason.
+
+Write a ``faults:`` block in a tree, or ``--inject NAME=VALUE`` on the command line (which overrides
+the tree). Perception faults act in ``detect_handle``; the others in the simulated world. Fault draws
+come from their own random stream, so an episode without faults is exactly the episode it always was.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from executive.core.diagnostics import Diagnostic, InputError, Location
+from executive.core.params import Param, check_block
+from executive.core.registry import suggestion
+from executive.core.yaml_source import YNode, load_yaml_text
+
+FAULTS = (
+    Param("detector_miss", "float", "Fraction of camera frames in which the detector finds nothing.", 0.0,
+          minimum=0.0, maximum=1.0, blackboard=False),
+    Param("false_positives", "float", "Spurious handle detections per frame, on average (Poisson), placed on "
+                                      "surfaces in view.", 0.0, minimum=0.0, maximum=10.0, blackboard=False),
+    Param("box_noise", "float", "Standard deviation of the error added to each 3D handle box's centre.", 0.0,
+          unit="m", minimum=0.0, maximum=0.1, blackboard=False),
+    Param("slippery", "float", "Set every handle's friction coefficient to this (1: the usual grip).", None,
+          minimum=0.01, maximum=2.0, blackboard=False, nullable=True),
+    Param("ik_failure", "float", "Fraction of reach targets for which IK reports no solution.", 0.0,
+          minimum=0.0, maximum=1.0, blackboard=False),
+    Param("stall", "float", "How often the robot's controllers freeze, per second of simulation.", 0.0,
+          unit="1/s", minimum=0.0, maximum=10.0, blackboard=False),
+    Param("stall_time", "float", "How long each stall lasts.", 1.0, unit="s", minimum=0.0, maximum=30.0,
+          blackboard=False),
+)
+FAULTS_BY_NAME = {p.name: p for p in FAULTS}
+
+
+def no_faults() -> dict[str, Any]:
+    return {p.name: p.default for p in FAULTS}
+
+
+def validate_faults(block: YNode) -> tuple[dict[str, Any], list[Diagnostic]]:
+    """The faults a ``faults:`` mapping names (defaults for the rest) and every problem in it, located."""
+    if not block.is_map:
+        return no_faults(), [Diagnostic(block.loc, "`faults` must map fault names to levels, e.g. "
+                                                   "{detector_miss: 0.3}")]
+    given, problems = check_block(block, FAULTS_BY_NAME, "fault")
+    return {**no_faults(), **given}, problems
+
+
+def parse_injections(assignments: list[tuple[str, str]], base: dict[str, Any]) -> dict[str, Any]:
+    """``--inject NAME=VALUE`` options over the tree's faults; InputError when one is wrong."""
+    faults, problems = dict(base), []
+    for name, text in assignments:
+        where = Location(f"--inject {name}", 0)
+        spec = FAULTS_BY_NAME.get(name)
+        if spec is None:
+            problems.append(Diagnostic(where, f"unknown fault {name!r}{suggestion(name, FAULTS_BY_NAME)}; "
+                                              f"expected: {', '.join(FAULTS_BY_NAME)}"))
+            continue
+        node = load_yaml_text(text, f"--inject {name}") if text.strip() else None
+        checked, problem = spec.check(None if node is None else node.plain())
+        if problem:
+            problems.append(Diagnostic(where, problem))
+        else:
+            faults[name] = checked
+    if problems:
+        raise InputError(problems)
+    return faults
+
+
+def active(faults: dict[str, Any]) -> dict[str, Any]:
+    """Only the faults set away from their defaults (what a summary should mention)."""
+    return {name: value for name, value in faults.items() if value != FAULTS_BY_NAME[name].default}
+
+
+def fault_rng(seed: int) -> np.random.Generator:
+    """The episode's stream of fault draws, apart from every other random stream."""
+    return np.random.default_rng([seed, 0xFA017])

@@ -1,0 +1,42 @@
+"""Observers of a running tree: called after every tick and at the end of each episode.
+
+Subclass :class:`Observer` to watch episodes without changing them (the rerun recorder, a progress
+line, a Groot2 logger), as BehaviorTree.CPP's ``StatusChangeLogger`` or py_trees' visitors do. Pass
+observers to :func:`executive.core.runner.run_episode`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import py_trees
+
+from executive.core.context import EpisodeContext
+
+if TYPE_CHECKING:
+    from executive.core.runner import EpisodeResult
+
+
+@dataclass
+class TickInfo:
+    """What an observer sees after a tick: the py_trees tree, the episode's context, its index in the run."""
+
+    tree: py_trees.trees.BehaviourTree
+    ctx: EpisodeContext
+    episode: int
+
+
+class Observer:
+    """Watches episodes; override what you need. Observers must not change the tree or the world."""
+
+    def tick(self, info: TickInfo) -> None:
+        """After every tick of the tree (the first tick of an episode included)."""
+
+    def episode_end(self, result: EpisodeResult) -> None:
+        """Once an episode has ended, with its result."""
+
+    def close(self) -> None:
+        """After the run (or when it is interrupted): write out whatever is buffered."""
+
+

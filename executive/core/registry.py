@@ -1,0 +1,139 @@
+"""The node registry: every node type a tree may name, with its declared parameters.
+
+Use :func:`node` to declare a node type next to its code. The engine registers only its built-in
+nodes (control flow, blackboard, fixed outcomes); every other node type, the project's own skills
+included, arrives through a module registered under the ``handlebt.nodes`` entry-point group, as
+any plugin does (nothing named in a tree file is ever imported). :func:`default_registry` has both.
+"""
+
+from __future__ import annotations
+
+import difflib
+import importlib
+import warnings
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from functools import cache
+from importlib.metadata import entry_points
+from typing import Any, Literal
+
+from executive.core.params import Param
+
+ENTRY_POINT_GROUP = "handlebt.nodes"
+
+BUILTIN_MODULES = ("executive.core.control_nodes", "executive.core.leaf_nodes")
+
+Kind = Literal["leaf", "composite", "decorator"]
+
+COMMON_PARAMS = (Param("name", "str", "A label for this node in logs, displays and recordings.", None,
+                       blackboard=False, nullable=True),)
+
+
+@dataclass(frozen=True)
+class NodeType:
+    """A node type: its name, kind, parameters and how to build it.
+
+    ``build(ctx, name, params, children)`` returns a py_trees behaviour; ``params`` are already
+    validated and defaulted (values may be :class:`~executive.core.params.BlackboardRef`).
+    """
+
+    name: str
+    kind: Kind
+    params: tuple[Param, ...]
+    build: Callable[..., Any]
+    summary: str
+    category: str
+    check: Callable[[dict[str, Any]], str | None] | None = None
+
+    def param(self, name: str) -> Param | None:
+        for p in self.all_params:
+            if p.name == name:
+                return p
+        return None
+
+    @property
+    def all_params(self) -> tuple[Param, ...]:
+        return COMMON_PARAMS + self.params
+
+
+_declared: list[NodeType] = []
+
+
+def node(
+    name: str,
+    *,
+    kind: Kind = "leaf",
+    params: tuple[Param, ...] = (),
+    category: str = "general",
+    summary: str | None = None,
+    check: Callable[[dict[str, Any]], str | None] | None = None,
+) -> Callable[[Any], Any]:
+    """Declare a node type. Decorate a behaviour class or a factory function.
+
+    A class is built as ``cls(name=..., params=..., ctx=...)``; a function (for composites and
+    decorators) is called as ``fn(ctx, name, params, children)``. ``check(params)`` says what is
+    wrong with a combination of parameters (each already valid on its own), or returns None.
+    """
+
+    def register(target: Any) -> Any:
+        doc = summary or (target.__doc__ or "").strip().split("\n\n")[0].replace("\n", " ")
+        if isinstance(target, type):
+            target.declared_params = {p.name: p for p in params}
+
+            def build(ctx: Any, label: str, values: dict[str, Any], children: list[Any]) -> Any:
+                return target(name=label, params=values, ctx=ctx)
+
+        else:
+            build = target
+        _declared.append(NodeType(name, kind, tuple(params), build, doc, category, check))
+        return target
+
+    return register
+
+
+class Registry:
+    """A set of node types by name."""
+
+    def __init__(self, types: Iterable[NodeType] = ()):
+        self._types: dict[str, NodeType] = {}
+        for node_type in types:
+            self.add(node_type)
+
+    def add(self, node_type: NodeType) -> None:
+        if node_type.name in self._types and self._types[node_type.name] is not node_type:
+            raise ValueError(f"node type {node_type.name!r} is registered twice")
+        if node_type.name in ("include",):
+            raise ValueError("'include' is reserved by the tree format")
+        self._types[node_type.name] = node_type
+
+    def get(self, name: str) -> NodeType | None:
+        return self._types.get(name)
+
+    def names(self) -> list[str]:
+        return sorted(self._types)
+
+    def __iter__(self):
+        return iter(self._types[name] for name in self.names())
+
+
+@cache
+def default_registry() -> Registry:
+    """The built-in node types plus every module registered under ``handlebt.nodes`` (the skills too)."""
+    for module in BUILTIN_MODULES:
+        importlib.import_module(module)
+    for entry in entry_points(group=ENTRY_POINT_GROUP):
+        try:
+            loaded = entry.load()
+        except Exception as exc:  # a broken plugin must not take the executive down
+            warnings.warn(f"handlebt: node plugin {entry.name!r} ({entry.value}) failed to load: {exc}",
+                          stacklevel=2)
+            continue
+        if callable(loaded) and not isinstance(loaded, type):
+            loaded()
+    return Registry(_declared)
+
+
+def suggestion(name: str, candidates: Iterable[str]) -> str:
+    """A ``did you mean`` phrase for ``name`` among ``candidates``, or an empty string."""
+    matches = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.6)
+    return f" (did you mean {matches[0]!r}?)" if matches else ""

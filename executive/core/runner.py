@@ -1,0 +1,159 @@
+"""Run a tree for one or more episodes on simulation time.
+
+Use :func:`run_episode` (or :func:`run_episodes`) to execute a loaded tree: the runner owns the
+clock, seeds every random source from the seed, gives each episode a fresh blackboard, world and
+tree, and ticks until the root finishes or the episode's sim-time limit runs out.
+"""
+
+from __future__ import annotations
+
+import random
+import sys
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import py_trees
+from py_trees.common import Status
+
+from executive.core.behaviour import FailureReason
+from executive.core.builder import build_tree
+from executive.core.context import BlackboardView, EpisodeContext, EpisodeRecord, SimClock
+from executive.core.faults import fault_rng
+from executive.core.observer import Observer, TickInfo
+from executive.core.tree_loader import TreeSpec
+from executive.core.world import FaultInjectable, Refereed, Report, WorldFactory
+
+DEFAULT_MAX_SIM_TIME = 120.0
+
+
+@dataclass
+class EpisodeResult:
+    """The outcome of one episode, as printed by ``handlebt run --json``.
+
+    ``status`` is the root's (``SUCCESS`` or ``FAILURE``), ``failure`` the typed reason when it failed,
+    ``events`` each typed failure on the way (``node: reason: message``), recovered or not;
+    ``attempts`` how many attempts the skills began. ``report`` is the world's own account (for the
+    simulator, its referee's ground truth: what was grasped and opened, and every attempt scored); its
+    fields are merged into the JSON.
+    """
+
+    seed: int
+    status: str
+    attempts: int
+    ticks: int
+    sim_time: float
+    wall_time: float
+    failure: dict[str, Any] | None = None
+    events: list[str] = field(default_factory=list)
+    report: Report | None = None
+
+    @property
+    def succeeded(self) -> bool:
+        return self.status == "SUCCESS"
+
+    def to_json(self) -> dict[str, Any]:
+        data = {"seed": self.seed, "status": self.status, "attempts": self.attempts, "ticks": self.ticks,
+                "sim_time": self.sim_time, "wall_time": self.wall_time, "failure": self.failure,
+                "events": list(self.events)}
+        if self.report is not None:
+            data.update(self.report.to_json())
+        return data
+
+    def summary(self) -> str:
+        """One line for a person: seed, status, what the world reports, attempts, time, and why it failed."""
+        reason = f"  reason={self.failure.get('reason')} at {self.failure.get('node')!r}" if self.failure else ""
+        report = f"{self.report.summary()}  " if self.report is not None else ""
+        return (f"seed={self.seed}: {self.status}  {report}attempts={self.attempts}  ticks={self.ticks} "
+                f"sim={self.sim_time:.2f}s wall={self.wall_time:.2f}s{reason}")
+
+
+def seed_everything(seed: int) -> np.random.Generator:
+    """Seed Python's, NumPy's and (when loaded) torch's global generators; return the episode's RNG."""
+    random.seed(seed)
+    np.random.seed(seed % 2**32)
+    if "torch" in sys.modules:
+        sys.modules["torch"].manual_seed(seed)
+    return np.random.default_rng(seed)
+
+
+def run_episode(
+    tree: TreeSpec,
+    seed: int,
+    world_factory: WorldFactory,
+    *,
+    scene_override: dict[str, Any] | None = None,
+    max_sim_time: float = DEFAULT_MAX_SIM_TIME,
+    observers: tuple[Observer, ...] = (),
+    episode: int = 0,
+    faults: dict[str, Any] | None = None,
+) -> EpisodeResult:
+    """Build a world and the tree, tick to the end, return the episode's result.
+
+    ``faults`` (see :mod:`executive.core.faults`) replace the tree's own ``faults:`` when given.
+    """
+    wall_start = time.perf_counter()
+    BlackboardView.clear()
+    rng = seed_everything(seed)
+    faults = dict(tree.faults if faults is None else faults)
+    scene = {**tree.scene, **(scene_override or {})}
+    if faults.get("slippery") is not None:
+        scene["handle_friction"] = faults["slippery"]
+    world = world_factory(scene, seed)
+    try:
+        referee = world if isinstance(world, Refereed) else None
+        ctx = EpisodeContext(world, SimClock(world.control_dt), rng, BlackboardView(), tree.path.parent, seed,
+                             record=EpisodeRecord(referee), faults=faults, fault_rng=fault_rng(seed))
+        if isinstance(world, FaultInjectable):
+            world.inject_faults(ik_failure=faults.get("ik_failure", 0.0), stall=faults.get("stall", 0.0),
+                                stall_time=faults.get("stall_time", 1.0), rng=ctx.fault_rng)
+        for key, value in tree.blackboard.items():
+            ctx.blackboard.set(key, value)
+        behaviour_tree = py_trees.trees.BehaviourTree(build_tree(tree.root, ctx))
+        root = behaviour_tree.root
+        info = TickInfo(behaviour_tree, ctx, episode)
+        while True:
+            behaviour_tree.tick()
+            for observer in observers:
+                observer.tick(info)
+            if root.status in (Status.SUCCESS, Status.FAILURE):
+                break
+            if ctx.clock.now >= max_sim_time:
+                root.stop(Status.INVALID)
+                ctx.blackboard.set("failure", {"reason": str(FailureReason.EPISODE_TIMEOUT), "node": root.name,
+                                               "message": f"still running after {max_sim_time:g} s of sim time"})
+                break
+            world.step()
+            ctx.clock.advance()
+        status = "SUCCESS" if root.status == Status.SUCCESS else "FAILURE"
+        result = EpisodeResult(
+            seed=seed,
+            status=status,
+            attempts=len(ctx.record.attempts),
+            ticks=ctx.clock.ticks + 1,
+            sim_time=round(ctx.clock.now, 6),
+            wall_time=round(time.perf_counter() - wall_start, 4),
+            failure=None if status == "SUCCESS" else ctx.blackboard.get("failure", None),
+            events=ctx.record.events,
+            report=referee.report() if referee is not None else None,
+        )
+        for observer in observers:
+            observer.episode_end(result)
+        return result
+    finally:
+        world.close()
+        BlackboardView.clear()
+
+
+def episode_seeds(seed: int, episodes: int) -> list[int]:
+    """The seed of each episode of a run: ``seed``, ``seed + 1``, …"""
+    return [seed + i for i in range(episodes)]
+
+
+def run_episodes(tree: TreeSpec, seed: int, episodes: int, world_factory: WorldFactory,
+                 **kwargs: Any) -> Iterator[EpisodeResult]:
+    """The episodes of a run, one after the other (seeds ``seed`` … ``seed + episodes - 1``)."""
+    for index, episode_seed in enumerate(episode_seeds(seed, episodes)):
+        yield run_episode(tree, episode_seed, world_factory, episode=index, **kwargs)

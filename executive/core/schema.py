@@ -1,0 +1,101 @@
+"""The JSON Schema (draft 2020-12) of the tree format, generated from the node registry.
+
+Use ``handlebt schema > handlebt.schema.json`` and point an editor's YAML language server at it for
+completion and inline checks (see the README for the modeline).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from executive.core.faults import FAULTS
+from executive.core.params import Param
+from executive.core.registry import NodeType, Registry, default_registry
+
+SCHEMA_ID = "https://handlebt.dev/schema/tree.json"
+
+
+def _node_schema(node_type: NodeType) -> dict[str, Any]:
+    properties = {p.name: p.json_schema() for p in node_type.all_params}
+    required = [p.name for p in node_type.params if p.required]
+    if node_type.kind == "composite":
+        properties["children"] = {"type": "array", "items": {"$ref": "#/$defs/node"}, "minItems": 1}
+        required.append("children")
+    elif node_type.kind == "decorator":
+        properties["child"] = {"$ref": "#/$defs/node"}
+        required.append("child")
+    body: dict[str, Any] = {"type": "object", "properties": properties, "additionalProperties": False}
+    if required:
+        body["required"] = required
+    alternatives: list[dict[str, Any]] = [body]
+    if not required:
+        alternatives.append({"type": "null"})
+    if node_type.kind == "composite":
+        alternatives.append({"type": "array", "items": {"$ref": "#/$defs/node"}, "minItems": 1})
+    return {
+        "type": "object",
+        "description": node_type.summary,
+        "properties": {node_type.name: alternatives[0] if len(alternatives) == 1 else {"anyOf": alternatives}},
+        "required": [node_type.name],
+        "additionalProperties": False,
+    }
+
+
+def _scene_schema(scenes: dict[str, tuple[Param, ...]] | None) -> dict[str, Any]:
+    """One alternative per scene preset, field by field (the first preset is the one a block without
+    ``preset`` gets)."""
+    described = {"type": "object", "description": "The world to build, e.g. {preset: drawer}."}
+    if not scenes:
+        return described
+    alternatives = []
+    for index, (preset, params) in enumerate(scenes.items()):
+        body = {"type": "object", "additionalProperties": False,
+                "properties": {"preset": {"const": preset}, **{p.name: p.json_schema() for p in params}}}
+        if index:
+            body["required"] = ["preset"]
+        alternatives.append(body)
+    return {**described, "anyOf": alternatives}
+
+
+def tree_schema(registry: Registry | None = None, scenes: dict[str, tuple[Param, ...]] | None = None
+                ) -> dict[str, Any]:
+    """The schema of a tree file (subtree files validate against it too).
+
+    ``scenes`` gives each scene preset's parameters; without it ``scene:`` is any mapping.
+    """
+    registry = registry or default_registry()
+    include = {
+        "type": "object",
+        "description": "Insert a subtree file (relative to this file), optionally with parameters.",
+        "properties": {"include": {"anyOf": [
+            {"type": "string"},
+            {"type": "object", "properties": {"file": {"type": "string"}, "with": {"type": "object"}},
+             "required": ["file"], "additionalProperties": False},
+        ]}},
+        "required": ["include"],
+        "additionalProperties": False,
+    }
+    nodes = [{"$ref": f"#/$defs/nodes/{t.name}"} for t in registry]
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "$id": SCHEMA_ID,
+        "title": "handlebt behaviour tree",
+        "type": "object",
+        "properties": {
+            "name": {"type": "string", "description": "The tree's name (default: the file name)."},
+            "description": {"type": "string"},
+            "scene": _scene_schema(scenes),
+            "blackboard": {"type": "object", "description": "Initial blackboard values."},
+            "parameters": {"type": "object", "description": "Parameters (with defaults) used as ${name}."},
+            "faults": {"type": "object", "description": "Faults injected on purpose (see `handlebt fields faults`).",
+                       "properties": {p.name: p.json_schema() for p in FAULTS}, "additionalProperties": False},
+            "root": {"$ref": "#/$defs/node"},
+        },
+        "required": ["root"],
+        "additionalProperties": False,
+        "$defs": {
+            "node": {"oneOf": [*nodes, {"$ref": "#/$defs/include"}]},
+            "include": include,
+            "nodes": {t.name: _node_schema(t) for t in registry},
+        },
+    }

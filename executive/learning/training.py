@@ -1,0 +1,70 @@
+"""Fitting grasp models from the experience store, once or in rounds (``handlebt train``).
+
+Use :func:`train`: the first round fits the W-MLE Gaussian to every attempt the store holds for a
+handle class; each further round collects a batch of episodes that sample the current model (the
+training tree must take the model as its ``model`` parameter) and refits on that batch alone, the
+paper's step 5 done the cross-entropy way.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from executive.core.diagnostics import InputError
+from executive.core.tree_loader import TreeSpec
+from executive.learning.collect import collect
+from models import grasp_model
+from models.grasp_model import GraspModel
+
+TreeLoader = Callable[[dict[str, str]], TreeSpec]
+
+
+def fit_from_store(store: Any, handle_class: str, weights: dict[str, float], batch: str | None = None,
+                   rounds: int = 1, source: str | None = None) -> GraspModel:
+    """Fit to the store's attempts on ``handle_class`` (one batch, one sampling source, if given)."""
+    attempts = store.attempts(handle_class, batch)
+    if source is not None:
+        attempts = [a for a in attempts if a.source == source]
+    if not attempts:
+        held = ", ".join(f"{name} ({n})" for name, n in sorted(store.classes().items())) or "nothing"
+        raise InputError.at("--handle", f"the store holds no attempts on a {handle_class!r} handle"
+                                        f"{' in this batch' if batch else ''}; it holds: {held}", line=0)
+    try:
+        return grasp_model.fit(handle_class, attempts, weights, rounds=rounds)
+    except ValueError as exc:
+        raise InputError.at("--weights", str(exc), line=0) from None
+
+
+def train(store: Any, handle_class: str, out: Path, weights: dict[str, float], rounds: int = 1,
+          load_tree: TreeLoader | None = None, batch_size: int = 25, seed: int = 0, workers: int = 1,
+          scene_override: dict[str, Any] | None = None, progress: bool = True,
+          report: Callable[[str], None] = print) -> GraspModel:
+    """Fit, save to ``out``, and refine for ``rounds - 1`` more rounds; return the last model."""
+    model = fit_from_store(store, handle_class, weights)
+    grasp_model.save(model, out)
+    report(_describe(model, 1, out))
+    for round_number in range(2, rounds + 1):
+        if load_tree is None:
+            raise InputError.at("--rounds", "rounds after the first collect new episodes: give --tree", line=0)
+        tree = load_tree({"model": str(out.resolve())})
+        seeds = [seed + (round_number - 1) * 100_000 + i for i in range(batch_size)]
+        batch, _ = collect(tree, seeds, store, workers, scene_override, progress=progress,
+                           batch=f"train-{handle_class}-round{round_number}-{seed}")
+        if not any(a.source == "gaussian" for a in store.attempts(handle_class, batch)):
+            raise InputError.at("--tree", f"{tree.path}: no episode of round {round_number} sampled the model; "
+                                          "its sample_grasp must take `model: \"${model}\"` and the handle must "
+                                          f"be a {handle_class}", line=0)
+        model = fit_from_store(store, handle_class, weights, batch=batch, rounds=round_number, source="gaussian")
+        grasp_model.save(model, out)
+        report(_describe(model, round_number, out))
+    return model
+
+
+def _describe(model: GraspModel, round_number: int, out: Path) -> str:
+    mean = ", ".join(f"{100 * v:+.1f}" for v in model.mean)
+    std = ", ".join(f"{100 * v:.1f}" for v in model.covariance.diagonal() ** 0.5)
+    counts = ", ".join(f"{k} {n}" for k, n in model.outcomes.items())
+    return (f"round {round_number}: {model.samples} attempts ({counts}) → mean ({mean}) cm, std ({std}) cm "
+            f"in the handle frame; wrote {out}")

@@ -1,0 +1,344 @@
+"""Stream whole episodes to a rerun recording: the tree's statuses next to the robot's world.
+
+Use :class:`Recorder` as an observer of :func:`executive.core.runner.run_episode` (``handlebt run``
+records by default). Per tick it logs the tree's node statuses (a graph, coloured) and transitions (a
+text log), the robot and the scene (link transforms), the opening, gripper force and finger gap; when
+behaviours perceive or sample it logs the camera's RGB and depth, the 2D and 3D detections, the grasp
+sample, every past sample coloured by its outcome, and the W-MLE Gaussian as an ellipsoid.
+
+The world's state is sampled every :data:`WORLD_EVERY` ticks and on every tick a status changes,
+buffered and sent as columns every :data:`SEND_EVERY` seconds of wall time, then flushed to the file;
+tree events are logged as they happen. Recording stays cheap, an interrupted run flushes everything,
+and a killed one leaves a file that reads up to its last flush.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+from typing import Any, Protocol, runtime_checkable
+
+import numpy as np
+import py_trees
+import rerun as rr
+import rerun.blueprint as rrb
+from py_trees.common import Status
+
+from executive.core.observer import Observer, TickInfo
+from models.task import Outcome, format_opening
+
+WORLD_EVERY = 4  # the world's state (link transforms, plots) every 4th tick (15 Hz) and whenever a status changes
+SEND_EVERY = 0.5  # s of wall time between sends of the buffered world state (and flushes to the file)
+STATUS_COLOURS = {Status.SUCCESS: (46, 160, 67), Status.FAILURE: (214, 39, 40), Status.RUNNING: (31, 119, 220),
+                  Status.INVALID: (150, 150, 150)}
+OUTCOME_COLOURS = {Outcome.GRASP_PULL: (30, 200, 60), Outcome.GRASP: (240, 170, 20), Outcome.FAIL: (220, 40, 40)}
+WATCHED_KEYS = ("handle", "grasp", "failure")  # blackboard values shown as text when they change
+
+
+def default_blueprint() -> rrb.Blueprint:
+    """3D world, camera, tree graph, log and plots: the layout a recording opens on."""
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Spatial3DView(origin="world", name="world"),
+            rrb.Vertical(
+                rrb.Spatial2DView(origin="world/camera", name="head camera"),
+                rrb.GraphView(origin="tree", name="tree"),
+            ),
+            rrb.Vertical(
+                rrb.TextLogView(origin="log", name="log"),
+                rrb.TimeSeriesView(origin="plots", name="plots"),
+                rrb.TextDocumentView(origin="blackboard", name="blackboard"),
+            ),
+            column_shares=[3, 2, 2],
+        ),
+        collapse_panels=True,
+    )
+
+
+@runtime_checkable
+class DrawableWorld(Protocol):
+    """A world the recorder can draw: its shapes, their poses, and the plotted quantities (the simulator)."""
+
+    robot: Any
+
+    def visual_shapes(self) -> list[Any]: ...
+
+    def link_poses(self, links: list[tuple[int, int]]) -> tuple[np.ndarray, np.ndarray]: ...
+
+    def opening(self) -> float: ...
+
+
+class Recorder(Observer):
+    """An observer writing every episode of a run to one ``.rrd`` file (or a live viewer too)."""
+
+    def __init__(self, path: Path, application: str = "handlebt", spawn: bool = False):
+        self.path = path
+        # the batcher writes what was logged every 0.2 s: fewer, larger chunks than its 8 ms default
+        batcher = rr.ChunkBatcherConfig(flush_tick=0.2, flush_num_bytes=8 * 1024 * 1024)
+        self.rec = rr.RecordingStream(application, recording_id=f"{application}-{path.stem}", batcher_config=batcher)
+        blueprint = default_blueprint()
+        if spawn:
+            try:
+                self.rec.spawn(connect=False, default_blueprint=blueprint)
+                self.rec.set_sinks(rr.FileSink(str(path)), rr.GrpcSink(), default_blueprint=blueprint)
+            except Exception as exc:  # no viewer can start here (no display): the file is still written
+                print(f"handlebt: could not start a rerun viewer ({exc}); recording to {path} only",
+                      file=sys.stderr)
+                spawn = False
+        if not spawn:
+            self.rec.save(path, default_blueprint=blueprint)
+        self.tick_offset = 0
+        self.time_offset = 0.0
+        self._ctx: Any = None
+        self._buffer: dict[str, list[Any]] = {}
+        self._robot_logged = False
+        self._sent_at = time.perf_counter()
+        # the episode in progress (reset by _begin)
+        self._statuses: list[Status] = []  # each node's status at the last tick, in tree order
+        self._nodes: list[Any] = []
+        self._ids: dict[Any, str] = {}
+        self._seen: dict[str, Any] = {}
+        self._still: set[int] = set()  # links already sent that have not moved since
+        self._frame: Any = None
+        self._ticks: list[int] = []
+        self._times: list[float] = []
+        self._now = (0, 0.0)
+        self._stamped = False
+        self._links: list[tuple[int, int]] = []
+        self._link_paths: list[str] = []
+        self._drawable = False
+
+    # -- episode boundaries ------------------------------------------------------------------
+
+    def tick(self, info: TickInfo) -> None:
+        ctx = info.ctx
+        if ctx is not self._ctx:
+            self._begin(info)
+        tick = self.tick_offset + ctx.clock.ticks
+        self._now = (tick, self.time_offset + ctx.clock.now)
+        self._stamped = False
+        changed = self._log_tree(info.tree)
+        if changed:  # behaviours write the blackboard and perceive on the tick they finish
+            self._log_blackboard(ctx)
+            self._log_perception(ctx)
+        if changed or ctx.clock.ticks % WORLD_EVERY == 0:
+            self._ticks.append(tick)
+            self._times.append(self.time_offset + ctx.clock.now)
+            self._buffer_world(ctx.world)
+        if time.perf_counter() - self._sent_at >= SEND_EVERY:
+            self._send_columns()
+
+    def _begin(self, info: TickInfo) -> None:
+        self._send_columns()
+        ctx, world = info.ctx, info.ctx.world
+        self._ctx = ctx
+        self._statuses = []
+        self._seen = {}
+        self._still = set()
+        self._frame = None
+        self._ticks, self._times = [], []
+        self._now = (self.tick_offset, self.time_offset)
+        self._stamped = False
+        self.rec.set_time("tick", sequence=self.tick_offset)
+        self.rec.set_time("sim_time", duration=self.time_offset)
+        self.rec.set_time("episode", sequence=info.episode)
+        self.rec.log("log", rr.TextLog(f"episode {info.episode} (seed {ctx.seed}) begins", level="INFO"))
+        self._log_tree_structure(info.tree.root)
+        self._links, self._link_paths = [], []
+        self._drawable = isinstance(world, DrawableWorld)
+        if self._drawable:
+            self.rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+            for index, shape in enumerate(world.visual_shapes()):
+                key = (shape.body, shape.link)
+                if key not in self._links:
+                    self._links.append(key)
+                    self._link_paths.append(f"world/{shape.name}")
+                # the robot is the same every episode (logged once); the scene is drawn anew each episode
+                robot = shape.name.startswith("robot/")
+                if not robot or not self._robot_logged:
+                    self._log_shape(f"world/{shape.name}/shape{index}", shape, static=robot)
+            self._robot_logged = True
+
+    def episode_end(self, result: Any) -> None:
+        """Close the episode's timeline span: send what is buffered, log the outcome."""
+        if self._ctx is None:
+            return
+        self._send_columns()
+        report = result.report
+        opened = format_opening(report.opened, report.kind) if report is not None else "unknown"
+        reason = f", {result.failure.get('reason')} at {result.failure.get('node')!r}" if result.failure else ""
+        level = "INFO" if result.succeeded else "WARN"
+        self._stamped = False
+        self._log("log", rr.TextLog(f"episode (seed {result.seed}) {result.status}: opened {opened}, "
+                                       f"{result.attempts} attempt(s){reason}", level=level))
+        self.tick_offset += result.ticks
+        self.time_offset += result.sim_time + self._ctx.clock.dt
+        self._ctx = None
+
+    def close(self) -> None:
+        self._send_columns()
+        self.rec.flush(timeout_sec=10.0)  # a live viewer that went away must not hold the run forever
+        self.rec.disconnect()
+
+    # -- the tree ----------------------------------------------------------------------------
+
+    def _log(self, path: str, *data: Any) -> None:
+        """Log at this tick's time (set on the stream only when something is logged)."""
+        if not self._stamped:
+            self.rec.set_time("tick", sequence=self._now[0])
+            self.rec.set_time("sim_time", duration=self._now[1])
+            self._stamped = True
+        self.rec.log(path, *data)
+
+    def _log_tree_structure(self, root: Any) -> None:
+        self._nodes = list(root.iterate())
+        self._ids = {node.id: f"{i}:{node.name}" for i, node in enumerate(self._nodes)}
+        edges = [(self._ids[node.id], self._ids[child.id]) for node in self._nodes for child in node.children]
+        self.rec.log("tree", rr.GraphEdges(edges, graph_type="directed"))
+        self._log_node_colours()
+
+    def _log_node_colours(self) -> None:
+        ids = [self._ids[node.id] for node in self._nodes]
+        self._log("tree", rr.GraphNodes(ids, labels=[node.name for node in self._nodes],
+                                           colors=[STATUS_COLOURS[node.status] for node in self._nodes]))
+
+    def _log_tree(self, tree: py_trees.trees.BehaviourTree) -> bool:
+        """Log status transitions; whether any status changed this tick."""
+        statuses = [node.status for node in self._nodes]
+        before = self._statuses or [Status.INVALID] * len(statuses)
+        if statuses == before:
+            return False
+        self._statuses = statuses
+        for node, was, now in zip(self._nodes, before, statuses, strict=True):
+            if now == was or (node.children and now == Status.INVALID):
+                continue
+            message = f" — {node.feedback_message}" if node.feedback_message else ""
+            level = "WARN" if now == Status.FAILURE else "DEBUG" if node.children else "INFO"
+            self._log("log", rr.TextLog(f"{node.name}: {was.value} → {now.value}{message}", level=level))
+        self._log_node_colours()
+        return True
+
+    # -- the blackboard and what behaviours perceived or sampled -----------------------------
+
+    def _log_blackboard(self, ctx: Any) -> None:
+        for key in WATCHED_KEYS:
+            value = ctx.blackboard.get(key, None)
+            if value is None or value is self._seen.get(key):  # behaviours write new values, never mutate
+                continue
+            self._seen[key] = value
+            shown = value
+            if isinstance(value, dict):
+                shown = {k: v for k, v in value.items() if k not in ("box", "gaussian")}
+            self._log(f"blackboard/{key}", rr.TextDocument(json.dumps(shown, indent=1, default=str)))
+            if key == "grasp":
+                self._log_grasp(value, ctx.record.attempts)
+
+    def _log_grasp(self, grasp: dict[str, Any], attempts: list[Any]) -> None:
+        self._log("world/grasp/current", rr.Points3D([grasp["world"]], radii=0.006, colors=[(255, 230, 0)],
+                                                        labels=[grasp.get("source", "")]))
+        past = attempts[:-1]
+        if past:
+            colours = [OUTCOME_COLOURS[a.outcome] for a in past]
+            self._log("world/grasp/history", rr.Points3D([a.world for a in past], radii=0.004,
+                                                            colors=colours, labels=[str(a.outcome) for a in past]))
+        gaussian = grasp.get("gaussian")
+        box = grasp.get("box")
+        if gaussian and box:
+            rotation = np.asarray(box["rotation"])
+            values, vectors = np.linalg.eigh(np.asarray(gaussian["covariance"]))
+            axes = rotation @ vectors
+            if np.linalg.det(axes) < 0:
+                axes[:, 0] = -axes[:, 0]
+            centre = np.asarray(box["centre"]) + rotation @ np.asarray(gaussian["mean"])
+            self._log("world/grasp/gaussian", rr.Ellipsoids3D(
+                centers=[centre], half_sizes=[2 * np.sqrt(np.maximum(values, 0))],
+                quaternions=[_quaternion(axes)], colors=[(80, 160, 255)]))
+
+    def _log_perception(self, ctx: Any) -> None:
+        frame = ctx.sensors.get("head_camera")
+        if frame is None or frame is self._frame:
+            return
+        self._frame = frame
+        height, width = frame.depth.shape
+        pose = frame.camera_to_world
+        self._log("world/camera", rr.Transform3D(translation=pose[:3, 3], mat3x3=pose[:3, :3]))
+        self._log("world/camera", rr.Pinhole(image_from_camera=frame.intrinsics, width=width, height=height,
+                                                camera_xyz=rr.ViewCoordinates.RDF, image_plane_distance=0.3))
+        self._log("world/camera/rgb", rr.Image(frame.rgb))
+        self._log("world/camera/depth", rr.DepthImage(frame.depth, meter=1.0))
+        detections = ctx.blackboard.get("detections", None) or []
+        labels = [f"{d.get('class')} {d.get('score', 0):.2f}" for d in detections]
+        self._log("world/camera/rgb/detections", rr.Boxes2D(
+            array=[d["box2d"] for d in detections] or np.zeros((0, 4)), array_format=rr.Box2DFormat.XYXY,
+            labels=labels))
+        boxes = [d["box"] for d in detections]
+        self._log("world/detections", rr.Boxes3D(
+            centers=[b["centre"] for b in boxes] or np.zeros((0, 3)),
+            half_sizes=[b["half_extents"] for b in boxes] or np.zeros((0, 3)),
+            quaternions=[_quaternion(np.asarray(b["rotation"])) for b in boxes] or np.zeros((0, 4)),
+            labels=labels, colors=[(255, 140, 0)] * len(boxes)))
+
+    # -- the world, buffered -----------------------------------------------------------------
+
+    def _buffer_world(self, world: Any) -> None:
+        if not self._drawable:
+            return
+        positions, quaternions = world.link_poses(self._links)
+        self._buffer.setdefault("positions", []).append(positions)
+        self._buffer.setdefault("quaternions", []).append(quaternions)
+        self._buffer.setdefault("opening", []).append(world.opening())
+        self._buffer.setdefault("gripper_force", []).append(world.robot.grip_force_measured())
+        self._buffer.setdefault("finger_gap", []).append(world.robot.finger_gap())
+
+    def _send_columns(self) -> None:
+        ticks = self._ticks
+        if not ticks:
+            return
+        indexes = [rr.TimeColumn("tick", sequence=ticks), rr.TimeColumn("sim_time", duration=self._times)]
+        if self._buffer.get("positions"):
+            positions = np.stack(self._buffer["positions"])
+            quaternions = np.stack(self._buffer["quaternions"])
+            for i, path in enumerate(self._link_paths):
+                moved = np.ptp(positions[:, i], axis=0).max() > 1e-6 or np.ptp(quaternions[:, i], axis=0).max() > 1e-6
+                if not moved and i in self._still:
+                    continue  # a link that stays put (the cabinet, a closed drawer) is not sent again
+                if moved:
+                    self._still.discard(i)
+                    self.rec.send_columns(path, indexes=indexes, columns=rr.Transform3D.columns(
+                        translation=positions[:, i], quaternion=quaternions[:, i]))
+                else:
+                    self._still.add(i)
+                    first = [rr.TimeColumn("tick", sequence=ticks[:1]),
+                             rr.TimeColumn("sim_time", duration=self._times[:1])]
+                    self.rec.send_columns(path, indexes=first, columns=rr.Transform3D.columns(
+                        translation=positions[:1, i], quaternion=quaternions[:1, i]))
+            for name in ("opening", "gripper_force", "finger_gap"):
+                self.rec.send_columns(f"plots/{name}", indexes=indexes,
+                                      columns=rr.Scalars.columns(scalars=self._buffer[name]))
+        self._buffer = {}
+        self._ticks, self._times = [], []
+        self._sent_at = time.perf_counter()
+
+    def _log_shape(self, path: str, shape: Any, static: bool) -> None:
+        colour = [int(255 * c) for c in shape.rgba]
+        self.rec.log(path, rr.Transform3D(translation=shape.position, quaternion=shape.quaternion), static=static)
+        if shape.geometry == "box":
+            geometry = rr.Boxes3D(half_sizes=[np.asarray(shape.size) / 2], colors=[colour], fill_mode="solid")
+        elif shape.geometry == "cylinder":
+            geometry = rr.Cylinders3D(lengths=[shape.size[0]], radii=[shape.size[1]], colors=[colour],
+                                      fill_mode="solid")
+        elif shape.geometry == "sphere":
+            geometry = rr.Ellipsoids3D(half_sizes=[[shape.size[0]] * 3], colors=[colour], fill_mode="solid")
+        elif shape.geometry == "mesh" and Path(shape.mesh).is_file():
+            geometry = rr.Asset3D(path=shape.mesh)
+        else:
+            return
+        self.rec.log(path, geometry, static=static)
+
+
+def _quaternion(rotation: np.ndarray) -> list[float]:
+    from scipy.spatial.transform import Rotation
+
+    return Rotation.from_matrix(rotation).as_quat().tolist()

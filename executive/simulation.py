@@ -1,0 +1,54 @@
+"""The PyBullet simulation as the programs use it: worlds for episodes, and the scenes' declared parameters.
+
+Use :func:`simulated_world` as the runner's world factory, :func:`validate_scene` as the tree
+loader's scene validator, and :func:`scene_params` where the scenes' parameters are listed or put in
+the schema. The parameters are declared once, beside the scenes (``sim/scene_config.py``).
+"""
+
+from __future__ import annotations
+
+from functools import cache
+
+from executive.core.diagnostics import Diagnostic, InputError
+from executive.core.params import Param, check_block, params_of
+from executive.core.registry import suggestion
+from executive.core.world import World
+from executive.core.yaml_source import YNode
+from sim.scene_config import DEFAULT_PRESET, PRESETS
+
+
+def simulated_world(scene: dict, seed: int, gui: bool = False) -> World:
+    """Build the PyBullet world a tree's (validated) ``scene:`` block describes, for one episode."""
+    from sim.world import build_world
+
+    return build_world(scene, seed, gui=gui)
+
+
+@cache
+def scene_params(preset: str) -> dict[str, Param]:
+    """The declared parameters of a scene preset, by name (``preset`` itself aside)."""
+    return {p.name: p for p in params_of(PRESETS[preset])}
+
+
+def _unknown_preset(preset: object) -> str:
+    return (f"unknown scene preset {preset!r}{suggestion(str(preset), PRESETS)}; "
+            f"expected one of {', '.join(PRESETS)}")
+
+
+def check_preset(preset: str, where: str) -> None:
+    """Raise :class:`InputError` when ``preset`` names no scene."""
+    if preset not in PRESETS:
+        raise InputError.at(where, _unknown_preset(preset), line=0)
+
+
+def validate_scene(scene: YNode) -> list[Diagnostic]:
+    """Every problem in a ``scene:`` mapping, located."""
+    preset_node = scene.value.get("preset")
+    preset = DEFAULT_PRESET
+    if preset_node is not None:
+        if not isinstance(preset_node.value, str) or preset_node.value not in PRESETS:
+            return [Diagnostic(preset_node.loc, _unknown_preset(preset_node.value))]
+        preset = preset_node.value
+    _, problems = check_block(scene, scene_params(preset), "parameter", f" for scene {preset!r}",
+                              value_prefix="scene parameter ", also=("preset",))
+    return problems

@@ -1,0 +1,128 @@
+"""What counts in the handle-opening task: a grasp attempt, its outcome levels, and how far open is opened.
+
+Use :class:`GraspAttempt` for one attempt from ``sample_grasp`` through the referee to an episode's
+result and the experience store, :class:`Outcome` for the paper's three outcome levels, and
+:func:`format_opening` whenever an opening is shown to a person (metres for drawers, degrees for doors).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from dataclasses import asdict, dataclass, field, fields
+from enum import StrEnum
+from typing import Any
+
+
+class Outcome(StrEnum):
+    """The paper's outcome levels of a grasp attempt, worst first: compare them with :attr:`level`."""
+
+    FAIL = "fail"
+    GRASP = "grasp"  # both fingers held the handle
+    GRASP_PULL = "grasp+pull"  # held, and its drawer or door opened far enough during the attempt
+
+    @property
+    def level(self) -> int:
+        return list(Outcome).index(self)
+
+    @staticmethod
+    def best(outcomes: Iterable[Outcome | str]) -> Outcome:
+        """The best of some outcomes (``fail`` when there are none)."""
+        return max((Outcome(o) for o in outcomes), key=lambda o: o.level, default=Outcome.FAIL)
+
+
+class ArticulationKind(StrEnum):
+    """What a handle opens: a drawer slides (metres), a door swings (radians)."""
+
+    DRAWER = "drawer"
+    DOOR = "door"
+
+
+OPEN_ENOUGH = {ArticulationKind.DRAWER: 0.25, ArticulationKind.DOOR: math.radians(60.0)}
+"""How far open counts as opened (the task's success): drawers in metres, doors in radians."""
+
+
+def format_opening(value: float, kind: str | None, digits: int = 3) -> str:
+    """An opening as a person reads it: ``0.301 m`` for a drawer, ``74.9 deg`` for a door."""
+    if kind == ArticulationKind.DOOR:
+        return f"{math.degrees(value):.1f} deg"
+    return f"{value:.{digits}f} m"
+
+
+@dataclass
+class GraspAttempt:
+    """One grasp attempt: where ``sample_grasp`` put it and, once it is over, what the referee scored.
+
+    ``position`` is in the handle's frame (x out of the panel, y along the bar), ``world`` in the
+    world frame, both in metres. ``source`` is ``gaussian`` (``model_id`` says which model) or
+    ``uniform`` (``fallback`` says why). The referee fills ``outcome``, ``articulation`` (what the
+    grasp was on, from ground truth), ``held_s`` and ``opened`` when the attempt is over.
+    """
+
+    position: list[float]
+    world: list[float]
+    source: str
+    handle_class: str | None
+    model_id: str | None = None
+    fallback: str | None = None
+    outcome: Outcome = Outcome.FAIL
+    articulation: str | None = None
+    held_s: float | None = None
+    opened: float | None = None
+
+    def to_json(self) -> dict[str, Any]:
+        """The attempt as ``run --json`` and the store write it (unset optional fields left out)."""
+        data = asdict(self)
+        for name in ("model_id", "fallback", "articulation", "held_s", "opened"):
+            if data[name] is None:
+                del data[name]
+        data["outcome"] = str(self.outcome)
+        return data
+
+    @classmethod
+    def from_json(cls, data: dict[str, Any]) -> GraspAttempt:
+        """An attempt read back from the store (keys it does not know are ignored)."""
+        known = {f.name for f in fields(cls)}
+        values = {k: v for k, v in data.items() if k in known}
+        values["outcome"] = Outcome(values.get("outcome", Outcome.FAIL))
+        return cls(**values)
+
+
+@dataclass
+class EpisodeReport:
+    """The referee's account of an episode, from the simulator's ground truth (never the robot's senses).
+
+    ``opened`` is how far the most-opened drawer (m) or door (rad) is, ``articulation`` and ``kind``
+    say which; ``grasped``: both fingers held a handle at some point; ``openings``: every articulation;
+    ``scene``: every scene parameter the episode ran with, the drawn ones included.
+    """
+
+    grasped: bool = False
+    opened: float = 0.0
+    articulation: str | None = None
+    kind: str | None = None
+    openings: dict[str, float] = field(default_factory=dict)
+    scene: dict[str, Any] = field(default_factory=dict)
+    grasps: list[GraspAttempt] = field(default_factory=list)
+
+    @property
+    def outcome(self) -> Outcome:
+        """The best outcome of the episode's attempts."""
+        return Outcome.best(a.outcome for a in self.grasps)
+
+    @property
+    def first_attempt_opened(self) -> bool:
+        return bool(self.grasps) and self.grasps[0].outcome == Outcome.GRASP_PULL
+
+    def best_attempt(self) -> GraspAttempt | None:
+        """The earliest attempt with the episode's best outcome (None when there was none)."""
+        best = self.outcome
+        return next((a for a in self.grasps if a.outcome == best), None)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"grasped": self.grasped, "opened": self.opened, "articulation": self.articulation,
+                "kind": self.kind, "openings": dict(self.openings), "scene": dict(self.scene),
+                "grasps": [a.to_json() for a in self.grasps], "outcome": str(self.outcome)}
+
+    def summary(self) -> str:
+        return f"grasped={self.grasped} opened={format_opening(self.opened, self.kind)}"

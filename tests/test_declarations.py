@@ -1,0 +1,58 @@
+"""A user reads what a scene block, a faults block or a model file may hold, and every tool agrees.
+
+Each field is declared once, beside its code (a scene's in ``sim/scene_config.py``, a model file's in
+``models/grasp_model.py``, a fault's in ``executive/core/faults.py``); the same declaration validates
+the input, lists it (``handlebt fields``) and describes it in the JSON Schema an editor uses.
+"""
+
+from __future__ import annotations
+
+import json
+
+import jsonschema
+import pytest
+
+from executive.cli import main
+from executive.cli.schema import project_schema
+from executive.simulation import scene_params
+
+
+def scene_validator() -> jsonschema.Draft202012Validator:
+    schema = project_schema()
+    return jsonschema.Draft202012Validator({"$defs": schema["$defs"], **schema["properties"]["scene"]})
+
+
+def test_fields_lists_each_scene_parameter_with_its_unit_range_and_randomisation(capsys):
+    assert main(["fields", "scenes"]) == 0
+    out = capsys.readouterr().out
+    assert "== scene: {preset: fridge} ==" in out
+    assert "door_width: a number in [0.3, 0.9] (m); default 0.55" in out
+    assert "bar_length: a number in [0.06, 0.4] (m); default 0.24; drawn from [0.2, 0.28] when not written" in out
+    assert main(["fields", "grasp-model", "--json"]) == 0
+    (fields,) = json.loads(capsys.readouterr().out).values()
+    by_name = {f["name"]: f for f in fields}
+    assert by_name["covariance"]["type"] == "matrix3" and by_name["mean"]["unit"] == "m"
+    assert by_name["format"]["choices"] == ["handlebt.grasp_model/1"]
+
+
+@pytest.mark.parametrize(("block", "valid"), [
+    ({"preset": "fridge", "door_width": 0.6, "handle_color": [0.1, 0.2, 0.3]}, True),
+    ({"bar_length": 0.12}, True),  # no preset: the drawer
+    ({"preset": "fridge", "door_width": 5.0}, False),  # above its declared maximum
+    ({"preset": "drawer", "door_width": 0.6}, False),  # a fridge's parameter on a drawer
+    ({"preset": "cabinet", "drawers": 2.5}, False),
+    ({"preset": "drawer", "handle_color": [0.1, 0.2]}, False),
+])
+def test_the_schema_and_the_loader_agree_on_scene_blocks(write_tree, block, valid):
+    assert scene_validator().is_valid(block) == valid
+    path = write_tree(json.dumps({"scene": block, "root": {"success": None}}))
+    assert (main(["validate", str(path)]) == 0) == valid
+
+
+def test_every_declared_scene_parameter_is_what_the_simulator_builds_from():
+    from sim.scene_config import PRESETS, scene_from_dict
+
+    for preset in PRESETS:
+        defaults = {name: p.default for name, p in scene_params(preset).items()}
+        config = scene_from_dict({"preset": preset, **defaults}, seed=0)
+        assert all(getattr(config, name) == pytest.approx(value) for name, value in defaults.items())
