@@ -11,6 +11,7 @@ import json
 
 import jsonschema
 import pytest
+import yaml
 
 from executive.cli import main
 from executive.cli.schema import project_schema
@@ -56,3 +57,19 @@ def test_every_declared_scene_parameter_is_what_the_simulator_builds_from():
         defaults = {name: p.default for name, p in scene_params(preset).items()}
         config = scene_from_dict({"preset": preset, **defaults}, seed=0)
         assert all(getattr(config, name) == pytest.approx(value) for name, value in defaults.items())
+
+
+def test_a_grasp_model_file_validates_against_its_schema_and_a_mangled_one_does_not(tmp_path, capsys):
+    from models import grasp_model
+    from models.task import GraspAttempt, Outcome
+
+    attempts = [GraspAttempt([0.001 * i, 0.0, 0.0], [0.6, 0.0, 0.9], "uniform", "horizontal_bar",
+                             outcome=Outcome.GRASP_PULL) for i in range(12)]
+    path = tmp_path / "model.yaml"
+    grasp_model.save(grasp_model.fit("horizontal_bar", attempts), path)
+    assert main(["schema", "--of", "grasp-model"]) == 0
+    validator = jsonschema.Draft202012Validator(json.loads(capsys.readouterr().out))
+    written = yaml.safe_load(path.read_text())
+    assert validator.is_valid(written)
+    assert not validator.is_valid({**written, "samples": -1})
+    assert not validator.is_valid({**written, "weights": {"grasp+pull": 1.0, "wiggle": 2.0}})

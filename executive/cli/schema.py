@@ -1,4 +1,4 @@
-"""``handlebt schema``: the JSON Schema of the tree format, for editors (``> handlebt.schema.json``)."""
+"""``handlebt schema``: the JSON Schema of the tree format (``> handlebt.schema.json``) or of a grasp model file."""
 
 from __future__ import annotations
 
@@ -10,12 +10,20 @@ from executive.cli.arguments import EXIT_OK
 
 
 def register(sub: Any) -> None:
-    schema = sub.add_parser("schema", help="print the JSON Schema of the tree format")
+    schema = sub.add_parser("schema", help="print the JSON Schema of the tree format (or of a grasp model file)")
+    schema.add_argument("--of", choices=("tree", "grasp-model"), default="tree",
+                        help="tree: tree and subtree files (default); grasp-model: the files `handlebt train` writes")
     schema.set_defaults(handler=schema_command)
 
 
 def schema_command(args: argparse.Namespace) -> int:
-    print(json.dumps(project_schema(), indent=2))
+    if args.of == "grasp-model":
+        from behaviours.model_files import grasp_model_fields
+        from executive.core.schema import fields_schema
+
+        print(json.dumps(fields_schema(tuple(grasp_model_fields().values()), "handlebt grasp model"), indent=2))
+    else:
+        print(json.dumps(project_schema(), indent=2))
     return EXIT_OK
 
 

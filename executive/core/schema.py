@@ -99,3 +99,15 @@ def tree_schema(registry: Registry | None = None, scenes: dict[str, tuple[Param,
             "nodes": {t.name: _node_schema(t) for t in registry},
         },
     }
+
+
+def fields_schema(params: tuple[Param, ...], title: str) -> dict[str, Any]:
+    """The schema of a file of declared fields (a grasp model file), from the same declarations that read it."""
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "title": title,
+        "type": "object",
+        "properties": {p.name: p.json_schema() for p in params},
+        "required": [p.name for p in params if p.required],
+        "additionalProperties": False,
+    }
