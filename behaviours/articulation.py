@@ -1,8 +1,10 @@
 """Articulation skills: opening what a held handle belongs to.
 
-``pull`` takes the drawer or door that owns the selected handle from the robot's map of the scene's
-kinematics (a drawer slides along its front's normal, a door turns about its hinge) and carries the
-hand along that path by driving the base, the arm held still.
+``pull`` takes what the robot estimated the handle belongs to when it saw it (``detect_handle``'s
+``opens``: a drawer slides along its front's normal, a door swings about the hinge at its panel's far
+edge) and carries the hand along that path by driving the base, the arm held still. It watches the
+fingers for a slip, and measures how far it opened by its own hand's travel; the line or circle that
+fits the hand's path is its account of what moved.
 """
 
 from __future__ import annotations
@@ -13,14 +15,16 @@ import numpy as np
 from py_trees.common import Status
 from scipy.spatial.transform import Rotation
 
-from behaviours.handles import articulation_of
+from behaviours.handles import bar_thickness, handle_of
 from behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
 from behaviours.motions import FollowWithBase, door_path, drawer_path
+from behaviours.sensing import grip
 from executive.core.behaviour import FailureReason
 from executive.core.context import EpisodeContext
 from executive.core.params import Param
 from executive.core.registry import node
-from models.task import ArticulationKind, format_opening
+from models.articulation import ArticulationModel, fit_path
+from models.task import ArticulationKind, PullMeasurement, format_opening
 
 
 @node("pull", category="articulation", params=(
@@ -30,50 +34,76 @@ from models.task import ArticulationKind, format_opening
     Param("speed", "float", "Speed of the hand along the path.", 0.10, unit="m/s", minimum=0.01, maximum=0.5),
     Param("slip_time", "float", "How long the fingers may lose the handle before the pull fails as slipped.",
           0.2, unit="s", minimum=0.0, maximum=5.0),
+    Param("output", "str", "Blackboard key the pull's measurement is written to (what moved, how far, by the "
+                           "hand's travel).", "opening", blackboard=False),
 ))
 class Pull(MotionBehaviour):
     """Open the held handle's drawer straight out by ``distance``, or its door along the hinge arc by ``angle``.
 
-    Fails with ``missed`` when the hand holds nothing at the start and ``slipped`` when the handle
-    escapes the fingers on the way.
+    Fails with ``missed`` when the hand holds nothing at the start and ``slipped`` when the fingers lose
+    the handle on the way (both from the fingers' positions and efforts).
     """
 
     def __init__(self, name: str, params: dict[str, Any], ctx: EpisodeContext):
         super().__init__(name, params, ctx)
-        self.art: Any = None
+        self.model: ArticulationModel | None = None
+        self.thickness = 0.0
         self.lost_for = 0.0
+        self.start_hand = np.zeros(3)
+        self.handle_centre = np.zeros(3)
+        self.path: list[np.ndarray] = []
 
     def phases(self) -> list[Phase]:
-        box, self.art = articulation_of(self)
-        self.lost_for = 0.0
+        box, model = handle_of(self)
+        self.model = model or ArticulationModel(ArticulationKind.DRAWER, axis=box.rotation[:, 0].copy(),
+                                                evidence="not estimated: a drawer along the handle's normal")
+        self.thickness, self.lost_for, self.path = bar_thickness(box), 0.0, []
+        self.handle_centre = box.centre
 
         def follow():
-            art = self.art
-            if art is None:
-                raise PhaseFailure(FailureReason.MISSED, "the handle belongs to nothing that opens")
-            if not self.world.is_grasped(art):
-                raise PhaseFailure(FailureReason.MISSED, f"the hand is not holding the {art.name}'s handle")
-            hand_position, hand_orientation = self.world.robot.ee_pose()
+            sensed = grip(self.robot, self.thickness)
+            if not sensed.holding:
+                raise PhaseFailure(FailureReason.MISSED, f"the hand holds no handle: {sensed.why}")
+            hand_position, hand_orientation = self.robot.ee_pose()
             hand_rotation = Rotation.from_quat(hand_orientation).as_matrix()
-            if art.kind == ArticulationKind.DRAWER:
-                path = drawer_path(hand_position, hand_rotation, box.rotation[:, 0])
+            self.start_hand = hand_position
+            model = self.model
+            if model.kind == ArticulationKind.DRAWER:
+                path = drawer_path(hand_position, hand_rotation, model.axis)
                 length = self.param("distance")
             else:
-                path = door_path(hand_position, hand_rotation, art.hinge_point_world, art.hinge_axis_world)
+                path = door_path(hand_position, hand_rotation, model.hinge_point, model.hinge_axis)
                 length = np.radians(self.param("angle")) * path.radius
-            return FollowWithBase(self.world, path, length, self.param("speed"),
+            return FollowWithBase(self.robot, path, length, self.param("speed"),
                                   timeout=5.0 + 2 * length / self.param("speed"))
 
         return [("pull", follow)]
 
     def monitor(self) -> Status | None:
-        if self.world.held is self.art:  # the world checks what the fingers hold every step
+        self.path.append(self.robot.ee_pose()[0])
+        sensed = grip(self.robot, self.thickness)
+        if sensed.holding:
             self.lost_for = 0.0
             return None
-        self.lost_for += self.world.control_dt
+        self.lost_for += self.robot.control_dt
         if self.lost_for > self.param("slip_time"):
             self._motion.stop()
-            opening = self.world.opening(self.art)
+            opened = self._measure()
             return self.fail(FailureReason.SLIPPED, f"the handle slipped out of the fingers at "
-                                                    f"{format_opening(opening, self.art.kind)} open")
+                                                    f"{format_opening(opened, self.model.kind)} open: {sensed.why}")
         return None
+
+    def finished(self) -> Status:
+        opened = self._measure()
+        fitted = fit_path(np.array(self.path), self.model) if self.path else None
+        account = f"; {fitted.model.evidence}" if fitted else ""
+        self.feedback_message = f"{self.model.kind} open {format_opening(opened, self.model.kind)} by the hand's " \
+                                f"travel{account}"
+        return Status.SUCCESS
+
+    def _measure(self) -> float:
+        """How far the hand has opened it (its own travel, along the estimated axis or about the hinge)."""
+        opened = self.model.opening_of(self.start_hand, self.robot.ee_pose()[0])
+        self.ctx.blackboard.set(self.params["output"], PullMeasurement(self.model.kind, opened,
+                                                                       self.handle_centre.round(4).tolist()).to_json())
+        return opened

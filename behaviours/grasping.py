@@ -15,7 +15,7 @@ import numpy as np
 from py_trees.common import Status
 from scipy.spatial.transform import Rotation
 
-from behaviours.handles import articulation_of, grasp_target
+from behaviours.handles import bar_thickness, grasp_target, handle_of
 from behaviours.model_files import load_grasp_model
 from behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
 from behaviours.motions import (
@@ -27,11 +27,12 @@ from behaviours.motions import (
     grasp_orientation,
     standing_pose,
 )
-from executive.core.behaviour import Action, FailureReason
+from behaviours.sensing import grip
+from executive.core.behaviour import Action, FailureReason, ParameterError
 from executive.core.params import Param
 from executive.core.registry import node
 from models.grasp_model import MIN_SAMPLES, GraspModel
-from models.task import OPEN_ENOUGH, ArticulationKind, GraspAttempt, format_opening
+from models.task import OPEN_ENOUGH, ArticulationKind, GraspAttempt, Outcome, PullMeasurement, format_opening
 
 
 @node("sample_grasp", category="grasping", params=(
@@ -83,7 +84,7 @@ class SampleGrasp(Action):
         return (model, "") if usable else (None, f"{written} was {why_not}")
 
     def step(self) -> Status:
-        box, _ = articulation_of(self)
+        box, _ = handle_of(self)
         bounds = box.half_extents + self.param("margin")
         handle = self.param("handle")
         model, why_not = self._choose_model(handle.get("class"))
@@ -98,7 +99,7 @@ class SampleGrasp(Action):
                                fallback=None if model is not None else why_not)
         self.ctx.record.begin_attempt(attempt)
         written = {**attempt.to_json(), "box": box.as_dict()}
-        del written["outcome"]  # the referee's, not the robot's
+        del written["outcome"], written["judged"]  # verdicts come later (the robot's and the referee's)
         if model is not None:
             written["gaussian"] = {"mean": model.mean.tolist(), "covariance": model.covariance.tolist()}
         self.ctx.blackboard.set(self.params["output"], written)
@@ -127,12 +128,12 @@ class Approach(MotionBehaviour):
         orientation = grasp_orientation(box.rotation)
         out = box.rotation[:, 0]
         pre_grasp = target + self.param("pre_grasp") * out
-        robot = self.world.robot
+        robot = self.robot
 
         ready = robot.posture("ready")
 
         def open_hand():
-            return None if robot.finger_gap() > 2 * robot.finger_open - 0.005 else GripperMove(self.world, close=False)
+            return None if robot.finger_gap() > 2 * robot.finger_open - 0.005 else GripperMove(self.robot, close=False)
 
         def reposition():
             if not self.param("reposition"):
@@ -140,14 +141,14 @@ class Approach(MotionBehaviour):
             pose = standing_pose(robot, target, orientation, out, self.param("pre_grasp"), ready)
             if pose is None:
                 raise PhaseFailure(FailureReason.UNREACHABLE, "no standing pose puts the grasp within the arm's reach")
-            return BaseMove(self.world, pose)
+            return BaseMove(self.robot, pose)
 
         return [
             ("open hand", open_hand),
-            ("ready posture", lambda: JointMove(self.world, ready)),
+            ("ready posture", lambda: JointMove(self.robot, ready)),
             ("reposition base", reposition),
-            ("pre-grasp", lambda: CartesianMove(self.world, pre_grasp, orientation, speed=0.4)),
-            ("approach", lambda: CartesianMove(self.world, target, orientation, speed=self.param("speed"),
+            ("pre-grasp", lambda: CartesianMove(self.robot, pre_grasp, orientation, speed=0.4)),
+            ("approach", lambda: CartesianMove(self.robot, target, orientation, speed=self.param("speed"),
                                                timeout=0.5 + 2 * self.param("pre_grasp") / self.param("speed"))),
         ]
 
@@ -159,7 +160,7 @@ class Grasp(MotionBehaviour):
     """Close the fingers with a force limit until they stop; whether they hold is for ``verify`` to say."""
 
     def phases(self) -> list[Phase]:
-        return [("close", lambda: GripperMove(self.world, close=True, force=self.param("force")))]
+        return [("close", lambda: GripperMove(self.robot, close=True, force=self.param("force")))]
 
 
 @node("release", category="grasping", params=())
@@ -167,7 +168,7 @@ class Release(MotionBehaviour):
     """Open the fingers fully."""
 
     def phases(self) -> list[Phase]:
-        return [("open", lambda: GripperMove(self.world, close=False))]
+        return [("open", lambda: GripperMove(self.robot, close=False))]
 
 
 @node("retreat", category="grasping", params=(
@@ -180,16 +181,16 @@ class Retreat(MotionBehaviour):
 
     def phases(self) -> list[Phase]:
         def back_off():
-            robot = self.world.robot
+            robot = self.robot
             position, orientation = robot.ee_pose()
             approach_axis = Rotation.from_quat(orientation).as_matrix()[:, 2]
             distance = self.param("distance")
-            move = CartesianMove(self.world, position - distance * approach_axis, orientation,
+            move = CartesianMove(self.robot, position - distance * approach_axis, orientation,
                                  speed=self.param("speed"))
             if move.state != MotionState.FAILED:
                 return move
             x, y, yaw = robot.base_pose
-            return BaseMove(self.world, (x - distance * np.cos(yaw), y - distance * np.sin(yaw), yaw),
+            return BaseMove(self.robot, (x - distance * np.cos(yaw), y - distance * np.sin(yaw), yaw),
                             speed=self.param("speed"))
 
         return [("back off", back_off)]
@@ -199,37 +200,48 @@ CHECKS = ("grasp", "opened")
 
 
 @node("verify", category="grasping", params=(
-    Param("check", "str", "grasp: both fingers touch the handle with a plausible gap; opened: the handle's "
-                          "drawer or door is open at least min_distance / min_angle.", choices=CHECKS),
-    Param("handle", "mapping", "The handle whose grasp or opening is checked.", "{handle}"),
+    Param("check", "str", "grasp: the fingers hold the handle, by their positions and efforts against the "
+                          "handle's perceived thickness; opened: the hand, holding the handle, moved it open at "
+                          "least min_distance / min_angle (the pull's own measurement).", choices=CHECKS),
+    Param("handle", "mapping", "The handle whose grasp is checked.", "{handle}"),
+    Param("opening", "mapping", "What the last pull measured (pull writes it).", "{opening}"),
     Param("min_distance", "float", "How far a drawer must be open for 'opened'.",
           OPEN_ENOUGH[ArticulationKind.DRAWER], unit="m", minimum=0.0, maximum=1.0),
     Param("min_angle", "float", "How far a door must be open for 'opened'.",
           round(float(np.degrees(OPEN_ENOUGH[ArticulationKind.DOOR])), 6), unit="deg", minimum=0.0, maximum=180.0),
 ))
 class Verify(Action):
-    """Check a physical condition now: the grasp holds (``missed`` if not) or the handle opened (``not_opened``)."""
+    """Check a condition from the robot's senses now: the grasp holds (``missed`` if not) or the pull opened
+    the handle far enough (``not_opened``). The verdict is recorded as the attempt's ``judged`` outcome."""
 
     def step(self) -> Status:
-        _, art = articulation_of(self)
-        if art is None:
-            return self.fail(FailureReason.MISSED, "the handle belongs to nothing that opens")
         if self.param("check") == "grasp":
-            left, right = self.world.finger_contacts(art)
-            gap = self.world.robot.finger_gap()
-            if self.world.is_grasped(art):
-                self.feedback_message = f"holding the handle (gap {gap * 1000:.0f} mm)"
-                return Status.SUCCESS
-            return self.fail(FailureReason.MISSED, f"fingers on the handle: left {left}, right {right} contacts; gap "
-                                     f"{gap * 1000:.0f} mm")
-        opening = self.world.opening(art)
-        if art.kind == ArticulationKind.DRAWER:
-            needed = self.param("min_distance")
-        else:
-            needed = np.radians(self.param("min_angle"))
-        shown = format_opening(opening, art.kind)
-        if opening >= needed - 1e-9:
-            self.feedback_message = f"{art.name} open {shown}"
+            box, _ = handle_of(self)
+            sensed = grip(self.robot, bar_thickness(box))
+            if not sensed.holding:
+                return self.fail(FailureReason.MISSED, sensed.why)
+            judge(self.ctx, Outcome.GRASP)
+            self.feedback_message = sensed.why
             return Status.SUCCESS
-        return self.fail(FailureReason.NOT_OPENED, f"{art.name} open {shown}, needed "
-                                                   f"{format_opening(needed, art.kind)}")
+        try:
+            measured = PullMeasurement.from_json(self.param("opening"))
+        except ParameterError as exc:
+            return self.fail(FailureReason.NOT_OPENED, f"nothing was pulled open ({exc})")
+        except (KeyError, TypeError, ValueError):
+            raise ParameterError("opening must be what pull wrote, e.g. \"{opening}\"") from None
+        needed = (self.param("min_distance") if measured.kind == ArticulationKind.DRAWER
+                  else np.radians(self.param("min_angle")))
+        shown = f"{format_opening(measured.opened, measured.kind)} by the hand's travel"
+        if measured.opened >= needed - 1e-9:
+            judge(self.ctx, Outcome.GRASP_PULL)
+            self.feedback_message = f"{measured.kind} open {shown}"
+            return Status.SUCCESS
+        return self.fail(FailureReason.NOT_OPENED, f"{measured.kind} open {shown}, needed "
+                                                   f"{format_opening(needed, measured.kind)}")
+
+
+def judge(ctx: Any, outcome: Outcome) -> None:
+    """Record the robot's own verdict on the attempt in progress (it only ever rises)."""
+    if ctx.record.attempts:
+        attempt = ctx.record.attempts[-1]
+        attempt.judged = Outcome.best((attempt.judged, outcome))

@@ -2,7 +2,7 @@
 
 ``detect_handle`` writes detections, ``select_handle`` one of them as ``handle``, ``sample_grasp`` a
 ``grasp``: plain mappings (lists, not arrays) so they print, compare and record well. Use
-:func:`articulation_of` and :func:`grasp_target` to read them back with a clear error when a tree passes
+:func:`handle_of` and :func:`grasp_target` to read them back with a clear error when a tree passes
 something else.
 """
 
@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from executive.core.behaviour import Action, ParameterError
+from models.articulation import ArticulationModel
 from models.geometry import OrientedBox
 
 
@@ -43,18 +44,27 @@ def grasp_target(behaviour: Action, key: str = "grasp") -> tuple[np.ndarray, Ori
     return position, box
 
 
-def articulation_of(behaviour: Action, key: str = "handle") -> tuple[OrientedBox, Any]:
-    """The handle's box and the drawer or door it belongs to (``None`` when it belongs to nothing).
+def handle_of(behaviour: Action, key: str = "handle") -> tuple[OrientedBox, ArticulationModel | None]:
+    """The handle's box and what the robot estimated it belongs to (``None``: not estimated).
 
-    ``detect_handle`` associates each detection with the robot's map of the scene when it sees it; the
-    association holds after the handle has moved (a drawer pulled out).
+    ``detect_handle`` estimates the kinematics from the panel around each handle it sees (a drawer's
+    axis, a door's hinge) and writes it as the detection's ``opens``.
     """
     handle = behaviour.param(key)
     box = _box(handle, f"parameter {key!r}")
-    world = behaviour.world
-    name = handle.get("articulation", "")
-    if name:
-        for art in world.articulations:
-            if art.name == name:
-                return box, art
-    return box, (world.articulation_at(box.centre) if "articulation" not in handle else None)
+    opens = handle.get("opens")
+    if not isinstance(opens, dict):
+        return box, None
+    try:
+        return box, ArticulationModel.from_json(opens)
+    except (KeyError, TypeError, ValueError) as exc:
+        raise ParameterError(f"parameter {key!r}: its 'opens' is not a kinematic model ({exc})") from None
+
+
+PIXEL_WIDENING = 0.002  # m: a box's width across carries about a pixel's widening at the robot's distances
+
+
+def bar_thickness(box: OrientedBox) -> float:
+    """How thick the handle looks where the fingers close on it (m): both the box's depth (from the fitted
+    cross-section) and its width across (less a pixel's widening) measure a round bar; their mean."""
+    return float(box.half_extents[0] + box.half_extents[2] - PIXEL_WIDENING)

@@ -31,12 +31,12 @@ class MoveBase(MotionBehaviour):
 
     def phases(self) -> list[Phase]:
         def drive():
-            x, y, yaw = self.world.robot.base_pose
+            x, y, yaw = self.robot.base_pose
             forward, left = self.param("forward"), self.param("left")
             goal = (x + forward * np.cos(yaw) - left * np.sin(yaw), y + forward * np.sin(yaw) + left * np.cos(yaw),
                     yaw + np.radians(self.param("turn")))
             distance = float(np.hypot(forward, left))
-            return BaseMove(self.world, goal, speed=self.param("speed"),
+            return BaseMove(self.robot, goal, speed=self.param("speed"),
                             timeout=5.0 + 2 * distance / self.param("speed"))
 
         return [("drive", drive)]
@@ -50,4 +50,4 @@ class MoveArm(MotionBehaviour):
     """Move the arm to a named posture in joint space."""
 
     def phases(self) -> list[Phase]:
-        return [("posture", lambda: JointMove(self.world, self.world.robot.posture(self.param("posture"))))]
+        return [("posture", lambda: JointMove(self.robot, self.robot.posture(self.param("posture"))))]

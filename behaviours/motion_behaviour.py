@@ -45,6 +45,10 @@ class MotionBehaviour(Action):
         """Checked every tick while a motion runs; return a status to end the behaviour early."""
         return None
 
+    def finished(self) -> Status:
+        """Called once the last phase is done; the behaviour's status (override to measure or record)."""
+        return Status.SUCCESS
+
     def start(self) -> None:
         self._pending = iter(self.phases())
         self._motion = None
@@ -75,7 +79,7 @@ class MotionBehaviour(Action):
                 self.feedback_message = f"{self._phase} ({self._motion.elapsed:.1f} s)"
                 return self.monitor() or Status.RUNNING
             self._next_phase()
-        return self._failed or Status.SUCCESS
+        return self._failed or self.finished()
 
     def terminate(self, new_status: Status) -> None:
         motion = self._motion

@@ -29,9 +29,8 @@ TRACKING_LAG = 0.015  # m: a path advances only while the robot is within this o
 class Motion:
     """Base class: ``state`` is running, done or failed; ``reason`` and ``detail`` say why it failed."""
 
-    def __init__(self, world, timeout: float):
-        self.world = world
-        self.robot = world.robot
+    def __init__(self, robot, timeout: float):
+        self.robot = robot
         self.state = MotionState.RUNNING
         self.reason: FailureReason | None = None
         self.detail = ""
@@ -49,7 +48,7 @@ class Motion:
     def step(self) -> MotionState:
         if self.state != MotionState.RUNNING:
             return self.state
-        self.elapsed += self.world.control_dt
+        self.elapsed += self.robot.control_dt
         if self.elapsed > self.timeout:
             return self.fail(FailureReason.TIMEOUT, f"not finished after {self.timeout:g} s")
         return self._step()
@@ -77,16 +76,16 @@ def grasp_orientation(rotation: np.ndarray) -> np.ndarray:
 class CartesianMove(Motion):
     """Move the grasp point in a straight line to a pose at ``speed`` m/s."""
 
-    def __init__(self, world, position, orientation, speed: float = 0.2, tolerance: float = 0.004,
+    def __init__(self, robot, position, orientation, speed: float = 0.2, tolerance: float = 0.004,
                  timeout: float = 8.0):
-        super().__init__(world, timeout)
+        super().__init__(robot, timeout)
         self.goal = np.asarray(position, dtype=float)
         self.goal_orn = np.asarray(orientation, dtype=float)
         self.start, start_orn = self.robot.ee_pose()
         self.distance = float(np.linalg.norm(self.goal - self.start))
         self.slerp = Slerp([0.0, 1.0], Rotation.from_quat([start_orn, self.goal_orn]))
         turn = float((Rotation.from_quat(self.goal_orn) * Rotation.from_quat(start_orn).inv()).magnitude())
-        self.duration = max(self.distance / speed, turn / 1.0, world.control_dt)  # 1 rad/s for turning
+        self.duration = max(self.distance / speed, turn / 1.0, robot.control_dt)  # 1 rad/s for turning
         self.speed = speed
         self.tolerance = tolerance
         self.progress = 0.0
@@ -99,7 +98,7 @@ class CartesianMove(Motion):
         hand, _ = self.robot.ee_pose()
         lag = np.linalg.norm(hand - (self.start + self.progress * (self.goal - self.start)))
         if lag < TRACKING_LAG:  # the path waits for a hand that has fallen behind (a stalled controller)
-            self.progress = min(1.0, self.progress + self.world.control_dt / self.duration)
+            self.progress = min(1.0, self.progress + self.robot.control_dt / self.duration)
         waypoint = self.start + self.progress * (self.goal - self.start)
         orientation = self.slerp([self.progress])[0].as_quat()
         solution = self.robot.solve_ik(waypoint, orientation)
@@ -116,8 +115,8 @@ class CartesianMove(Motion):
 class JointMove(Motion):
     """Drive the arm's joints to a posture (stowing for perception, the ready pose before reaching)."""
 
-    def __init__(self, world, joints, max_velocity: float = 1.5, tolerance: float = 0.01, timeout: float = 6.0):
-        super().__init__(world, timeout)
+    def __init__(self, robot, joints, max_velocity: float = 1.5, tolerance: float = 0.01, timeout: float = 6.0):
+        super().__init__(robot, timeout)
         self.goal = np.asarray(joints, dtype=float)
         self.tolerance, self.max_velocity = tolerance, max_velocity
         self.robot.command_arm(self.goal, max_velocity=max_velocity)
@@ -133,8 +132,8 @@ class JointMove(Motion):
 class BaseMove(Motion):
     """Drive the holonomic base to a planar pose (x, y, yaw) in the world, the arm held still."""
 
-    def __init__(self, world, pose, speed: float = 0.3, tolerance: float = 0.005, timeout: float = 15.0):
-        super().__init__(world, timeout)
+    def __init__(self, robot, pose, speed: float = 0.3, tolerance: float = 0.005, timeout: float = 15.0):
+        super().__init__(robot, timeout)
         goal = np.asarray(pose, dtype=float).copy()
         yaw = self.robot.base_pose[2]
         goal[2] = yaw + (goal[2] - yaw + np.pi) % (2 * np.pi) - np.pi  # turn the short way
@@ -179,8 +178,8 @@ def standing_pose(robot, grasp, orientation, out_axis, pre_grasp: float, seed_po
 class GripperMove(Motion):
     """Open or close the fingers with a force limit; done when the fingers stop moving."""
 
-    def __init__(self, world, close: bool, force: float = 40.0, timeout: float = 2.0):
-        super().__init__(world, timeout)
+    def __init__(self, robot, close: bool, force: float = 40.0, timeout: float = 2.0):
+        super().__init__(robot, timeout)
         self.robot.command_gripper(0.0 if close else 0.08, force)
         self.last_gap = self.robot.finger_gap()
         self.still = 0
@@ -188,7 +187,7 @@ class GripperMove(Motion):
     def step(self) -> MotionState:
         # Fingers still creeping after the timeout have closed as far as they will: whether they
         # hold is for the grasp check to say, so running out of time is not a failure here.
-        if self.state == MotionState.RUNNING and self.elapsed + self.world.control_dt > self.timeout:
+        if self.state == MotionState.RUNNING and self.elapsed + self.robot.control_dt > self.timeout:
             self.state = MotionState.DONE
             return self.state
         return super().step()
@@ -211,8 +210,8 @@ class FollowWithBase(Motion):
     ``path(s)`` gives the hand's world pose (position, rotation matrix) after ``s`` metres.
     """
 
-    def __init__(self, world, path, length: float, speed: float, timeout: float = 20.0):
-        super().__init__(world, timeout)
+    def __init__(self, robot, path, length: float, speed: float, timeout: float = 20.0):
+        super().__init__(robot, timeout)
         self.path, self.length, self.speed = path, length, speed
         base = self.robot.base_pose
         hand_pos, hand_orn = self.robot.ee_pose()
@@ -223,7 +222,7 @@ class FollowWithBase(Motion):
 
     def _step(self) -> MotionState:
         if self.target is None or np.linalg.norm(self.robot.base_pose[:2] - self.target[:2]) < TRACKING_LAG:
-            self.s = min(self.length, self.s + self.speed * self.world.control_dt)  # else wait for the base
+            self.s = min(self.length, self.s + self.speed * self.robot.control_dt)  # else wait for the base
         position, rotation = self.path(self.s)
         base = _pose(position, rotation) @ self.base_in_hand
         yaw = float(np.arctan2(base[1, 0], base[0, 0]))

@@ -17,6 +17,7 @@ from executive.core.context import EpisodeContext
 from executive.core.diagnostics import InputError
 from executive.core.params import Param
 from executive.core.registry import node
+from models.articulation import from_panel
 from models.geometry import OrientedBox, handle_box_from_points, split_roi, subsample
 
 MIN_PIXELS = 30  # fewer handle pixels than this is too little to place a box from
@@ -24,16 +25,19 @@ CNN_MIN_SCORE = 0.25  # weaker CNN peaks are mostly doors' edges (measured on th
 ROI_PAD = 12  # pixels around a 2D box searched for the panel behind the handle
 
 
-def oracle_detector(frame: Any, labels: list[Any]) -> list[dict[str, Any]]:
-    """2D detections from the segmentation mask: the perfect detector, for tests and ablations."""
+def oracle_detector(frame: Any, truth: Any) -> list[dict[str, Any]]:
+    """2D detections from the simulator's segmentation (ground truth): the perfect detector, for tests and
+    ablations. ``truth`` is the world's :class:`~behaviours.robot.Oracle`."""
+    if truth is None:
+        raise InputError.at("detector: oracle", "this world has no ground truth to read; use detector: cnn",
+                            line=0)
     found = []
-    for label in labels:
-        mask = frame.segmentation == label.segment
+    for handle_class, mask in truth.handle_pixels():
         pixels = int(mask.sum())
         if pixels < MIN_PIXELS:
             continue
         rows, cols = np.nonzero(mask)
-        found.append({"class": label.handle_class, "score": 1.0, "mask": mask, "pixels": pixels,
+        found.append({"class": handle_class, "score": 1.0, "mask": mask, "pixels": pixels,
                       "box2d": [int(cols.min()), int(rows.min()), int(cols.max()) + 1, int(rows.max()) + 1]})
     return found
 
@@ -41,10 +45,10 @@ def oracle_detector(frame: Any, labels: list[Any]) -> list[dict[str, Any]]:
 _networks: dict[str, Any] = {}
 
 
-def cnn_detector(frame: Any, labels: list[Any]) -> list[dict[str, Any]]:
+def cnn_detector(frame: Any, truth: Any) -> list[dict[str, Any]]:
     """2D detections from the trained CNN (``models/params/handle_detector.pt``): boxes, classes, scores.
 
-    Sees the RGB-D image only; the simulator's labels are not used.
+    Sees the RGB-D image only (``truth`` is not used).
     """
     from models import detector
 
@@ -94,8 +98,16 @@ def locate(frame: Any, detection: dict[str, Any], handles_mask: np.ndarray, rng:
         handle = subsample(handle, rng)
     else:
         handle = subsample(frame.back_project(detection["mask"] & valid), rng)
-        panel = subsample(frame.back_project(roi & ~handles_mask & valid & (frame.segmentation >= 0)), rng)
+        panel = subsample(frame.back_project(roi & ~handles_mask & valid), rng)
     return handle_box_from_points(handle, panel, camera, rng, pixel_angle=1 / frame.intrinsics[0, 0])
+
+
+def panel_points(frame: Any, box2d: list[int], rows: int = 20) -> np.ndarray:
+    """The points seen in the image rows around a 2D box, across the whole width (for the panel's extent)."""
+    height = frame.depth.shape[0]
+    band = np.zeros(frame.depth.shape, dtype=bool)
+    band[max(0, box2d[1] - rows):min(height, box2d[3] + rows), :] = True
+    return frame.back_project(band & frame.valid_depth())
 
 
 def false_detections(frame: Any, count: int, rng: np.random.Generator) -> list[tuple[dict[str, Any], Any]]:
@@ -135,8 +147,9 @@ class DetectHandle(Action):
     """Look with the head camera and write every handle found (class, score, 2D box, 3D box) to the blackboard.
 
     Fails with ``no_detection`` when nothing is found. Detections are ordered top to bottom, then left
-    to right, in the image. Each names the drawer or door it belongs to in the robot's map of the
-    scene (``articulation``; null for a handle on nothing that opens).
+    to right, in the image. Each carries what the robot estimates the handle belongs to and how that
+    moves (``opens``: a drawer's axis, or a door's hinge at its panel's far edge), from the panel seen
+    around it.
     """
 
     def __init__(self, name: str, params: dict[str, Any], ctx: EpisodeContext):
@@ -146,10 +159,9 @@ class DetectHandle(Action):
     def start(self) -> None:
         self.stowing = None
         if self.param("stow_arm"):
-            robot = self.world.robot
-            stow = robot.posture("stow")
-            if np.max(np.abs(robot.arm_positions - stow)) > 0.02:
-                self.stowing = JointMove(self.world, stow)
+            stow = self.robot.posture("stow")
+            if np.max(np.abs(self.robot.arm_positions - stow)) > 0.02:
+                self.stowing = JointMove(self.robot, stow)
 
     def step(self) -> Status:
         if self.stowing is not None:
@@ -158,10 +170,10 @@ class DetectHandle(Action):
                 self.feedback_message = "stowing the arm"
                 return Status.RUNNING
             self.stowing = None
-        frame = self.world.camera_frame()
+        frame = self.robot.camera_frame()
         self.ctx.sensors["head_camera"] = frame
         faults, fault_rng = self.ctx.faults, self.ctx.fault_rng
-        found = DETECTORS[self.params["detector"]](frame, self.world.handle_labels())
+        found = DETECTORS[self.params["detector"]](frame, self.ctx.ground_truth)
         if faults.get("detector_miss", 0.0) > 0 and fault_rng.random() < faults["detector_miss"]:
             found = []  # an injected fault: the detector misses this frame
         handles_mask = np.zeros(frame.depth.shape, dtype=bool)
@@ -178,12 +190,11 @@ class DetectHandle(Action):
                 continue
             if faults.get("box_noise", 0.0) > 0:
                 box.centre = box.centre + fault_rng.normal(0.0, faults["box_noise"], 3)
-            owner = self.world.articulation_at(box.centre)
+            opens = from_panel(box.centre, box.rotation[:, 0], panel_points(frame, detection["box2d"]))
             detections.append({
                 "class": detection["class"], "score": float(detection["score"]),
                 "box2d": detection["box2d"], "pixels": detection["pixels"], "box": box.as_dict(),
-                "distance": float(np.linalg.norm(box.centre - camera)),
-                "articulation": owner.name if owner else None,
+                "distance": float(np.linalg.norm(box.centre - camera)), "opens": opens.to_json(),
             })
         detections.sort(key=lambda d: ((d["box2d"][1] + d["box2d"][3]) / 2, (d["box2d"][0] + d["box2d"][2]) / 2))
         for index, detection in enumerate(detections):

@@ -65,7 +65,8 @@ class GraspAttempt:
     handle_class: str | None
     model_id: str | None = None
     fallback: str | None = None
-    outcome: Outcome = Outcome.FAIL
+    judged: Outcome = Outcome.FAIL  # the robot's own verdict, from its senses (verify)
+    outcome: Outcome = Outcome.FAIL  # the referee's, from ground truth
     articulation: str | None = None
     held_s: float | None = None
     opened: float | None = None
@@ -76,7 +77,7 @@ class GraspAttempt:
         for name in ("model_id", "fallback", "articulation", "held_s", "opened"):
             if data[name] is None:
                 del data[name]
-        data["outcome"] = str(self.outcome)
+        data["outcome"], data["judged"] = str(self.outcome), str(self.judged)
         return data
 
     @classmethod
@@ -85,7 +86,25 @@ class GraspAttempt:
         known = {f.name for f in fields(cls)}
         values = {k: v for k, v in data.items() if k in known}
         values["outcome"] = Outcome(values.get("outcome", Outcome.FAIL))
+        values["judged"] = Outcome(values.get("judged", Outcome.FAIL))
         return cls(**values)
+
+
+@dataclass
+class PullMeasurement:
+    """What the robot measured of a pull, from its own hand's travel: what moved (``kind``), how far
+    (``opened``: m for a drawer, rad for a door), where the handle was when it began (``handle``)."""
+
+    kind: ArticulationKind
+    opened: float
+    handle: list[float]
+
+    def to_json(self) -> dict[str, Any]:
+        return {"kind": str(self.kind), "opened": round(float(self.opened), 5), "handle": list(self.handle)}
+
+    @classmethod
+    def from_json(cls, data: dict[str, Any]) -> PullMeasurement:
+        return cls(ArticulationKind(data["kind"]), float(data["opened"]), list(data["handle"]))
 
 
 @dataclass
@@ -126,3 +145,10 @@ class EpisodeReport:
 
     def summary(self) -> str:
         return f"grasped={self.grasped} opened={format_opening(self.opened, self.kind)}"
+
+
+def agreement(reports: Iterable[EpisodeReport | None]) -> float | None:
+    """The fraction of attempts whose robot's verdict (``judged``) is the referee's (``outcome``); None
+    without attempts."""
+    attempts = [a for report in reports if report is not None for a in report.grasps]
+    return round(sum(a.judged == a.outcome for a in attempts) / len(attempts), 4) if attempts else None

@@ -19,7 +19,8 @@ if TYPE_CHECKING:
     from sim.scenes import Articulation
     from sim.world import SimWorld
 
-HELD_FOR = 0.05  # s: both fingers on the handle at least this long counts as a grasp
+HELD_FOR = 0.1  # s: both fingers on the handle this long, the fingers still, is a grasp (the world counts
+# only ticks when the fingers have stopped moving: a touch while they close, then lost, is not a grasp)
 AIMED_WITHIN = 0.05  # m: a grasp aimed farther than this from every handle was aimed at none
 
 

@@ -18,8 +18,11 @@ import numpy as np
 
 
 def _f(default: Any, doc: str, *, unit: str = "", lo: float | None = None, hi: float | None = None,
-       rand: tuple[float, float] | None = None) -> Any:
-    return field(default=default, metadata={"doc": doc, "unit": unit, "min": lo, "max": hi, "rand": rand})
+       rand: tuple[float, float] | None = None, pick: tuple[str, ...] | None = None) -> Any:
+    """A scene parameter. ``rand`` is the range a seed draws a number from; ``pick`` the choices a seed
+    picks among (also the only values allowed)."""
+    return field(default=default, metadata={"doc": doc, "unit": unit, "min": lo, "max": hi, "rand": rand,
+                                            "choices": pick, "pick": pick})
 
 
 @dataclass
@@ -72,6 +75,8 @@ class FridgeScene(RobotStart, HandleParams):
     handle_height: float = _f(0.95, "Height of the handle's centre.", unit="m", lo=0.80, hi=1.05,
                               rand=(0.91, 0.99))
     door_width: float = _f(0.55, "Width of the door (hinge to free edge).", unit="m", lo=0.3, hi=0.9)
+    hinge_side: str = _f("left", "Which side of the door (as the robot faces it) its hinge is on; the robot is "
+                                 "never told.", pick=("left", "right"))
     handle_inset: float = _f(0.06, "Distance from the door's free edge to the handle.", unit="m",
                              lo=0.03, hi=0.2)
     joint_friction: float = _f(1.0, "Torque resisting the door's motion.", unit="N·m", lo=0.0, hi=30.0,
@@ -130,6 +135,11 @@ def scene_from_dict(block: dict[str, Any], seed: int) -> Any:
             draw = float(rng.uniform(*rand)) if rand else None  # always draw: same stream for every block
             if draw is not None and name not in values:
                 values[name] = draw
+        for name, spec in fields.items():  # then the choices (after every number, so those draws stay put)
+            pick = spec.metadata.get("pick") if spec.metadata else None
+            choice = pick[int(rng.integers(len(pick)))] if pick else None
+            if choice is not None and name not in values:
+                values[name] = choice
     for name, value in values.items():
         if isinstance(fields[name].default, tuple):
             values[name] = tuple(float(v) for v in value)

@@ -157,12 +157,13 @@ def _drawer_urdf(cfg, heights: list[float]) -> str:
 def _fridge_urdf(cfg: FridgeScene) -> str:
     width, depth, height = cfg.door_width + 0.02, 0.60, 1.70
     front = cfg.distance + PANEL
-    hinge_y = width / 2 - 0.01
+    side = 1.0 if cfg.hinge_side == "left" else -1.0  # the robot faces +x: its left is +y
+    hinge_y = side * (width / 2 - 0.01)
     door_h = height - 0.1
+    handle_y = -side * (cfg.door_width - cfg.handle_inset)
     door = (f'<link name="door">{_inertial(4.0)}'
-            f'{_box((PANEL / 2, -cfg.door_width / 2, 0), (PANEL, cfg.door_width, door_h), "panel")}'
-            + _standoffs(0.0, -(cfg.door_width - cfg.handle_inset), cfg.handle_height - door_h / 2 - 0.05,
-                         cfg.bar_length, cfg.standoff, "z") +
+            f'{_box((PANEL / 2, -side * cfg.door_width / 2, 0), (PANEL, cfg.door_width, door_h), "panel")}'
+            + _standoffs(0.0, handle_y, cfg.handle_height - door_h / 2 - 0.05, cfg.bar_length, cfg.standoff, "z") +
             "</link>")
     bar_x = -(cfg.standoff + cfg.bar_radius)
     handle_z = cfg.handle_height - (door_h / 2 + 0.05)
@@ -172,10 +173,10 @@ def _fridge_urdf(cfg: FridgeScene) -> str:
             f'{_box((front + depth / 2, 0, height / 2), (depth, width, height), "panel")}</link>'
             f"{door}{_bar_link('handle0', cfg.bar_length, cfg.bar_radius)}"
             f'<joint name="door_hinge" type="revolute"><parent link="body"/><child link="door"/>'
-            f'<origin xyz="{cfg.distance:.4f} {hinge_y:.4f} {door_h / 2 + 0.05:.4f}"/><axis xyz="0 0 -1"/>'
+            f'<origin xyz="{cfg.distance:.4f} {hinge_y:.4f} {door_h / 2 + 0.05:.4f}"/><axis xyz="0 0 {-side:g}"/>'
             f'<limit lower="0" upper="2.0" effort="1000" velocity="2"/></joint>'
             f'<joint name="handle0_mount" type="fixed"><parent link="door"/><child link="handle0"/>'
-            f'<origin xyz="{bar_x:.4f} {-(cfg.door_width - cfg.handle_inset):.4f} {handle_z:.4f}" '
+            f'<origin xyz="{bar_x:.4f} {handle_y:.4f} {handle_z:.4f}" '
             f'rpy="{rpy[0]:.6f} {rpy[1]:.6f} {rpy[2]:.6f}"/></joint></robot>')
 
 
@@ -201,8 +202,9 @@ def build_scene(cfg, client: int) -> Scene:
         handle = _joint_named(body, "handle0_mount", client)
         info = p.getJointInfo(body, hinge, physicsClientId=client)
         hinge_point = np.array(info[14])  # parent frame position = world (fixed base at origin)
+        axis = np.array([0.0, 0.0, -1.0 if cfg.hinge_side == "left" else 1.0])
         art = Articulation("door", "door", body, hinge, handle, "vertical_bar", 2.0, cfg.bar_length,
-                           cfg.bar_radius, cfg.handle_friction, np.array([0.0, 0.0, -1.0]), hinge_point)
+                           cfg.bar_radius, cfg.handle_friction, axis, hinge_point)
         _make_passive(body, hinge, cfg.joint_friction, client)
         arts = [art]
     else:

@@ -20,11 +20,13 @@ from sim.bullet import connect, p
 from sim.camera import Frame, HeadCamera
 from sim.referee import Referee
 from sim.robot import MobileManipulator
+from sim.robot_interface import Odometry, SensorFaults, robot_interface
 from sim.scene_config import scene_from_dict
 from sim.scenes import Articulation, build_scene
 
 PHYSICS_HZ = 240
 SUBSTEPS = 4  # one control step = 1/60 s
+FINGERS_STILL = 0.02  # m/s: fingers slower than this have stopped closing (or opening)
 
 
 @dataclass(frozen=True)
@@ -34,6 +36,19 @@ class HandleLabel:
     segment: int
     handle_class: str
     articulation: str | None  # None for visual-only decoys
+
+
+class GroundTruth:
+    """Which pixels of the robot's last camera frame belong to which handle: the oracle detector's truth."""
+
+    def __init__(self, world: SimWorld):
+        self._world = world
+
+    def handle_pixels(self) -> list[tuple[str, np.ndarray]]:
+        segmentation = self._world._last_segmentation
+        if segmentation is None:
+            return []
+        return [(label.handle_class, segmentation == label.segment) for label in self._world.handle_labels()]
 
 
 GEOMETRY = {p.GEOM_BOX: "box", p.GEOM_CYLINDER: "cylinder", p.GEOM_SPHERE: "sphere", p.GEOM_MESH: "mesh"}
@@ -75,7 +90,13 @@ class SimWorld:
         self.nominal_base = self.nominal_base_pose(self.target)
         start = self.nominal_base + np.array([config.start_dx, config.start_dy, np.radians(config.start_yaw)])
         self.robot = MobileManipulator(self.client, tuple(start))
+        p.enableJointForceTorqueSensor(self.robot.body, self.robot.joint_index["panda_hand_joint"], True,
+                                       physicsClientId=self.client)
         self.camera = HeadCamera()
+        self.odometry = Odometry(self.robot.base_pose)
+        self.sensor_faults = SensorFaults()
+        self._last_segmentation: np.ndarray | None = None
+        self._interface: Any = None
         self.sim_time = 0.0
         self.steps = 0
         self.held_ticks = {art.name: 0 for art in self.articulations}
@@ -86,12 +107,30 @@ class SimWorld:
 
     # -- time --------------------------------------------------------------------------------
 
-    def inject_faults(self, ik_failure: float = 0.0, stall: float = 0.0, stall_time: float = 1.0,
-                      rng: np.random.Generator | None = None) -> None:
-        """Make IK fail for a fraction of reach targets, and the controllers freeze now and then."""
-        self.fault_rng = rng or np.random.default_rng(self.seed)
-        self.robot.ik_failure_rate, self.robot.fault_rng = ik_failure, self.fault_rng
-        self.stall_rate, self.stall_time = stall, stall_time
+    def inject_faults(self, faults: dict[str, Any], rng: np.random.Generator) -> None:
+        """Make IK fail for a fraction of reach targets, the controllers freeze now and then, and the
+        robot's senses err (odometry drift, force-torque noise, a camera pose that is off)."""
+        self.fault_rng = rng
+        self.robot.ik_failure_rate, self.robot.fault_rng = faults.get("ik_failure", 0.0), rng
+        self.stall_rate, self.stall_time = faults.get("stall", 0.0), faults.get("stall_time", 1.0)
+        camera_error = np.eye(4)
+        level = faults.get("camera_pose_error", 0.0)
+        if level > 0:
+            camera_error[:3, :3] = Rotation.from_rotvec(rng.normal(0.0, level, 3)).as_matrix()
+            camera_error[:3, 3] = rng.normal(0.0, level, 3)
+        self.sensor_faults = SensorFaults(faults.get("odometry_noise", 0.0), faults.get("ft_noise", 0.0),
+                                          camera_error, rng)
+        self._interface = None
+
+    def robot_interface(self) -> Any:
+        """What the skills act through: the robot's senses, kinematic model and commands, no ground truth."""
+        if self._interface is None:
+            self._interface = robot_interface(self)
+        return self._interface
+
+    def ground_truth(self) -> GroundTruth:
+        """The simulator's truth about the last camera frame, for the oracle detector (an ablation)."""
+        return GroundTruth(self)
 
     def step(self) -> None:
         if self.stall_rate > 0:
@@ -100,8 +139,10 @@ class SimWorld:
             p.stepSimulation(physicsClientId=self.client)
         self.steps += SUBSTEPS
         self.sim_time += self.control_dt
+        if self.sensor_faults.odometry_noise > 0:
+            self.odometry.update(self.robot.base_pose, self.sensor_faults.odometry_noise, self.sensor_faults.rng)
         self.held = self._held_now()
-        if self.held is not None:
+        if self.held is not None and self._fingers_still():  # a hold, not a touch while the fingers close
             self.held_ticks[self.held.name] += 1
 
     def _maybe_stall(self) -> None:
@@ -133,20 +174,6 @@ class SimWorld:
         rotation = Rotation.from_quat(state[5]).as_matrix()
         half = np.array([art.bar_radius, art.bar_length / 2, art.bar_radius])
         return OrientedBox(np.array(state[4]), rotation, half)
-
-    def articulation_at(self, position, tolerance: float = 0.05) -> Articulation | None:
-        """The articulation whose handle centre lies within ``tolerance`` of ``position`` (world).
-
-        This is the robot's map of the scene's kinematics (joint type, axis, hinge): perception says
-        where a handle is, the map says how what it belongs to moves.
-        """
-        position = np.asarray(position, dtype=float)
-        best, best_distance = None, tolerance
-        for art in self.articulations:
-            distance = float(np.linalg.norm(self.handle_box(art).centre - position))
-            if distance <= best_distance:
-                best, best_distance = art, distance
-        return best
 
     def handle_labels(self) -> list[HandleLabel]:
         """Every handle link with its class: the oracle detector's ground truth."""
@@ -195,9 +222,15 @@ class SimWorld:
         return positions, quaternions
 
     def camera_frame(self) -> Frame:
-        """Render the head camera (about 40 ms at 320×240)."""
+        """Render the head camera (about 40 ms at 320×240), posed truly, with its segmentation (ground truth)."""
         position, orientation = self.robot.link_pose(self.robot.camera_link)
         return self.camera.capture(self.client, position, orientation)
+
+    def capture(self) -> Frame:
+        """Render the head camera for the robot; keep the segmentation for the oracle (ground truth)."""
+        frame = self.camera_frame()
+        self._last_segmentation = frame.segmentation
+        return frame
 
     # -- probes ------------------------------------------------------------------------------
 
@@ -216,6 +249,10 @@ class SimWorld:
         """Both fingers touch the bar and the fingers are not closed on nothing (queried now; ``held`` is
         the same fact as of the last step)."""
         return self._held_now() is (art or self.target)
+
+    def _fingers_still(self) -> bool:
+        states = p.getJointStates(self.robot.body, self.robot.fingers, physicsClientId=self.client)
+        return all(abs(s[1]) < FINGERS_STILL for s in states)
 
     def _held_now(self) -> Articulation | None:
         """The articulation whose handle both fingers touch now (two contact queries for all handles)."""

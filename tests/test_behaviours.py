@@ -23,12 +23,17 @@ def run_watching(path, seed=0, **kwargs):
 
     class Watch(Observer):
         def tick(self, info: TickInfo) -> None:
-            world = info.ctx.world
+            world = info.world
             seen["hand_path"].append(world.robot.ee_pose()[0].copy())
-            seen.update(blackboard=dict(info.ctx.blackboard.items()), base=world.robot.base_pose.copy(),
+            blackboard = dict(info.ctx.blackboard.items())
+            seen.update(blackboard=blackboard, base=world.robot.base_pose.copy(),
                         arm=world.robot.arm_positions.copy(), hand=world.robot.ee_pose()[0].copy(),
                         truth={a.name: world.handle_box(a) for a in world.articulations},
+                        hinges={a.name: a.hinge_point_world for a in world.articulations},
                         openings=world.openings())
+            if "handle" in blackboard:  # ground truth, as the referee has it: what the chosen handle is on
+                owner = world.referee.aimed_at(np.array(blackboard["handle"]["box"]["centre"]))
+                seen["handle_owner"] = owner.name if owner else None
 
     result = run_episode(load_tree(path), seed, simulated_world, observers=(Watch(),), **kwargs)
     return result, seen
@@ -44,10 +49,15 @@ def test_detect_handle_places_a_3d_box_on_the_true_handle(write_tree, preset, ha
     """)
     result, seen = run_watching(path, seed=5)
     assert result.status == "SUCCESS"
-    on_owner = [d for d in seen["blackboard"]["detections"] if d["articulation"] == owner]
+    truth = seen["truth"][owner]
+    on_owner = [d for d in seen["blackboard"]["detections"]
+                if np.linalg.norm(np.array(d["box"]["centre"]) - truth.centre) < 0.05]
     (detection,) = on_owner  # one detection on the handle (a learned detector may see other things too)
     assert detection["class"] == handle_class
-    truth = seen["truth"][owner]
+    opens = detection["opens"]  # what the robot estimates it belongs to, from the panel it sees
+    assert opens["kind"] == owner
+    if owner == "door":  # the hinge at the panel's far edge, where it truly is
+        assert np.linalg.norm(np.array(opens["hinge_point"])[:2] - seen["hinges"]["door"][:2]) < 0.03
     centre = np.array(detection["box"]["centre"])
     rotation = np.array(detection["box"]["rotation"])
     assert np.linalg.norm(centre - truth.centre) < 0.004  # one-view bias toward the camera corrected
@@ -114,7 +124,7 @@ def test_select_handle_picks_by_the_stated_policy(write_tree, selection, expecte
     detections = seen["blackboard"]["detections"]
     assert [d["class"] for d in detections] == ["horizontal_bar", "horizontal_bar", "knob", "lever",
                                                 "horizontal_bar"]  # top to bottom, then left to right
-    assert seen["blackboard"]["handle"]["articulation"] == expected
+    assert seen["handle_owner"] == expected
 
 
 def test_select_handle_fails_when_no_handle_has_the_class(write_tree):
@@ -217,7 +227,7 @@ def test_verify_reports_a_missed_grasp(write_tree):
     """)
     result, _ = run_watching(path)
     assert result.failure["reason"] == "missed"
-    assert "left 0, right 0 contacts" in result.failure["message"]
+    assert result.failure["message"].startswith("the hand is open (fingers 40.0 and 40.0 mm")
 
 
 def test_approach_without_repositioning_fails_as_unreachable_when_the_handle_is_far(write_tree):

@@ -15,17 +15,17 @@ def test_a_box_alone_gives_a_3d_box_on_the_true_handle(preset):
     world = build_world({"preset": preset}, 7)
     try:
         world.robot.reset(tuple(world.robot.base_pose), STOW_POSE)
-        frame = world.camera_frame()
+        frame = world.capture()
         rng = np.random.default_rng(0)
         located = 0
-        for detection in oracle_detector(frame, world.handle_labels()):
+        for detection in oracle_detector(frame, world.ground_truth()):
             u0, v0, u1, v1 = detection["box2d"]
             jitter = rng.integers(-2, 3, 4)  # a learned detector's edges are a pixel or two off
             box_only = {"class": detection["class"], "box2d": [u0 + jitter[0], v0 + jitter[1], u1 + jitter[2],
                                                                 v1 + jitter[3]]}
             box = locate(frame, box_only, np.zeros(frame.depth.shape, dtype=bool), rng)
             assert box is not None
-            owner = world.articulation_at(box.centre)
+            owner = world.referee.aimed_at(box.centre)
             if owner is None:
                 continue  # a knob or lever decoy: on nothing that opens
             truth = world.handle_box(owner)

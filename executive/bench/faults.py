@@ -15,6 +15,7 @@ from executive.bench import SHIPPED_TREES
 from executive.core.faults import no_faults
 from executive.core.tree_loader import load_tree
 from executive.learning.collect import run_many
+from models.task import agreement
 
 TREE = SHIPPED_TREES / "open_drawer.yaml"
 LEVELS: tuple[tuple[str, dict[str, Any]], ...] = (
@@ -27,6 +28,11 @@ LEVELS: tuple[tuple[str, dict[str, Any]], ...] = (
     ("slippery=0.1", {"slippery": 0.1}),
     ("ik_failure=0.3", {"ik_failure": 0.3}),
     ("stall=0.3", {"stall": 0.3, "stall_time": 1.0}),
+    ("odometry_noise=0.02", {"odometry_noise": 0.02}),
+    ("odometry_noise=0.05", {"odometry_noise": 0.05}),
+    ("ft_noise=2", {"ft_noise": 2.0}),
+    ("camera_pose_error=0.005", {"camera_pose_error": 0.005}),
+    ("camera_pose_error=0.01", {"camera_pose_error": 0.01}),
 )
 
 
@@ -40,14 +46,16 @@ def bench_faults(episodes: int = 20, seed: int = 0, workers: int = 2, tree_path:
         rows.append({"fault": label, "episodes": len(results),
                      "success_rate": round(sum(r.succeeded for r in results) / len(results), 4),
                      "mean_attempts": round(sum(r.attempts for r in results) / len(results), 2),
+                     "agreement": agreement(r.report for r in results),
                      "failures": dict(reasons), "internal_errors": reasons.get("internal_error", 0)})
     return {"tree": tree.name, "rows": rows}
 
 
 def format_table(report: dict[str, Any]) -> str:
     lines = [f"{report['tree']}: success under injected faults",
-             f"{'fault':22} {'success':>8} {'attempts':>9}  failures (typed reasons)"]
+             f"{'fault':24} {'success':>8} {'attempts':>9} {'agreement':>10}  failures (typed reasons)"]
     for row in report["rows"]:
         failures = ", ".join(f"{k} {v}" for k, v in sorted(row["failures"].items())) or "-"
-        lines.append(f"{row['fault']:22} {row['success_rate']:>8.0%} {row['mean_attempts']:>9}  {failures}")
+        lines.append(f"{row['fault']:24} {row['success_rate']:>8.0%} {row['mean_attempts']:>9} "
+                     f"{row['agreement']!s:>10}  {failures}")
     return "\n".join(lines)

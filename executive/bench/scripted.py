@@ -54,21 +54,22 @@ def scripted_open(world, grasp_local=(0.0, 0.0, 0.0), pull: float | None = None,
     """
     art = world.target
     box = world.handle_box(art)
+    robot = world.robot_interface()
     grasp = box.to_world(grasp_local)
     orientation = grasp_orientation(box.rotation)
     out = box.rotation[:, 0]
     steps = [
-        ("ready", lambda: JointMove(world, world.robot.posture("ready"))),
-        ("open", lambda: GripperMove(world, close=False)),
-        ("pre_grasp", lambda: CartesianMove(world, grasp + PRE_GRASP * out, orientation, speed=0.4)),
-        ("approach", lambda: CartesianMove(world, grasp, orientation, speed=0.1, timeout=4.0)),
-        ("close", lambda: GripperMove(world, close=True, force=grip_force)),
+        ("ready", lambda: JointMove(robot, robot.posture("ready"))),
+        ("open", lambda: GripperMove(robot, close=False)),
+        ("pre_grasp", lambda: CartesianMove(robot, grasp + PRE_GRASP * out, orientation, speed=0.4)),
+        ("approach", lambda: CartesianMove(robot, grasp, orientation, speed=0.1, timeout=4.0)),
+        ("close", lambda: GripperMove(robot, close=True, force=grip_force)),
     ]
     for name, make in steps:
         if _run(world, make()) != MotionState.DONE:
             return ScriptedResult(False, False, world.opening(art), name, world.sim_time)
     grasped = world.is_grasped(art)
-    hand_pos, hand_orn = world.robot.ee_pose()
+    hand_pos, hand_orn = robot.ee_pose()
     hand_rot = Rotation.from_quat(hand_orn).as_matrix()
     if art.kind == ArticulationKind.DRAWER:
         length = 0.30 if pull is None else pull
@@ -77,7 +78,7 @@ def scripted_open(world, grasp_local=(0.0, 0.0, 0.0), pull: float | None = None,
         angle = np.radians(75) if pull is None else pull
         path = door_path(hand_pos, hand_rot, art.hinge_point_world, art.hinge_axis_world)
         length = angle * path.radius
-    _run(world, FollowWithBase(world, path, length, speed))
+    _run(world, FollowWithBase(robot, path, length, speed))
     for _ in range(20):
         world.step()
     return ScriptedResult(grasped, world.is_grasped(art), world.opening(art), "", world.sim_time)

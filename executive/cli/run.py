@@ -21,6 +21,7 @@ from executive.cli.arguments import (
     option_error,
     scene_override,
 )
+from models.task import agreement
 
 
 def register(sub: Any) -> None:
@@ -69,8 +70,8 @@ def run_command(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({"tree": tree.name, "episodes": [r.to_json() for r in results],
                           "success_rate": rate, "first_attempt_rate": first / len(results),
-                          "mean_attempts": attempts, "recording": str(recorder.path) if recorder else None,
-                          "faults": active(faults)},
+                          "mean_attempts": attempts, "agreement": agreement(r.report for r in results),
+                          "recording": str(recorder.path) if recorder else None, "faults": active(faults)},
                          indent=2))
     else:
         grasping = (f"; the first grasp attempt opened it in {first}/{len(results)}; {attempts:.1f} attempts per "

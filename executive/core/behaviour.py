@@ -53,8 +53,9 @@ class Action(py_trees.behaviour.Behaviour):
         self._start_error: ParameterError | None = None
 
     @property
-    def world(self) -> Any:
-        return self.ctx.world
+    def robot(self) -> Any:
+        """The robot interface the skill senses and acts through (see ``behaviours.robot``)."""
+        return self.ctx.robot
 
     def param(self, key: str) -> Any:
         """The parameter's value, read from the blackboard when written as ``"{key}"``."""

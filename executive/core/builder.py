@@ -1,7 +1,7 @@
 """Turn a validated :class:`~executive.core.tree_loader.TreeSpec` into a py_trees tree.
 
 Use :func:`build_tree` once per episode, with that episode's context; construction never touches
-the world, so a tree can also be built for display with ``ctx.world = None``.
+the world, so a tree can also be built for display with ``ctx.robot = None``.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""What a behaviour gets from the executive: the world, the sim clock, seeded randomness, the blackboard.
+"""What a behaviour gets from the executive: the robot, the sim clock, seeded randomness, the blackboard.
 
 Use :class:`EpisodeContext` inside behaviours instead of globals: the runner makes a fresh one per
 episode, so episodes never leak state into each other.
@@ -13,8 +13,6 @@ from typing import Any
 
 import numpy as np
 import py_trees
-
-from executive.core.world import Refereed
 
 
 class SimClock:
@@ -86,30 +84,32 @@ class BlackboardView:
         py_trees.blackboard.Blackboard.clear()
 
 
+@dataclass
 class EpisodeRecord:
     """What the skills report about the episode for its summary and the experience store.
 
-    A skill that begins an attempt (``sample_grasp``) calls :meth:`begin_attempt`; the world's referee,
-    when it has one, is told at once, and scores the attempt from ground truth when it is over. Every
-    typed failure on the way is in ``events``.
+    A skill that begins an attempt (``sample_grasp``) appends it to ``attempts``; the runner tells the
+    world's referee, when it has one, on the same tick, and the referee scores it from ground truth
+    when it is over. Every typed failure on the way is in ``events``.
     """
 
-    def __init__(self, referee: Refereed | None = None):
-        self.attempts: list[Any] = []
-        self.events: list[str] = []
-        self.referee = referee
+    attempts: list[Any] = field(default_factory=list)
+    events: list[str] = field(default_factory=list)
 
     def begin_attempt(self, attempt: Any) -> None:
         self.attempts.append(attempt)
-        if self.referee is not None:
-            self.referee.attempt_started(attempt)
 
 
 @dataclass
 class EpisodeContext:
-    """Everything a node may use while it runs. ``world`` is ``None`` when a tree is only displayed."""
+    """Everything a node may use while it runs. ``robot`` is ``None`` when a tree is only displayed.
 
-    world: Any
+    ``robot`` is what the skills act through (for the simulator, an interface that gives no path to
+    its ground truth); ``ground_truth`` is the world's truth for ablations (the oracle detector), None
+    where the world has none.
+    """
+
+    robot: Any
     clock: SimClock
     rng: np.random.Generator
     blackboard: BlackboardView
@@ -121,6 +121,7 @@ class EpisodeContext:
     faults: dict[str, Any] = field(default_factory=dict)
     """Injected faults (see :mod:`executive.core.faults`) with their own random stream, ``fault_rng``."""
     fault_rng: np.random.Generator | None = None
+    ground_truth: Any = None
 
     def resolve_path(self, path: str) -> Path:
         """A path written in a tree, relative to the tree file (or absolute)."""

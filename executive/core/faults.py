@@ -31,6 +31,14 @@ FAULTS = (
           unit="1/s", minimum=0.0, maximum=10.0, blackboard=False),
     Param("stall_time", "float", "How long each stall lasts.", 1.0, unit="s", minimum=0.0, maximum=30.0,
           blackboard=False),
+    Param("odometry_noise", "float", "Error of the base's odometry per metre driven (m/m in x and y, rad/m in "
+                                     "yaw); the robot senses and commands in its drifting odometry frame.", 0.0,
+          unit="m/m", minimum=0.0, maximum=0.5, blackboard=False),
+    Param("ft_noise", "float", "Standard deviation of the wrist force-torque sensor's force readings (torques: "
+                               "a tenth of it, in N·m).", 0.0, unit="N", minimum=0.0, maximum=50.0, blackboard=False),
+    Param("camera_pose_error", "float", "Standard deviation of a fixed error in the head camera's pose, drawn "
+                                        "once per episode: metres in each position axis, radians about each axis.",
+          0.0, unit="m, rad", minimum=0.0, maximum=0.1, blackboard=False),
 )
 FAULTS_BY_NAME = {p.name: p for p in FAULTS}
 

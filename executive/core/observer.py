@@ -8,7 +8,7 @@ observers to :func:`executive.core.runner.run_episode`.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import py_trees
 
@@ -20,11 +20,13 @@ if TYPE_CHECKING:
 
 @dataclass
 class TickInfo:
-    """What an observer sees after a tick: the py_trees tree, the episode's context, its index in the run."""
+    """What an observer sees after a tick: the py_trees tree, the episode's context, its index in the run,
+    and the world itself (an observer may read the simulator's truth to record it; a skill may not)."""
 
     tree: py_trees.trees.BehaviourTree
     ctx: EpisodeContext
     episode: int
+    world: Any
 
 
 class Observer:

@@ -286,7 +286,7 @@ def params_of(declared: type) -> tuple[Param, ...]:
         default = spec.default
         if default is dataclasses.MISSING:
             default = spec.default_factory() if spec.default_factory is not dataclasses.MISSING else REQUIRED
-        choices = meta.get("choices")
+        choices = meta.get("choices") or None
         params.append(Param(spec.name, kind, meta["doc"], default, unit=meta.get("unit") or None,
                             minimum=meta.get("min"), maximum=meta.get("max"),
                             choices=tuple(choices) if choices is not None else None, blackboard=False,

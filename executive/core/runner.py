@@ -24,7 +24,7 @@ from executive.core.context import BlackboardView, EpisodeContext, EpisodeRecord
 from executive.core.faults import fault_rng
 from executive.core.observer import Observer, TickInfo
 from executive.core.tree_loader import TreeSpec
-from executive.core.world import FaultInjectable, Refereed, Report, WorldFactory
+from executive.core.world import Embodied, FaultInjectable, HasGroundTruth, Refereed, Report, WorldFactory
 
 DEFAULT_MAX_SIM_TIME = 120.0
 
@@ -104,18 +104,25 @@ def run_episode(
     world = world_factory(scene, seed)
     try:
         referee = world if isinstance(world, Refereed) else None
-        ctx = EpisodeContext(world, SimClock(world.control_dt), rng, BlackboardView(), tree.path.parent, seed,
-                             record=EpisodeRecord(referee), faults=faults, fault_rng=fault_rng(seed))
+        faults_rng = fault_rng(seed)
         if isinstance(world, FaultInjectable):
-            world.inject_faults(ik_failure=faults.get("ik_failure", 0.0), stall=faults.get("stall", 0.0),
-                                stall_time=faults.get("stall_time", 1.0), rng=ctx.fault_rng)
+            world.inject_faults(faults, faults_rng)
+        ctx = EpisodeContext(world.robot_interface() if isinstance(world, Embodied) else None,
+                             SimClock(world.control_dt), rng, BlackboardView(), tree.path.parent, seed,
+                             record=EpisodeRecord(), faults=faults, fault_rng=faults_rng,
+                             ground_truth=world.ground_truth() if isinstance(world, HasGroundTruth) else None)
         for key, value in tree.blackboard.items():
             ctx.blackboard.set(key, value)
         behaviour_tree = py_trees.trees.BehaviourTree(build_tree(tree.root, ctx))
         root = behaviour_tree.root
-        info = TickInfo(behaviour_tree, ctx, episode)
+        info = TickInfo(behaviour_tree, ctx, episode, world)
+        refereed = 0
         while True:
             behaviour_tree.tick()
+            if referee is not None:  # attempts the skills began this tick, scored from now on
+                for attempt in ctx.record.attempts[refereed:]:
+                    referee.attempt_started(attempt)
+                refereed = len(ctx.record.attempts)
             for observer in observers:
                 observer.tick(info)
             if root.status in (Status.SUCCESS, Status.FAILURE):

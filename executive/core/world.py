@@ -49,9 +49,24 @@ class Refereed(Protocol):
 
 @runtime_checkable
 class FaultInjectable(Protocol):
-    """A world that can make its own parts fail on purpose (see :mod:`executive.core.faults`)."""
+    """A world that can make its own parts fail on purpose (see :mod:`executive.core.faults`): it takes the
+    episode's faults (all of them, by name; it acts on those it knows) and their random stream."""
 
-    def inject_faults(self, ik_failure: float, stall: float, stall_time: float, rng: Any) -> None: ...
+    def inject_faults(self, faults: dict[str, Any], rng: Any) -> None: ...
+
+
+@runtime_checkable
+class Embodied(Protocol):
+    """A world with a robot in it: the skills act through ``robot_interface()`` (see ``behaviours.robot``)."""
+
+    def robot_interface(self) -> Any: ...
+
+
+@runtime_checkable
+class HasGroundTruth(Protocol):
+    """A world that can tell the truth for ablations (the oracle detector): a simulator."""
+
+    def ground_truth(self) -> Any: ...
 
 
 WorldFactory = Callable[[dict[str, Any], int], World]

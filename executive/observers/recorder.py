@@ -126,13 +126,13 @@ class Recorder(Observer):
         if changed or ctx.clock.ticks % WORLD_EVERY == 0:
             self._ticks.append(tick)
             self._times.append(self.time_offset + ctx.clock.now)
-            self._buffer_world(ctx.world)
+            self._buffer_world(info.world)
         if time.perf_counter() - self._sent_at >= SEND_EVERY:
             self._send_columns()
 
     def _begin(self, info: TickInfo) -> None:
         self._send_columns()
-        ctx, world = info.ctx, info.ctx.world
+        ctx, world = info.ctx, info.world
         self._ctx = ctx
         self._statuses = []
         self._seen = {}

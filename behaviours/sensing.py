@@ -1,0 +1,48 @@
+"""What the robot can tell from its own senses: whether its hand holds a handle, and the load on its wrist.
+
+Use :func:`grip` for the grasp check and for noticing a slip: it reads only the finger positions (and
+reports the efforts; a real gripper gives both), compared with the handle's perceived thickness, never
+which link the fingers touch.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+MIN_GAP = 0.004  # m: fingers this close together hold nothing graspable
+AT_LIMIT = 0.001  # m: a finger this close to the hand's centre is at its joint limit, blocked by nothing
+WIDER_THAN_HANDLE = 0.004  # m: fingers stopped farther apart than the handle's thickness plus this hold
+# something else: one finger presses the handle against nothing (it hooks the handle, it does not hold it)
+
+
+@dataclass(frozen=True)
+class Grip:
+    """The hand's state as its senses say: ``holding`` and, in words, why (or why not)."""
+
+    holding: bool
+    why: str
+
+
+def grip(robot, thickness: float) -> Grip:
+    """Whether the fingers hold something of about ``thickness`` (m) between them.
+
+    Fingers that closed on nothing are narrower than :data:`MIN_GAP`. Fingers that both stopped short
+    of their limits were both stopped by what they hold. When one finger went to its limit, the handle
+    may be held off-centre against it, or the other finger alone may hook it: the gap then tells, held
+    when it fits the handle (not wider than it by more than :data:`WIDER_THAN_HANDLE`).
+    """
+    left, right = robot.finger_positions()
+    gap = robot.finger_gap()
+    squeeze = float(np.sum(np.abs(robot.finger_efforts())))
+    shown = f"fingers {left * 1000:.1f} and {right * 1000:.1f} mm from the centre, squeezing {squeeze:.0f} N"
+    if gap < MIN_GAP:
+        return Grip(False, f"the fingers closed on nothing ({shown})")
+    if gap > 2 * robot.finger_open - MIN_GAP:
+        return Grip(False, f"the hand is open ({shown})")
+    if min(left, right) < AT_LIMIT and gap > thickness + WIDER_THAN_HANDLE:
+        return Grip(False, f"the fingers stopped {gap * 1000:.0f} mm apart, wider than the "
+                           f"{thickness * 1000:.0f} mm handle: one finger alone touches it ({shown})")
+    return Grip(True, f"holding the handle: gap {gap * 1000:.0f} mm for a {thickness * 1000:.0f} mm handle "
+                      f"({shown})")

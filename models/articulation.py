@@ -1,0 +1,156 @@
+"""How what a handle belongs to moves, estimated from what the robot sees and from how its hand moved.
+
+Use :func:`from_panel` when a handle is detected: the panel around it says which way a drawer slides
+(its normal) or where a door's hinge is (the far edge of a panel that extends to one side of the
+handle). Use :func:`fit_path` on the hand's positions while it pulled: a line (prismatic) or a
+circle (revolute) is fitted and the better model kept, as in Sturm, Stachniss and Burgard, "A
+probabilistic framework for learning kinematic models of articulated objects" (JAIR 2011). Nothing
+here reads a map or a URDF.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from models.task import ArticulationKind
+
+UP = np.array([0.0, 0.0, 1.0])
+PLANE_TOLERANCE = 0.012  # m: panel points lie this close to the panel's plane
+GAP = 0.04  # m: a gap in the panel wider than this ends it (the posts hide less)
+NEAR_EDGE = 0.18  # m: a handle this close to its panel's edge, with much more panel beyond, is on a door
+
+
+@dataclass
+class ArticulationModel:
+    """A drawer (``axis``: the direction it slides out) or a door (``hinge_point``, ``hinge_axis``: the
+    axis it swings open about, right-handed, ``radius`` from the handle), with what the estimate rests on."""
+
+    kind: ArticulationKind
+    axis: np.ndarray | None = None
+    hinge_point: np.ndarray | None = None
+    hinge_axis: np.ndarray | None = None
+    radius: float | None = None
+    evidence: str = ""
+
+    def to_json(self) -> dict[str, Any]:
+        data: dict[str, Any] = {"kind": str(self.kind), "evidence": self.evidence}
+        for name in ("axis", "hinge_point", "hinge_axis"):
+            value = getattr(self, name)
+            if value is not None:
+                data[name] = np.round(value, 5).tolist()
+        if self.radius is not None:
+            data["radius"] = round(float(self.radius), 4)
+        return data
+
+    @classmethod
+    def from_json(cls, data: dict[str, Any]) -> ArticulationModel:
+        arrays = {name: np.asarray(data[name], dtype=float) for name in ("axis", "hinge_point", "hinge_axis")
+                  if data.get(name) is not None}
+        return cls(ArticulationKind(data["kind"]), radius=data.get("radius"), evidence=data.get("evidence", ""),
+                   **arrays)
+
+    def opening_of(self, start: np.ndarray, now: np.ndarray) -> float:
+        """How far it opened while a hand on it moved from ``start`` to ``now``: metres, or radians."""
+        if self.kind == ArticulationKind.DRAWER:
+            return float((np.asarray(now) - np.asarray(start)) @ self.axis)
+        a, b = _planar(np.asarray(start) - self.hinge_point), _planar(np.asarray(now) - self.hinge_point)
+        turn = np.arctan2(a[0] * b[1] - a[1] * b[0], a @ b)
+        return float(turn * np.sign(self.hinge_axis[2]))
+
+
+def _planar(v: np.ndarray) -> np.ndarray:
+    return np.asarray(v, dtype=float)[:2]
+
+
+def from_panel(centre: np.ndarray, out: np.ndarray, points: np.ndarray) -> ArticulationModel:
+    """The kinematic model of the handle at ``centre`` (``out``: the panel's normal, toward the robot),
+    from the points seen around it (N×3).
+
+    The panel is the run of points in the handle's plane behind it, in a band at the handle's height;
+    a handle near one end of a run that extends far the other way is on a door hinged at that far end;
+    otherwise it is on a drawer that slides out along the normal.
+    """
+    out = np.asarray(out, dtype=float)
+    drawer = ArticulationModel(ArticulationKind.DRAWER, axis=out.copy())
+    lateral = np.cross(UP, out)
+    if np.linalg.norm(lateral) < 1e-6 or len(points) == 0:
+        drawer.evidence = "no panel seen: a drawer along the handle's normal"
+        return drawer
+    lateral /= np.linalg.norm(lateral)
+    rel = np.asarray(points, dtype=float) - centre
+    band = rel[np.abs(rel[:, 2]) < 0.06]
+    depth = band @ out
+    behind = band[(depth < -0.015) & (depth > -0.15) & (np.abs(band @ lateral) < 0.12)]
+    if len(behind) < 20:
+        drawer.evidence = "no panel behind the handle: a drawer along the handle's normal"
+        return drawer
+    plane = float(np.median(behind @ out))
+    side = np.sort(band[np.abs(depth - plane) < PLANE_TOLERANCE] @ lateral)
+    low, high = _run_around(side)
+    near, far = (high, low) if high < -low else (low, high)
+    if abs(near) < NEAR_EDGE and abs(far) > 2.5 * max(abs(near), 0.02):
+        hinge = centre + plane * out + far * lateral
+        axis = UP if np.cross(UP, -far * lateral) @ out > 0 else -UP
+        return ArticulationModel(ArticulationKind.DOOR, hinge_point=hinge, hinge_axis=axis.copy(),
+                                 radius=abs(far), evidence=f"panel {abs(near):.2f} m to one side of the handle, "
+                                                           f"{abs(far):.2f} m to the other: a door hinged there")
+    drawer.evidence = f"panel {-low:.2f} m and {high:.2f} m to either side: a drawer along its normal"
+    return drawer
+
+
+def _run_around(values: np.ndarray) -> tuple[float, float]:
+    """The contiguous run of sorted ``values`` (no gap over :data:`GAP`) that reaches nearest to 0."""
+    if len(values) == 0:
+        return 0.0, 0.0
+    breaks = np.nonzero(np.diff(values) > GAP)[0]
+    starts = np.concatenate([[0], breaks + 1])
+    ends = np.concatenate([breaks, [len(values) - 1]])
+    distance = [0.0 if values[s] <= 0 <= values[e] else min(abs(values[s]), abs(values[e]))
+                for s, e in zip(starts, ends, strict=True)]
+    best = int(np.argmin(distance))
+    return float(min(values[starts[best]], 0.0)), float(max(values[ends[best]], 0.0))
+
+
+@dataclass
+class PathFit:
+    """The better of a line and a circle through a hand's path, with both residuals (m, RMS)."""
+
+    model: ArticulationModel
+    line_residual: float
+    circle_residual: float
+
+
+def fit_path(points: np.ndarray, start_model: ArticulationModel) -> PathFit | None:
+    """Fit a line and a circle (horizontal plane) to a hand's positions; keep the circle only when it
+    explains the path clearly better than the line. None when the hand barely moved."""
+    xy = np.asarray(points, dtype=float)[:, :2]
+    if len(xy) < 10 or np.linalg.norm(xy[-1] - xy[0]) < 0.03:
+        return None
+    centred = xy - xy.mean(axis=0)
+    _, _, vt = np.linalg.svd(centred, full_matrices=False)
+    direction = vt[0] * np.sign(vt[0] @ (xy[-1] - xy[0]))
+    line_residual = float(np.sqrt(np.mean((centred @ vt[1]) ** 2)))
+    # algebraic circle fit (Kasa): x² + y² + D x + E y + F = 0
+    a = np.column_stack([xy, np.ones(len(xy))])
+    b = -(xy ** 2).sum(axis=1)
+    (d, e, f), *_ = np.linalg.lstsq(a, b, rcond=None)
+    centre = np.array([-d / 2, -e / 2])
+    radius_sq = centre @ centre - f
+    circle_residual = np.inf
+    if radius_sq > 0:
+        radius = float(np.sqrt(radius_sq))
+        circle_residual = float(np.sqrt(np.mean((np.linalg.norm(xy - centre, axis=1) - radius) ** 2)))
+    z = float(np.mean(np.asarray(points)[:, 2]))
+    if circle_residual < 0.5 * line_residual and 0.1 < np.sqrt(max(radius_sq, 0)) < 3.0:
+        swept = np.cross(np.append(xy[0] - centre, 0), np.append(xy[-1] - centre, 0))[2]
+        model = ArticulationModel(ArticulationKind.DOOR, hinge_point=np.array([*centre, z]),
+                                  hinge_axis=np.array([0.0, 0.0, np.sign(swept) or 1.0]),
+                                  radius=float(np.sqrt(radius_sq)),
+                                  evidence=f"the hand's path is a circle of radius {np.sqrt(radius_sq):.2f} m")
+    else:
+        model = ArticulationModel(ArticulationKind.DRAWER, axis=np.array([*direction, 0.0]),
+                                  evidence="the hand's path is a line")
+    return PathFit(model, line_residual, circle_residual)

@@ -1,0 +1,154 @@
+"""The simulated robot as the skills see it: only what a real robot senses, its kinematic model, its commands.
+
+Use :func:`robot_interface` (``SimWorld.robot_interface`` does) to get the object the skills act
+through. Its methods reach the simulator through closures, so no attribute of it leads to the
+PyBullet client, the scene or the ground-truth probes. Poses are in the robot's odometry frame:
+exact unless ``odometry_noise`` is injected, when the odometry drifts with the distance driven and
+every pose the robot senses or commands is in that drifting frame (as on a real robot).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from sim.bullet import p
+from sim.camera import Frame
+from sim.robot import FINGER_OPEN
+
+if TYPE_CHECKING:
+    from sim.world import SimWorld
+
+
+def planar(pose: Any) -> np.ndarray:
+    """A planar pose (x, y, yaw) as a 4×4 transform."""
+    x, y, yaw = pose
+    out = np.eye(4)
+    out[:3, :3] = Rotation.from_euler("z", yaw).as_matrix()
+    out[:2, 3] = x, y
+    return out
+
+
+def pose_of(transform: np.ndarray) -> np.ndarray:
+    return np.array([transform[0, 3], transform[1, 3], np.arctan2(transform[1, 0], transform[0, 0])])
+
+
+@dataclass
+class SensorFaults:
+    """What is wrong with the robot's senses on purpose (injected faults), with their random stream."""
+
+    odometry_noise: float = 0.0  # error per metre driven (m/m in x and y, rad/m in yaw)
+    ft_noise: float = 0.0  # N, standard deviation of each force reading (torques: a tenth, N·m)
+    camera_pose_error: np.ndarray = field(default_factory=lambda: np.eye(4))  # fixed extrinsics error
+    rng: np.random.Generator | None = None
+
+
+class Odometry:
+    """The base's pose as the robot estimates it: the true motion, plus noise per metre driven."""
+
+    def __init__(self, true_pose: np.ndarray):
+        self.belief = np.array(true_pose, dtype=float)
+        self.last_true = np.array(true_pose, dtype=float)
+        self.world_from_odom = np.eye(4)  # maps the odometry frame into the world
+
+    def update(self, true_pose: np.ndarray, noise: float, rng: np.random.Generator) -> None:
+        step = np.linalg.inv(planar(self.last_true)) @ planar(true_pose)
+        moved = float(np.hypot(step[0, 3], step[1, 3]) + 0.3 * abs(pose_of(step)[2]))
+        noisy = pose_of(step) + rng.normal(0.0, noise * moved, 3) if moved > 0 else pose_of(step)
+        self.belief = pose_of(planar(self.belief) @ planar(noisy))
+        self.last_true = np.array(true_pose, dtype=float)
+        self.world_from_odom = planar(true_pose) @ np.linalg.inv(planar(self.belief))
+
+
+def robot_interface(world: SimWorld) -> Any:
+    """The robot interface (``behaviours.robot.Robot``) of a simulated world."""
+    arm = world.robot
+    faults = world.sensor_faults
+    odometry = world.odometry
+    wrist = arm.joint_index["panda_hand_joint"]
+
+    def drifting() -> bool:
+        return faults.odometry_noise > 0
+
+    def to_odom(transform: np.ndarray) -> np.ndarray:
+        return np.linalg.inv(odometry.world_from_odom) @ transform if drifting() else transform
+
+    def pose_in_odom(position: np.ndarray, quaternion: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        if not drifting():
+            return position, quaternion
+        out = np.eye(4)
+        out[:3, :3], out[:3, 3] = Rotation.from_quat(quaternion).as_matrix(), position
+        out = to_odom(out)
+        return out[:3, 3], Rotation.from_matrix(out[:3, :3]).as_quat()
+
+    class SimRobot:
+        """The simulated mobile manipulator's senses, kinematic model and commands (see ``behaviours.robot``)."""
+
+        __slots__ = ()
+        control_dt = world.control_dt
+        finger_open = FINGER_OPEN
+
+        @property
+        def arm_positions(self) -> np.ndarray:
+            return arm.arm_positions
+
+        def arm_velocities(self) -> np.ndarray:
+            return np.array([s[1] for s in p.getJointStates(arm.body, arm.arm, physicsClientId=arm.client)])
+
+        def arm_efforts(self) -> np.ndarray:
+            return np.array([s[3] for s in p.getJointStates(arm.body, arm.arm, physicsClientId=arm.client)])
+
+        def finger_positions(self) -> np.ndarray:
+            return arm.joint_positions(arm.fingers)
+
+        def finger_efforts(self) -> np.ndarray:
+            return -np.array([s[3] for s in p.getJointStates(arm.body, arm.fingers, physicsClientId=arm.client)])
+
+        def finger_gap(self) -> float:
+            return arm.finger_gap()
+
+        def wrist_wrench(self) -> np.ndarray:
+            reading = np.array(p.getJointState(arm.body, wrist, physicsClientId=arm.client)[2], dtype=float)
+            if faults.ft_noise > 0:
+                reading += faults.rng.normal(0.0, faults.ft_noise, 6) * np.array([1, 1, 1, 0.1, 0.1, 0.1])
+            return reading
+
+        @property
+        def base_pose(self) -> np.ndarray:
+            return odometry.belief.copy() if drifting() else arm.base_pose
+
+        def ee_pose(self) -> tuple[np.ndarray, np.ndarray]:
+            return pose_in_odom(*arm.ee_pose())
+
+        def camera_frame(self) -> Frame:
+            frame = world.capture()
+            pose = to_odom(frame.camera_to_world) @ faults.camera_pose_error
+            return Frame(frame.rgb, frame.depth, None, frame.intrinsics, pose, frame.far)
+
+        def posture(self, name: str) -> np.ndarray:
+            return arm.posture(name)
+
+        def solve_ik(self, position, orientation, base_pose=None, seed=None):
+            return arm.solve_ik(position, orientation, self.base_pose if base_pose is None else base_pose, seed)
+
+        def reachable(self, position, orientation, base_pose=None):
+            return arm.reachable(position, orientation, self.base_pose if base_pose is None else base_pose)
+
+        def command_arm(self, joints: np.ndarray, max_velocity: float = 1.5) -> None:
+            arm.command_arm(joints, max_velocity)
+
+        def command_base(self, pose: Any, max_velocity: float = 0.5) -> None:
+            if drifting():
+                target = pose_of(odometry.world_from_odom @ planar(pose))
+                yaw = arm.base_pose[2]  # the same turn in the world frame, the short way from where it is
+                target[2] = yaw + (target[2] - yaw + np.pi) % (2 * np.pi) - np.pi
+                pose = target
+            arm.command_base(pose, max_velocity)
+
+        def command_gripper(self, opening: float, force: float) -> None:
+            arm.command_gripper(opening, force)
+
+    return SimRobot()

@@ -1,0 +1,130 @@
+"""A reviewer checks that the skills decide from what a robot senses, and that only the referee knows the truth."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from executive.cli import main
+from executive.core.observer import Observer, TickInfo
+from executive.core.runner import run_episode
+from executive.core.tree_loader import load_tree
+from executive.simulation import simulated_world
+from sim.scene_config import scene_from_dict
+from sim.world import SimWorld, build_world
+
+GRASP_ONCE = str(Path(__file__).resolve().parent.parent / "trees" / "grasp_and_pull.yaml")
+
+
+def reachable_objects(root: object, depth: int = 4) -> list[object]:
+    """Everything reachable from ``root`` through attributes, properties, containers (not code's internals)."""
+    seen, found, frontier = set(), [], [root]
+    for _ in range(depth):
+        following = []
+        for value in frontier:
+            if id(value) in seen or (callable(value) and not hasattr(value, "__dict__")):
+                continue
+            seen.add(id(value))
+            found.append(value)
+            if isinstance(value, dict):
+                following += list(value.values())
+            elif isinstance(value, list | tuple | set):
+                following += list(value)
+            for name in dir(value):
+                if name.startswith("__"):
+                    continue
+                try:
+                    attribute = getattr(value, name)
+                except Exception:
+                    continue
+                if not callable(attribute) or hasattr(attribute, "__dict__"):
+                    following.append(attribute)
+        frontier = following
+    return found
+
+
+def test_the_robot_the_skills_get_leads_nowhere_near_the_simulator():
+    world = build_world({"preset": "drawer", "randomize": False}, 0)
+    try:
+        robot = world.robot_interface()
+        reached = reachable_objects(robot)
+        assert not any(isinstance(value, SimWorld) or type(value).__module__ in ("sim.world", "sim.scenes",
+                                                                                 "sim.referee", "sim.robot")
+                       for value in reached)
+        frame = robot.camera_frame()
+        assert getattr(frame, "segmentation", None) is None  # the robot's camera sees colour and depth only
+        assert robot.finger_positions().shape == (2,) and robot.wrist_wrench().shape == (6,)
+    finally:
+        world.close()
+
+
+def test_the_fridge_opens_whichever_side_its_hinge_is_on_though_the_robot_is_never_told(write_tree):
+    for side in ("left", "right"):
+        path = write_tree(f"""
+            scene: {{preset: fridge, randomize: false, hinge_side: {side}}}
+            root:
+              sequence: [{{detect_handle: {{}}}}, {{select_handle: {{}}}}, {{sample_grasp: {{margin: 0.0}}}},
+                         {{approach: {{}}}}, {{grasp: {{}}}}, {{verify: {{check: grasp}}}}, {{pull: {{angle: 70}}}},
+                         {{verify: {{check: opened, min_angle: 60}}}}]
+        """, f"{side}.yaml")
+        result = run_episode(load_tree(path), 0, simulated_world)
+        assert result.status == "SUCCESS", (side, result.failure)
+        assert np.degrees(result.report.opened) > 60  # the referee's truth agrees with the robot's measurement
+        assert result.report.grasps[0].judged == result.report.grasps[0].outcome == "grasp+pull"
+
+
+def test_a_seed_draws_the_hinge_side_when_the_tree_does_not_give_it():
+    sides = {scene_from_dict({"preset": "fridge"}, seed).hinge_side for seed in range(20)}
+    assert sides == {"left", "right"}
+    assert scene_from_dict({"preset": "fridge", "hinge_side": "right"}, 3).hinge_side == "right"
+
+
+def test_each_attempt_has_the_robots_verdict_beside_the_referees(capsys):
+    assert main(["run", GRASP_ONCE, "--episodes", "4", "--seed", "7", "--json", "--no-record"]) in (0, 1)
+    report = json.loads(capsys.readouterr().out)
+    attempts = [g for e in report["episodes"] for g in e["grasps"]]
+    assert attempts and all(g["judged"] in ("fail", "grasp", "grasp+pull") for g in attempts)
+    assert report["agreement"] == pytest.approx(sum(g["judged"] == g["outcome"] for g in attempts) / len(attempts))
+
+
+class Truth(Observer):
+    """What the simulator knows (the true base) beside what the robot believes (its odometry)."""
+
+    def __init__(self):
+        self.drift = 0.0
+
+    def tick(self, info: TickInfo) -> None:
+        believed = info.ctx.robot.base_pose
+        self.drift = max(self.drift, float(np.hypot(*(believed[:2] - info.world.robot.base_pose[:2]))))
+
+
+def test_odometry_drifts_with_the_distance_driven_and_the_robot_still_drives_where_it_believes(write_tree):
+    path = write_tree("""
+        scene: {preset: drawer, randomize: false}
+        root: {sequence: [{move_base: {forward: -0.5}}, {move_base: {left: 0.5}}]}
+    """)
+    exact, noisy = Truth(), Truth()
+    assert run_episode(load_tree(path), 0, simulated_world, observers=(exact,)).status == "SUCCESS"
+    assert run_episode(load_tree(path), 0, simulated_world, observers=(noisy,),
+                       faults={"odometry_noise": 0.05}).status == "SUCCESS"
+    assert exact.drift == 0.0
+    assert 0.001 < noisy.drift < 0.2
+
+
+def test_sensor_faults_reach_the_senses_and_nothing_else():
+    world = build_world({"preset": "drawer", "randomize": False}, 0)
+    try:
+        robot = world.robot_interface()
+        clean_wrench, clean_camera = robot.wrist_wrench(), robot.camera_frame().camera_to_world
+        world.inject_faults({"ft_noise": 2.0, "camera_pose_error": 0.01}, np.random.default_rng(1))
+        robot = world.robot_interface()
+        readings = np.array([robot.wrist_wrench() for _ in range(50)])
+        assert readings[:, :3].std(axis=0).mean() == pytest.approx(2.0, rel=0.4)
+        assert np.abs(readings.mean(axis=0)[:3] - clean_wrench[:3]).max() < 1.5
+        shifted = robot.camera_frame().camera_to_world
+        assert 0.001 < np.linalg.norm(shifted[:3, 3] - clean_camera[:3, 3]) < 0.08
+    finally:
+        world.close()
