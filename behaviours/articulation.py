@@ -18,7 +18,7 @@ from scipy.spatial.transform import Rotation
 from behaviours.handles import bar_thickness, handle_of
 from behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
 from behaviours.motions import FollowWithBase, door_path, drawer_path
-from behaviours.sensing import grip
+from behaviours.sensing import grip, still_holding
 from executive.core.behaviour import FailureReason
 from executive.core.context import EpisodeContext
 from executive.core.params import Param
@@ -40,8 +40,8 @@ from models.task import ArticulationKind, PullMeasurement, format_opening
 class Pull(MotionBehaviour):
     """Open the held handle's drawer straight out by ``distance``, or its door along the hinge arc by ``angle``.
 
-    Fails with ``missed`` when the hand holds nothing at the start and ``slipped`` when the fingers lose
-    the handle on the way (both from the fingers' positions and efforts).
+    Fails with ``missed`` when the hand holds nothing at the start (the grasp check) and ``slipped`` when
+    the fingers close on the way (the handle slipped out from between them).
     """
 
     def __init__(self, name: str, params: dict[str, Any], ctx: EpisodeContext):
@@ -49,6 +49,7 @@ class Pull(MotionBehaviour):
         self.model: ArticulationModel | None = None
         self.thickness = 0.0
         self.lost_for = 0.0
+        self.gap_at_start = 0.0
         self.start_hand = np.zeros(3)
         self.handle_centre = np.zeros(3)
         self.path: list[np.ndarray] = []
@@ -64,6 +65,7 @@ class Pull(MotionBehaviour):
             sensed = grip(self.robot, self.thickness)
             if not sensed.holding:
                 raise PhaseFailure(FailureReason.MISSED, f"the hand holds no handle: {sensed.why}")
+            self.gap_at_start = self.robot.finger_gap()
             hand_position, hand_orientation = self.robot.ee_pose()
             hand_rotation = Rotation.from_quat(hand_orientation).as_matrix()
             self.start_hand = hand_position
@@ -81,7 +83,7 @@ class Pull(MotionBehaviour):
 
     def monitor(self) -> Status | None:
         self.path.append(self.robot.ee_pose()[0])
-        sensed = grip(self.robot, self.thickness)
+        sensed = still_holding(self.robot, self.gap_at_start)
         if sensed.holding:
             self.lost_for = 0.0
             return None

@@ -12,9 +12,13 @@ from dataclasses import dataclass
 import numpy as np
 
 MIN_GAP = 0.004  # m: fingers this close together hold nothing graspable
+PINCHED = 0.4  # fingers closer than this fraction of the handle's thickness pinch its edge: they hold nothing
 AT_LIMIT = 0.001  # m: a finger this close to the hand's centre is at its joint limit, blocked by nothing
-WIDER_THAN_HANDLE = 0.004  # m: fingers stopped farther apart than the handle's thickness plus this hold
+WIDER_THAN_HANDLE = 0.005  # m: fingers stopped farther apart than the handle's thickness plus this hold
 # something else: one finger presses the handle against nothing (it hooks the handle, it does not hold it)
+
+
+SLIP_CLOSING = 0.003  # m: fingers that close this much further than when the pull began have lost their hold
 
 
 @dataclass(frozen=True)
@@ -28,7 +32,8 @@ class Grip:
 def grip(robot, thickness: float) -> Grip:
     """Whether the fingers hold something of about ``thickness`` (m) between them.
 
-    Fingers that closed on nothing are narrower than :data:`MIN_GAP`. Fingers that both stopped short
+    Fingers that closed on nothing are narrower than :data:`MIN_GAP`, and fingers narrower than
+    :data:`PINCHED` of the handle's thickness only pinch its edge. Fingers that both stopped short
     of their limits were both stopped by what they hold. When one finger went to its limit, the handle
     may be held off-centre against it, or the other finger alone may hook it: the gap then tells, held
     when it fits the handle (not wider than it by more than :data:`WIDER_THAN_HANDLE`).
@@ -39,6 +44,8 @@ def grip(robot, thickness: float) -> Grip:
     shown = f"fingers {left * 1000:.1f} and {right * 1000:.1f} mm from the centre, squeezing {squeeze:.0f} N"
     if gap < MIN_GAP:
         return Grip(False, f"the fingers closed on nothing ({shown})")
+    if gap < PINCHED * thickness:
+        return Grip(False, f"the fingers pinch the edge of the {thickness * 1000:.0f} mm handle ({shown})")
     if gap > 2 * robot.finger_open - MIN_GAP:
         return Grip(False, f"the hand is open ({shown})")
     if min(left, right) < AT_LIMIT and gap > thickness + WIDER_THAN_HANDLE:
@@ -46,3 +53,12 @@ def grip(robot, thickness: float) -> Grip:
                            f"{thickness * 1000:.0f} mm handle: one finger alone touches it ({shown})")
     return Grip(True, f"holding the handle: gap {gap * 1000:.0f} mm for a {thickness * 1000:.0f} mm handle "
                       f"({shown})")
+
+
+def still_holding(robot, gap_at_start: float) -> Grip:
+    """Whether the fingers still hold what they held when a pull began (``gap_at_start``, m): a handle
+    that slips out lets the fingers close (the first sign a gripper gives of a slip)."""
+    gap = robot.finger_gap()
+    if gap < MIN_GAP or gap < gap_at_start - SLIP_CLOSING:
+        return Grip(False, f"the fingers closed from {gap_at_start * 1000:.0f} to {gap * 1000:.0f} mm")
+    return Grip(True, f"the fingers hold at {gap * 1000:.0f} mm")
