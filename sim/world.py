@@ -239,12 +239,6 @@ class SimWorld:
         art = art or self.target
         return float(p.getJointState(art.body, art.joint, physicsClientId=self.client)[0])
 
-    def finger_contacts(self, art: Articulation | None = None) -> tuple[int, int]:
-        """Number of contact points of the left and right finger with the handle bar."""
-        art = art or self.target
-        left, right = self.robot.contacts_with(art.body, art.handle_link)
-        return len(left), len(right)
-
     def is_grasped(self, art: Articulation | None = None) -> bool:
         """Both fingers touch the bar and the fingers are not closed on nothing (queried now; ``held`` is
         the same fact as of the last step)."""
