@@ -24,7 +24,7 @@ from executive.core.context import EpisodeContext
 from executive.core.params import Param
 from executive.core.registry import node
 from models.articulation import ArticulationModel, fit_path
-from models.task import ArticulationKind, PullMeasurement, format_opening
+from models.task import OPENED_KEY, ArticulationKind, PullMeasurement, format_opening
 
 
 @node("pull", category="articulation", params=(
@@ -96,16 +96,20 @@ class Pull(MotionBehaviour):
         return None
 
     def finished(self) -> Status:
-        opened = self._measure()
+        opened = self._measure(final=True)
         fitted = fit_path(np.array(self.path), self.model) if self.path else None
         account = f"; {fitted.model.evidence}" if fitted else ""
         self.feedback_message = f"{self.model.kind} open {format_opening(opened, self.model.kind)} by the hand's " \
                                 f"travel{account}"
         return Status.SUCCESS
 
-    def _measure(self) -> float:
-        """How far the hand has opened it (its own travel, along the estimated axis or about the hinge)."""
-        opened = self.model.opening_of(self.start_hand, self.robot.ee_pose()[0])
-        self.ctx.blackboard.set(self.params["output"], PullMeasurement(self.model.kind, opened,
-                                                                       self.handle_centre.round(4).tolist()).to_json())
-        return opened
+    def _measure(self, final: bool = False) -> float:
+        """How far the hand has opened it (its own travel, along the estimated axis or about the hinge),
+        written as the pull's output; a pull that ends having opened it enough joins the robot's record."""
+        hand = self.robot.ee_pose()[0]
+        measured = PullMeasurement(self.model.kind, self.model.opening_of(self.start_hand, hand),
+                                   self.handle_centre.round(4).tolist(), hand.round(4).tolist())
+        self.ctx.blackboard.set(self.params["output"], measured.to_json())
+        if final and measured.opened_enough:
+            self.ctx.blackboard.set(OPENED_KEY, [*self.ctx.blackboard.get(OPENED_KEY, []), measured.to_json()])
+        return measured.opened

@@ -19,6 +19,7 @@ from executive.core.params import Param
 from executive.core.registry import node
 from models.articulation import from_panel
 from models.geometry import OrientedBox, handle_box_from_points, split_roi, subsample
+from models.task import OPENED_KEY
 
 MIN_PIXELS = 30  # fewer handle pixels than this is too little to place a box from
 CNN_MIN_SCORE = 0.25  # weaker CNN peaks are mostly doors' edges (measured on the robot's scenes)
@@ -207,7 +208,8 @@ class DetectHandle(Action):
         return Status.SUCCESS
 
 
-POLICIES = ("nearest", "largest", "highest_score", "class", "index")
+POLICIES = ("nearest", "largest", "highest_score", "highest", "lowest", "leftmost", "rightmost", "class", "index")
+OPENED_RADIUS = 0.05  # m: a detection this close to where the robot left a handle it opened is that handle
 
 
 def _check_select(params: dict[str, Any]) -> str | None:
@@ -218,11 +220,15 @@ def _check_select(params: dict[str, Any]) -> str | None:
 
 @node("select_handle", category="perception", check=_check_select, params=(
     Param("policy", "str", "How to choose: nearest (to the camera), largest (most pixels), highest_score, "
-                           "class (the nearest of handle_class), index (the index-th, top to bottom, then "
-                           "left to right).", "nearest", choices=POLICIES),
+                           "highest / lowest (the box centre's height), leftmost / rightmost (as the robot "
+                           "faces them), class (the nearest of handle_class), index (the index-th, top to "
+                           "bottom, then left to right).", "nearest", choices=POLICIES),
     Param("handle_class", "str", "The class the 'class' policy looks for.", None, nullable=True),
     Param("index", "int", "Which detection the 'index' policy takes (0 is the top one).", 0, minimum=0,
           maximum=1000),
+    Param("skip_open", "bool", "Pass over handles whose drawer or door the robot has already opened in this "
+                               "episode (its own record: where each pull that opened something left the hand).",
+          True),
     Param("detections", "any", "The detections to choose from.", "{detections}"),
     Param("output", "str", "Blackboard key the chosen detection is written to.", "handle", blackboard=False),
 ))
@@ -235,27 +241,50 @@ class SelectHandle(Action):
             raise ParameterError("detections must be the list detect_handle writes")
         if not detections:
             return self.fail(FailureReason.MISSING_INPUT, "there are no detections to choose from")
+        skipped = 0
+        if self.param("skip_open"):
+            left = [d for d in detections if not self._already_opened(d)]
+            skipped, detections = len(detections) - len(left), left
+            if not detections:
+                return self.fail(FailureReason.NO_DETECTION, f"every handle seen ({skipped}) is on something "
+                                                             "the robot has already opened")
         policy = self.param("policy")
-        chosen = None
-        if policy == "nearest":
-            chosen = min(detections, key=lambda d: d.get("distance", np.inf))
-        elif policy == "largest":
-            chosen = max(detections, key=lambda d: d.get("pixels", 0))
-        elif policy == "highest_score":
-            chosen = max(detections, key=lambda d: d.get("score", 0.0))
-        elif policy == "class":
+        if policy == "class":
             wanted = self.param("handle_class")
             matching = [d for d in detections if d.get("class") == wanted]
             if not matching:
                 seen = ", ".join(sorted({str(d.get("class")) for d in detections}))
                 return self.fail(FailureReason.NO_DETECTION, f"no {wanted!r} handle among the detections ({seen})")
             chosen = min(matching, key=lambda d: d.get("distance", np.inf))
-        else:
+        elif policy == "index":
             index = self.param("index")
             if index >= len(detections):
                 return self.fail(FailureReason.NO_DETECTION,
                                  f"index {index} asked for, but only {len(detections)} detected")
             chosen = detections[index]
+        else:
+            chosen = max(detections, key=self._score(policy))
         self.ctx.blackboard.set(self.params["output"], chosen)
-        self.feedback_message = f"{policy}: {chosen.get('class')} #{chosen.get('index', '?')}"
+        passed = f" ({skipped} already open passed over)" if skipped else ""
+        self.feedback_message = f"{policy}: {chosen.get('class')} #{chosen.get('index', '?')}{passed}"
         return Status.SUCCESS
+
+    def _score(self, policy: str) -> Any:
+        """How a policy ranks detections (the highest score is chosen)."""
+        if policy in ("leftmost", "rightmost"):
+            x, y, yaw = self.robot.base_pose
+            side = 1.0 if policy == "leftmost" else -1.0  # the robot's left is +y in its own frame
+            return lambda d: side * (np.cos(yaw) * (d["box"]["centre"][1] - y)
+                                     - np.sin(yaw) * (d["box"]["centre"][0] - x))
+        return {
+            "nearest": lambda d: -d.get("distance", np.inf),
+            "largest": lambda d: d.get("pixels", 0),
+            "highest_score": lambda d: d.get("score", 0.0),
+            "highest": lambda d: d["box"]["centre"][2],
+            "lowest": lambda d: -d["box"]["centre"][2],
+        }[policy]
+
+    def _already_opened(self, detection: dict[str, Any]) -> bool:
+        centre = np.asarray(detection["box"]["centre"], dtype=float)
+        return any(np.linalg.norm(centre - np.asarray(record["handle_end"])) < OPENED_RADIUS
+                   for record in self.ctx.blackboard.get(OPENED_KEY, []))

@@ -90,21 +90,33 @@ class GraspAttempt:
         return cls(**values)
 
 
+OPENED_KEY = "opened_handles"
+"""Blackboard key of the robot's own record of what it opened this episode (``pull`` appends to it)."""
+
+
 @dataclass
 class PullMeasurement:
     """What the robot measured of a pull, from its own hand's travel: what moved (``kind``), how far
-    (``opened``: m for a drawer, rad for a door), where the handle was when it began (``handle``)."""
+    (``opened``: m for a drawer, rad for a door), where the handle was when it began (``handle``) and
+    where the hand left it (``handle_end``)."""
 
     kind: ArticulationKind
     opened: float
     handle: list[float]
+    handle_end: list[float]
+
+    @property
+    def opened_enough(self) -> bool:
+        return self.opened >= OPEN_ENOUGH[self.kind]
 
     def to_json(self) -> dict[str, Any]:
-        return {"kind": str(self.kind), "opened": round(float(self.opened), 5), "handle": list(self.handle)}
+        return {"kind": str(self.kind), "opened": round(float(self.opened), 5), "handle": list(self.handle),
+                "handle_end": list(self.handle_end)}
 
     @classmethod
     def from_json(cls, data: dict[str, Any]) -> PullMeasurement:
-        return cls(ArticulationKind(data["kind"]), float(data["opened"]), list(data["handle"]))
+        return cls(ArticulationKind(data["kind"]), float(data["opened"]), list(data["handle"]),
+                   list(data.get("handle_end", data["handle"])))
 
 
 @dataclass

@@ -112,6 +112,8 @@ def test_a_robot_that_sees_no_handle_steps_back_between_looks(write_tree):
     ("{policy: class, handle_class: horizontal_bar}", "drawer0"),
     ("{policy: class, handle_class: knob}", None),
     ("{policy: largest}", "drawer0"),
+    ("{policy: highest}", "drawer0"),
+    ("{policy: lowest}", "drawer2"),
 ])
 def test_select_handle_picks_by_the_stated_policy(write_tree, selection, expected):
     path = write_tree(f"""
@@ -125,6 +127,43 @@ def test_select_handle_picks_by_the_stated_policy(write_tree, selection, expecte
     assert [d["class"] for d in detections] == ["horizontal_bar", "horizontal_bar", "knob", "lever",
                                                 "horizontal_bar"]  # top to bottom, then left to right
     assert seen["handle_owner"] == expected
+
+
+@pytest.mark.parametrize(("policy", "handle_class"), [("leftmost", "knob"), ("rightmost", "lever")])
+def test_left_and_right_are_as_the_robot_faces_the_handles(write_tree, policy, handle_class):
+    path = write_tree(f"""
+        scene: {{preset: cabinet, drawers: 3, decoys: 2, randomize: false}}
+        root:
+          sequence: [{{detect_handle: {{detector: oracle}}}}, {{select_handle: {{policy: {policy}}}}}]
+    """)
+    result, seen = run_watching(path)
+    assert result.status == "SUCCESS"
+    assert seen["blackboard"]["handle"]["class"] == handle_class  # the knob stands at the robot's left
+
+
+def test_a_drawer_the_robot_opened_is_passed_over_when_it_chooses_again(write_tree):
+    path = write_tree("""
+        scene: {preset: cabinet, drawers: 3, randomize: false}
+        root:
+          sequence:
+            - detect_handle: {detector: oracle}
+            - select_handle: {policy: highest}
+            - sample_grasp: {margin: 0.0}
+            - approach: {}
+            - grasp: {}
+            - verify: {check: grasp}
+            - pull: {distance: 0.30}
+            - verify: {check: opened}
+            - release: {}
+            - retreat: {}
+            - detect_handle: {detector: oracle}
+            - select_handle: {policy: highest}
+    """)
+    result, seen = run_watching(path)
+    assert result.status == "SUCCESS", result.failure
+    assert seen["openings"]["drawer0"] > 0.25  # the top drawer is open, by the referee's truth
+    assert seen["handle_owner"] == "drawer1"  # so the highest handle not yet opened is the next one down
+    assert len(seen["blackboard"]["opened_handles"]) == 1
 
 
 def test_select_handle_fails_when_no_handle_has_the_class(write_tree):

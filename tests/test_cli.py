@@ -62,7 +62,8 @@ def test_schema_is_json_schema_2020_12_covering_every_node(capsys):
     schema = json.loads(capsys.readouterr().out)
     assert schema["$schema"] == "https://json-schema.org/draft/2020-12/schema"
     retry = schema["$defs"]["nodes"]["retry"]["properties"]["retry"]
-    assert retry["properties"]["attempts"]["minimum"] == 1
+    attempts = retry["properties"]["attempts"]  # a number, or a ${param} substitution
+    assert attempts["anyOf"][0]["minimum"] == 1
     assert "child" in retry["required"]
 
 

@@ -73,3 +73,18 @@ def test_a_grasp_model_file_validates_against_its_schema_and_a_mangled_one_does_
     assert validator.is_valid(written)
     assert not validator.is_valid({**written, "samples": -1})
     assert not validator.is_valid({**written, "weights": {"grasp+pull": 1.0, "wiggle": 2.0}})
+
+
+def test_every_shipped_tree_validates_in_an_editor_and_a_typo_does_not():
+    """The shipped schema accepts every shipped tree and subtree (``${param}`` and ``{key}`` included)."""
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent.parent
+    validator = jsonschema.Draft202012Validator(json.loads((root / "handlebt.schema.json").read_text()))
+    files = sorted((root / "trees").rglob("*.yaml"))
+    assert len(files) >= 8
+    for path in files:
+        assert not list(validator.iter_errors(yaml.safe_load(path.read_text()))), path
+    typo = {"root": {"select_handle": {"policy": "nearst"}}}
+    assert not validator.is_valid(typo)
+    assert validator.is_valid({"root": {"select_handle": {"policy": "${policy}"}}, "parameters": {"policy": "lowest"}})

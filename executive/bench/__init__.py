@@ -6,7 +6,6 @@ simulator alone, without a tree (:mod:`.physics`, driving :mod:`.scripted` episo
 project's shipped trees, from :data:`SHIPPED_TREES`.
 """
 
-from pathlib import Path
+from executive.shipped import SHIPPED_TREES
 
-SHIPPED_TREES = Path(__file__).resolve().parents[2] / "trees"
-"""The trees that come with the project."""
+__all__ = ["SHIPPED_TREES"]

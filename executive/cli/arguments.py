@@ -52,7 +52,7 @@ def assignment(text: str) -> tuple[str, str]:
 
 def episode_options(command: argparse.ArgumentParser) -> None:
     """The options of every command that runs episodes of a tree."""
-    command.add_argument("tree", help="the tree file (YAML)")
+    command.add_argument("tree", help="the tree file (YAML), or a shipped tree's name (open_drawer, open_fridge, ...)")
     command.add_argument("--seed", type=seed, default=0, help="seed of the first episode (default 0)")
     command.add_argument("--scene", metavar="PRESET", help="scene preset, overriding the tree's scene: block")
     command.add_argument("--set", type=assignment, action="append", default=[], metavar="NAME=VALUE",
@@ -74,10 +74,20 @@ def scene_override(args: argparse.Namespace) -> dict[str, Any] | None:
 
 
 def load(path: str, overrides: dict[str, str] | None = None) -> Any:
-    """A tree file, validated against the registry and the simulator's scenes (InputError if not)."""
+    """A tree file, or a shipped tree by name (``open_drawer``), validated against the registry and the
+    simulator's scenes (InputError if not)."""
+    from pathlib import Path
+
     from executive.core.tree_loader import load_tree
+    from executive.shipped import shipped_names, shipped_tree
     from executive.simulation import validate_scene
 
+    if not Path(path).exists():
+        shipped = shipped_tree(path)
+        if shipped is None:
+            raise InputError.at(path, f"no such file, and no shipped tree of that name; expected a tree file "
+                                      f"or one of: {', '.join(shipped_names())}", line=0)
+        path = str(shipped)
     return load_tree(path, scene_validator=validate_scene, overrides=overrides)
 
 

@@ -26,6 +26,8 @@ REQUIRED = object()
 """Marks a parameter that has no default and must be written in the tree."""
 
 BLACKBOARD_REF = re.compile(r"^\{([A-Za-z_][A-Za-z0-9_]*(?:[./][A-Za-z0-9_]+)*)\}$")
+SUBSTITUTION = re.compile(r"\$\{([A-Za-z_][A-Za-z0-9_]*)\}")
+"""``${name}``: a tree's or subtree's parameter, replaced when the file is loaded (see the tree format)."""
 
 TYPES = ("float", "int", "bool", "str", "vec3", "matrix3", "mapping", "any")
 
@@ -194,8 +196,9 @@ class Param:
                          for problem in map(_row_problem, value) if problem), None)
         raise AssertionError(kind)
 
-    def json_schema(self) -> dict[str, Any]:
-        """The JSON Schema of this parameter's value (with a blackboard reference allowed)."""
+    def json_schema(self, substitutable: bool = True) -> dict[str, Any]:
+        """The JSON Schema of this parameter's value: a blackboard reference where one is allowed, and a
+        ``${name}`` substitution anywhere in a tree file (``substitutable``; not in a model file)."""
         schema: dict[str, Any]
         if self.type == "float":
             schema = {"type": "number"}
@@ -230,6 +233,8 @@ class Param:
             alternatives.append({"type": "string", "pattern": BLACKBOARD_REF.pattern})
         if self.nullable:
             alternatives.append({"type": "null"})
+        if substitutable and self.type != "any" and not (self.type == "str" and self.choices is None):
+            alternatives.append({"type": "string", "pattern": f"^{SUBSTITUTION.pattern}$"})
         if len(alternatives) == 1:
             return {**schema, "description": description}
         return {"description": description, "anyOf": alternatives}

@@ -107,7 +107,7 @@ def fields_schema(params: tuple[Param, ...], title: str) -> dict[str, Any]:
         "$schema": "https://json-schema.org/draft/2020-12/schema",
         "title": title,
         "type": "object",
-        "properties": {p.name: p.json_schema() for p in params},
+        "properties": {p.name: p.json_schema(substitutable=False) for p in params},
         "required": [p.name for p in params if p.required],
         "additionalProperties": False,
     }

@@ -15,14 +15,13 @@ from typing import Any
 
 from executive.core.diagnostics import Diagnostic, InputError, Location
 from executive.core.faults import no_faults, validate_faults
-from executive.core.params import as_blackboard_ref
+from executive.core.params import SUBSTITUTION, as_blackboard_ref
 from executive.core.registry import Registry, default_registry, suggestion
 from executive.core.yaml_source import YNode, load_yaml_file, load_yaml_text
 
 TREE_KEYS = ("name", "description", "scene", "blackboard", "faults", "parameters", "root")
 SUBTREE_KEYS = ("name", "description", "parameters", "root")
 MAX_INCLUDE_DEPTH = 16
-SUBSTITUTION = re.compile(r"\$\{([A-Za-z_][A-Za-z0-9_]*)\}")
 BLACKBOARD_KEY = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 NODE_FORM = "a node is a one-key mapping `type: {parameters}` (or `include: FILE`)"
 
