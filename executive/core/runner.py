@@ -23,6 +23,7 @@ from executive.core.builder import build_tree
 from executive.core.context import BlackboardView, EpisodeContext, EpisodeRecord, SimClock
 from executive.core.faults import fault_rng
 from executive.core.observer import Observer, TickInfo
+from executive.core.registry import Registry
 from executive.core.tree_loader import TreeSpec
 from executive.core.world import Embodied, FaultInjectable, HasGroundTruth, Refereed, Report, WorldFactory
 
@@ -89,10 +90,12 @@ def run_episode(
     observers: tuple[Observer, ...] = (),
     episode: int = 0,
     faults: dict[str, Any] | None = None,
+    registry: Registry | None = None,
 ) -> EpisodeResult:
     """Build a world and the tree, tick to the end, return the episode's result.
 
-    ``faults`` (see :mod:`executive.core.faults`) replace the tree's own ``faults:`` when given.
+    ``faults`` (see :mod:`executive.core.faults`) replace the tree's own ``faults:`` when given;
+    ``registry`` (default: every registered node type) builds the tree.
     """
     wall_start = time.perf_counter()
     BlackboardView.clear()
@@ -113,7 +116,7 @@ def run_episode(
                              ground_truth=world.ground_truth() if isinstance(world, HasGroundTruth) else None)
         for key, value in tree.blackboard.items():
             ctx.blackboard.set(key, value)
-        behaviour_tree = py_trees.trees.BehaviourTree(build_tree(tree.root, ctx))
+        behaviour_tree = py_trees.trees.BehaviourTree(build_tree(tree.root, ctx, registry))
         root = behaviour_tree.root
         info = TickInfo(behaviour_tree, ctx, episode, world)
         refereed = 0
