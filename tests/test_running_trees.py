@@ -180,3 +180,59 @@ def test_the_world_is_built_from_the_scene_and_closed(write_tree):
     assert worlds[0].scene == {"preset": "drawer", "handle_friction": 0.5}
     assert worlds[0].seed == 7
     assert worlds[0].closed
+
+
+def test_for_each_runs_its_child_once_per_item_with_the_item_on_the_blackboard(write_tree, fake_world):
+    path = write_tree("""
+        blackboard: {drawers: [{name: top}, {name: middle}, {name: bottom}], seen: []}
+        root:
+          for_each:
+            items: "{drawers}"
+            item: drawer
+            child:
+              sequence:
+                - condition: {key: drawer.name, op: in, value: [top, middle, bottom]}
+                - wait: {duration: 0.5}
+    """)
+    result = run(path, fake_world)
+    assert result.status == "SUCCESS"
+    assert result.sim_time == pytest.approx(1.5, abs=0.05)  # three items, half a second each
+
+
+@pytest.mark.parametrize(("on_failure", "succeed_if", "status", "time"), [
+    ("continue", "all", "FAILURE", 1.0),   # the middle item fails; the others still run
+    ("continue", "any", "SUCCESS", 1.0),
+    ("stop", "any", "FAILURE", 0.5),       # stops at the failing item
+    ("continue", "always", "SUCCESS", 1.0),
+])
+def test_for_each_goes_on_or_stops_after_a_failure_and_succeeds_by_its_policy(write_tree, fake_world, on_failure,
+                                                                              succeed_if, status, time):
+    path = write_tree(f"""
+        blackboard: {{items: [1, 2, 3]}}
+        root:
+          for_each:
+            items: "{{items}}"
+            on_failure: {on_failure}
+            succeed_if: {succeed_if}
+            child:
+              sequence: [{{condition: {{key: item, op: "!=", value: 2}}}}, {{wait: {{duration: 0.5}}}}]
+    """)
+    result = run(path, fake_world)
+    assert result.status == status
+    assert result.sim_time == pytest.approx(time, abs=0.05)
+
+
+def test_for_each_over_nothing_or_not_a_list(write_tree, fake_world):
+    empty = write_tree("""
+        blackboard: {items: []}
+        root: {for_each: {items: "{items}", succeed_if: any, child: {wait: {duration: 1}}}}
+    """, "empty.yaml")
+    result = run(empty, fake_world)
+    assert result.status == "FAILURE" and result.failure["reason"] == "missing_input"
+    assert result.sim_time == 0
+    scalar = write_tree("""
+        blackboard: {items: 3}
+        root: {for_each: {items: "{items}", child: {wait: {duration: 1}}}}
+    """, "scalar.yaml")
+    result = run(scalar, fake_world)
+    assert result.status == "FAILURE" and result.failure["reason"] == "bad_parameter"

@@ -65,3 +65,12 @@ def test_every_shipped_tree_validates(capsys):
     trees = sorted(str(p) for p in TREES.rglob("*.yaml"))
     assert main(["validate", *trees]) == 0
     assert capsys.readouterr().out.count(": ok") == len(trees)
+
+
+def test_open_all_drawers_opens_each_drawer_in_turn(capsys):
+    code, report = run_json(capsys, "open_all_drawers", "--seed", "1001", "--no-record")
+    assert code == 0
+    (episode,) = report["episodes"]
+    opened = {g["articulation"] for g in episode["grasps"] if g["outcome"] == "grasp+pull"}
+    assert opened == {"drawer0", "drawer1", "drawer2"}  # by the referee: each attempt opened its drawer
+    assert all(g["judged"] == g["outcome"] for g in episode["grasps"])

@@ -13,7 +13,7 @@ from py_trees.common import ParallelPolicy, Status
 
 from executive.core.behaviour import FailureReason
 from executive.core.context import EpisodeContext
-from executive.core.params import Param
+from executive.core.params import BlackboardRef, Param
 from executive.core.registry import node
 
 MEMORY = Param("memory", "bool", "Resume from the running child on the next tick (true) instead of "
@@ -97,6 +97,94 @@ class SimTimeout(py_trees.decorators.Decorator):
 def timeout(ctx: EpisodeContext, name: str, params: dict[str, Any], children: list) -> Any:
     """Fail the child (with reason "timeout") when it runs longer than `duration` sim seconds."""
     return SimTimeout(name, children[0], params["duration"], ctx)
+
+
+class ForEach(py_trees.decorators.Decorator):
+    """Run the child once per item of a list, writing each item to a blackboard key first."""
+
+    def __init__(self, name: str, child: Any, ctx: EpisodeContext, params: dict[str, Any]):
+        super().__init__(name=name, child=child)
+        self.ctx, self.params = ctx, params
+        self.items: list[Any] = []
+        self.index = 0
+        self.succeeded = self.failed = 0
+        self.problem = ""
+
+    def initialise(self) -> None:
+        self.index, self.succeeded, self.failed, self.problem = 0, 0, 0, ""
+        items = self.params["items"]
+        if isinstance(items, BlackboardRef):
+            items = self.ctx.blackboard.get(items.key, None)
+        if not isinstance(items, list):
+            self.problem = f"items must be a list (e.g. \"{{detections}}\"), got {type(items).__name__}"
+            self.items = []
+            return
+        self.items = list(reversed(items)) if self.params["reverse"] else list(items)
+        if self.items:
+            self.ctx.blackboard.set(self.params["item"], self.items[0])
+
+    def tick(self):
+        """As a decorator ticks, except that an empty list (or no list) never runs the child."""
+        if self.status != Status.RUNNING:
+            self.initialise()
+        if self.problem or not self.items:
+            self.stop(self._verdict())
+            yield self
+            return
+        yield from self.decorated.tick()
+        status = self.update()
+        if status != Status.RUNNING:
+            self.stop(status)
+        self.status = status
+        yield self
+
+    def update(self) -> Status:
+        status = self.decorated.status
+        if status not in (Status.SUCCESS, Status.FAILURE):
+            self.feedback_message = f"item {self.index + 1} of {len(self.items)}"
+            return Status.RUNNING
+        if status == Status.SUCCESS:
+            self.succeeded += 1
+        else:
+            self.failed += 1
+            if self.params["on_failure"] == "stop":
+                return Status.FAILURE
+        self.index += 1
+        if self.index >= len(self.items):
+            return self._verdict()
+        self.ctx.blackboard.set(self.params["item"], self.items[self.index])
+        self.decorated.stop(Status.INVALID)  # the next tick runs it afresh, on the next item
+        return Status.RUNNING
+
+    def _verdict(self) -> Status:
+        if self.problem:
+            self.ctx.blackboard.set("failure", {"reason": str(FailureReason.BAD_PARAMETER), "node": self.name,
+                                                "message": self.problem})
+            return Status.FAILURE
+        self.feedback_message = f"{self.succeeded} of {len(self.items)} succeeded"
+        policy = self.params["succeed_if"]
+        ok = (policy == "always" or (policy == "all" and self.failed == 0)
+              or (policy == "any" and self.succeeded > 0))
+        if not ok and not self.items:
+            self.ctx.blackboard.set("failure", {"reason": str(FailureReason.MISSING_INPUT), "node": self.name,
+                                                "message": "there were no items"})
+        return Status.SUCCESS if ok else Status.FAILURE
+
+
+@node("for_each", kind="decorator", category="decorators", params=(
+    Param("items", "any", "The list to go through, e.g. \"{detections}\".", "{detections}"),
+    Param("item", "str", "Blackboard key each item is written to before the child runs.", "item",
+          blackboard=False),
+    Param("reverse", "bool", "Go through the list from its end (detections: bottom to top).", False,
+          blackboard=False),
+    Param("on_failure", "str", "When the child fails on an item: continue with the next, or stop (and fail).",
+          "continue", choices=("continue", "stop"), blackboard=False),
+    Param("succeed_if", "str", "all: every item's run succeeded; any: at least one did; always.", "all",
+          choices=("all", "any", "always"), blackboard=False),
+))
+def for_each(ctx: EpisodeContext, name: str, params: dict[str, Any], children: list) -> Any:
+    """Run the child once for each item of a blackboard list, the item written to `item` first."""
+    return ForEach(name, children[0], ctx, params)
 
 
 def _status_decorator(type_name: str, cls: type, summary: str) -> None:
