@@ -27,15 +27,16 @@ from models.articulation import ArticulationModel, fit_path
 from models.task import OPENED_KEY, ArticulationKind, PullMeasurement, format_opening
 
 
-@node("pull", category="articulation", params=(
-    Param("handle", "mapping", "The handle being held (a detection).", "{handle}"),
+@node("pull", category="articulation", writes=(OPENED_KEY,), params=(
+    Param("handle", "mapping", "The handle being held (a detection).", "{handle}", value_type="handle"),
     Param("distance", "float", "How far to pull a drawer out.", 0.30, unit="m", minimum=0.0, maximum=1.0),
     Param("angle", "float", "How far to swing a door open.", 75.0, unit="deg", minimum=0.0, maximum=120.0),
     Param("speed", "float", "Speed of the hand along the path.", 0.10, unit="m/s", minimum=0.01, maximum=0.5),
     Param("slip_time", "float", "How long the fingers may lose the handle before the pull fails as slipped.",
           0.2, unit="s", minimum=0.0, maximum=5.0),
     Param("output", "str", "Blackboard key the pull's measurement is written to (what moved, how far, by the "
-                           "hand's travel).", "opening", blackboard=False),
+                           "hand's travel).", "opening", blackboard=False, direction="out",
+          value_type="opening"),
 ))
 class Pull(MotionBehaviour):
     """Open the held handle's drawer straight out by ``distance``, or its door along the hinge arc by ``angle``.

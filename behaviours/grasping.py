@@ -36,7 +36,7 @@ from models.task import OPEN_ENOUGH, ArticulationKind, GraspAttempt, Outcome, Pu
 
 
 @node("sample_grasp", category="grasping", params=(
-    Param("handle", "mapping", "The handle to grasp (a detection).", "{handle}"),
+    Param("handle", "mapping", "The handle to grasp (a detection).", "{handle}", value_type="handle"),
     Param("model", "str", "A W-MLE grasp model file (written by `handlebt train`; relative to the tree, "
                           "else to the working folder). Missing, for another handle class, or fitted on "
                           "too little data: sample uniformly instead.", None, nullable=True),
@@ -47,7 +47,8 @@ from models.task import OPEN_ENOUGH, ArticulationKind, GraspAttempt, Outcome, Pu
           minimum=0.05, maximum=3.0),
     Param("margin", "float", "How much the handle's 3D box is inflated on every side; samples stay inside it.",
           0.01, unit="m", minimum=0.0, maximum=0.2),
-    Param("output", "str", "Blackboard key the grasp sample is written to.", "grasp", blackboard=False),
+    Param("output", "str", "Blackboard key the grasp sample is written to.", "grasp", blackboard=False,
+          direction="out", value_type="grasp"),
 ))
 class SampleGrasp(Action):
     """Draw a grasp position in the handle's frame: from the W-MLE Gaussian, or uniformly in the inflated box.
@@ -109,7 +110,7 @@ class SampleGrasp(Action):
 
 
 @node("approach", category="grasping", params=(
-    Param("grasp", "mapping", "The grasp sample to reach.", "{grasp}"),
+    Param("grasp", "mapping", "The grasp sample to reach.", "{grasp}", value_type="grasp"),
     Param("pre_grasp", "float", "Standoff in front of the grasp, reached first.", 0.10, unit="m",
           minimum=0.03, maximum=0.3),
     Param("speed", "float", "Speed of the final straight approach.", 0.10, unit="m/s", minimum=0.01,
@@ -203,8 +204,10 @@ CHECKS = ("grasp", "opened")
     Param("check", "str", "grasp: the fingers hold the handle, by their positions and efforts against the "
                           "handle's perceived thickness; opened: the hand, holding the handle, moved it open at "
                           "least min_distance / min_angle (the pull's own measurement).", choices=CHECKS),
-    Param("handle", "mapping", "The handle whose grasp is checked.", "{handle}"),
-    Param("opening", "mapping", "What the last pull measured (pull writes it).", "{opening}"),
+    Param("handle", "mapping", "The handle whose grasp is checked (check: grasp).", "{handle}", value_type="handle",
+          used_when=("check", "grasp")),
+    Param("opening", "mapping", "What the last pull measured (pull writes it; check: opened).", "{opening}",
+          value_type="opening", used_when=("check", "opened")),
     Param("min_distance", "float", "How far a drawer must be open for 'opened'.",
           OPEN_ENOUGH[ArticulationKind.DRAWER], unit="m", minimum=0.0, maximum=1.0),
     Param("min_angle", "float", "How far a door must be open for 'opened'.",

@@ -142,7 +142,7 @@ def false_detections(frame: Any, count: int, rng: np.random.Generator) -> list[t
           "cnn", choices=tuple(DETECTORS), blackboard=False),
     Param("stow_arm", "bool", "Fold the arm out of the camera's view before looking.", True),
     Param("output", "str", "Blackboard key the list of detections is written to.", "detections",
-          blackboard=False),
+          blackboard=False, direction="out", value_type="detections"),
 ))
 class DetectHandle(Action):
     """Look with the head camera and write every handle found (class, score, 2D box, 3D box) to the blackboard.
@@ -229,8 +229,9 @@ def _check_select(params: dict[str, Any]) -> str | None:
     Param("skip_open", "bool", "Pass over handles whose drawer or door the robot has already opened in this "
                                "episode (its own record: where each pull that opened something left the hand).",
           True),
-    Param("detections", "any", "The detections to choose from.", "{detections}"),
-    Param("output", "str", "Blackboard key the chosen detection is written to.", "handle", blackboard=False),
+    Param("detections", "any", "The detections to choose from.", "{detections}", value_type="detections"),
+    Param("output", "str", "Blackboard key the chosen detection is written to.", "handle", blackboard=False,
+          direction="out", value_type="handle"),
 ))
 class SelectHandle(Action):
     """Choose one detection by a stated policy and write it to the blackboard (``handle`` by default)."""

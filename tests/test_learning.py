@@ -115,6 +115,7 @@ def test_a_tree_naming_a_malformed_model_stops_before_running(write_tree, capsys
     (write_tree("not: [a, model", "bad_model.yaml"))
     path = write_tree("""
         scene: {preset: drawer}
+        inputs: [handle]
         root: {sample_grasp: {model: bad_model.yaml}}
     """)
     assert main(["run", str(path)]) == 2

@@ -49,6 +49,6 @@ def test_a_malformed_test_file_is_a_located_error(write_tree, capsys):
         tests:
           - replace: {verify: {returns: [MAYBE]}}
     """, "bad2.yaml")
-    write_tree("root: {verify: {check: grasp}}", "t.yaml")
+    write_tree("inputs: [handle]\nroot: {verify: {check: grasp}}", "t.yaml")
     assert main(["test", str(test)]) == 2
     assert f"{test}:3:33: returns: expected a list of SUCCESS, FAILURE, RUNNING" in capsys.readouterr().err

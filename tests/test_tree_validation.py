@@ -157,3 +157,32 @@ def test_binary_garbage_and_non_utf8_are_rejected(tmp_path):
 def test_missing_file_and_directory(tmp_path):
     assert problems(tmp_path / "nope.yaml")[0] == f"{tmp_path / 'nope.yaml'}:1:1: file not found"
     assert "is a directory" in problems(tmp_path)[0]
+
+
+def test_a_node_reading_what_nothing_wrote_is_an_error_that_says_who_could_write_it(write_tree):
+    path = write_tree("""
+        scene: {preset: drawer}
+        root:
+          sequence:
+            - detect_handle: {}
+            - sample_grasp: {}
+    """)
+    with pytest.raises(InputError) as caught:
+        load_tree(path)
+    (problem,) = caught.value.diagnostics
+    assert str(problem).startswith(f"{path}:5:7: sample_grasp reads {{handle}} (handle) from the blackboard, but "
+                                   "nothing before it writes it; written by select_handle (output)")
+    fixed = write_tree("""
+        scene: {preset: drawer}
+        root:
+          sequence:
+            - detect_handle: {}
+            - select_handle: {output: chosen}
+            - sample_grasp: {handle: "{chosen}"}
+    """, "fixed.yaml")
+    assert load_tree(fixed).root.children[2].type == "sample_grasp"
+    given = write_tree("""
+        blackboard: {handle: {class: horizontal_bar}}
+        root: {sample_grasp: {}}
+    """, "given.yaml")
+    load_tree(given)  # written by the tree's own blackboard: block

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from executive.cli.arguments import load
+from executive.cli.arguments import EXIT_OK, load
 
 
 def register(sub: Any) -> None:
@@ -13,10 +13,19 @@ def register(sub: Any) -> None:
     show.add_argument("tree")
     show.add_argument("--format", choices=("unicode", "dot", "svg", "png"), default="unicode")
     show.add_argument("--output", "-o", help="file to write (svg/png default: NAME.FORMAT)")
+    show.add_argument("--ports", action="store_true",
+                      help="print the data flow instead: what each node reads from and writes to the blackboard")
     show.set_defaults(handler=show_command)
 
 
 def show_command(args: argparse.Namespace) -> int:
+    tree = load(args.tree)
+    if args.ports:
+        from executive.core.data_flow import describe_flow
+        from executive.core.registry import default_registry
+
+        print("\n".join(describe_flow(tree.root, default_registry())))
+        return EXIT_OK
     from executive.core.display import render
 
-    return render(load(args.tree), args.format, args.output)
+    return render(tree, args.format, args.output)

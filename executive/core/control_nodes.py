@@ -172,9 +172,9 @@ class ForEach(py_trees.decorators.Decorator):
 
 
 @node("for_each", kind="decorator", category="decorators", params=(
-    Param("items", "any", "The list to go through, e.g. \"{detections}\".", "{detections}"),
+    Param("items", "any", "The list to go through, e.g. \"{detections}\".", "{detections}", value_type="list"),
     Param("item", "str", "Blackboard key each item is written to before the child runs.", "item",
-          blackboard=False),
+          blackboard=False, direction="out"),
     Param("reverse", "bool", "Go through the list from its end (detections: bottom to top).", False,
           blackboard=False),
     Param("on_failure", "str", "When the child fails on an item: continue with the next, or stop (and fail).",

@@ -35,7 +35,8 @@ class Wait(Action):
 
 
 @node("set_blackboard", category="generic", params=(
-    Param("key", "str", "The blackboard key to write (dotted paths write into mappings).", blackboard=False),
+    Param("key", "str", "The blackboard key to write (dotted paths write into mappings).", blackboard=False,
+          direction="out"),
     Param("value", "any", "The value to write; \"{other}\" copies another key.", None),
 ))
 class SetBlackboard(Action):

@@ -53,7 +53,12 @@ def describe_params(params: tuple[Param, ...]) -> list[str]:
     lines = []
     for p in params:
         drawn = f"; drawn from [{p.drawn[0]:g}, {p.drawn[1]:g}] when not written" if p.drawn else ""
-        lines.append(f"{p.name}: {p.expected()}; {_default(p.default)}{drawn}")
+        port = ""
+        if p.direction == "out":
+            port = f"  [out: the blackboard key it writes{' (' + p.value_type + ')' if p.value_type else ''}]"
+        elif p.value_type:
+            port = f"  [in: {p.value_type}]"
+        lines.append(f"{p.name}: {p.expected()}; {_default(p.default)}{drawn}{port}")
         lines.append(f"    {p.description}")
     return lines
 
@@ -63,6 +68,7 @@ def params_as_json(params: tuple[Param, ...]) -> list[dict[str, Any]]:
         {"name": p.name, "type": p.type, "required": p.required,
          "default": None if p.required else p.default, "unit": p.unit, "minimum": p.minimum,
          "maximum": p.maximum, "choices": list(p.choices) if p.choices else None,
-         "drawn": list(p.drawn) if p.drawn else None, "description": p.description}
+         "drawn": list(p.drawn) if p.drawn else None, "direction": p.direction, "value_type": p.value_type,
+         "description": p.description}
         for p in params
     ]

@@ -64,6 +64,9 @@ class Param:
     values; a mapping may restrict its ``keys`` and give its values' type (``values``: ``float`` or
     ``int``). ``blackboard`` says whether ``"{key}"`` may stand in for the value. ``drawn`` is the
     range a seed draws the value from when it is not written (scene parameters), for the docs.
+    ``direction`` says whether the node reads the value (``in``; as ``"{key}"`` it reads that blackboard
+    key) or writes to the blackboard key the value names (``out``); ``value_type`` names what the
+    blackboard value is (``detections``, ``handle``, ``grasp``, ...), for data-flow checks and docs.
     """
 
     name: str
@@ -79,10 +82,18 @@ class Param:
     keys: tuple[str, ...] | None = None
     values: str | None = None
     drawn: tuple[float, float] | None = None
+    direction: str = "in"
+    value_type: str | None = None
+    used_when: tuple[str, Any] | None = None
+    """(other parameter, value): the node uses this one only when the other has that value."""
 
     def __post_init__(self) -> None:
         if self.type not in TYPES:
             raise ValueError(f"parameter {self.name!r}: unknown type {self.type!r}")
+        if self.direction not in ("in", "out"):
+            raise ValueError(f"parameter {self.name!r}: direction must be in or out, not {self.direction!r}")
+        if self.direction == "out" and self.type != "str":
+            raise ValueError(f"parameter {self.name!r}: an output's value is the blackboard key it writes (a str)")
         if self.values not in (None, "float", "int"):
             raise ValueError(f"parameter {self.name!r}: mapping values must be float or int, not {self.values!r}")
 

@@ -44,6 +44,8 @@ class NodeType:
     summary: str
     category: str
     check: Callable[[dict[str, Any]], str | None] | None = None
+    writes: tuple[str, ...] = ()
+    """Blackboard keys the node writes whatever its parameters (beside its outputs)."""
 
     def param(self, name: str) -> Param | None:
         for p in self.all_params:
@@ -67,12 +69,14 @@ def node(
     category: str = "general",
     summary: str | None = None,
     check: Callable[[dict[str, Any]], str | None] | None = None,
+    writes: tuple[str, ...] = (),
 ) -> Callable[[Any], Any]:
     """Declare a node type. Decorate a behaviour class or a factory function.
 
     A class is built as ``cls(name=..., params=..., ctx=...)``; a function (for composites and
     decorators) is called as ``fn(ctx, name, params, children)``. ``check(params)`` says what is
     wrong with a combination of parameters (each already valid on its own), or returns None.
+    ``writes`` names blackboard keys the node writes beyond its ``out`` parameters.
     """
 
     def register(target: Any) -> Any:
@@ -85,7 +89,7 @@ def node(
 
         else:
             build = target
-        _declared.append(NodeType(name, kind, tuple(params), build, doc, category, check))
+        _declared.append(NodeType(name, kind, tuple(params), build, doc, category, check, tuple(writes)))
         return target
 
     return register

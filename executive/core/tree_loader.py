@@ -13,14 +13,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from executive.core.data_flow import check_data_flow
 from executive.core.diagnostics import Diagnostic, InputError, Location
 from executive.core.faults import no_faults, validate_faults
 from executive.core.params import SUBSTITUTION, as_blackboard_ref
 from executive.core.registry import Registry, default_registry, suggestion
 from executive.core.yaml_source import YNode, load_yaml_file, load_yaml_text
 
-TREE_KEYS = ("name", "description", "scene", "blackboard", "faults", "parameters", "root")
-SUBTREE_KEYS = ("name", "description", "parameters", "root")
+TREE_KEYS = ("name", "description", "scene", "blackboard", "faults", "parameters", "inputs", "root")
+SUBTREE_KEYS = ("name", "description", "parameters", "inputs", "root")
 MAX_INCLUDE_DEPTH = 16
 BLACKBOARD_KEY = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 NODE_FORM = "a node is a one-key mapping `type: {parameters}` (or `include: FILE`)"
@@ -99,6 +100,9 @@ class _Loader:
         if "faults" in doc.value:
             faults, problems = validate_faults(doc.value["faults"])
             self.errors.extend(problems)
+        inputs = self._inputs(doc)
+        if root is not None and not self.errors:
+            self.errors.extend(check_data_flow(root, self.registry, [*blackboard, *inputs]))
         if self.errors or root is None:
             return None
         return TreeSpec(name, path, root, scene, blackboard, description, faults)
@@ -108,6 +112,16 @@ class _Loader:
             if key not in allowed:
                 self.error(doc.key_locs[key], f"unknown key {key!r} in a {what}{suggestion(key, allowed)}; "
                                               f"expected one of {', '.join(allowed)}")
+
+    def _inputs(self, doc: YNode) -> list[str]:
+        """``inputs:``: blackboard keys a (sub)tree expects someone else to have written before it runs."""
+        if "inputs" not in doc.value:
+            return []
+        node = doc.value["inputs"]
+        if not node.is_list or not all(isinstance(item.value, str) for item in node.value):
+            self.error(node.loc, "`inputs` must be a list of blackboard keys, e.g. [handle]")
+            return []
+        return [item.value for item in node.value]
 
     def _root(self, doc: YNode, scope: _FileScope) -> NodeSpec | None:
         if "root" not in doc.value:

@@ -9,6 +9,7 @@ parameters:
   spread: 0.5       # sample the model at half its fitted spread: use what was learned, nearer the mean
   margin: 0.01      # m the handle box is inflated by for uniform sampling
   force: 40.0       # N per finger
+inputs: [handle]   # the handle to grasp (what select_handle writes)
 root:
   selector:
     name: attempt, else recover

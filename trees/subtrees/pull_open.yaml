@@ -8,6 +8,7 @@ parameters:
   angle: 75.0         # deg, doors
   min_distance: 0.25  # m a drawer must be open to succeed
   min_angle: 60.0     # deg a door must be open to succeed
+inputs: [handle]   # the held handle (what select_handle writes)
 root:
   selector:
     name: pull, else back off
