@@ -98,7 +98,7 @@ class Pull(MotionBehaviour):
 
     def finished(self) -> Status:
         opened = self._measure(final=True)
-        fitted = fit_path(np.array(self.path), self.model) if self.path else None
+        fitted = fit_path(np.array(self.path)) if self.path else None
         account = f"; {fitted.model.evidence}" if fitted else ""
         self.feedback_message = f"{self.model.kind} open {format_opening(opened, self.model.kind)} by the hand's " \
                                 f"travel{account}"

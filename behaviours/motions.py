@@ -14,6 +14,7 @@ from enum import StrEnum
 import numpy as np
 from scipy.spatial.transform import Rotation, Slerp
 
+from behaviours.robot import Robot
 from executive.core.behaviour import FailureReason
 
 
@@ -29,7 +30,7 @@ TRACKING_LAG = 0.015  # m: a path advances only while the robot is within this o
 class Motion:
     """Base class: ``state`` is running, done or failed; ``reason`` and ``detail`` say why it failed."""
 
-    def __init__(self, robot, timeout: float):
+    def __init__(self, robot: Robot, timeout: float):
         self.robot = robot
         self.state = MotionState.RUNNING
         self.reason: FailureReason | None = None

@@ -11,6 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from behaviours.robot import Robot
+
 MIN_GAP = 0.004  # m: fingers this close together hold nothing graspable
 PINCHED = 0.4  # fingers closer than this fraction of the handle's thickness pinch its edge: they hold nothing
 AT_LIMIT = 0.001  # m: a finger this close to the hand's centre is at its joint limit, blocked by nothing
@@ -29,7 +31,7 @@ class Grip:
     why: str
 
 
-def grip(robot, thickness: float) -> Grip:
+def grip(robot: Robot, thickness: float) -> Grip:
     """Whether the fingers hold something of about ``thickness`` (m) between them.
 
     Fingers that closed on nothing are narrower than :data:`MIN_GAP`, and fingers narrower than
@@ -55,7 +57,7 @@ def grip(robot, thickness: float) -> Grip:
                       f"({shown})")
 
 
-def still_holding(robot, gap_at_start: float) -> Grip:
+def still_holding(robot: Robot, gap_at_start: float) -> Grip:
     """Whether the fingers still hold what they held when a pull began (``gap_at_start``, m): a handle
     that slips out lets the fingers close (the first sign a gripper gives of a slip)."""
     gap = robot.finger_gap()

@@ -123,7 +123,7 @@ class PathFit:
     circle_residual: float
 
 
-def fit_path(points: np.ndarray, start_model: ArticulationModel) -> PathFit | None:
+def fit_path(points: np.ndarray) -> PathFit | None:
     """Fit a line and a circle (horizontal plane) to a hand's positions; keep the circle only when it
     explains the path clearly better than the line. None when the hand barely moved."""
     xy = np.asarray(points, dtype=float)[:, :2]

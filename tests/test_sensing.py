@@ -128,3 +128,20 @@ def test_sensor_faults_reach_the_senses_and_nothing_else():
         assert 0.001 < np.linalg.norm(shifted[:3, 3] - clean_camera[:3, 3]) < 0.08
     finally:
         world.close()
+
+
+def test_a_hands_path_tells_a_slide_from_a_swing():
+    from models.articulation import fit_path
+
+    s = np.linspace(0.0, 0.3, 40)
+    line = np.column_stack([0.6 - s, 0.1 + 0.02 * s, np.full_like(s, 0.9)])
+    fitted = fit_path(line)
+    assert fitted.model.kind == "drawer" and fitted.line_residual < 1e-6
+    assert fitted.model.axis[:2] @ np.array([-1.0, 0.02]) / np.hypot(1, 0.02) > 0.999
+    angle = np.linspace(0.0, np.radians(70), 40)  # a hand 0.5 m from a hinge at (1, 0.3), swinging open
+    arc = np.column_stack([1.0 - 0.5 * np.cos(angle), 0.3 - 0.5 * np.sin(angle), np.full_like(angle, 0.9)])
+    fitted = fit_path(arc)
+    assert fitted.model.kind == "door"
+    assert np.linalg.norm(fitted.model.hinge_point[:2] - [1.0, 0.3]) < 1e-6
+    assert fitted.model.radius == pytest.approx(0.5)
+    assert fit_path(line[:3]) is None  # too little motion to say
