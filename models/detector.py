@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import Any
 
 import cv2
 import numpy as np
@@ -175,6 +176,15 @@ class _Crops:
         return torch.stack(images), {key: torch.from_numpy(np.stack([m[key] for m in made])) for key in made[0]}
 
 
+def _one_cycle(optimiser: torch.optim.Optimizer, learning_rate: float, steps: int) -> Any:
+    """The one-cycle schedule (10 % warm-up, then annealing) for any number of steps: a short run warms up
+    for one step (OneCycleLR divides by zero when its warm-up rounds to none); under 4 steps, none."""
+    if steps < 4:
+        return torch.optim.lr_scheduler.LambdaLR(optimiser, lambda step: 1.0)
+    return torch.optim.lr_scheduler.OneCycleLR(optimiser, learning_rate, total_steps=steps,
+                                               pct_start=max(0.1, 2.0 / steps))
+
+
 def train(net: HandleNet, frames: Sequence, steps: int, batch_size: int = 32, learning_rate: float = 4e-3,
           crop: tuple[int, int] = (128, 128), seed: int = 0,
           on_progress: Callable[[int, float], None] | None = None, report_every: int = 100) -> list[float]:
@@ -183,8 +193,7 @@ def train(net: HandleNet, frames: Sequence, steps: int, batch_size: int = 32, le
     torch.manual_seed(seed)
     crops = _Crops(frames, crop, np.random.default_rng(seed))
     optimiser = torch.optim.AdamW(net.parameters(), lr=learning_rate, weight_decay=1e-4)
-    schedule = torch.optim.lr_scheduler.OneCycleLR(optimiser, learning_rate, total_steps=max(1, steps),
-                                                   pct_start=0.1)
+    schedule = _one_cycle(optimiser, learning_rate, steps)
     history, total = [], 0.0
     net.train()
     for step in range(steps):
