@@ -26,6 +26,20 @@ class FakeWorld:
         self.closed = True
 
 
+def pytest_addoption(parser: pytest.Parser) -> None:
+    parser.addoption("--all", action="store_true", help="also run the slow tests (what CI runs)")
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """A plain ``pytest`` runs the quick tests; ``pytest --all`` adds the ones marked slow."""
+    if config.getoption("--all"):
+        return
+    skip = pytest.mark.skip(reason="slow: run with pytest --all")
+    for item in items:
+        if "slow" in item.keywords:
+            item.add_marker(skip)
+
+
 @pytest.fixture(autouse=True)
 def _work_in_a_scratch_folder(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """Each test runs in its own folder, so default outputs (runs/*.rrd) never land in the checkout."""

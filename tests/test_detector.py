@@ -25,6 +25,7 @@ def test_mean_average_precision_scores_perfect_missed_and_wrong_detections():
     assert iou([0, 0, 10, 10], np.array([[5, 0, 15, 10]]))[0] == pytest.approx(1 / 3)
 
 
+@pytest.mark.slow
 def test_a_short_training_run_learns_and_its_weights_round_trip(tmp_path):
     frames = list(render_frames(seed=7, count=16))
     net = detector.HandleNet()
@@ -42,6 +43,7 @@ def test_a_short_training_run_learns_and_its_weights_round_trip(tmp_path):
         detector.load_weights(tmp_path / "bogus.pt")
 
 
+@pytest.mark.slow
 def test_training_is_reproducible_for_a_seed():
     frames = list(render_frames(seed=8, count=6))
     torch.manual_seed(3)
@@ -104,6 +106,7 @@ def test_evaluating_without_weights_is_a_clear_error(tmp_path, capsys):
     assert "--weights: no weights at" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("steps", ["1", "3", "10"])
 def test_training_works_for_any_number_of_steps(tmp_path, capsys, steps):
     weights = tmp_path / "w.pt"

@@ -200,6 +200,7 @@ def test_a_file_that_is_not_a_store_is_a_clear_error(tmp_path, capsys):
     assert "does not exist" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("how", [signal.SIGINT, signal.SIGTERM, signal.SIGKILL])
 def test_an_interrupted_collect_keeps_every_finished_episode(tmp_path, how):
     store = tmp_path / "experience.sqlite"
@@ -232,6 +233,7 @@ def test_an_interrupted_collect_keeps_every_finished_episode(tmp_path, how):
         assert len(json.loads(grasps)) == 1  # every row whole: one attempt each in this tree
 
 
+@pytest.mark.slow
 def test_one_worker_or_two_give_the_same_rows(tmp_path):
     from executive.bench.workers import bench_workers
 
@@ -239,6 +241,7 @@ def test_one_worker_or_two_give_the_same_rows(tmp_path):
     assert figures["same_rows"]
 
 
+@pytest.mark.slow
 def test_ray_gives_the_same_rows_as_the_process_pool(tmp_path, capsys):
     pytest.importorskip("ray")
     pool, on_ray = tmp_path / "pool.sqlite", tmp_path / "ray.sqlite"
@@ -254,6 +257,7 @@ def test_ray_gives_the_same_rows_as_the_process_pool(tmp_path, capsys):
     assert rows(pool) == rows(on_ray) and len(rows(pool)) == 4
 
 
+@pytest.mark.slow
 def test_collect_train_and_refine_from_the_command_line(tmp_path, capsys):
     store, model = str(tmp_path / "x.sqlite"), str(tmp_path / "drawer.yaml")
     assert main(["collect", GRASP_ONCE, "--episodes", "12", "--store", store, "--seed", "7"]) == 0
@@ -273,6 +277,7 @@ def test_collect_train_and_refine_from_the_command_line(tmp_path, capsys):
     assert "expected three weights" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_bench_paper_prints_the_table_and_writes_the_figures(tmp_path, capsys):
     out = tmp_path / "bench"
     assert main(["bench", "paper", "--episodes", "3", "--workers", "1", "--json", "--out", str(out)]) == 0

@@ -92,6 +92,7 @@ def test_a_live_viewer_that_cannot_start_falls_back_to_the_file(tmp_path, monkey
     assert rows_by_entity(path)[0]["/log"] >= 2
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("how", [signal.SIGINT, signal.SIGTERM, signal.SIGKILL])
 def test_an_interrupted_run_leaves_a_readable_recording(tmp_path, how):
     path = tmp_path / "interrupted.rrd"
