@@ -112,3 +112,24 @@ def test_an_interrupted_run_leaves_a_readable_recording(tmp_path, how):
     rows, _ = rows_by_entity(path)
     assert rows["/world/robot/panda_hand"] >= 30 and rows["/plots/opening"] >= 30  # sent before the end
     assert rows["/log"] > 10
+
+
+def _views(container) -> list:
+    found = []
+    for item in container.contents:
+        found += _views(item) if hasattr(item, "contents") and not hasattr(item, "origin") else [item]
+    return found
+
+
+def test_the_default_layout_gives_each_thing_a_view_the_viewer_can_show():
+    from executive.observers.recorder import WATCHED_KEYS, default_blueprint
+
+    views = _views(default_blueprint().root_container)
+    kinds = [type(v).__name__ for v in views]
+    assert kinds.count("TimeSeriesView") == 3  # opening, force, gap: each its own axis and units
+    text = [v for v in views if type(v).__name__ == "TextDocumentView"]
+    assert sorted(str(v.origin) for v in text) == sorted(f"blackboard/{k}" for k in WATCHED_KEYS)  # one each
+    (world,) = [v for v in views if type(v).__name__ == "Spatial3DView"]
+    assert "- world/camera/depth" in str(world.contents)  # no depth point cloud over the scene
+    cameras = [v for v in views if type(v).__name__ == "Spatial2DView"]
+    assert len(cameras) == 2 and any("depth" in str(v.contents) for v in cameras)

@@ -37,19 +37,34 @@ OUTCOME_COLOURS = {Outcome.GRASP_PULL: (30, 200, 60), Outcome.GRASP: (240, 170, 
 WATCHED_KEYS = ("handle", "grasp", "failure")  # blackboard values shown as text when they change
 
 
+PLOTS = (("opening", "opening (m for a drawer, rad for a door)"), ("gripper_force", "finger motors' force (N)"),
+         ("finger_gap", "finger gap (mm)"))
+
+
 def default_blueprint() -> rrb.Blueprint:
-    """3D world, camera, tree graph, log and plots: the layout a recording opens on."""
+    """3D world, camera, tree graph, log and plots: the layout a recording opens on.
+
+    The depth image is not drawn into the 3D world (it would fill it with a point cloud); colour and
+    depth each have their own view; each plotted quantity has its own view and units; each watched
+    blackboard key its own text view (the viewer shows one text document per view).
+    """
     return rrb.Blueprint(
         rrb.Horizontal(
-            rrb.Spatial3DView(origin="world", name="world"),
+            rrb.Spatial3DView(origin="world", name="world", contents=["$origin/**", "- world/camera/depth"]),
             rrb.Vertical(
-                rrb.Spatial2DView(origin="world/camera", name="head camera"),
+                rrb.Tabs(
+                    rrb.Spatial2DView(origin="world/camera", name="head camera (colour)",
+                                      contents=["$origin/rgb/**"]),
+                    rrb.Spatial2DView(origin="world/camera", name="head camera (depth)",
+                                      contents=["$origin/depth"]),
+                ),
                 rrb.GraphView(origin="tree", name="tree"),
             ),
             rrb.Vertical(
                 rrb.TextLogView(origin="log", name="log"),
-                rrb.TimeSeriesView(origin="plots", name="plots"),
-                rrb.TextDocumentView(origin="blackboard", name="blackboard"),
+                *(rrb.TimeSeriesView(origin=f"plots/{name}", name=title) for name, title in PLOTS),
+                rrb.Tabs(*(rrb.TextDocumentView(origin=f"blackboard/{key}", name=f"blackboard: {key}")
+                           for key in WATCHED_KEYS)),
             ),
             column_shares=[3, 2, 2],
         ),
@@ -290,7 +305,7 @@ class Recorder(Observer):
         self._buffer.setdefault("quaternions", []).append(quaternions)
         self._buffer.setdefault("opening", []).append(world.opening())
         self._buffer.setdefault("gripper_force", []).append(world.robot.grip_force_measured())
-        self._buffer.setdefault("finger_gap", []).append(world.robot.finger_gap())
+        self._buffer.setdefault("finger_gap", []).append(1000 * world.robot.finger_gap())  # mm
 
     def _send_columns(self) -> None:
         ticks = self._ticks
@@ -314,7 +329,7 @@ class Recorder(Observer):
                              rr.TimeColumn("sim_time", duration=self._times[:1])]
                     self.rec.send_columns(path, indexes=first, columns=rr.Transform3D.columns(
                         translation=positions[:1, i], quaternion=quaternions[:1, i]))
-            for name in ("opening", "gripper_force", "finger_gap"):
+            for name, _ in PLOTS:
                 self.rec.send_columns(f"plots/{name}", indexes=indexes,
                                       columns=rr.Scalars.columns(scalars=self._buffer[name]))
         self._buffer = {}
