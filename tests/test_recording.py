@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import collections
+import itertools
 import json
 import signal
 import subprocess
@@ -133,3 +134,25 @@ def test_the_default_layout_gives_each_thing_a_view_the_viewer_can_show():
     assert "- world/camera/depth" in str(world.contents)  # no depth point cloud over the scene
     cameras = [v for v in views if type(v).__name__ == "Spatial2DView"]
     assert len(cameras) == 2 and any("depth" in str(v.contents) for v in cameras)
+
+
+def test_the_tree_is_drawn_top_down_with_a_label_each_and_a_legend():
+    import numpy as np
+
+    from executive.cli.arguments import load
+    from executive.core.builder import build_tree
+    from executive.core.context import BlackboardView, EpisodeContext, SimClock
+    from executive.observers.recorder import LEGEND, tree_labels, tree_layout
+
+    tree = load(str(ROOT / "trees" / "open_drawer.yaml"))
+    root = build_tree(tree.root, EpisodeContext(None, SimClock(1 / 60), np.random.default_rng(0), BlackboardView(),
+                                                tree.path.parent))
+    nodes = list(root.iterate())
+    labels, positions = tree_labels(root), tree_layout(root)
+    assert len(set(labels.values())) == len(nodes)  # no two nodes share a label (release, retreat, verify ...)
+    for node in nodes:
+        for child in node.children:
+            assert positions[child.id][1] > positions[node.id][1]  # children below their parent
+    leaves = sorted(positions[n.id][0] for n in nodes if not n.children)
+    assert min(b - a for a, b in itertools.pairwise(leaves)) > 100  # leaves side by side, apart
+    assert [name for name, _ in LEGEND] == ["running", "succeeded", "failed", "not run"]

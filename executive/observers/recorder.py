@@ -72,6 +72,59 @@ def default_blueprint() -> rrb.Blueprint:
     )
 
 
+LAYOUT_DX, LAYOUT_DY = 170.0, 90.0  # graph units between neighbouring leaves, and between levels
+LEGEND = (("running", Status.RUNNING), ("succeeded", Status.SUCCESS), ("failed", Status.FAILURE),
+          ("not run", Status.INVALID))
+
+
+def tree_layout(root: Any) -> dict[Any, tuple[float, float]]:
+    """Top-down positions of a tree's nodes by their ids: leaves side by side in order, each parent
+    centred over its children, a level per depth."""
+    positions: dict[Any, tuple[float, float]] = {}
+    next_leaf = [0]
+
+    def place(node: Any, depth: int) -> float:
+        if node.children:
+            xs = [place(child, depth + 1) for child in node.children]
+            x = (min(xs) + max(xs)) / 2
+        else:
+            x, next_leaf[0] = next_leaf[0] * LAYOUT_DX, next_leaf[0] + 1
+        positions[node.id] = (x, depth * LAYOUT_DY)
+        return x
+
+    place(root, 0)
+    return positions
+
+
+def tree_labels(root: Any) -> dict[Any, str]:
+    """A label per node, unique in the tree: its name; a name used twice, with its nearest named ancestor's;
+    numbered when that is not enough."""
+    nodes = list(root.iterate())
+    parents = {child.id: node for node in nodes for child in node.children}
+    counts: dict[str, int] = {}
+    for node in nodes:
+        counts[node.name] = counts.get(node.name, 0) + 1
+    def named_ancestor(node: Any) -> Any:
+        """The nearest ancestor a tree gave a name of its own (not just its type's)."""
+        parent = parents.get(node.id)
+        while parent is not None and parent.name == parent.node_type and parent.id in parents:
+            parent = parents[parent.id]
+        return parent
+
+    labels, used = {}, set()
+    for node in reversed(nodes):
+        label = node.name
+        ancestor = named_ancestor(node) if counts[node.name] > 1 else None
+        if ancestor is not None:
+            label = f"{node.name} · {ancestor.name}"
+        base, n = label, 2
+        while label in used:
+            label, n = f"{base} ({n})", n + 1
+        used.add(label)
+        labels[node.id] = label
+    return labels
+
+
 @runtime_checkable
 class DrawableWorld(Protocol):
     """A world the recorder can draw: its shapes, their poses, and the plotted quantities (the simulator)."""
@@ -114,6 +167,8 @@ class Recorder(Observer):
         self._statuses: list[Status] = []  # each node's status at the last tick, in tree order
         self._nodes: list[Any] = []
         self._ids: dict[Any, str] = {}
+        self._labels: dict[Any, str] = {}
+        self._positions: dict[Any, tuple[float, float]] = {}
         self._seen: dict[str, Any] = {}
         self._still: set[int] = set()  # links already sent that have not moved since
         self._frame: Any = None
@@ -210,13 +265,22 @@ class Recorder(Observer):
     def _log_tree_structure(self, root: Any) -> None:
         self._nodes = list(root.iterate())
         self._ids = {node.id: f"{i}:{node.name}" for i, node in enumerate(self._nodes)}
+        self._labels = tree_labels(root)
+        self._positions = tree_layout(root)
         edges = [(self._ids[node.id], self._ids[child.id]) for node in self._nodes for child in node.children]
         self.rec.log("tree", rr.GraphEdges(edges, graph_type="directed"))
+        legend = list(LEGEND)
+        self.rec.log("tree/legend", rr.GraphNodes([f"legend:{name}" for name, _ in legend],
+                                                  labels=[name for name, _ in legend],
+                                                  colors=[STATUS_COLOURS[status] for _, status in legend],
+                                                  positions=[(-LAYOUT_DX + i * LAYOUT_DX, -LAYOUT_DY)
+                                                             for i in range(len(legend))]))
         self._log_node_colours()
 
     def _log_node_colours(self) -> None:
         ids = [self._ids[node.id] for node in self._nodes]
-        self._log("tree", rr.GraphNodes(ids, labels=[node.name for node in self._nodes],
+        self._log("tree", rr.GraphNodes(ids, labels=[self._labels[node.id] for node in self._nodes],
+                                           positions=[self._positions[node.id] for node in self._nodes],
                                            colors=[STATUS_COLOURS[node.status] for node in self._nodes]))
 
     def _log_tree(self, tree: py_trees.trees.BehaviourTree) -> bool:
