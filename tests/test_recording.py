@@ -51,7 +51,8 @@ def test_a_run_records_the_tree_the_world_and_the_camera(tmp_path, capsys):
     assert rows["/world/camera/rgb"] >= 2  # at least one look per episode
     assert rows["/world/camera/depth"] == rows["/world/camera/rgb"]
     assert rows["/world/camera/rgb/detections"] == rows["/world/camera/rgb"]
-    assert rows["/world/detections"] == rows["/world/camera/rgb"]
+    looks = [name for name in rows if name.startswith("/world/looks/look")]
+    assert looks and sum(rows[name] for name in looks) == rows["/world/camera/rgb"]  # each look kept apart
     attempts = sum(episode["attempts"] for episode in report["episodes"])
     assert rows["/world/grasp/current"] == attempts
     assert rows["/world/grasp/gaussian"] == attempts  # the shipped model: an ellipsoid per sample

@@ -37,6 +37,7 @@ OUTCOME_COLOURS = {Outcome.GRASP_PULL: (30, 200, 60), Outcome.GRASP: (240, 170, 
 WATCHED_KEYS = ("handle", "grasp", "failure")  # blackboard values shown as text when they change
 
 
+EYE, LOOK_AT = (-0.9, -1.6, 1.9), (0.45, 0.0, 0.8)  # behind the robot, to its right: robot and handle in view
 PLOTS = (("opening", "opening (m for a drawer, rad for a door)"), ("gripper_force", "finger motors' force (N)"),
          ("finger_gap", "finger gap (mm)"))
 
@@ -50,7 +51,8 @@ def default_blueprint() -> rrb.Blueprint:
     """
     return rrb.Blueprint(
         rrb.Horizontal(
-            rrb.Spatial3DView(origin="world", name="world", contents=["$origin/**", "- world/camera/depth"]),
+            rrb.Spatial3DView(origin="world", name="world", contents=["$origin/**", "- world/camera/depth"],
+                              eye_controls=rrb.EyeControls3D(position=EYE, look_target=LOOK_AT)),
             rrb.Vertical(
                 rrb.Tabs(
                     rrb.Spatial2DView(origin="world/camera", name="head camera (colour)",
@@ -172,6 +174,7 @@ class Recorder(Observer):
         self._seen: dict[str, Any] = {}
         self._still: set[int] = set()  # links already sent that have not moved since
         self._frame: Any = None
+        self._looks = 0  # looks so far in this episode
         self._ticks: list[int] = []
         self._times: list[float] = []
         self._now = (0, 0.0)
@@ -208,6 +211,7 @@ class Recorder(Observer):
         self._seen = {}
         self._still = set()
         self._frame = None
+        self._looks = 0
         self._ticks, self._times = [], []
         self._now = (self.tick_offset, self.time_offset)
         self._stamped = False
@@ -353,11 +357,12 @@ class Recorder(Observer):
             array=[d["box2d"] for d in detections] or np.zeros((0, 4)), array_format=rr.Box2DFormat.XYXY,
             labels=labels))
         boxes = [d["box"] for d in detections]
-        self._log("world/detections", rr.Boxes3D(
+        self._looks += 1  # each look's boxes stay where they were seen, under their own entity
+        self._log(f"world/looks/look{self._looks}", rr.Boxes3D(
             centers=[b["centre"] for b in boxes] or np.zeros((0, 3)),
             half_sizes=[b["half_extents"] for b in boxes] or np.zeros((0, 3)),
             quaternions=[_quaternion(np.asarray(b["rotation"])) for b in boxes] or np.zeros((0, 4)),
-            labels=labels, colors=[(255, 140, 0)] * len(boxes)))
+            labels=[f"look {self._looks}: {label}" for label in labels], colors=[(255, 140, 0)] * len(boxes)))
 
     # -- the world, buffered -----------------------------------------------------------------
 
