@@ -105,3 +105,12 @@ def test_the_shipped_schema_matches_the_registry(capsys):
     shipped = Path(__file__).parent.parent / "handlebt.schema.json"
     assert json.loads(shipped.read_text()) == json.loads(capsys.readouterr().out), \
         "regenerate it: handlebt schema > handlebt.schema.json"
+
+
+def test_bench_speed_prints_its_figures_as_json(capsys):
+    assert main(["bench", "speed", "--episodes", "1", "--json"]) == 0
+    figures = json.loads(capsys.readouterr().out)
+    assert set(figures) == {"episodes", "tree_episode_s", "scripted_episode_s", "ratio", "world_build_s",
+                            "physics_share"}
+    assert figures["ratio"] == pytest.approx(figures["tree_episode_s"] / figures["scripted_episode_s"], rel=0.02)
+    assert 0 < figures["physics_share"] < 1 and figures["world_build_s"] > 0

@@ -16,6 +16,7 @@ BENCHES = {
     "faults": "success under each injected fault",
     "physics": "physics steps per second and the CPU time of scripted episodes (no tree)",
     "sweep": "what a scripted grasp offset along each handle axis achieves (no tree)",
+    "speed": "a tree episode's wall time beside a scripted rollout of the same task, world set-up, physics share",
 }
 
 
@@ -25,7 +26,7 @@ def register(sub: Any) -> None:
     bench.add_argument("--tree", help="faults: the tree to run (default trees/open_drawer.yaml)")
     bench.add_argument("--episodes", type=count, default=None,
                        help="rollouts per row (paper: default 50, the paper's; faults: 20) or per timing "
-                            "(workers: 24, recording: 3, physics: 5)")
+                            "(workers: 24, recording: 3, physics: 5, speed: 10)")
     bench.add_argument("--seed", type=seed, default=0, help="first seed (default 0)")
     bench.add_argument("--workers", type=count, default=2, help="processes running episodes (default 2)")
     bench.add_argument("--out", default="runs/bench-paper", help="folder for the store, models and figures")
@@ -35,7 +36,17 @@ def register(sub: Any) -> None:
 
 def bench_command(args: argparse.Namespace) -> int:
     return {"paper": _paper, "workers": _workers, "recording": _recording, "faults": _faults,
-            "physics": _physics, "sweep": _sweep}[args.which](args)
+            "physics": _physics, "sweep": _sweep, "speed": _speed}[args.which](args)
+
+
+def _speed(args: argparse.Namespace) -> int:
+    from executive.bench.speed import bench_speed
+
+    figures = bench_speed(args.episodes or 10, args.seed)
+    return _print(args, figures, (
+        f"{figures['episodes']} drawer episodes: a tree episode {figures['tree_episode_s']} s, a scripted rollout "
+        f"{figures['scripted_episode_s']} s (ratio {figures['ratio']}); building the world {figures['world_build_s']} "
+        f"s; physics {figures['physics_share']:.0%} of the tree episodes' time"))
 
 
 def _print(args: argparse.Namespace, figures: dict[str, Any], text: str) -> int:
