@@ -48,11 +48,11 @@ def test_a_run_records_the_tree_the_world_and_the_camera(tmp_path, capsys):
     assert rows["/world/drawer/drawer0"] > rows["/world/drawer/cabinet"]  # the drawer moves when pulled
     assert {"tick", "sim_time"} <= timelines["/plots/opening"]
     assert "episode" in timelines["/log"]  # episodes are told apart on their own timeline
-    assert rows["/world/camera/rgb"] >= 2  # at least one look per episode
-    assert rows["/world/camera/depth"] == rows["/world/camera/rgb"]
-    assert rows["/world/camera/rgb/detections"] == rows["/world/camera/rgb"]
+    assert rows["/world/robot/head_camera/camera/rgb"] >= 2  # at least one look per episode
+    assert rows["/world/robot/head_camera/camera/depth"] == rows["/world/robot/head_camera/camera/rgb"]
+    assert rows["/world/robot/head_camera/camera/rgb/detections"] == rows["/world/robot/head_camera/camera/rgb"]
     looks = [name for name in rows if name.startswith("/world/looks/look")]
-    assert looks and sum(rows[name] for name in looks) == rows["/world/camera/rgb"]  # each look kept apart
+    assert looks and sum(rows[name] for name in looks) == rows["/world/robot/head_camera/camera/rgb"]  # kept apart
     attempts = sum(episode["attempts"] for episode in report["episodes"])
     assert rows["/world/grasp/current"] == attempts
     assert rows["/world/grasp/gaussian"] == attempts  # the shipped model: an ellipsoid per sample
@@ -132,7 +132,7 @@ def test_the_default_layout_gives_each_thing_a_view_the_viewer_can_show():
     text = [v for v in views if type(v).__name__ == "TextDocumentView"]
     assert sorted(str(v.origin) for v in text) == sorted(f"blackboard/{k}" for k in WATCHED_KEYS)  # one each
     (world,) = [v for v in views if type(v).__name__ == "Spatial3DView"]
-    assert "- world/camera/depth" in str(world.contents)  # no depth point cloud over the scene
+    assert "- world/robot/head_camera/camera/depth" in str(world.contents)  # no depth point cloud over the scene
     cameras = [v for v in views if type(v).__name__ == "Spatial2DView"]
     assert len(cameras) == 2 and any("depth" in str(v.contents) for v in cameras)
 

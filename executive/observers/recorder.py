@@ -37,6 +37,8 @@ OUTCOME_COLOURS = {Outcome.GRASP_PULL: (30, 200, 60), Outcome.GRASP: (240, 170, 
 WATCHED_KEYS = ("handle", "grasp", "failure")  # blackboard values shown as text when they change
 
 
+MAST = "world/robot/head_camera"  # the link the head camera is mounted on
+CAMERA = f"{MAST}/camera"  # under the mast's link: the frustum moves with the robot
 EYE, LOOK_AT = (-0.9, -1.6, 1.9), (0.45, 0.0, 0.8)  # behind the robot, to its right: robot and handle in view
 PLOTS = (("opening", "opening (m for a drawer, rad for a door)"), ("gripper_force", "finger motors' force (N)"),
          ("finger_gap", "finger gap (mm)"))
@@ -51,13 +53,13 @@ def default_blueprint() -> rrb.Blueprint:
     """
     return rrb.Blueprint(
         rrb.Horizontal(
-            rrb.Spatial3DView(origin="world", name="world", contents=["$origin/**", "- world/camera/depth"],
+            rrb.Spatial3DView(origin="world", name="world", contents=["$origin/**", f"- {CAMERA}/depth"],
                               eye_controls=rrb.EyeControls3D(position=EYE, look_target=LOOK_AT)),
             rrb.Vertical(
                 rrb.Tabs(
-                    rrb.Spatial2DView(origin="world/camera", name="head camera (colour)",
+                    rrb.Spatial2DView(origin=CAMERA, name="head camera (colour)",
                                       contents=["$origin/rgb/**"]),
-                    rrb.Spatial2DView(origin="world/camera", name="head camera (depth)",
+                    rrb.Spatial2DView(origin=CAMERA, name="head camera (depth)",
                                       contents=["$origin/depth"]),
                 ),
                 rrb.GraphView(origin="tree", name="tree"),
@@ -195,7 +197,7 @@ class Recorder(Observer):
         changed = self._log_tree(info.tree)
         if changed:  # behaviours write the blackboard and perceive on the tick they finish
             self._log_blackboard(ctx)
-            self._log_perception(ctx)
+            self._log_perception(ctx, info.world)
         if changed or ctx.clock.ticks % WORLD_EVERY == 0:
             self._ticks.append(tick)
             self._times.append(self.time_offset + ctx.clock.now)
@@ -339,21 +341,26 @@ class Recorder(Observer):
                 centers=[centre], half_sizes=[2 * np.sqrt(np.maximum(values, 0))],
                 quaternions=[_quaternion(axes)], colors=[(80, 160, 255)]))
 
-    def _log_perception(self, ctx: Any) -> None:
+    def _log_perception(self, ctx: Any, world: Any) -> None:
         frame = ctx.sensors.get("head_camera")
         if frame is None or frame is self._frame:
             return
         self._frame = frame
         height, width = frame.depth.shape
         pose = frame.camera_to_world
-        self._log("world/camera", rr.Transform3D(translation=pose[:3, 3], mat3x3=pose[:3, :3]))
-        self._log("world/camera", rr.Pinhole(image_from_camera=frame.intrinsics, width=width, height=height,
+        if self._drawable and MAST in self._link_paths:  # the camera's pose relative to the mast's link
+            position, quaternion = world.link_poses([self._links[self._link_paths.index(MAST)]])
+            link = np.eye(4)
+            link[:3, :3], link[:3, 3] = _rotation(quaternion[0]), position[0]
+            pose = np.linalg.inv(link) @ pose
+        self._log(CAMERA, rr.Transform3D(translation=pose[:3, 3], mat3x3=pose[:3, :3]))
+        self._log(CAMERA, rr.Pinhole(image_from_camera=frame.intrinsics, width=width, height=height,
                                                 camera_xyz=rr.ViewCoordinates.RDF, image_plane_distance=0.3))
-        self._log("world/camera/rgb", rr.Image(frame.rgb))
-        self._log("world/camera/depth", rr.DepthImage(frame.depth, meter=1.0))
+        self._log(f"{CAMERA}/rgb", rr.Image(frame.rgb))
+        self._log(f"{CAMERA}/depth", rr.DepthImage(frame.depth, meter=1.0))
         detections = ctx.blackboard.get("detections", None) or []
         labels = [f"{d.get('class')} {d.get('score', 0):.2f}" for d in detections]
-        self._log("world/camera/rgb/detections", rr.Boxes2D(
+        self._log(f"{CAMERA}/rgb/detections", rr.Boxes2D(
             array=[d["box2d"] for d in detections] or np.zeros((0, 4)), array_format=rr.Box2DFormat.XYXY,
             labels=labels))
         boxes = [d["box"] for d in detections]
@@ -420,6 +427,12 @@ class Recorder(Observer):
         else:
             return
         self.rec.log(path, geometry, static=static)
+
+
+def _rotation(quaternion: np.ndarray) -> np.ndarray:
+    from scipy.spatial.transform import Rotation
+
+    return Rotation.from_quat(quaternion).as_matrix()
 
 
 def _quaternion(rotation: np.ndarray) -> list[float]:
