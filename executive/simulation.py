@@ -9,9 +9,8 @@ from __future__ import annotations
 
 from functools import cache
 
-from executive.core.diagnostics import Diagnostic, InputError
+from executive.core.diagnostics import Diagnostic, InputError, suggestion
 from executive.core.params import Param, check_block, params_of
-from executive.core.registry import suggestion
 from executive.core.world import World
 from executive.core.yaml_source import YNode
 from sim.scene_config import DEFAULT_PRESET, PRESETS

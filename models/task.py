@@ -55,8 +55,9 @@ class GraspAttempt:
 
     ``position`` is in the handle's frame (x out of the panel, y along the bar), ``world`` in the
     world frame, both in metres. ``source`` is ``gaussian`` (``model_id`` says which model) or
-    ``uniform`` (``fallback`` says why). The referee fills ``outcome``, ``articulation`` (what the
-    grasp was on, from ground truth), ``held_s`` and ``opened`` when the attempt is over.
+    ``uniform`` (``fallback`` says why). ``judged`` is the robot's own verdict (``verify`` raises it);
+    the referee fills ``outcome``, ``articulation`` (what the grasp was on, from ground truth),
+    ``held_s`` and ``opened`` when the attempt is over.
     """
 
     position: list[float]

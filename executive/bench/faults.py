@@ -11,10 +11,10 @@ import collections
 from pathlib import Path
 from typing import Any
 
-from executive.bench import SHIPPED_TREES
 from executive.core.faults import no_faults
 from executive.core.tree_loader import load_tree
 from executive.learning.collect import run_many
+from executive.shipped import SHIPPED_TREES
 from models.task import agreement
 
 TREE = SHIPPED_TREES / "open_drawer.yaml"

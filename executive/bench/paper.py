@@ -14,9 +14,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from executive.bench import SHIPPED_TREES
 from executive.core.tree_loader import TreeSpec, load_tree
 from executive.learning.collect import collect
+from executive.shipped import SHIPPED_TREES
 from models import grasp_model
 from models.experience import ExperienceStore
 from models.grasp_model import WEIGHTINGS

@@ -13,11 +13,11 @@ import time
 from pathlib import Path
 from typing import Any
 
-from executive.bench import SHIPPED_TREES
 from executive.core.observer import Observer, TickInfo
 from executive.core.runner import EpisodeResult, run_episodes
 from executive.core.tree_loader import load_tree
 from executive.observers.recorder import Recorder
+from executive.shipped import SHIPPED_TREES
 from executive.simulation import simulated_world
 
 TREE = SHIPPED_TREES / "open_drawer.yaml"

@@ -13,10 +13,10 @@ import statistics
 import time
 from typing import Any
 
-from executive.bench import SHIPPED_TREES
 from executive.bench.scripted import scripted_open
 from executive.core.runner import run_episode
 from executive.core.tree_loader import load_tree
+from executive.shipped import SHIPPED_TREES
 from sim.world import SimWorld, build_world
 
 TREE = SHIPPED_TREES / "open_drawer.yaml"

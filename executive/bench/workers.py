@@ -11,9 +11,9 @@ import time
 from pathlib import Path
 from typing import Any
 
-from executive.bench import SHIPPED_TREES
 from executive.core.tree_loader import load_tree
 from executive.learning.collect import collect
+from executive.shipped import SHIPPED_TREES
 from models.experience import ExperienceStore
 
 TREE = SHIPPED_TREES / "grasp_and_pull.yaml"

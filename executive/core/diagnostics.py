@@ -6,6 +6,8 @@ the CLI can print every problem at once and exit 2 without a traceback.
 
 from __future__ import annotations
 
+import difflib
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 
@@ -50,3 +52,9 @@ class InputError(Exception):
     @classmethod
     def at(cls, file: str, message: str, line: int = 1, column: int = 1) -> InputError:
         return cls(Diagnostic(Location(file, line, column), message))
+
+
+def suggestion(name: str, candidates: Iterable[str]) -> str:
+    """A ``did you mean`` phrase for ``name`` among ``candidates``, or an empty string."""
+    matches = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.6)
+    return f" (did you mean {matches[0]!r}?)" if matches else ""

@@ -11,9 +11,8 @@ from typing import Any
 
 import numpy as np
 
-from executive.core.diagnostics import Diagnostic, InputError, Location
+from executive.core.diagnostics import Diagnostic, InputError, Location, suggestion
 from executive.core.params import Param, check_block
-from executive.core.registry import suggestion
 from executive.core.yaml_source import YNode, load_yaml_text
 
 FAULTS = (

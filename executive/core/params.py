@@ -19,7 +19,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from executive.core.diagnostics import Diagnostic
+from executive.core.diagnostics import Diagnostic, suggestion
 from executive.core.yaml_source import YNode
 
 REQUIRED = object()
@@ -336,8 +336,6 @@ def check_block(block: YNode, params: Mapping[str, Param], noun: str, context: s
     expected (``also`` names keys the caller checks itself, which are skipped here); a missing
     required parameter is reported at the block.
     """
-    from executive.core.registry import suggestion  # the registry imports this module
-
     values: dict[str, Any] = {}
     problems: list[Diagnostic] = []
     for key, node in block.value.items():

@@ -8,7 +8,6 @@ any plugin does (nothing named in a tree file is ever imported). :func:`default_
 
 from __future__ import annotations
 
-import difflib
 import importlib
 import warnings
 from collections.abc import Callable, Iterable
@@ -135,9 +134,3 @@ def default_registry() -> Registry:
         if callable(loaded) and not isinstance(loaded, type):
             loaded()
     return Registry(_declared)
-
-
-def suggestion(name: str, candidates: Iterable[str]) -> str:
-    """A ``did you mean`` phrase for ``name`` among ``candidates``, or an empty string."""
-    matches = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.6)
-    return f" (did you mean {matches[0]!r}?)" if matches else ""

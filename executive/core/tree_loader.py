@@ -14,10 +14,10 @@ from pathlib import Path
 from typing import Any
 
 from executive.core.data_flow import check_data_flow
-from executive.core.diagnostics import Diagnostic, InputError, Location
+from executive.core.diagnostics import Diagnostic, InputError, Location, suggestion
 from executive.core.faults import no_faults, validate_faults
 from executive.core.params import SUBSTITUTION, as_blackboard_ref
-from executive.core.registry import Registry, default_registry, suggestion
+from executive.core.registry import Registry, default_registry
 from executive.core.yaml_source import YNode, load_yaml_file, load_yaml_text
 
 TREE_KEYS = ("name", "description", "scene", "blackboard", "faults", "parameters", "inputs", "root")
