@@ -145,8 +145,9 @@ def _replaced(spec: NodeSpec, rules: list[Rule], types: dict[str, NodeType]) -> 
         if _matches(spec, rule.pattern):
             scripted = types.setdefault(spec.type, _scripted_type(spec.type))
             return NodeSpec(scripted.name, spec.name, {"returns": rule.returns, "failure": rule.failure,
-                                                       "writes": rule.writes}, [], spec.loc)
-    return NodeSpec(spec.type, spec.name, spec.params, [_replaced(c, rules, types) for c in spec.children], spec.loc)
+                                                       "writes": rule.writes}, [], spec.loc, spec.included)
+    return NodeSpec(spec.type, spec.name, spec.params, [_replaced(c, rules, types) for c in spec.children], spec.loc,
+                    spec.included)
 
 
 class _TestWorld:

@@ -19,17 +19,21 @@ def _root(tree: TreeSpec) -> py_trees.behaviour.Behaviour:
     return build_tree(tree.root, ctx)
 
 
+def render_text(tree: TreeSpec) -> str:
+    """The tree as ``handlebt show`` prints it."""
+    return py_trees.display.unicode_tree(_root(tree))
+
+
 def render(tree: TreeSpec, fmt: str, output: str | None) -> int:
     """Print or write the tree; returns the exit code."""
-    root = _root(tree)
     if fmt == "unicode":
-        text = py_trees.display.unicode_tree(root)
+        text = render_text(tree)
         if output:
             Path(output).write_text(text, encoding="utf-8")
         else:
             print(text)
         return 0
-    graph = py_trees.display.dot_tree(root)
+    graph = py_trees.display.dot_tree(_root(tree))
     if fmt == "dot":
         text = graph.to_string()
         if output:

@@ -29,15 +29,30 @@ NODE_FORM = "a node is a one-key mapping `type: {parameters}` (or `include: FILE
 SceneValidator = Callable[[YNode], list[Diagnostic]]
 
 
+@dataclass(frozen=True)
+class SubtreeUse:
+    """Where a node came from when it is the root of an included subtree file: the subtree's name,
+    its file and the ``with:`` values it was given (as written, after the includer's own substitutions)."""
+
+    name: str
+    file: Path
+    given: dict[str, Any]
+
+
 @dataclass
 class NodeSpec:
-    """One validated node: its type, display name, parameter values and children."""
+    """One validated node: its type, display name, parameter values and children.
+
+    ``included`` lists the subtree files whose root this node is, outermost first (empty for a node
+    written in place): BehaviorTree.CPP's exports and logs draw each of them as a ``SubTree``.
+    """
 
     type: str
     name: str
     params: dict[str, Any]
     children: list[NodeSpec]
     loc: Location
+    included: tuple[SubtreeUse, ...] = ()
 
 
 @dataclass
@@ -372,7 +387,11 @@ class _Loader:
             return None
         self._check_keys(doc, SUBTREE_KEYS, "subtree file")
         substitutions = self._parameters(doc, given)
-        return self._root(doc, _FileScope(path, substitutions, (*scope.chain, path)))
+        root = self._root(doc, _FileScope(path, substitutions, (*scope.chain, path)))
+        if root is not None:
+            use = SubtreeUse(self._string(doc, "name", path.stem), path, {k: v.plain() for k, v in given.items()})
+            root.included = (use, *root.included)
+        return root
 
 
 def parameter_override(name: str, text: str) -> YNode:
