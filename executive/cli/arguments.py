@@ -33,6 +33,25 @@ def seed(text: str) -> int:
     return _whole_number(text, 0, 2**31, "in [0, 2^31)")
 
 
+DEFAULT_GROOT_PORT = 1667
+"""Groot2's and BT.CPP's default monitoring port."""
+
+
+def port(text: str) -> int:
+    """A TCP port for a server that also takes the next one (Groot2's publisher)."""
+    return _whole_number(text, 1024, 65535, "in [1024, 65535)")
+
+
+def positive(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not 0 < value < 1e6:
+        raise argparse.ArgumentTypeError(f"must be a positive number, got {text}")
+    return value
+
+
 def seconds(text: str) -> float:
     try:
         value = float(text)
@@ -73,22 +92,28 @@ def scene_override(args: argparse.Namespace) -> dict[str, Any] | None:
     return {"preset": args.scene}
 
 
+def tree_path(written: str) -> Any:
+    """The tree file a user named: a path, or a shipped tree's name (``open_drawer``); InputError if neither."""
+    from pathlib import Path
+
+    from executive.shipped import shipped_names, shipped_tree
+
+    if Path(written).exists():
+        return Path(written)
+    shipped = shipped_tree(written)
+    if shipped is None:
+        raise InputError.at(written, f"no such file, and no shipped tree of that name; expected a tree file "
+                                     f"or one of: {', '.join(shipped_names())}", line=0)
+    return shipped
+
+
 def load(path: str, overrides: dict[str, str] | None = None) -> Any:
     """A tree file, or a shipped tree by name (``open_drawer``), validated against the registry and the
     simulator's scenes (InputError if not)."""
-    from pathlib import Path
-
     from executive.core.tree_loader import load_tree
-    from executive.shipped import shipped_names, shipped_tree
     from executive.simulation import validate_scene
 
-    if not Path(path).exists():
-        shipped = shipped_tree(path)
-        if shipped is None:
-            raise InputError.at(path, f"no such file, and no shipped tree of that name; expected a tree file "
-                                      f"or one of: {', '.join(shipped_names())}", line=0)
-        path = str(shipped)
-    return load_tree(path, scene_validator=validate_scene, overrides=overrides)
+    return load_tree(tree_path(path), scene_validator=validate_scene, overrides=overrides)
 
 
 def option_error(option: str, message: str) -> InputError:

@@ -12,11 +12,25 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
-from executive.cli import bench, collect, detector, fields, nodes, run, schema, show, test, train, validate
+from executive.cli import (
+    bench,
+    collect,
+    detector,
+    export,
+    fields,
+    import_xml,
+    nodes,
+    run,
+    schema,
+    show,
+    test,
+    train,
+    validate,
+)
 from executive.cli.arguments import EXIT_INPUT, EXIT_OK
 from executive.core.diagnostics import InputError
 
-COMMANDS = (run, collect, train, bench, detector, validate, test, show, schema, nodes, fields)
+COMMANDS = (run, collect, train, bench, detector, validate, test, show, export, import_xml, schema, nodes, fields)
 
 
 def parser() -> argparse.ArgumentParser:

@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from executive.cli.arguments import (
+    DEFAULT_GROOT_PORT,
     EXIT_FAILED,
     EXIT_OK,
     count,
@@ -19,6 +20,8 @@ from executive.cli.arguments import (
     file_safe,
     load,
     option_error,
+    port,
+    positive,
     scene_override,
 )
 from models.task import agreement
@@ -33,6 +36,11 @@ def register(sub: Any) -> None:
     run.add_argument("--record", metavar="PATH", help="the rerun recording to write (default runs/TREE-SEED.rrd)")
     run.add_argument("--no-record", action="store_true", help="write no recording")
     run.add_argument("--spawn", action="store_true", help="also stream to a live rerun viewer (if installed)")
+    run.add_argument("--groot", type=port, nargs="?", const=DEFAULT_GROOT_PORT, metavar="PORT",
+                     help=f"serve the run to Groot2's live monitor (ZeroMQ on 127.0.0.1:PORT and PORT+1; "
+                          f"default {DEFAULT_GROOT_PORT}); paces the run to real time unless --pace says otherwise")
+    run.add_argument("--pace", type=positive, metavar="FACTOR",
+                     help="hold simulation time to FACTOR x the wall clock (1: real time), to watch a run live")
     run.set_defaults(handler=run_command)
 
 
@@ -50,19 +58,21 @@ def run_command(args: argparse.Namespace) -> int:
         world_factory = functools.partial(simulated_world, gui=True)
     faults = parse_injections(args.inject, tree.faults)
     recorder = _recorder(args, tree)
+    observers = _watchers(args, tree, recorder)
     results = []
     try:
         for result in run_episodes(tree, args.seed, args.episodes, world_factory, scene_override=override,
                                    max_sim_time=args.max_sim_time or DEFAULT_MAX_SIM_TIME,
-                                   observers=(recorder,) if recorder else (), faults=faults):
+                                   observers=observers, faults=faults):
             results.append(result)
             if not args.json:
                 print(f"episode {len(results)}/{args.episodes} {result.summary()}", flush=True)
     finally:
-        if recorder is not None:
-            recorder.close()
-            if not args.json:
-                print(f"recording: {recorder.path} (open it with: rerun {recorder.path})", flush=True)
+        for observer in observers:
+            observer.close()
+        if recorder is not None and not args.json:
+            print(f"recording: {recorder.path} (open it with: rerun {recorder.path}); "
+                  f"replay log: {recorder.path.with_suffix('.btlog')} (Groot2's log replay)", flush=True)
     succeeded = sum(r.succeeded for r in results)
     rate = succeeded / len(results)
     first = sum(r.report is not None and r.report.first_attempt_opened for r in results)
@@ -78,6 +88,27 @@ def run_command(args: argparse.Namespace) -> int:
                     "episode") if attempts else ""
         print(f"{tree.name}: {succeeded}/{len(results)} episodes succeeded ({rate:.0%}){grasping}")
     return EXIT_OK if succeeded == len(results) else EXIT_FAILED
+
+
+def _watchers(args: argparse.Namespace, tree: Any, recorder: Any) -> tuple[Any, ...]:
+    """The run's observers: the recorder and its BT.CPP replay log, the Groot2 publisher, the pacer."""
+    observers: list[Any] = []
+    if recorder is not None:
+        from executive.btcpp.btlog import BtLogWriter
+
+        observers += [recorder, BtLogWriter(recorder.path.with_suffix(".btlog"), tree)]
+    if args.groot is not None:
+        from executive.btcpp.groot import GrootPublisher
+
+        observers.append(GrootPublisher(tree, args.groot))
+        if not args.json:
+            print(f"Groot2: connect to 127.0.0.1:{args.groot} (Monitor mode)", flush=True)
+    pace = args.pace if args.pace is not None else 1.0 if args.groot is not None else None
+    if pace is not None:
+        from executive.observers.pacer import Pacer
+
+        observers.append(Pacer(pace))
+    return tuple(observers)
 
 
 def _recorder(args: argparse.Namespace, tree: Any) -> Any:

@@ -1,0 +1,46 @@
+"""``handlebt import``: BehaviorTree.CPP v4 XML (as Groot2 saves it) into handlebt tree files."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from executive.cli.arguments import EXIT_OK, option_error
+
+
+def register(sub: Any) -> None:
+    command = sub.add_parser("import", help="read BehaviorTree.CPP v4 XML (Groot2) into handlebt YAML")
+    command.add_argument("xml", help="the XML file")
+    command.add_argument("--output", "-o", metavar="FILE",
+                         help="the main tree's YAML file (default: the XML's name with .yaml); "
+                              "subtrees go to subtrees/ beside it")
+    command.add_argument("--main", metavar="ID", help="the main tree's ID, when the file has several and does "
+                                                       "not say (main_tree_to_execute)")
+    command.add_argument("--force", action="store_true", help="overwrite files that already exist")
+    command.set_defaults(handler=import_command)
+
+
+def import_command(args: argparse.Namespace) -> int:
+    from executive.btcpp.importer import import_tree
+    from executive.core.tree_loader import load_tree
+    from executive.simulation import validate_scene
+
+    imported = import_tree(args.xml, args.output, main=args.main)
+    existing = [str(path) for path in imported.files if path.exists()]
+    if existing and not args.force:
+        raise option_error("--force", f"would overwrite {', '.join(existing)}; pass --force, or choose another "
+                                      "--output")
+    for path, text in imported.files.items():
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(text)
+        except OSError as exc:
+            raise option_error("--output", f"cannot write {path}: {exc.strerror}") from None
+    for note in imported.notes:
+        print(f"handlebt: note: {note}", file=sys.stderr)
+    load_tree(imported.main, scene_validator=validate_scene)  # what was written is a valid tree
+    written = ", ".join(str(Path(p)) for p in imported.files)
+    print(f"wrote {written}; run it with: handlebt run {imported.main}")
+    return EXIT_OK
