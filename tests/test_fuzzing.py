@@ -3,6 +3,7 @@ valid result or a clean, located error: never a traceback, a hang or anything ex
 
 from __future__ import annotations
 
+import functools
 import re
 from pathlib import Path
 
@@ -165,3 +166,52 @@ def test_bad_command_lines_exit_2_with_a_message(argv, message, capsys):
     assert code == 2
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
+
+
+@functools.cache
+def _exported(name: str) -> str:
+    from executive.btcpp.export import export_tree
+
+    return export_tree(TREES / name)
+
+
+def _mutated_xml(data: st.DataObject) -> str:
+    """An exported tree's XML with a few of its attributes, tags or characters changed."""
+    text = _exported(data.draw(st.sampled_from(["open_drawer.yaml", "open_fridge.yaml", "smoke.yaml"])))
+    for _ in range(data.draw(st.integers(1, 4))):
+        kind = data.draw(st.sampled_from(["value", "tag", "cut", "char"]))
+        if not re.search(r'="[^"]*"', text) or not re.search(r"<[A-Za-z_]", text):
+            kind = "char"
+        if kind == "value":
+            values = re.findall(r'="([^"]*)"', text)
+            old = data.draw(st.sampled_from(values))
+            new = data.draw(st.one_of(words, st.text(alphabet="abc{}$-.0123456789 <&", max_size=8)))
+            text = text.replace(f'="{old}"', '="' + new.replace('"', "").replace("<", "").replace("&", "") + '"', 1)
+        elif kind == "tag":
+            tags = re.findall(r"<([A-Za-z_]+)", text)
+            text = text.replace("<" + data.draw(st.sampled_from(tags)), "<" + data.draw(words).strip("{}$"), 1)
+        elif kind == "cut":
+            at = data.draw(st.integers(0, len(text)))
+            text = text[:at]
+        elif text:
+            at = data.draw(st.integers(0, len(text) - 1))
+            text = text[:at] + data.draw(st.sampled_from(["<", ">", "&", '"', "/", "x"])) + text[at + 1:]
+    return text
+
+
+@FUZZ
+@given(data=st.data())
+def test_mangled_btcpp_xml_imports_or_fails_cleanly(tmp_path, data):
+    from executive.btcpp.importer import import_tree
+
+    path = tmp_path / "mangled.xml"
+    path.write_text(_mutated_xml(data), encoding="utf-8")
+    try:
+        imported = import_tree(path, tmp_path / "out" / "tree.yaml")
+    except InputError as error:
+        assert_clean(error)
+        return
+    for file, text in imported.files.items():
+        file.parent.mkdir(parents=True, exist_ok=True)
+        file.write_text(text)
+    load_or_error(imported.main)
