@@ -97,7 +97,7 @@ class SampleGrasp(Action):
                                source="gaussian" if model is not None else "uniform",
                                handle_class=handle.get("class"),
                                model_id=model.model_id if model is not None else None,
-                               fallback=None if model is not None else why_not)
+                               fallback=None if model is not None else why_not, detector=handle.get("detector"))
         self.ctx.record.begin_attempt(attempt)
         written = {**attempt.to_json(), "box": box.as_dict()}
         del written["outcome"], written["judged"]  # verdicts come later (the robot's and the referee's)

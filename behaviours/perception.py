@@ -193,7 +193,7 @@ class DetectHandle(Action):
                 box.centre = box.centre + fault_rng.normal(0.0, faults["box_noise"], 3)
             opens = from_panel(box.centre, box.rotation[:, 0], panel_points(frame, detection["box2d"]))
             detections.append({
-                "class": detection["class"], "score": float(detection["score"]),
+                "class": detection["class"], "score": float(detection["score"]), "detector": self.params["detector"],
                 "box2d": detection["box2d"], "pixels": detection["pixels"], "box": box.as_dict(),
                 "distance": float(np.linalg.norm(box.centre - camera)), "opens": opens.to_json(),
             })

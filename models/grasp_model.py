@@ -36,9 +36,9 @@ MIN_SAMPLES = 10  # attempts a model must be fitted on before sample_grasp trust
 MIN_WEIGHTED = 3  # and at least this many with a positive weight
 
 
-def _declared(doc: str, default: Any = MISSING, **facts: Any) -> Any:
+def _declared(doc: str, default: Any = MISSING, factory: Any = MISSING, **facts: Any) -> Any:
     """A field of the model file, declared once: the executive validates, lists and describes it from this."""
-    return field(default=default, metadata={"doc": doc, **facts})
+    return field(default=default, default_factory=factory, metadata={"doc": doc, **facts})
 
 
 class ModelFileError(ValueError):
@@ -74,6 +74,10 @@ class GraspModel:
     format: str = _declared("The file format.", FORMAT, choices=(FORMAT,))
     frame: str = _declared("The frame positions are in: the handle's (x out of the panel, y along the bar).",
                            FRAME, choices=(FRAME,))
+    provenance: dict[str, Any] = _declared(
+        "Where the model came from: handlebt's version and git commit, the command line, the seeds, store and "
+        "batches, the detector, the rollouts it was fitted on, the weighting and rounds.", factory=dict,
+        type="mapping")
     model_id: str = field(default="", compare=False)  # a digest of the file it was read from
 
     def __post_init__(self) -> None:
@@ -122,6 +126,7 @@ class GraspModel:
             "floor": float(self.floor),
             "rounds": int(self.rounds),
             "fitted_at": self.fitted_at,
+            "provenance": dict(self.provenance),
         }
 
 
@@ -161,13 +166,20 @@ def parse_weights(text: str) -> dict[str, float]:
 
 
 def fit(handle_class: str, attempts: Iterable[GraspAttempt], weights: Mapping[str, float] | None = None,
-        floor: float = DEFAULT_FLOOR, rounds: int = 1) -> GraspModel:
-    """Fit the W-MLE Gaussian to scored attempts (their ``position`` in the handle frame and ``outcome``)."""
+        floor: float = DEFAULT_FLOOR, rounds: int = 1, labels: str = "outcome",
+        provenance: Mapping[str, Any] | None = None) -> GraspModel:
+    """Fit the W-MLE Gaussian to scored attempts (their ``position`` in the handle frame and ``outcome``).
+
+    ``labels``: ``outcome`` (the referee's score, for experiments) or ``judged`` (the robot's own
+    verdict, what a robot learning on its own has).
+    """
+    if labels not in ("outcome", "judged"):
+        raise ValueError(f"labels must be outcome or judged, not {labels!r}")
     weights = dict(weights or WEIGHTINGS["paper"])
     positions, outcomes = [], []
     for attempt in attempts:
         positions.append([float(v) for v in attempt.position])
-        outcomes.append(str(Outcome(attempt.outcome)))
+        outcomes.append(str(Outcome(getattr(attempt, labels))))
     if not positions:
         raise ValueError(f"no attempts on a {handle_class!r} handle to fit")
     w = np.array([weights.get(o, 0.0) for o in outcomes])
@@ -177,7 +189,33 @@ def fit(handle_class: str, attempts: Iterable[GraspAttempt], weights: Mapping[st
     counts = {k: outcomes.count(k) for k in OUTCOMES}
     stamp = _dt.datetime.now(_dt.UTC).replace(microsecond=0).isoformat()
     return GraspModel(handle_class, mean, floor_covariance(covariance, floor), weights, len(outcomes), counts,
-                      floor, stamp, rounds)
+                      floor, stamp, rounds, provenance=dict(provenance or {}))
+
+
+def cem_fit(handle_class: str, attempts: Iterable[GraspAttempt], elite_fraction: float = 0.2,
+            previous: GraspModel | None = None, smoothing: float = 0.7, floor: float = DEFAULT_FLOOR,
+            provenance: Mapping[str, Any] | None = None) -> GraspModel:
+    """One step of the cross-entropy method: the Gaussian of the best ``elite_fraction`` of ``attempts``
+    (ranked by outcome, best first; ties in the order given), blended with ``previous`` by ``smoothing``
+    (mean and covariance: ``smoothing`` × the elites' + (1 − ``smoothing``) × the previous), a baseline
+    beside the W-MLE fits."""
+    if not 0 < elite_fraction <= 1 or not 0 < smoothing <= 1:
+        raise ValueError("elite_fraction and smoothing must be in (0, 1]")
+    attempts = list(attempts)
+    if not attempts:
+        raise ValueError(f"no attempts on a {handle_class!r} handle to fit")
+    ranked = sorted(attempts, key=lambda a: -Outcome(a.outcome).level)
+    elites = ranked[:max(2, round(elite_fraction * len(ranked)))]
+    mean, covariance = weighted_mle(np.array([a.position for a in elites], dtype=float), np.ones(len(elites)))
+    if previous is not None:
+        mean = smoothing * mean + (1 - smoothing) * previous.mean
+        covariance = smoothing * covariance + (1 - smoothing) * previous.covariance
+    outcomes = [str(Outcome(a.outcome)) for a in attempts]
+    counts = {k: outcomes.count(k) for k in OUTCOMES}
+    stamp = _dt.datetime.now(_dt.UTC).replace(microsecond=0).isoformat()
+    return GraspModel(handle_class, mean, floor_covariance(covariance, floor), dict.fromkeys(OUTCOMES, 1.0),
+                      len(attempts), counts, floor, stamp, (previous.rounds + 1) if previous else 1,
+                      provenance=dict(provenance or {}))
 
 
 def save(model: GraspModel, path: str | Path) -> None:

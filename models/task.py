@@ -71,11 +71,12 @@ class GraspAttempt:
     articulation: str | None = None
     held_s: float | None = None
     opened: float | None = None
+    detector: str | None = None  # which detector saw the handle the grasp was sampled on
 
     def to_json(self) -> dict[str, Any]:
         """The attempt as ``run --json`` and the store write it (unset optional fields left out)."""
         data = asdict(self)
-        for name in ("model_id", "fallback", "articulation", "held_s", "opened"):
+        for name in ("model_id", "fallback", "articulation", "held_s", "opened", "detector"):
             if data[name] is None:
                 del data[name]
         data["outcome"], data["judged"] = str(self.outcome), str(self.judged)

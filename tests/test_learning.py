@@ -278,18 +278,96 @@ def test_collect_train_and_refine_from_the_command_line(tmp_path, capsys):
 
 
 @pytest.mark.slow
-def test_bench_paper_prints_the_table_and_writes_the_figures(tmp_path, capsys):
+def test_bench_paper_trains_on_training_scenes_and_scores_on_the_split_asked_for(tmp_path, capsys):
+    from executive.learning.splits import Split, split_of
+
     out = tmp_path / "bench"
-    assert main(["bench", "paper", "--episodes", "3", "--workers", "1", "--json", "--out", str(out)]) == 0
+    assert main(["bench", "paper", "--episodes", "2", "--workers", "1", "--json", "--out", str(out),
+                 "--split", "validation"]) == 0
     report = json.loads(capsys.readouterr().out)
     rows = report["rows"]
-    assert [(r["handle"], r["sampling"]) for r in rows] == [
-        (handle, sampling) for handle in ("drawer", "fridge")
-        for sampling in ("uniform", "gaussian", "gaussian, success only", "gaussian, success only, 2 rounds",
-                         "gaussian, success only, 3 rounds", "gaussian, success only, 3 rounds, half spread")]
+    assert [(r["handle"], r["method"]) for r in rows] == [
+        (handle, method) for handle in ("drawer", "fridge")
+        for method in ("uniform", "wmle-5-3-1-paper", "wmle-5-3-1", "success-only", "success-only-half-spread",
+                       "success-only-half-spread-oracle", "cem", "lifelong")]
     for row in rows:
-        assert row["episodes"] == 3 and 0 <= row["pulls"] <= row["grasps"] <= 3
-        assert row["success_rate"] == pytest.approx(row["pulls"] / 3, abs=1e-4)
+        assert row["split"] == "validation" and row["episodes"] == 2 and 0 <= row["pulls"] <= row["grasps"] <= 2
+        assert row["detector"] == ("oracle" if row["method"].endswith("oracle") else "cnn")
+        assert row["training_rollouts"] <= 4  # the budget: twice the rows' episodes
+    with ExperienceStore(report["store"]) as store:
+        seen: dict[str, set[int]] = {"eval": set(), "train": set()}
+        for row in store.rows():
+            seen["eval" if "-eval-" in row["batch"] else "train"].add(row["seed"])
+    assert {split_of(s) for s in seen["train"]} == {Split.TRAINING}
+    assert {split_of(s) for s in seen["eval"]} == {Split.VALIDATION}
+    for model in report["models"]:
+        facts = load_grasp_model(model).provenance
+        assert {"handlebt", "command", "store", "batches", "detector", "rollouts"} <= set(facts), model
+        assert facts["command"].startswith("handlebt bench paper")
+    assert {c["method"] for c in report["curves"]} == {"uniform", "success-only", "cem", "lifelong"}
     for figure in report["figures"]:
         assert Path(figure).stat().st_size > 5000
-    assert os.path.exists(report["store"])
+
+def test_training_validation_and_test_scenes_never_meet():
+    from executive.learning.splits import BLOCK, RANGES, REPLICATES, Split, seeds, split_of
+
+    spans = list(RANGES.values())
+    for a, b in ((0, 1), (0, 2), (1, 2)):
+        assert not set(spans[a]) & set(spans[b])
+    blocks = [set(seeds(Split.TEST, BLOCK, replicate)) for replicate in (0, 1, REPLICATES - 1)]
+    assert not blocks[0] & blocks[1] and not blocks[1] & blocks[2]
+    assert all(split_of(s) == Split.TEST for s in blocks[2])
+    with pytest.raises(ValueError):
+        seeds(Split.TRAINING, 10, replicate=0, offset=BLOCK - 5)
+
+
+def test_training_rounds_refuse_to_run_on_validation_or_test_scenes(tmp_path, capsys):
+    from executive.learning.training import round_seeds
+
+    assert round_seeds(100, 25, 2) == list(range(100, 125)) and round_seeds(100, 25, 3)[0] == 125
+    with pytest.raises(InputError, match="outside the training seeds"):
+        round_seeds(99_990, 25, 2)
+
+
+def test_the_shipped_models_are_what_refitting_their_rollouts_gives():
+    from executive.bench.paper import refit_shipped
+
+    for name in ("horizontal_bar", "vertical_bar"):
+        shipped = load_grasp_model(TREES.parent / "models" / "params" / f"{name}.yaml")
+        refit = refit_shipped(TREES.parent / "models" / "params" / f"{name}.rollouts.json")
+        mine, theirs = refit.to_dict(), shipped.to_dict()
+        for key in ("handle_class", "mean", "covariance", "weights", "samples", "outcomes", "floor", "rounds"):
+            assert mine[key] == theirs[key], key
+        assert shipped.provenance["command"].startswith("handlebt bench paper") and "--ship" in shipped.provenance[
+            "command"]
+
+
+def test_a_robot_learning_on_its_own_refits_after_every_episode_from_its_verdicts(tmp_path, capsys):
+    store = tmp_path / "learn.sqlite"
+    assert main(["run", GRASP_ONCE, "--episodes", "14", "--seed", "0", "--learn", str(store), "--no-record",
+                 "--json", "--set", "detector=oracle"]) in (0, 1)
+    report = json.loads(capsys.readouterr().out)
+    assert [e["seed"] for e in report["episodes"]] == list(range(14))
+    learning = report["learning"]
+    assert learning["model"] == str((tmp_path / "learn.model.yaml").resolve()) and learning["labels"] == "judged"
+    assert 0.9 <= learning["label_accuracy"] <= 1.0
+    judged_successes = [sum(g["judged"] == "grasp+pull" for e in report["episodes"][:i + 1] for g in e["grasps"])
+                        for i in range(14)]
+    for refit in learning["refits"]:  # a refit only once enough evidence, on every attempt so far
+        assert refit["attempts"] == refit["episode"] + 1 >= 10
+        assert refit["successes"] == judged_successes[refit["episode"]] >= 3
+    sources = [e["grasps"][0]["source"] for e in report["episodes"] if e["grasps"]]
+    first_refit = learning["refits"][0]["episode"] if learning["refits"] else 14
+    assert set(sources[:first_refit + 1]) == {"uniform"} and set(sources[first_refit + 1:]) <= {"gaussian"}
+    if learning["refits"]:
+        model = load_grasp_model(learning["model"])
+        assert model.provenance["labels"] == "judged" and model.provenance["store"] == str(store)
+    with ExperienceStore(store) as db:
+        assert db.count() == 14
+    # a second run goes on from what the store holds
+    assert main(["run", GRASP_ONCE, "--episodes", "1", "--seed", "14", "--learn", str(store), "--no-record",
+                 "--json", "--set", "detector=oracle"]) in (0, 1)
+    again = json.loads(capsys.readouterr().out)
+    if learning["refits"]:
+        assert again["episodes"][0]["grasps"][0]["source"] == "gaussian"
+    assert main(["run", GRASP_ONCE, "--learn", str(store), "--set", "model=x.yaml"]) == 2

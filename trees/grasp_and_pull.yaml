@@ -4,8 +4,8 @@
 # `margin`), reach, close, check, pull, and check it opened. No retries: each episode is one grasp
 # attempt and its outcome, the data `handlebt train` fits and `handlebt bench paper` scores.
 # Works on the drawer and the fridge (`--scene fridge`): pull uses the distance or the angle.
-# It looks with the oracle detector on purpose: the paper benchmark measures where to grasp, and
-# exact boxes keep detection errors out of that measurement (the other trees use the CNN).
+# It looks with the CNN detector, as the other trees do; `--set detector=oracle` (exact boxes from the
+# simulator's segmentation) keeps detection errors out, the ablation `handlebt bench paper` reports.
 name: grasp-and-pull
 scene: {preset: drawer}
 parameters:
@@ -13,11 +13,12 @@ parameters:
   margin: 0.02       # m each side of the handle box (the paper: a box "bigger than the handle")
   min_samples: 10    # attempts a model must be fitted on to be used
   spread: 1.0        # scale of the model's standard deviations (1: explore as fitted)
+  detector: cnn      # cnn | oracle (an ablation)
 root:
   sequence:
     name: one grasp and pull
     children:
-      - detect_handle: {detector: oracle}
+      - detect_handle: {detector: "${detector}"}
       - select_handle: {policy: nearest}
       - sample_grasp: {model: "${model}", margin: "${margin}", min_samples: "${min_samples}", spread: "${spread}"}
       - approach: {}

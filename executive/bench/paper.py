@@ -1,46 +1,75 @@
-"""``handlebt bench paper``: the reference paper's experiment, reproduced on the simulator.
+"""``handlebt bench paper``: the reference paper's experiment and the baselines beside it, on seed splits.
 
-For the drawer and the fridge: rollouts sampling uniformly in the inflated perceived handle box with
-the robot at its training pose (straight in front), a W-MLE fit, then rollouts sampling the fitted
-Gaussian with the robot's start pose randomised. Besides the paper's 5/3/1 weighting it scores the
-variants we ship: success-only weights, refitted for further rounds on fresh rollouts, and the last
-model sampled at half its spread, as the shipped trees use it. Every
-evaluation uses the same seeds, so the rows compare like with like.
+For each handle (the drawer's horizontal bar, the fridge's vertical bar) every method trains on the
+same training scenes (``2 × episodes`` rollouts, the robot at its training pose) and is scored on
+the same ``episodes`` scenes of the evaluation split (validation or test; start pose randomised),
+looking with the CNN detector as the trees do:
+
+- **uniform**: no training, grasps drawn uniformly in the inflated perceived handle box;
+- **W-MLE 5/3/1** (the paper's Algorithm 1): one fit on the first half of the uniform rollouts (the
+  paper's protocol), and one on all of them (the same budget as the others);
+- **success-only W-MLE, refitted**: a fit on the first half of the uniform rollouts, then rounds of a
+  quarter each that sample the last model, each refitted on its own round; scored as fitted and at
+  half its spread, as the shipped trees sample it (``--ship`` writes these models);
+- **cross-entropy method**: a quarter uniform, then rounds of a quarter sampling the last Gaussian,
+  refitted on each round's elite fraction with smoothing;
+- **lifelong**: the rollouts one after the other, refitted after each from the robot's own verdicts
+  (:mod:`~executive.learning.lifelong`), sampled at half spread as the shipped trees do;
+- an ablation: the shipped model with the oracle detector.
+
+Training seeds come from the training split, evaluation seeds from the chosen split, each
+replicate from its own block (:mod:`executive.learning.splits`): no scene is shared. Every model file
+written says where it came from (``provenance``).
 """
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from executive.core.runner import run_episode
 from executive.core.tree_loader import TreeSpec, load_tree
 from executive.learning.collect import collect
+from executive.learning.lifelong import LifelongLearner
+from executive.learning.provenance import provenance
+from executive.learning.splits import Split, seeds
 from executive.shipped import SHIPPED_TREES
+from executive.simulation import simulated_world
 from models import grasp_model
 from models.experience import ExperienceStore
-from models.grasp_model import WEIGHTINGS
+from models.grasp_model import WEIGHTINGS, GraspModel
 from models.task import GraspAttempt, Outcome
 
 TREE = SHIPPED_TREES / "grasp_and_pull.yaml"
 HANDLES = {"drawer": "horizontal_bar", "fridge": "vertical_bar"}
 # The paper's Table I: successful grasp, successful pull, total success, of 50 rollouts.
-PAPER = {("drawer", "uniform"): (14, 7, 14), ("drawer", "gaussian"): (30, 11, 30),
-         ("fridge", "uniform"): (13, 6, 13), ("fridge", "gaussian"): (20, 7, 20)}
+PAPER = {("drawer", "uniform"): (14, 7, 14), ("drawer", "wmle-5-3-1-paper"): (30, 11, 30),
+         ("fridge", "uniform"): (13, 6, 13), ("fridge", "wmle-5-3-1-paper"): (20, 7, 20)}
 TRAINING_POSE = {"start_dx": 0.0, "start_dy": 0.0, "start_yaw": 0.0}
-ROUNDS = 3  # success-only fits: the first on the uniform rollouts, then two of half as many rollouts each
+ROUNDS = 3  # success-only fits: the first on half the uniform rollouts, then two rounds of a quarter each
 EXPLOIT_SPREAD = 0.5  # how the shipped trees sample a learned model: half its standard deviations
+CEM_ELITE, CEM_SMOOTHING = 0.2, 0.7
+DETECTOR = "cnn"
+WINDOW_PARTS = 4  # the learning curve: training success in quarters of the budget
 
 
 @dataclass
 class Row:
+    """One method scored on the evaluation scenes."""
+
     handle: str
+    method: str
     sampling: str
+    split: str
+    detector: str
     grasps: int
     pulls: int
     episodes: int
     training_rollouts: int
     from_model: int = 0  # episodes whose grasp was drawn from a fitted model (the rest: uniform)
+    model: str | None = None
     positions: list[list[float]] = field(default_factory=list, repr=False)
     outcomes: list[str] = field(default_factory=list, repr=False)
 
@@ -49,127 +78,289 @@ class Row:
         return self.pulls / self.episodes if self.episodes else 0.0
 
     def to_json(self) -> dict[str, Any]:
-        return {"handle": self.handle, "sampling": self.sampling, "grasps": self.grasps, "pulls": self.pulls,
-                "episodes": self.episodes, "success_rate": round(self.success_rate, 4),
-                "training_rollouts": self.training_rollouts, "from_model": self.from_model}
+        return {"handle": self.handle, "method": self.method, "sampling": self.sampling, "split": self.split,
+                "detector": self.detector, "grasps": self.grasps, "pulls": self.pulls, "episodes": self.episodes,
+                "success_rate": round(self.success_rate, 4), "training_rollouts": self.training_rollouts,
+                "from_model": self.from_model, "model": self.model}
 
 
-def _row(handle: str, sampling: str, results: list[Any], training_rollouts: int) -> Row:
-    ordered = sorted(results, key=lambda r: r.seed)
-    attempts = [r.report.grasps[0] for r in ordered if r.report.grasps]
-    outcomes = [r.report.outcome for r in ordered]
-    return Row(handle, sampling, sum(o.level >= Outcome.GRASP.level for o in outcomes),
-               outcomes.count(Outcome.GRASP_PULL), len(ordered), training_rollouts,
-               sum(a.source == "gaussian" for a in attempts),
-               [a.position for a in attempts], [str(a.outcome) for a in attempts])
+@dataclass
+class Curve:
+    """How often a method's own training rollouts opened the handle, quarter by quarter of its budget."""
+
+    handle: str
+    method: str
+    rollouts: list[int]
+    success: list[float]
+
+    def to_json(self) -> dict[str, Any]:
+        return {"handle": self.handle, "method": self.method, "rollouts": self.rollouts,
+                "success": [round(s, 4) for s in self.success]}
 
 
-def _tree(model: Path | None, spread: float = 1.0) -> TreeSpec:
-    overrides = {"model": str(model) if model else "null", "min_samples": "1", "spread": str(spread)}
-    return load_tree(TREE, overrides=overrides)
+def _opened(results: list[Any]) -> list[bool]:
+    return [r.report.outcome == Outcome.GRASP_PULL for r in sorted(results, key=lambda r: r.seed)]
 
 
-def _fit_and_save(handle_class: str, attempts: list[GraspAttempt], weighting: str, rounds: int,
-                  path: Path) -> Path | None:
-    """Fit and save a model; None when no attempt has a positive weight (the rollouts then sample uniformly)."""
-    try:
-        model = grasp_model.fit(handle_class, attempts, WEIGHTINGS[weighting], rounds=rounds)
-    except ValueError:
-        return None
-    grasp_model.save(model, path)
-    return path
+class _HandleBench:
+    """The methods on one handle: training on the training split, scoring on the evaluation split."""
+
+    def __init__(self, handle: str, store: ExperienceStore, out: Path, episodes: int, replicate: int,
+                 split: Split, workers: int, progress: bool):
+        self.handle, self.handle_class = handle, HANDLES[handle]
+        self.store, self.out, self.episodes, self.replicate = store, out, episodes, replicate
+        self.split, self.workers, self.progress = split, workers, progress
+        self.quarter = max(1, episodes // 2)
+        self.budget = 2 * episodes
+        self.evaluation = seeds(split, episodes, replicate)
+        self.rows: list[Row] = []
+        self.curves: list[Curve] = []
+
+    def training_seeds(self, offset: int, count: int) -> list[int]:
+        return seeds(Split.TRAINING, count, self.replicate, offset)
+
+    def tree(self, model: Path | None, spread: float = 1.0, detector: str = DETECTOR) -> TreeSpec:
+        overrides = {"model": str(model.resolve()) if model else "null", "min_samples": "1", "spread": str(spread),
+                     "detector": detector}
+        return load_tree(TREE, overrides=overrides)
+
+    def run(self, tree: TreeSpec, episode_seeds: list[int], label: str, training: bool) -> tuple[str, list[Any]]:
+        scene = {"preset": self.handle, **(TRAINING_POSE if training else {})}
+        return collect(tree, episode_seeds, self.store, self.workers, scene_override=scene,
+                       batch=f"{self.handle}-{label}-{self.split}-{self.replicate}", progress=self.progress)
+
+    def score(self, method: str, sampling: str, model: Path | None, training_rollouts: int, spread: float = 1.0,
+              detector: str = DETECTOR) -> None:
+        _, results = self.run(self.tree(model, spread, detector), self.evaluation, f"eval-{method}", False)
+        ordered = sorted(results, key=lambda r: r.seed)
+        attempts = [r.report.grasps[0] for r in ordered if r.report.grasps]
+        outcomes = [r.report.outcome for r in ordered]
+        self.rows.append(Row(self.handle, method, sampling, str(self.split), detector,
+                             sum(o.level >= Outcome.GRASP.level for o in outcomes),
+                             outcomes.count(Outcome.GRASP_PULL), len(ordered), training_rollouts,
+                             sum(a.source == "gaussian" for a in attempts), str(model) if model else None,
+                             [a.position for a in attempts], [str(a.outcome) for a in attempts]))
+
+    def save(self, model: GraspModel, name: str, batches: list[str], rollouts: int, **facts: Any) -> Path:
+        first, last = self.training_seeds(0, 1)[0], self.training_seeds(0, self.budget)[-1]
+        model.provenance = provenance(replicate=self.replicate, training_seeds=[first, last],
+                                      store=str(self.store.path), batches=batches, detector=DETECTOR,
+                                      rollouts=rollouts, rounds=model.rounds, **facts)
+        path = self.out / f"{self.handle}-{name}.yaml"
+        grasp_model.save(model, path)
+        return path
+
+    def curve(self, method: str, opened: list[bool]) -> None:
+        size = max(1, len(opened) // WINDOW_PARTS)
+        windows = [opened[i:i + size] for i in range(0, len(opened), size)]
+        self.curves.append(Curve(self.handle, method, [min(len(opened), (i + 1) * size) for i in range(len(windows))],
+                                 [sum(w) / len(w) for w in windows]))
+
+    # -- the methods -------------------------------------------------------------------------------
+
+    def all_methods(self) -> dict[str, Any]:
+        """Run every method; return the rollouts the shipped (success-only) model was last fitted on."""
+        uniform_batch, uniform = self.run(self.tree(None), self.training_seeds(0, self.budget), "uniform", True)
+        uniform = sorted(uniform, key=lambda r: r.seed)
+        self.curve("uniform", _opened(uniform))
+        self.score("uniform", "uniform", None, 0)
+        half = self.budget // 2
+        first_half = [a for r in uniform[:half] for a in r.report.grasps]
+        every = [a for r in uniform for a in r.report.grasps]
+        for name, attempts, count in (("wmle-5-3-1-paper", first_half, half), ("wmle-5-3-1", every, self.budget)):
+            path = self.fit_and_save(lambda attempts=attempts: grasp_model.fit(self.handle_class, attempts,
+                                                                               WEIGHTINGS["paper"]),
+                                     name, [uniform_batch], count, weighting="5,3,1", method=name)
+            self.score(name, f"W-MLE 5/3/1 on {count} uniform rollouts", path, count)
+        shipped = self.success_only(first_half, half, uniform_batch, uniform[:half])
+        self.cross_entropy(uniform[:self.quarter], uniform_batch)
+        self.lifelong()
+        return shipped
+
+    def success_only(self, first_half: list[GraspAttempt], offset: int, uniform_batch: str,
+                     uniform: list[Any]) -> dict[str, Any]:
+        batches, opened, fitted_on = [uniform_batch], _opened(uniform), first_half
+        path = self.fit_and_save(lambda: grasp_model.fit(self.handle_class, first_half, WEIGHTINGS["success_only"]),
+                                 "success_only-1rounds", batches, offset, weighting="success_only",
+                                 method="success-only")
+        for round_number in range(2, ROUNDS + 1):
+            batch, results = self.run(self.tree(path), self.training_seeds(offset, self.quarter),
+                                      f"success-only-round{round_number}", True)
+            offset += self.quarter
+            batches.append(batch)
+            opened += _opened(results)
+            attempts = self.store.attempts(self.handle_class, batch)
+            refined = [a for a in attempts if a.source == "gaussian"] if path is not None else attempts
+            refit = self.fit_and_save(
+                lambda refined=refined, round_number=round_number: grasp_model.fit(
+                    self.handle_class, refined, WEIGHTINGS["success_only"], rounds=round_number),
+                f"success_only-{round_number}rounds", list(batches), offset, weighting="success_only",
+                method="success-only")
+            if refit is not None:  # else nothing opened this round: keep the last model
+                path, fitted_on = refit, refined
+        self.curve("success-only", opened)
+        self.score("success-only", f"success-only W-MLE, {ROUNDS} rounds", path, offset)
+        self.score("success-only-half-spread", f"success-only W-MLE, {ROUNDS} rounds, half spread", path, offset,
+                   EXPLOIT_SPREAD)
+        self.score("success-only-half-spread-oracle", "the same, oracle detector (ablation)", path, offset,
+                   EXPLOIT_SPREAD, "oracle")
+        return {"model": path, "attempts": fitted_on}
+
+    def fit_and_save(self, fit: Any, name: str, batches: list[str], rollouts: int, **facts: Any) -> Path | None:
+        """Fit and save; None when the rollouts cannot make a model (nothing with a positive weight), and
+        whoever would have sampled it samples uniformly instead."""
+        try:
+            model = fit()
+        except ValueError:
+            return None
+        return self.save(model, name, batches, rollouts, **facts)
+
+    def cross_entropy(self, first: list[Any], uniform_batch: str) -> None:
+        attempts = [a for r in first for a in r.report.grasps]
+        batches, opened, offset = [uniform_batch], _opened(first), len(first)
+        facts = {"method": "cem", "elite_fraction": CEM_ELITE, "smoothing": CEM_SMOOTHING}
+        model = None
+        try:
+            model = grasp_model.cem_fit(self.handle_class, attempts, CEM_ELITE)
+            path = self.save(model, "cem-1", batches, offset, **facts)
+        except ValueError:  # no attempt at all (nothing detected): the next round samples uniformly
+            path = None
+        while offset < self.budget:
+            count = min(self.quarter, self.budget - offset)
+            batch, results = self.run(self.tree(path), self.training_seeds(offset, count), f"cem-{offset}", True)
+            offset += count
+            batches.append(batch)
+            opened += _opened(results)
+            try:
+                model = grasp_model.cem_fit(self.handle_class, self.store.attempts(self.handle_class, batch),
+                                            CEM_ELITE, model, CEM_SMOOTHING)
+            except ValueError:
+                continue
+            path = self.save(model, f"cem-{model.rounds}", list(batches), offset, **facts)
+        self.curve("cem", opened)
+        self.score("cem", f"cross-entropy method (elite {CEM_ELITE:.0%}, smoothing {CEM_SMOOTHING})", path, offset)
+
+    def lifelong(self) -> None:
+        """The robot learning on its own: one rollout after another, refitted after each from its verdicts."""
+        store_path = self.out / f"lifelong-{self.handle}-{self.replicate}.sqlite"
+        for stale in self.out.glob(store_path.name + "*"):
+            stale.unlink()
+        with ExperienceStore(store_path) as store:
+            learner = LifelongLearner(store, (self.out / f"{self.handle}-lifelong.yaml").resolve(),
+                                      f"{self.handle}-lifelong-{self.replicate}")
+            learner.start()
+            tree = load_tree(TREE, overrides={**learner.overrides, "detector": DETECTOR, "spread": str(EXPLOIT_SPREAD)})
+            opened = []
+            for index, episode_seed in enumerate(self.training_seeds(0, self.budget)):
+                result = run_episode(tree, episode_seed, simulated_world,
+                                     scene_override={"preset": self.handle, **TRAINING_POSE})
+                learner.learn(result, tree, index)
+                opened.append(result.report.outcome == Outcome.GRASP_PULL)
+        self.curve("lifelong", opened)
+        model = learner.model_path if learner.refits else None
+        right = f", labels {learner.label_accuracy:.0%} right" if learner.label_accuracy is not None else ""
+        self.score("lifelong", f"lifelong, refitted per rollout on its own verdicts{right}", model,
+                   self.budget, EXPLOIT_SPREAD)
 
 
-def bench_paper(episodes: int = 50, seed: int = 0, workers: int = 2, out: Path = Path("runs/bench-paper"),
-                progress: bool = True) -> dict[str, Any]:
-    """Run the protocol for both handles; return the rows and where the figures and models were written."""
+def bench_paper(episodes: int = 50, replicate: int = 0, split: Split = Split.TEST, workers: int = 2,
+                out: Path = Path("runs/bench-paper"), progress: bool = True,
+                ship: Path | None = None) -> dict[str, Any]:
+    """Run every method on both handles; return the rows, curves, and where figures and models were written.
+
+    ``ship``: a folder (``models/params``) to write the shipped models to, each with the rollouts it was
+    fitted on (``<class>.rollouts.json``) so that refitting them reproduces it.
+    """
     out.mkdir(parents=True, exist_ok=True)
-    store_path = out / f"experience-{seed}.sqlite"
-    for stale in out.glob(f"experience-{seed}.sqlite*"):
+    store_path = out / f"experience-{split}-{replicate}.sqlite"
+    for stale in out.glob(store_path.name + "*"):
         stale.unlink()
     rows: list[Row] = []
-    train_seeds = [seed + i for i in range(episodes)]
-    round_size = max(1, episodes // 2)
-    eval_seeds = [seed + 100_000 + i for i in range(episodes)]
+    curves: list[Curve] = []
+    shipped: list[str] = []
     with ExperienceStore(store_path) as store:
-        for handle, handle_class in HANDLES.items():
-            training = {"preset": handle, **TRAINING_POSE}
-            randomised = {"preset": handle}
+        for handle in HANDLES:
+            bench = _HandleBench(handle, store, out, episodes, replicate, split, workers, progress)
+            final = bench.all_methods()
+            rows += bench.rows
+            curves += bench.curves
+            if ship is not None:
+                shipped += ship_model(final["model"], final["attempts"], ship)
+    figures = _figures(rows, curves, out)
+    return {"rows": rows, "curves": curves, "figures": figures, "store": str(store_path),
+            "models": sorted(map(str, out.glob("*.yaml"))), "shipped": shipped}
 
-            def run(tree: TreeSpec, seeds: list[int], scene: dict[str, Any], label: str,
-                    handle: str = handle) -> tuple[str, list[Any]]:
-                return collect(tree, seeds, store, workers, scene_override=scene, batch=f"{handle}-{label}-{seed}",
-                               progress=progress)
 
-            batch, results = run(_tree(None), train_seeds, training, "uniform")
-            rows.append(_row(handle, "uniform", results, 0))
-            attempts = store.attempts(handle_class, batch)
-            current: Path | None = None
-            for name, weighting in (("gaussian", "paper"), ("gaussian, success only", "success_only")):
-                current = _fit_and_save(handle_class, attempts, weighting, 1, out / f"{handle}-{weighting}.yaml")
-                _, results = run(_tree(current), eval_seeds, randomised, weighting)
-                rows.append(_row(handle, name, results, episodes))
-            # further rounds: sample the current success-only model at the training pose, refit on that batch
-            for round_number in range(2, ROUNDS + 1):
-                seeds = [seed + 50_000 * round_number + i for i in range(round_size)]
-                batch, _ = run(_tree(current), seeds, training, f"round{round_number}")
-                refined = [a for a in store.attempts(handle_class, batch) if a.source == "gaussian"]
-                path = out / f"{handle}-success_only-{round_number}rounds.yaml"
-                current = _fit_and_save(handle_class, refined, "success_only", round_number, path) or current
-                _, results = run(_tree(current), eval_seeds, randomised, f"{round_number}rounds")
-                rows.append(_row(handle, f"gaussian, success only, {round_number} rounds", results,
-                                 episodes + (round_number - 1) * round_size))
-            # the same model used rather than explored: sampled at half its fitted spread
-            _, results = run(_tree(current, EXPLOIT_SPREAD), eval_seeds, randomised, "exploit")
-            rows.append(_row(handle, f"gaussian, success only, {ROUNDS} rounds, half spread", results,
-                             rows[-1].training_rollouts))
-    figures = _figures(rows, out)
-    return {"rows": rows, "figures": figures, "store": str(store_path), "models": sorted(map(str, out.glob("*.yaml")))}
+def ship_model(model_path: Path, attempts: list[GraspAttempt], folder: Path) -> list[str]:
+    """Copy a fitted model to ``folder`` under its class's name, with the rollouts it was fitted on."""
+    from behaviours.model_files import load_grasp_model
+
+    model = load_grasp_model(model_path)
+    folder.mkdir(parents=True, exist_ok=True)
+    target = folder / f"{model.handle_class}.yaml"
+    grasp_model.save(model, target)
+    rollouts = folder / f"{model.handle_class}.rollouts.json"
+    rollouts.write_text(json.dumps({"handle_class": model.handle_class, "weights": model.weights,
+                                    "rounds": model.rounds, "floor": model.floor,
+                                    "attempts": [a.to_json() for a in attempts]}, indent=1) + "\n")
+    return [str(target), str(rollouts)]
+
+
+def refit_shipped(rollouts: Path) -> GraspModel:
+    """The model a shipped rollouts file refits to (what ``--ship`` wrote beside it must equal this)."""
+    data = json.loads(rollouts.read_text())
+    attempts = [GraspAttempt.from_json(a) for a in data["attempts"]]
+    return grasp_model.fit(data["handle_class"], attempts, data["weights"], data["floor"], data["rounds"])
 
 
 def format_table(rows: list[Row]) -> str:
-    """The paper's table with our rows, and the paper's own numbers beside them."""
-    head = (f"{'handle':7} {'sampling':46} {'grasp':>6} {'pull':>5} {'total':>6} {'%':>5}   "
-            f"{'paper: grasp':>12} {'pull':>5} {'total':>6} {'%':>5}")
+    """Every method's row, and the paper's own numbers beside its two."""
+    head = (f"{'handle':7} {'method':58} {'rollouts':>8} {'grasp':>6} {'pull':>5} {'%':>5}   "
+            f"{'paper: grasp':>12} {'pull':>5} {'%':>5}")
     lines = [head, "-" * len(head)]
     for row in rows:
-        paper = PAPER.get((row.handle, row.sampling))
-        theirs = (f"{paper[0]:>12} {paper[1]:>5} {paper[2]:>6} {paper[2] / 50:>5.0%}" if paper else "")
-        lines.append(f"{row.handle:7} {row.sampling:46} {row.grasps:>6} {row.pulls:>5} {row.pulls:>6} "
-                     f"{row.success_rate:>5.0%}   {theirs}")
-    lines.append("grasp: both fingers held the handle; pull: it also opened (drawer 0.25 m, door 60 deg); total: "
-                 "opened. The paper counted a held grasp as total success.")
+        paper = PAPER.get((row.handle, row.method))
+        theirs = f"{paper[0]:>12} {paper[1]:>5} {paper[2] / 50:>5.0%}" if paper else ""
+        lines.append(f"{row.handle:7} {row.sampling[:58]:58} {row.training_rollouts:>8} {row.grasps:>6} "
+                     f"{row.pulls:>5} {row.success_rate:>5.0%}   {theirs}")
+    split = rows[0].split if rows else "?"
+    lines.append(f"scored on {rows[0].episodes if rows else 0} {split} scenes per row (start pose randomised); grasp: "
+                 "both fingers held the handle; pull (= success): it also opened (drawer 0.25 m, door 60 deg). The "
+                 "paper counted a held grasp as total success.")
     return "\n".join(lines)
 
 
-def _figures(rows: list[Row], out: Path) -> list[str]:
-    """The learning curve and, per handle, a Fig. 5-style scatter of the training grasps (PNG)."""
+def _figures(rows: list[Row], curves: list[Curve], out: Path) -> list[str]:
+    """The learning curves (training success by rollouts, and each method's score) and Fig. 5-style scatters."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     written = []
-    fig, ax = plt.subplots(figsize=(6, 4))
-    for handle in HANDLES:
-        mine = [r for r in rows if r.handle == handle]
-        line = [r for r in mine if r.sampling == "uniform" or r.sampling.startswith("gaussian, success only")]
-        ax.plot([r.training_rollouts for r in line], [100 * r.success_rate for r in line], "o-",
-                label=f"{handle}: success-only W-MLE")
-        paper_fit = [r for r in mine if r.sampling == "gaussian"]
-        ax.plot([r.training_rollouts for r in paper_fit], [100 * r.success_rate for r in paper_fit], "s",
-                label=f"{handle}: 5/3/1 W-MLE (paper)")
-    ax.set(xlabel="training rollouts", ylabel="success (%) over evaluation rollouts", ylim=(0, 105),
-           title="Learning where to grasp")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    fig, axes = plt.subplots(1, len(HANDLES), figsize=(11, 4), sharey=True)
+    for axis, handle in zip(axes, HANDLES, strict=True):
+        for curve in (c for c in curves if c.handle == handle):
+            (line,) = axis.plot(curve.rollouts, [100 * s for s in curve.success], "o-",
+                                label=f"{curve.method} (training)")
+            scored = next((r for r in rows if r.handle == handle and r.method == curve.method), None)
+            if scored is not None:
+                axis.plot([scored.training_rollouts], [100 * scored.success_rate], "*", markersize=12,
+                          color=line.get_color())
+        for row in rows:
+            if row.handle == handle and row.method.startswith("wmle"):
+                axis.plot([row.training_rollouts], [100 * row.success_rate], "s", label=f"{row.method} (scored)")
+        axis.set(xlabel="training rollouts", title=f"{handle}: success against rollouts", ylim=(0, 105))
+        axis.grid(alpha=0.3)
+        axis.legend(fontsize=7)
+    axes[0].set_ylabel("opened (%): lines = training rollouts, ★ = scored on held-out scenes")
     fig.tight_layout()
     path = out / "learning_curve.png"
     fig.savefig(path, dpi=110)
     plt.close(fig)
     written.append(str(path))
     for handle in HANDLES:
-        uniform = next(r for r in rows if r.handle == handle and r.sampling == "uniform")
+        uniform = next(r for r in rows if r.handle == handle and r.method == "uniform")
         fig, axes = plt.subplots(1, 2, figsize=(8, 3.6))
         for axis, (i, j, xlabel, ylabel) in zip(axes, ((1, 0, "y along the bar (cm)", "x out of the panel (cm)"),
                                                        (2, 0, "z across the bar (cm)", "x out of the panel (cm)")),
@@ -182,7 +373,7 @@ def _figures(rows: list[Row], out: Path) -> list[str]:
             axis.set(xlabel=xlabel, ylabel=ylabel)
             axis.grid(alpha=0.3)
         axes[0].legend(fontsize=8)
-        fig.suptitle(f"{handle}: uniform training grasps (handle frame) by outcome")
+        fig.suptitle(f"{handle}: uniform grasps (handle frame) by outcome")
         fig.tight_layout()
         path = out / f"grasps_{handle}.png"
         fig.savefig(path, dpi=110)

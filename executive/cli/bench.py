@@ -7,7 +7,26 @@ import json
 from pathlib import Path
 from typing import Any
 
-from executive.cli.arguments import EXIT_OK, count, load, option_error, seed
+from executive.cli.arguments import EXIT_OK, count, load, option_error
+
+
+def replicate(text: str) -> int:
+    from executive.learning.splits import REPLICATES
+
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if not 0 <= value < REPLICATES:
+        raise argparse.ArgumentTypeError(f"must be in [0, {REPLICATES}), got {value}")
+    return value
+
+
+def _first_seed(args: argparse.Namespace, episodes: int) -> int:
+    """The first of the split's seeds for this replicate (the benches run consecutive seeds from it)."""
+    from executive.learning.splits import seeds
+
+    return seeds(args.split, episodes, args.replicate)[0]
 
 BENCHES = {
     "paper": "the reference paper's table, reproduced",
@@ -27,7 +46,14 @@ def register(sub: Any) -> None:
     bench.add_argument("--episodes", type=count, default=None,
                        help="rollouts per row (paper: default 50, the paper's; faults: 20) or per timing "
                             "(workers: 24, recording: 3, physics: 5, speed: 10)")
-    bench.add_argument("--seed", type=seed, default=0, help="first seed (default 0)")
+    bench.add_argument("--split", choices=("validation", "test"), default="test",
+                       help="the scenes scored: validation (for choosing settings) or test (what is reported; "
+                            "default)")
+    bench.add_argument("--replicate", type=replicate, default=0,
+                       help="which block of each split's seeds (default 0): replicates share no scene")
+    bench.add_argument("--ship", action="store_true",
+                       help="paper: write the shipped grasp models (models/params) and the rollouts they were "
+                            "fitted on")
     bench.add_argument("--workers", type=count, default=2, help="processes running episodes (default 2)")
     bench.add_argument("--out", default="runs/bench-paper", help="folder for the store, models and figures")
     bench.add_argument("--json", action="store_true", help="print the rows as one JSON object")
@@ -42,7 +68,7 @@ def bench_command(args: argparse.Namespace) -> int:
 def _speed(args: argparse.Namespace) -> int:
     from executive.bench.speed import bench_speed
 
-    figures = bench_speed(args.episodes or 10, args.seed)
+    figures = bench_speed(args.episodes or 10, _first_seed(args, args.episodes or 10))
     return _print(args, figures, (
         f"{figures['episodes']} drawer episodes: a tree episode {figures['tree_episode_s']} s, a scripted rollout "
         f"{figures['scripted_episode_s']} s (ratio {figures['ratio']}); building the world {figures['world_build_s']} "
@@ -59,14 +85,14 @@ def _faults(args: argparse.Namespace) -> int:
 
     tree = Path(args.tree) if args.tree else TREE
     load(str(tree))
-    report = bench_faults(args.episodes or 20, args.seed, args.workers, tree)
+    report = bench_faults(args.episodes or 20, _first_seed(args, args.episodes or 20), args.workers, tree)
     return _print(args, report, format_table(report))
 
 
 def _recording(args: argparse.Namespace) -> int:
     from executive.bench.recording import bench_recording
 
-    figures = bench_recording(args.episodes or 3, args.seed)
+    figures = bench_recording(args.episodes or 3, _first_seed(args, args.episodes or 3))
     return _print(args, figures, (
         f"{figures['tree']}, {figures['episodes']} episodes, best of {figures['repeats']}: "
         f"{figures['seconds_without']} s without a recording, {figures['seconds_with']} s with "
@@ -77,7 +103,7 @@ def _recording(args: argparse.Namespace) -> int:
 def _workers(args: argparse.Namespace) -> int:
     from executive.bench.workers import bench_workers
 
-    figures = bench_workers(args.episodes or 24, max(2, args.workers), args.seed)
+    figures = bench_workers(args.episodes or 24, max(2, args.workers), _first_seed(args, args.episodes or 24))
     n = figures["workers"]
     return _print(args, figures, (
         f"collect {figures['episodes']} episodes: 1 worker {figures['seconds_1']} s, {n} workers "
@@ -100,11 +126,20 @@ def _sweep(args: argparse.Namespace) -> int:
 
 def _paper(args: argparse.Namespace) -> int:
     from executive.bench.paper import bench_paper, format_table
+    from executive.learning.splits import Split
 
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise option_error("--out", f"{out} is a file; expected a folder")
-    report = bench_paper(args.episodes or 50, args.seed, args.workers, out)
-    summary = {"rows": [r.to_json() for r in report["rows"]], "figures": report["figures"],
-               "models": report["models"], "store": report["store"]}
-    return _print(args, summary, f"{format_table(report['rows'])}\nfigures: {', '.join(report['figures'])}")
+    episodes = args.episodes or 50
+    if 2 * episodes > 10_000:
+        raise option_error("--episodes", f"{episodes} per row needs {2 * episodes} training scenes; a replicate's "
+                                         "block holds 10000")
+    ship = Path(__file__).resolve().parents[2] / "models" / "params" if args.ship else None
+    report = bench_paper(episodes, args.replicate, Split(args.split), args.workers, out, ship=ship)
+    summary = {"rows": [r.to_json() for r in report["rows"]], "curves": [c.to_json() for c in report["curves"]],
+               "figures": report["figures"], "models": report["models"], "store": report["store"],
+               "shipped": report["shipped"]}
+    shipped = f"\nshipped: {', '.join(report['shipped'])}" if report["shipped"] else ""
+    return _print(args, summary, f"{format_table(report['rows'])}\nfigures: {', '.join(report['figures'])}"
+                                 f"{shipped}\nmodels (each with its provenance): {out}")

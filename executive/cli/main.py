@@ -51,6 +51,9 @@ def _on_sigterm(signum: int, frame: Any) -> None:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``handlebt`` console script."""
     args = parser().parse_args(argv)
+    from executive.learning.provenance import record_command
+
+    record_command(list(sys.argv[1:] if argv is None else argv))
     signal.signal(signal.SIGTERM, _on_sigterm)
     try:
         return args.handler(args)

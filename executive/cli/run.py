@@ -19,6 +19,7 @@ from executive.cli.arguments import (
     episode_options,
     file_safe,
     load,
+    open_store,
     option_error,
     port,
     positive,
@@ -39,6 +40,9 @@ def register(sub: Any) -> None:
     run.add_argument("--groot", type=port, nargs="?", const=DEFAULT_GROOT_PORT, metavar="PORT",
                      help=f"serve the run to Groot2's live monitor (ZeroMQ on 127.0.0.1:PORT and PORT+1; "
                           f"default {DEFAULT_GROOT_PORT}); paces the run to real time unless --pace says otherwise")
+    run.add_argument("--learn", metavar="STORE",
+                     help="lifelong learning: refit the grasp model after every episode from the robot's own verdicts "
+                          "(episodes go into the experience store STORE; the model is STORE's name with .model.yaml)")
     run.add_argument("--pace", type=positive, metavar="FACTOR",
                      help="hold simulation time to FACTOR x the wall clock (1: real time), to watch a run live")
     run.set_defaults(handler=run_command)
@@ -49,7 +53,8 @@ def run_command(args: argparse.Namespace) -> int:
     from executive.core.runner import DEFAULT_MAX_SIM_TIME, run_episodes
     from executive.simulation import simulated_world
 
-    tree = load(args.tree, dict(args.set))
+    learner, store = _learner(args)
+    tree = load(args.tree, {**dict(args.set), **(learner.overrides if learner else {})})
     override = scene_override(args)
     world_factory = simulated_world
     if args.gui:
@@ -65,11 +70,18 @@ def run_command(args: argparse.Namespace) -> int:
                                    max_sim_time=args.max_sim_time or DEFAULT_MAX_SIM_TIME,
                                    observers=observers, faults=faults):
             results.append(result)
+            learned = ""
+            if learner is not None:
+                refit = learner.learn(result, tree, len(results) - 1)
+                learned = (f"  | model: {refit.successes} successes of {refit.attempts} attempts, spread x"
+                           f"{refit.scale:.2f}" if refit else "  | model: too few successes yet, sampling uniformly")
             if not args.json:
-                print(f"episode {len(results)}/{args.episodes} {result.summary()}", flush=True)
+                print(f"episode {len(results)}/{args.episodes} {result.summary()}{learned}", flush=True)
     finally:
         for observer in observers:
             observer.close()
+        if store is not None:
+            store.close()
         if recorder is not None and not args.json:
             print(f"recording: {recorder.path} (open it with: rerun {recorder.path}); "
                   f"replay log: {recorder.path.with_suffix('.btlog')} (Groot2's log replay)", flush=True)
@@ -81,13 +93,31 @@ def run_command(args: argparse.Namespace) -> int:
         print(json.dumps({"tree": tree.name, "episodes": [r.to_json() for r in results],
                           "success_rate": rate, "first_attempt_rate": first / len(results),
                           "mean_attempts": attempts, "agreement": agreement(r.report for r in results),
-                          "recording": str(recorder.path) if recorder else None, "faults": active(faults)},
+                          "recording": str(recorder.path) if recorder else None, "faults": active(faults),
+                          **({"learning": learner.to_json()} if learner else {})},
                          indent=2))
     else:
         grasping = (f"; the first grasp attempt opened it in {first}/{len(results)}; {attempts:.1f} attempts per "
                     "episode") if attempts else ""
         print(f"{tree.name}: {succeeded}/{len(results)} episodes succeeded ({rate:.0%}){grasping}")
     return EXIT_OK if succeeded == len(results) else EXIT_FAILED
+
+
+def _learner(args: argparse.Namespace) -> tuple[Any, Any]:
+    """The lifelong learner of ``--learn STORE`` and its store (both None without it)."""
+    if args.learn is None:
+        return None, None
+    if any(name == "model" for name, _ in args.set):
+        raise option_error("--learn", "the learner sets the tree's `model` parameter; leave out --set model=...")
+    import uuid
+
+    from executive.learning.lifelong import LifelongLearner
+
+    store = open_store(args.learn)
+    learner = LifelongLearner.beside(store, Path(args.learn), f"learn-{file_safe(Path(args.tree).stem)}-{args.seed}-"
+                                                              f"{uuid.uuid4().hex[:8]}")
+    learner.start()
+    return learner, store
 
 
 def _watchers(args: argparse.Namespace, tree: Any, recorder: Any) -> tuple[Any, ...]:

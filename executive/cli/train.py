@@ -23,13 +23,15 @@ def register(sub: Any) -> None:
     train.add_argument("--tree", help="the tree later rounds run; it takes the model as its `model` parameter")
     train.add_argument("--batch", type=count, default=25, help="episodes per later round (default 25)")
     train.add_argument("--scene", metavar="PRESET", help="scene preset for later rounds")
-    train.add_argument("--seed", type=seed, default=0, help="seed of later rounds' episodes (default 0)")
+    train.add_argument("--seed", type=seed, default=None,
+                       help="first seed of later rounds' episodes, all training seeds (default: after the store's "
+                            "last training seed, so no scene is used twice)")
     train.add_argument("--workers", type=count, default=1, help="processes for later rounds (default 1)")
     train.set_defaults(handler=train_command)
 
 
 def train_command(args: argparse.Namespace) -> int:
-    from executive.learning.training import train
+    from executive.learning.training import next_training_seed, train
     from models.grasp_model import parse_weights
 
     try:
@@ -45,6 +47,7 @@ def train_command(args: argparse.Namespace) -> int:
     if args.tree:
         load(args.tree, {"model": "null"})  # a tree that cannot take the model fails before any fitting
     with open_store(args.store) as store:
+        first = args.seed if args.seed is not None else next_training_seed(store)
         train(store, args.handle, out, weights, args.rounds, (lambda sets: load(args.tree, sets)), args.batch,
-              args.seed, args.workers, override)
+              first, args.workers, override)
     return EXIT_OK
