@@ -5,6 +5,8 @@ from __future__ import annotations
 import collections
 import itertools
 import json
+import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -58,6 +60,8 @@ def test_a_run_records_the_tree_the_world_and_the_camera(tmp_path, capsys):
     assert rows["/world/grasp/gaussian"] == attempts  # the shipped model: an ellipsoid per sample
     assert rows["/blackboard/handle"] >= 2 and rows["/blackboard/grasp"] == attempts
     assert rows["/tree"] > 4  # the graph's edges, then its node colours whenever a status changes
+    lanes = [name for name in rows if name.startswith("/tree/timeline/")]
+    assert len(lanes) >= 20 and all(rows[lane] >= 2 for lane in lanes)  # a lane per node: its style, its changes
     assert rows["/log"] > 10
     assert any(name.startswith("/world/robot/panda_link3/shape") for name in rows)  # the arm's meshes
 
@@ -135,6 +139,9 @@ def test_the_default_layout_gives_each_thing_a_view_the_viewer_can_show():
     assert "- world/robot/head_camera/camera/depth" in str(world.contents)  # no depth point cloud over the scene
     cameras = [v for v in views if type(v).__name__ == "Spatial2DView"]
     assert len(cameras) == 2 and any("depth" in str(v.contents) for v in cameras)
+    (timeline,) = [v for v in views if type(v).__name__ == "StateTimelineView"]  # a lane per node
+    (graph,) = [v for v in views if type(v).__name__ == "GraphView"]
+    assert str(timeline.origin) == "tree/timeline" and "- tree/timeline/**" in str(graph.contents)
 
 
 def test_the_tree_is_drawn_top_down_with_a_label_each_and_a_legend():
@@ -157,3 +164,44 @@ def test_the_tree_is_drawn_top_down_with_a_label_each_and_a_legend():
     leaves = sorted(positions[n.id][0] for n in nodes if not n.children)
     assert min(b - a for a, b in itertools.pairwise(leaves)) > 100  # leaves side by side, apart
     assert [name for name, _ in LEGEND] == ["running", "succeeded", "failed", "not run"]
+
+
+def test_stills_come_at_the_key_moments_of_the_run(tmp_path):
+    from executive.observers.stills import key_moments
+
+    path = tmp_path / "run.rrd"
+    assert main(["run", str(ROOT / "trees" / "open_drawer.yaml"), "--record", str(path), "--set", "model=null"]) == 0
+    moments = key_moments(path.with_suffix(".btlog"), 1 / 60)
+    labels = [m.label for m in moments]
+    assert labels[0] == "look" and "approach done" in labels and "grasp closed" in labels
+    assert labels[-1] in ("pull done", "end")
+    assert [m.tick for m in moments] == sorted({m.tick for m in moments})
+    assert labels.index("approach done") < labels.index("grasp closed")
+
+
+def test_stills_without_a_screen_or_a_virtual_one_say_what_to_install(tmp_path, monkeypatch, capsys):
+    recording = tmp_path / "r.rrd"
+    recording.write_bytes(b"x")
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    bin_dir = tmp_path / "bin"
+    bin_dir.mkdir()
+    (bin_dir / "rerun").write_text("#!/bin/sh\nexit 0\n")
+    (bin_dir / "rerun").chmod(0o755)
+    monkeypatch.setenv("PATH", str(bin_dir))
+    assert main(["recording", "stills", str(recording), "--out", str(tmp_path / "s"), "--ticks", "3"]) == 2
+    assert "install Xvfb" in capsys.readouterr().err
+    assert main(["recording", "stills", str(tmp_path / "none.rrd"), "--out", "s"]) == 2
+    assert main(["recording", "stills", str(recording), "--out", "s", "--ticks", "a,b"]) == 2
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(shutil.which("xvfb-run") is None and not os.environ.get("DISPLAY"), reason="needs a screen or Xvfb")
+def test_stills_are_what_reruns_viewer_shows(tmp_path):
+    path = tmp_path / "run.rrd"
+    assert main(["run", str(ROOT / "trees" / "smoke.yaml"), "--record", str(path)]) == 0
+    assert main(["recording", "stills", str(path), "--out", str(tmp_path / "stills"), "--ticks", "0,20",
+                 "--window-size", "800x500"]) == 0
+    shots = sorted((tmp_path / "stills").glob("*.png"))
+    assert [p.name for p in shots] == ["tick00000-tick.png", "tick00020-tick.png"]
+    assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and p.stat().st_size > 20_000 for p in shots)

@@ -20,6 +20,7 @@ from executive.cli import (
     fields,
     import_xml,
     nodes,
+    recording,
     run,
     schema,
     show,
@@ -30,7 +31,8 @@ from executive.cli import (
 from executive.cli.arguments import EXIT_INPUT, EXIT_OK
 from executive.core.diagnostics import InputError
 
-COMMANDS = (run, collect, train, bench, detector, validate, test, show, export, import_xml, schema, nodes, fields)
+COMMANDS = (run, collect, train, bench, detector, validate, test, show, export, import_xml, recording, schema, nodes,
+            fields)
 
 
 def parser() -> argparse.ArgumentParser:

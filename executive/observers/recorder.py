@@ -62,7 +62,10 @@ def default_blueprint() -> rrb.Blueprint:
                     rrb.Spatial2DView(origin=CAMERA, name="head camera (depth)",
                                       contents=["$origin/depth"]),
                 ),
-                rrb.GraphView(origin="tree", name="tree"),
+                rrb.Tabs(
+                    rrb.GraphView(origin="tree", name="tree", contents=["$origin/**", f"- {TIMELINE}/**"]),
+                    rrb.StateTimelineView(origin=TIMELINE, name="tree: each node's status over time"),
+                ),
             ),
             rrb.Vertical(
                 rrb.TextLogView(origin="log", name="log"),
@@ -75,6 +78,8 @@ def default_blueprint() -> rrb.Blueprint:
         collapse_panels=True,
     )
 
+
+TIMELINE = "tree/timeline"  # a lane per node (tree order), its status over time
 
 LAYOUT_DX, LAYOUT_DY = 170.0, 90.0  # graph units between neighbouring leaves, and between levels
 LEGEND = (("running", Status.RUNNING), ("succeeded", Status.SUCCESS), ("failed", Status.FAILURE),
@@ -172,6 +177,7 @@ class Recorder(Observer):
         self._nodes: list[Any] = []
         self._ids: dict[Any, str] = {}
         self._labels: dict[Any, str] = {}
+        self._lanes: dict[Any, str] = {}  # each node's lane in the state timeline
         self._positions: dict[Any, tuple[float, float]] = {}
         self._seen: dict[str, Any] = {}
         self._still: set[int] = set()  # links already sent that have not moved since
@@ -275,6 +281,13 @@ class Recorder(Observer):
         self._positions = tree_layout(root)
         edges = [(self._ids[node.id], self._ids[child.id]) for node in self._nodes for child in node.children]
         self.rec.log("tree", rr.GraphEdges(edges, graph_type="directed"))
+        width = len(str(len(self._nodes)))
+        self._lanes = {node.id: TIMELINE + "/" + rr.escape_entity_path_part(f"{i:0{width}d} {self._labels[node.id]}")
+                       for i, node in enumerate(self._nodes)}
+        configuration = rr.StateConfiguration(values=[s.value for _, s in LEGEND], labels=[n for n, _ in LEGEND],
+                                              colors=[STATUS_COLOURS[s] for _, s in LEGEND])
+        for lane in self._lanes.values():
+            self.rec.log(lane, configuration, static=True)
         legend = list(LEGEND)
         self.rec.log("tree/legend", rr.GraphNodes([f"legend:{name}" for name, _ in legend],
                                                   labels=[name for name, _ in legend],
@@ -299,6 +312,7 @@ class Recorder(Observer):
         for node, was, now in zip(self._nodes, before, statuses, strict=True):
             if now == was or (node.children and now == Status.INVALID):
                 continue
+            self._log(self._lanes[node.id], rr.StateChange(state=now.value))
             message = f" — {node.feedback_message}" if node.feedback_message else ""
             level = "WARN" if now == Status.FAILURE else "DEBUG" if node.children else "INFO"
             self._log("log", rr.TextLog(f"{node.name}: {was.value} → {now.value}{message}", level=level))
@@ -321,8 +335,8 @@ class Recorder(Observer):
                 self._log_grasp(value, ctx.record.attempts)
 
     def _log_grasp(self, grasp: dict[str, Any], attempts: list[Any]) -> None:
-        self._log("world/grasp/current", rr.Points3D([grasp["world"]], radii=0.006, colors=[(255, 230, 0)],
-                                                        labels=[grasp.get("source", "")]))
+        # unlabelled: the look's box label is beside it (the source is in the blackboard view)
+        self._log("world/grasp/current", rr.Points3D([grasp["world"]], radii=0.006, colors=[(255, 230, 0)]))
         past = attempts[:-1]
         if past:
             colours = [OUTCOME_COLOURS[a.outcome] for a in past]
