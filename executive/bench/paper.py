@@ -258,9 +258,9 @@ class _HandleBench:
                 opened.append(result.report.outcome == Outcome.GRASP_PULL)
         self.curve("lifelong", opened)
         model = learner.model_path if learner.refits else None
-        right = f", labels {learner.label_accuracy:.0%} right" if learner.label_accuracy is not None else ""
-        self.score("lifelong", f"lifelong, refitted per rollout on its own verdicts{right}", model,
-                   self.budget, EXPLOIT_SPREAD)
+        right = f" ({learner.label_accuracy:.0%} right)" if learner.label_accuracy is not None else ""
+        self.score("lifelong", f"lifelong: refit per rollout, robot's verdicts{right}", model, self.budget,
+                   EXPLOIT_SPREAD)
 
 
 def bench_paper(episodes: int = 50, replicate: int = 0, split: Split = Split.TEST, workers: int = 2,

@@ -7,7 +7,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from executive.cli.arguments import EXIT_OK, count, load, option_error
+from executive.cli.arguments import EXIT_OK, count, load, option_error, tree_path
 
 
 def replicate(text: str) -> int:
@@ -83,7 +83,7 @@ def _print(args: argparse.Namespace, figures: dict[str, Any], text: str) -> int:
 def _faults(args: argparse.Namespace) -> int:
     from executive.bench.faults import TREE, bench_faults, format_table
 
-    tree = Path(args.tree) if args.tree else TREE
+    tree = tree_path(args.tree) if args.tree else TREE
     load(str(tree))
     report = bench_faults(args.episodes or 20, _first_seed(args, args.episodes or 20), args.workers, tree)
     return _print(args, report, format_table(report))

@@ -11,6 +11,7 @@ pull done, and the end.
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -53,6 +54,11 @@ def key_moments(btlog: Path, dt: float) -> list[Moment]:
     for moment in moments:
         unique.setdefault(moment.tick, moment)
     return sorted(unique.values(), key=lambda m: m.tick)
+
+
+def _first_tick(part: Path) -> int:
+    found = re.search(r"_(\d+)__\d+\.rrd$", part.name)
+    return int(found.group(1)) if found else -1
 
 
 def viewer_command() -> list[str]:
@@ -105,8 +111,9 @@ def render_stills(recording: Path, out: Path, moments: list[Moment], size: str =
             split = subprocess.run([viewer[-1], "rrd", "split", "--output-dir", str(cut), "--timeline", "tick",
                                     "--time", str(moment.tick + 1), str(recording)], capture_output=True, text=True,
                                    timeout=timeout)
-            parts = list(cut.glob("*.rrd")) if cut.exists() else []
-            up_to = [p for p in parts if p.name.endswith(f"__{moment.tick + 1}.rrd")] or parts[:1]
+            # the parts are named <recording>_<first tick>__<end>.rrd: the earliest holds everything before the cut
+            parts = sorted(cut.glob("*.rrd"), key=_first_tick)
+            up_to = parts[:1]
             if split.returncode != 0 or not up_to:
                 raise InputError.at(str(recording), f"rerun could not cut the recording at tick {moment.tick}: "
                                                     f"{(split.stderr or split.stdout).strip()[-300:]}", line=0)
