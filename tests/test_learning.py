@@ -371,3 +371,5 @@ def test_a_robot_learning_on_its_own_refits_after_every_episode_from_its_verdict
     if learning["refits"]:
         assert again["episodes"][0]["grasps"][0]["source"] == "gaussian"
     assert main(["run", GRASP_ONCE, "--learn", str(store), "--set", "model=x.yaml"]) == 2
+    assert main(["run", str(TREES / "smoke.yaml"), "--learn", str(tmp_path / "other.sqlite")]) == 2
+    assert "has no `model` parameter" in capsys.readouterr().err and not (tmp_path / "other.sqlite").exists()

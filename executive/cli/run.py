@@ -24,6 +24,7 @@ from executive.cli.arguments import (
     port,
     positive,
     scene_override,
+    tree_path,
 )
 from models.task import agreement
 
@@ -109,6 +110,13 @@ def _learner(args: argparse.Namespace) -> tuple[Any, Any]:
         return None, None
     if any(name == "model" for name, _ in args.set):
         raise option_error("--learn", "the learner sets the tree's `model` parameter; leave out --set model=...")
+    from executive.core.yaml_source import load_yaml_file
+
+    doc = load_yaml_file(tree_path(args.tree), args.tree)
+    declared = doc.value.get("parameters") if doc is not None and doc.is_map else None
+    if declared is None or not declared.is_map or "model" not in declared.value:
+        raise option_error("--learn", f"{args.tree} has no `model` parameter for the learner to set; a tree learns "
+                                      "when its sample_grasp takes `model: \"${model}\"` (as the shipped trees do)")
     import uuid
 
     from executive.learning.lifelong import LifelongLearner
