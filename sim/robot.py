@@ -6,6 +6,7 @@ targets) are set once and tracked by PyBullet's motors while the world steps; no
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -182,23 +183,39 @@ class MobileManipulator:
         self._ik.close()
 
 
+_kinematic_models: dict[int, tuple[int, int]] = {}
+
+
+def _kinematic_model() -> tuple[int, int]:
+    """The robot's kinematic model on a private DIRECT client (client, body), loaded once per process.
+
+    Every world's IK shares it: loading the robot's meshes is most of what building a world costs, and
+    the solver sets every joint it reads before each use, so nothing of one episode reaches the next.
+    """
+    pid = os.getpid()  # a forked child cannot use its parent's client
+    model = _kinematic_models.get(pid)
+    if model is None or not p.isConnected(model[0]):
+        client = connect()
+        model = (client, p.loadURDF(robot_urdf_path(), useFixedBase=True, physicsClientId=client))
+        _kinematic_models[pid] = model
+    return model
+
+
 class _IKSolver:
-    """Damped least squares on the Jacobian, with joint-limit clamping, on a private DIRECT client.
+    """Damped least squares on the Jacobian, with joint-limit clamping, on the process's kinematic model.
 
     PyBullet's built-in IK is ~5 cm off with limits on; this converges to sub-millimetre.
     """
 
     def __init__(self, robot: MobileManipulator):
-        self.client = connect()
-        self.body = p.loadURDF(robot_urdf_path(), useFixedBase=True, physicsClientId=self.client)
+        self.client, self.body = _kinematic_model()
         self.robot = robot
         self.movable = [j for j in range(p.getNumJoints(self.body, physicsClientId=self.client))
                         if p.getJointInfo(self.body, j, physicsClientId=self.client)[2] != p.JOINT_FIXED]
         self.arm_columns = [self.movable.index(j) for j in robot.arm]
 
     def close(self) -> None:
-        if p.isConnected(self.client):
-            p.disconnect(self.client)
+        """Nothing to release: the kinematic model stays loaded for the process's next world."""
 
     def _set(self, base: np.ndarray, arm: np.ndarray) -> None:
         for joint, value in zip(self.robot.base, base, strict=True):

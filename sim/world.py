@@ -16,7 +16,7 @@ from scipy.spatial.transform import Rotation
 
 from models.geometry import OrientedBox
 from models.task import EpisodeReport, GraspAttempt
-from sim.bullet import connect, p
+from sim.bullet import acquire, p, release
 from sim.camera import Frame, HeadCamera
 from sim.referee import Referee
 from sim.robot import MobileManipulator
@@ -77,7 +77,8 @@ class SimWorld:
     def __init__(self, config: Any, seed: int, gui: bool = False):
         self.config = config
         self.seed = seed
-        self.client = connect(gui)
+        self.gui = gui
+        self.client = acquire(gui)
         p.resetSimulation(physicsClientId=self.client)
         p.setGravity(0, 0, -9.81, physicsClientId=self.client)
         p.setTimeStep(1 / PHYSICS_HZ, physicsClientId=self.client)
@@ -157,7 +158,7 @@ class SimWorld:
     def close(self) -> None:
         if self.client is not None and p.isConnected(self.client):
             self.robot.close()
-            p.disconnect(self.client)
+            release(self.client, self.gui)
         self.client = None
 
     # -- geometry ----------------------------------------------------------------------------

@@ -103,3 +103,22 @@ def test_a_cabinet_has_several_handles_and_visual_only_knobs_and_levers(world_of
     result = scripted_open(world)
     assert result.opened >= 0.25
     assert all(world.opening(a) < 0.01 for a in world.articulations if a is not world.target)
+
+
+def test_a_world_built_after_others_in_the_same_process_runs_as_a_fresh_one():
+    """Worlds reuse their process's physics client and kinematic model; an episode must not notice."""
+    import json
+    import subprocess
+    import sys
+
+    def episodes(*args: str) -> list[dict]:
+        done = subprocess.run([sys.executable, "-m", "executive.cli", "run", "open_fridge", "--json", "--no-record",
+                               "--set", "model=null", *args], capture_output=True, text=True, timeout=300)
+        found = json.loads(done.stdout)["episodes"]
+        for episode in found:
+            episode.pop("wall_time")
+        return found
+
+    after_others = episodes("--seed", "11", "--episodes", "3")[-1]  # the third world of its process
+    fresh = episodes("--seed", "13", "--episodes", "1")[0]
+    assert after_others == fresh
