@@ -269,6 +269,10 @@ def test_a_tree_drawn_in_groot2_imports_validates_and_runs(tmp_path, capsys):
      "forward"),
     ("<root BTCPP_format=\"4\"><BehaviorTree ID=\"T\"><Inverter/></BehaviorTree></root>", ":1:45:",
      "needs exactly one child"),
+    ("<root BTCPP_format=\"4\" main_tree_to_execute=\"A\"><BehaviorTree ID=\"A\"><SubTree ID=\"B\"/></BehaviorTree>"
+     "<BehaviorTree ID=\"B\"><SubTree ID=\"A\"/></BehaviorTree></root>", ":1:", "SubTree cycle: A → B → A"),
+    ("<root BTCPP_format=\"4\"><handlebt><scene>{\"preset\": \"spaceship\"}</scene></handlebt>"
+     "<BehaviorTree ID=\"T\"><AlwaysSuccess/></BehaviorTree></root>", ":1:34:", "unknown scene preset"),
 ])
 def test_bad_xml_is_reported_at_its_line_and_column_without_a_traceback(xml, where, message, tmp_path):
     path = tmp_path / "bad.xml"

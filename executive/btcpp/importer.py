@@ -29,6 +29,8 @@ from executive.btcpp.vocabulary import (
 from executive.core.diagnostics import Diagnostic, InputError, Location, suggestion
 from executive.core.params import BLACKBOARD_REF
 from executive.core.registry import NodeType, Registry, default_registry
+from executive.core.tree_loader import SceneValidator
+from executive.core.yaml_source import YNode
 
 MAX_XML_BYTES = 2 * 1024 * 1024
 GENERIC_TAGS = ("Action", "Condition", "Control", "Decorator")
@@ -102,8 +104,10 @@ class ImportedTree:
 
 
 class _Importer:
-    def __init__(self, registry: Registry, display: str, main: str | None):
+    def __init__(self, registry: Registry, display: str, main: str | None,
+                 scene_validator: SceneValidator | None = None):
         self.registry = registry
+        self.scene_validator = scene_validator
         self.display = display
         self.main = main
         self.errors: list[Diagnostic] = []
@@ -174,6 +178,12 @@ class _Importer:
                 found[child.tag] = json.loads(child.text)
             except json.JSONDecodeError as exc:
                 self.error(child.loc, f"<{child.tag}> is not JSON: {exc.msg}")
+                continue
+            if child.tag == "scene" and self.scene_validator is not None:
+                if isinstance(found["scene"], dict):
+                    self.errors.extend(self.scene_validator(_located(found["scene"], child.loc)))
+                else:
+                    self.error(child.loc, "<scene> must hold a JSON object such as {\"preset\": \"drawer\"}")
         return found
 
     def tree(self, tree_id: str, element: XmlElement, model: XmlElement | None, output: Path, main: bool) -> _Tree:
@@ -195,17 +205,21 @@ class _Importer:
     def reachable(self, main_id: str) -> list[str]:
         order: list[str] = []
 
-        def visit(element: XmlElement) -> None:
+        def visit(element: XmlElement, path: tuple[str, ...]) -> None:
             if element.tag == "SubTree":
                 target = element.attributes.get("ID")
+                if target in path:
+                    cycle = " → ".join((*path[path.index(target):], target))
+                    self.error(element.loc, f"SubTree cycle: {cycle} (a tree cannot contain itself)")
+                    return
                 if target in self.trees and target not in order:
                     order.append(target)
-                    visit(self.trees[target].element)
+                    visit(self.trees[target].element, (*path, target))
             for child in element.children:
-                visit(child)
+                visit(child, path)
 
         order.append(main_id)
-        visit(self.trees[main_id].element)
+        visit(self.trees[main_id].element, (main_id,))
         return order
 
     # -- one tree ----------------------------------------------------------------------------------
@@ -390,6 +404,15 @@ def _dump(doc: dict[str, Any], source: str) -> str:
     return f"# Imported from {Path(source).name} (BehaviorTree.CPP v4 XML) by `handlebt import`.\n{text}"
 
 
+def _located(value: Any, loc: Location) -> YNode:
+    """A plain value as a YAML node, every part of it located at ``loc`` (for the validators)."""
+    if isinstance(value, dict):
+        return YNode({k: _located(v, loc) for k, v in value.items()}, loc, dict.fromkeys(value, loc))
+    if isinstance(value, list):
+        return YNode([_located(v, loc) for v in value], loc)
+    return YNode(value, loc)
+
+
 def _only_unused(trees: dict[str, XmlElement]) -> str | None:
     """The one tree no other includes as a SubTree (the main tree, when a file does not say), or None."""
     used = set()
@@ -413,7 +436,7 @@ def _ports_text(attributes: dict[str, str]) -> str:
 
 
 def import_tree(path: str | Path, output: str | Path | None = None, registry: Registry | None = None,
-                main: str | None = None) -> ImportedTree:
+                main: str | None = None, scene_validator: SceneValidator | None = None) -> ImportedTree:
     """The handlebt tree files an XML file stands for (not yet written); InputError listing every problem.
 
     ``output``: the main tree's file (default: the XML's name with ``.yaml``); subtrees go to
@@ -433,5 +456,5 @@ def import_tree(path: str | Path, output: str | Path | None = None, registry: Re
     except UnicodeDecodeError as exc:
         raise InputError.at(display, f"not UTF-8 text (byte {exc.start})") from None
     root = parse_xml(text, display)
-    importer = _Importer(registry or default_registry(), display, main)
+    importer = _Importer(registry or default_registry(), display, main, scene_validator)
     return importer.document(root, Path(output) if output is not None else path.with_suffix(".yaml"))

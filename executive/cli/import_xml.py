@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import argparse
 import sys
+import tempfile
 from pathlib import Path
 from typing import Any
 
 from executive.cli.arguments import EXIT_OK, option_error
+from executive.core.diagnostics import Diagnostic, InputError, Location
 
 
 def register(sub: Any) -> None:
@@ -27,11 +29,22 @@ def import_command(args: argparse.Namespace) -> int:
     from executive.core.tree_loader import load_tree
     from executive.simulation import validate_scene
 
-    imported = import_tree(args.xml, args.output, main=args.main)
+    imported = import_tree(args.xml, args.output, main=args.main, scene_validator=validate_scene)
     existing = [str(path) for path in imported.files if path.exists()]
     if existing and not args.force:
         raise option_error("--force", f"would overwrite {', '.join(existing)}; pass --force, or choose another "
                                       "--output")
+    with tempfile.TemporaryDirectory() as scratch:  # a valid tree, or nothing written
+        base = imported.main.parent
+        for path, text in imported.files.items():
+            staged = Path(scratch) / path.relative_to(base)
+            staged.parent.mkdir(parents=True, exist_ok=True)
+            staged.write_text(text)
+        try:
+            load_tree(Path(scratch) / imported.main.name, scene_validator=validate_scene)
+        except InputError as exc:  # say where the file would have been written
+            raise InputError([Diagnostic(Location(d.location.file.replace(scratch, str(base)), d.location.line,
+                                                  d.location.column), d.message) for d in exc.diagnostics]) from None
     for path, text in imported.files.items():
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
@@ -40,7 +53,6 @@ def import_command(args: argparse.Namespace) -> int:
             raise option_error("--output", f"cannot write {path}: {exc.strerror}") from None
     for note in imported.notes:
         print(f"handlebt: note: {note}", file=sys.stderr)
-    load_tree(imported.main, scene_validator=validate_scene)  # what was written is a valid tree
     written = ", ".join(str(Path(p)) for p in imported.files)
     print(f"wrote {written}; run it with: handlebt run {imported.main}")
     return EXIT_OK
