@@ -353,7 +353,9 @@ def _figures(rows: list[Row], curves: list[Curve], out: Path) -> list[str]:
         axis.set(xlabel="training rollouts", title=f"{handle}: success against rollouts", ylim=(0, 105))
         axis.grid(alpha=0.3)
         axis.legend(fontsize=7)
-    axes[0].set_ylabel("opened (%): lines = training rollouts, ★ = scored on held-out scenes")
+    axes[0].set_ylabel("opened (%)")
+    fig.suptitle("lines: each method's own training rollouts, a quarter of its budget at a time; "
+                 "★ and ■: scored on the evaluation scenes", fontsize=9)
     fig.tight_layout()
     path = out / "learning_curve.png"
     fig.savefig(path, dpi=110)

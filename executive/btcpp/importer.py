@@ -29,7 +29,7 @@ from executive.btcpp.vocabulary import (
 from executive.core.diagnostics import Diagnostic, InputError, Location, suggestion
 from executive.core.params import BLACKBOARD_REF
 from executive.core.registry import NodeType, Registry, default_registry
-from executive.core.tree_loader import SceneValidator
+from executive.core.tree_loader import SceneValidator, file_safe
 from executive.core.yaml_source import YNode
 
 MAX_XML_BYTES = 2 * 1024 * 1024
@@ -187,7 +187,7 @@ class _Importer:
         return found
 
     def tree(self, tree_id: str, element: XmlElement, model: XmlElement | None, output: Path, main: bool) -> _Tree:
-        file = output if main else output.parent / SUBTREES_FOLDER / f"{_file_name(tree_id)}.yaml"
+        file = output if main else output.parent / SUBTREES_FOLDER / f"{file_safe(tree_id)}.yaml"
         tree = _Tree(tree_id, element, file)
         for port in model.children if model is not None else []:
             name = port.attributes.get("name")
@@ -424,10 +424,6 @@ def _only_unused(trees: dict[str, XmlElement]) -> str | None:
         stack.extend(element.children)
     roots = [tree_id for tree_id in trees if tree_id not in used]
     return roots[0] if len(roots) == 1 else None
-
-
-def _file_name(tree_id: str) -> str:
-    return "".join(c if c.isalnum() or c in "-_." else "_" for c in tree_id) or "tree"
 
 
 def _ports_text(attributes: dict[str, str]) -> str:

@@ -103,6 +103,7 @@ class StatusTracker:
         self.ended_with = [BtStatus.IDLE] * len(instance.nodes)
         self._root: Any = None
         self._behaviours: list[Any] = []
+        self._end_rank = {uid: rank for rank, uid in enumerate(instance.end_order)}
 
     def update(self, root: Any) -> list[tuple[int, BtStatus]]:
         """The transitions since the last call, ``(uid, new status)``, as BT.CPP would log them: nodes that
@@ -119,8 +120,7 @@ class StatusTracker:
             if was in (BtStatus.SUCCESS, BtStatus.FAILURE) and new != BtStatus.IDLE:
                 ends.append((uid, BtStatus.IDLE))
             (starts if new == BtStatus.RUNNING else ends).append((uid, new))
-        order = {uid: i for i, uid in enumerate(self.instance.end_order)}
-        ends.sort(key=lambda t: order[t[0]])
+        ends.sort(key=lambda t: self._end_rank[t[0]])
         for uid, new in (*starts, *ends):
             if new in (BtStatus.SUCCESS, BtStatus.FAILURE):
                 self.ended_with[uid - 1] = new

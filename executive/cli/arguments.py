@@ -121,10 +121,6 @@ def option_error(option: str, message: str) -> InputError:
     return InputError.at(option, message, line=0)
 
 
-def file_safe(name: str) -> str:
-    return "".join(c if c.isalnum() or c in "-_." else "_" for c in name) or "tree"
-
-
 def open_store(path: str) -> Any:
     """The experience store at ``path`` (created if new); a path that cannot be one is a ``--store`` error."""
     from models.experience import ExperienceStore, StoreError

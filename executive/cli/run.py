@@ -17,7 +17,6 @@ from executive.cli.arguments import (
     EXIT_OK,
     count,
     episode_options,
-    file_safe,
     load,
     open_store,
     option_error,
@@ -26,6 +25,7 @@ from executive.cli.arguments import (
     scene_override,
     tree_path,
 )
+from executive.core.tree_loader import file_safe
 from models.task import agreement
 
 

@@ -394,6 +394,11 @@ class _Loader:
         return root
 
 
+def file_safe(name: str) -> str:
+    """A tree's (or subtree's) name as a file name: letters, digits, ``-``, ``_`` and ``.``, the rest ``_``."""
+    return "".join(c if c.isalnum() or c in "-_." else "_" for c in name) or "tree"
+
+
 def parameter_override(name: str, text: str) -> YNode:
     """A tree parameter given on the command line (``--set name=value``), its value read as YAML."""
     where = Location(f"--set {name}", 0)

@@ -16,6 +16,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -43,8 +44,6 @@ class Moment:
 def key_moments(btlog: Path, dt: float) -> list[Moment]:
     """Every success of a key node in the replay log, and the log's last transition (the end)."""
     log = read_btlog(btlog)
-    import xml.etree.ElementTree as ET
-
     tags = {int(e.get("_uid")): e.tag for e in ET.fromstring(log.xml).iter() if e.get("_uid")}
     moments = [Moment(round(t.time / dt), MOMENTS[tags[t.uid]]) for t in log.transitions
                if t.status == BtStatus.SUCCESS and tags.get(t.uid) in MOMENTS]
