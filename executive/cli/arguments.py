@@ -42,24 +42,23 @@ def port(text: str) -> int:
     return _whole_number(text, 1024, 65535, "in [1024, 65535)")
 
 
-def positive(text: str) -> float:
+def _positive_number(text: str, what: str) -> float:
     try:
         value = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}") from None
     if not 0 < value < 1e6:
-        raise argparse.ArgumentTypeError(f"must be a positive number, got {text}")
+        raise argparse.ArgumentTypeError(f"must be a positive {what.removeprefix('a ')}, got {text}")
     return value
+
+
+def positive(text: str) -> float:
+    """A positive number (a pace factor)."""
+    return _positive_number(text, "a number")
 
 
 def seconds(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
-    if not 0 < value < 1e6:
-        raise argparse.ArgumentTypeError(f"must be a positive number of seconds, got {text}")
-    return value
+    return _positive_number(text, "a number of seconds")
 
 
 def assignment(text: str) -> tuple[str, str]:
