@@ -13,11 +13,18 @@ from __future__ import annotations
 
 import json
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from executive.btcpp.vocabulary import BTCPP_FORMAT, btcpp_attributes, btcpp_node_for, port_text, port_type
+from executive.btcpp.vocabulary import (
+    BTCPP_FORMAT,
+    TreeInterface,
+    btcpp_attributes,
+    btcpp_node_for,
+    port_text,
+    port_type,
+)
 from executive.core.diagnostics import Diagnostic, InputError
 from executive.core.params import BLACKBOARD_REF, REQUIRED, SUBSTITUTION, Param
 from executive.core.registry import NodeType, Registry, default_registry
@@ -29,15 +36,12 @@ METADATA_TAG = "handlebt"
 TREE_SETTINGS = ("scene", "blackboard", "faults")
 
 
-@dataclass
-class _TreeFile:
+@dataclass(kw_only=True)
+class _TreeFile(TreeInterface):
     """One YAML file on its way to a ``<BehaviorTree>``."""
 
-    id: str
     path: Path
     doc: YNode
-    parameters: dict[str, Any] = field(default_factory=dict)
-    inputs: list[str] = field(default_factory=list)
     element: ET.Element | None = None
 
 
@@ -60,7 +64,7 @@ class _Exporter:
             tree_id, n = f"{name}-{n}", n + 1
         parameters = doc.value["parameters"].plain() if "parameters" in doc.value else {}
         inputs = doc.value["inputs"].plain() if "inputs" in doc.value else []
-        entry = _TreeFile(tree_id, path, doc, parameters or {}, inputs or [])
+        entry = _TreeFile(id=tree_id, parameters=parameters or {}, inputs=inputs or [], path=path, doc=doc)
         self.files[path] = entry
         entry.element = self.behaviour_tree(entry, display)
         return entry
@@ -128,14 +132,7 @@ class _Exporter:
 
     def models(self) -> ET.Element:
         model = ET.Element("TreeNodesModel")
-        for entry in self.files.values():
-            subtree = ET.SubElement(model, "SubTree", {"ID": entry.id})
-            for name, default in entry.parameters.items():
-                port = ET.SubElement(subtree, "input_port", {"name": name, "default": port_text(None, default)})
-                port.text = "parameter"
-            for name in entry.inputs:
-                port = ET.SubElement(subtree, "input_port", {"name": name})
-                port.text = "blackboard input, written before this subtree runs"
+        model.extend(entry.model() for entry in self.files.values())
         for name in sorted(self.used):
             node_type = self.used[name]
             declared = ET.SubElement(model, MODEL_TAGS[node_type.kind], {"ID": name})

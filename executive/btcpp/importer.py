@@ -23,6 +23,7 @@ from executive.btcpp.vocabulary import (
     BUILTINS,
     NOT_EXPRESSIBLE,
     RESERVED_ATTRIBUTES,
+    TreeInterface,
     handlebt_node_for,
     port_value,
 )
@@ -82,13 +83,12 @@ def parse_xml(text: str, display: str) -> XmlElement:
     return top[0]
 
 
-@dataclass
-class _Tree:
-    id: str
+@dataclass(kw_only=True)
+class _Tree(TreeInterface):
+    """One ``<BehaviorTree>`` on its way to a YAML file."""
+
     element: XmlElement
     file: Path
-    parameters: dict[str, Any] = field(default_factory=dict)
-    inputs: list[str] = field(default_factory=list)
 
 
 @dataclass
@@ -188,18 +188,15 @@ class _Importer:
 
     def tree(self, tree_id: str, element: XmlElement, model: XmlElement | None, output: Path, main: bool) -> _Tree:
         file = output if main else output.parent / SUBTREES_FOLDER / f"{file_safe(tree_id)}.yaml"
-        tree = _Tree(tree_id, element, file)
+        tree = _Tree(id=tree_id, element=element, file=file)
         for port in model.children if model is not None else []:
             name = port.attributes.get("name")
             if port.tag != "input_port" or not name:
                 continue
-            if "default" in port.attributes:
-                try:
-                    tree.parameters[name] = port_value(None, port.attributes["default"])
-                except ValueError as exc:
-                    self.error(port.loc, f"default of {name!r}: {exc}")
-            else:
-                tree.inputs.append(name)
+            try:
+                tree.add_port(name, port.attributes.get("default"))
+            except ValueError as exc:
+                self.error(port.loc, f"default of {name!r}: {exc}")
         return tree
 
     def reachable(self, main_id: str) -> list[str]:

@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field
 from enum import IntEnum
 from typing import Any
 
@@ -179,6 +180,37 @@ def is_btcpp_builtin(tag: str) -> bool:
 
 def _single(value: Any) -> bool:
     return value is None or isinstance(value, str | int | float | bool | BlackboardRef)
+
+
+@dataclass
+class TreeInterface:
+    """What a tree file declares to whoever includes it, as BT.CPP's ``<SubTree>`` model says it: each
+    parameter is a port with a default, each of its ``inputs`` (blackboard keys it reads) a port without.
+
+    Use :meth:`model` when writing XML and :meth:`add_port` when reading it, so both directions say it alike.
+    """
+
+    id: str
+    parameters: dict[str, Any] = field(default_factory=dict)
+    inputs: list[str] = field(default_factory=list)
+
+    def model(self) -> ET.Element:
+        element = ET.Element("SubTree", {"ID": self.id})
+        for name, default in self.parameters.items():
+            ET.SubElement(element, "input_port", {"name": name, "default": port_text(None, default)}).text = "parameter"
+        for name in self.inputs:
+            ET.SubElement(element, "input_port", {"name": name}).text = INPUT_PORT
+        return element
+
+    def add_port(self, name: str, default: str | None) -> None:
+        """Read one ``<input_port>`` of the model back (ValueError if its default cannot be read)."""
+        if default is None:
+            self.inputs.append(name)
+        else:
+            self.parameters[name] = port_value(None, default)
+
+
+INPUT_PORT = "blackboard input, written before this subtree runs"
 
 
 # -- values as port text ---------------------------------------------------------------------------
