@@ -11,6 +11,7 @@ exploring; the spread narrows to the fit as successes accumulate.
 
 from __future__ import annotations
 
+import dataclasses
 from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,7 +19,7 @@ from typing import Any
 
 from executive.learning.provenance import provenance
 from models import grasp_model
-from models.grasp_model import MIN_SAMPLES, MIN_WEIGHTED, WEIGHTINGS, GraspModel
+from models.grasp_model import MIN_SAMPLES, MIN_WEIGHTED, WEIGHTINGS
 from models.task import Outcome
 
 WIDEN = 4.0
@@ -53,6 +54,9 @@ class LifelongLearner:
     refits: list[Refit] = field(default_factory=list)
     labelled: int = 0
     correct: int = 0
+    _attempts: list[Any] = field(default_factory=list, repr=False)  # every attempt on handle_class, store order
+    _batches: set[str] = field(default_factory=set, repr=False)
+    _episodes: int = 0  # rows of the store behind the attempts
 
     @classmethod
     def beside(cls, store: Any, store_path: Path, batch: str, **options: Any) -> LifelongLearner:
@@ -67,6 +71,13 @@ class LifelongLearner:
     def start(self) -> Refit | None:
         """Before the first episode: fit what the store already holds (a model file left from a store that
         can no longer support one is removed, so the tree samples uniformly)."""
+        classes = Counter({name: n for name, n in self.store.classes().items() if name != "?"})
+        if self.handle_class is None and classes:
+            self.handle_class = classes.most_common(1)[0][0]
+        if self.handle_class is not None:  # read once; each episode after adds its own attempts
+            self._attempts = self.store.attempts(self.handle_class)
+            rows = self.store.rows(self.handle_class)
+            self._batches, self._episodes = {row["batch"] for row in rows}, len(rows)
         refit = self.refit(-1)
         if refit is None:
             self.model_path.unlink(missing_ok=True)
@@ -76,14 +87,22 @@ class LifelongLearner:
         """Store the episode, score the robot's verdicts against the referee's, refit; the refit, or None while
         the store holds too little to fit (the tree then keeps sampling uniformly)."""
         self.store.add(result, tree, self.batch)
-        for attempt in result.report.grasps if result.report is not None else []:
+        grasps = [a for a in (result.report.grasps if result.report is not None else []) if a.position is not None]
+        for attempt in grasps:
             self.labelled += 1
             self.correct += attempt.judged == attempt.outcome
+        if self.handle_class is None and grasps and grasps[0].handle_class:
+            self.handle_class = grasps[0].handle_class  # an empty store: the first class the robot grasped
+        mine = [a for a in grasps if a.handle_class == self.handle_class]
+        self._attempts += mine
+        if mine:
+            self._batches.add(self.batch)
+            self._episodes += 1
         return self.refit(episode)
 
     def refit(self, episode: int) -> Refit | None:
         """Fit every attempt the store holds on the handle class, by the robot's verdicts; None if too few."""
-        attempts = self._attempts()
+        attempts = self._attempts
         if not attempts:
             return None
         successes = sum(a.judged == Outcome.GRASP_PULL for a in attempts)
@@ -92,26 +111,15 @@ class LifelongLearner:
         model = grasp_model.fit(self.handle_class, attempts, WEIGHTINGS[self.weighting], labels="judged",
                                 rounds=len(self.refits) + 1)
         scale = 1.0 + self.widen / successes
-        model = GraspModel(model.handle_class, model.mean, scale**2 * model.covariance, model.weights, model.samples,
-                           model.outcomes, model.floor, model.fitted_at, model.rounds,
-                           provenance=provenance(store=str(self.store.path), batches=self._batches(),
-                                                 rollouts=len(attempts), weighting=self.weighting, labels="judged",
-                                                 spread_scale=round(scale, 4)))
+        model = dataclasses.replace(
+            model, covariance=scale**2 * model.covariance,
+            provenance=provenance(store=str(self.store.path), batches=sorted(self._batches), rollouts=self._episodes,
+                                  attempts=len(attempts), weighting=self.weighting, labels="judged",
+                                  spread_scale=round(scale, 4)))
         grasp_model.save(model, self.model_path)
         refit = Refit(episode, len(attempts), successes, scale, [float(v) for v in model.mean])
         self.refits.append(refit)
         return refit
-
-    def _attempts(self) -> list[Any]:
-        if self.handle_class is None:
-            classes = Counter({name: n for name, n in self.store.classes().items() if name != "?"})
-            if not classes:
-                return []
-            self.handle_class = classes.most_common(1)[0][0]
-        return self.store.attempts(self.handle_class)
-
-    def _batches(self) -> list[str]:
-        return sorted({row["batch"] for row in self.store.rows(self.handle_class)})
 
     @property
     def label_accuracy(self) -> float | None:
