@@ -54,8 +54,8 @@ def run_command(args: argparse.Namespace) -> int:
     from executive.core.runner import DEFAULT_MAX_SIM_TIME, run_episodes
     from executive.simulation import simulated_world
 
-    learner, store = _learner(args)
-    tree = load(args.tree, {**dict(args.set), **(learner.overrides if learner else {})})
+    learned_model = _learned_model(args)
+    tree = load(args.tree, {**dict(args.set), **({"model": str(learned_model)} if learned_model else {})})
     override = scene_override(args)
     world_factory = simulated_world
     if args.gui:
@@ -64,9 +64,12 @@ def run_command(args: argparse.Namespace) -> int:
         world_factory = functools.partial(simulated_world, gui=True)
     faults = parse_injections(args.inject, tree.faults)
     recorder = _recorder(args, tree)
-    observers = _watchers(args, tree, recorder)
+    observers: tuple[Any, ...] = ()
+    learner = store = None
     results = []
-    try:
+    try:  # every input is valid by now: what is opened from here on is closed whatever happens
+        observers = _watchers(args, tree, recorder)
+        learner, store = _learner(args, learned_model)
         for result in run_episodes(tree, args.seed, args.episodes, world_factory, scene_override=override,
                                    max_sim_time=args.max_sim_time or DEFAULT_MAX_SIM_TIME,
                                    observers=observers, faults=faults):
@@ -79,8 +82,8 @@ def run_command(args: argparse.Namespace) -> int:
             if not args.json:
                 print(f"episode {len(results)}/{args.episodes} {result.summary()}{learned}", flush=True)
     finally:
-        for observer in observers:
-            observer.close()
+        for observer in observers or ((recorder,) if recorder is not None else ()):  # the recorder alone when
+            observer.close()                                                          # the others failed to start
         if store is not None:
             store.close()
         if recorder is not None and not args.json:
@@ -104,10 +107,11 @@ def run_command(args: argparse.Namespace) -> int:
     return EXIT_OK if succeeded == len(results) else EXIT_FAILED
 
 
-def _learner(args: argparse.Namespace) -> tuple[Any, Any]:
-    """The lifelong learner of ``--learn STORE`` and its store (both None without it)."""
+def _learned_model(args: argparse.Namespace) -> Path | None:
+    """The model file ``--learn STORE`` keeps refitting (STORE's name with ``.model.yaml``), once the tree is
+    known to take it; None without ``--learn``."""
     if args.learn is None:
-        return None, None
+        return None
     if any(name == "model" for name, _ in args.set):
         raise option_error("--learn", "the learner sets the tree's `model` parameter; leave out --set model=...")
     from executive.core.yaml_source import load_yaml_file
@@ -117,13 +121,22 @@ def _learner(args: argparse.Namespace) -> tuple[Any, Any]:
     if declared is None or not declared.is_map or "model" not in declared.value:
         raise option_error("--learn", f"{args.tree} has no `model` parameter for the learner to set; a tree learns "
                                       "when its sample_grasp takes `model: \"${model}\"` (as the shipped trees do)")
+    from executive.learning.lifelong import model_beside
+
+    return model_beside(Path(args.learn))
+
+
+def _learner(args: argparse.Namespace, model: Path | None) -> tuple[Any, Any]:
+    """The lifelong learner of ``--learn STORE`` and its store (both None without it)."""
+    if model is None:
+        return None, None
     import uuid
 
     from executive.learning.lifelong import LifelongLearner
 
     store = open_store(args.learn)
-    learner = LifelongLearner.beside(store, Path(args.learn), f"learn-{file_safe(Path(args.tree).stem)}-{args.seed}-"
-                                                              f"{uuid.uuid4().hex[:8]}")
+    batch = f"learn-{file_safe(Path(args.tree).stem)}-{args.seed}-{uuid.uuid4().hex[:8]}"
+    learner = LifelongLearner(store, model, batch)
     learner.start()
     return learner, store
 

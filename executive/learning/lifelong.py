@@ -41,6 +41,11 @@ class Refit:
                 "spread_scale": round(self.scale, 4), "mean": [round(v, 5) for v in self.mean]}
 
 
+def model_beside(store_path: Path) -> Path:
+    """Where a store's lifelong model lives: beside it (``learn.sqlite`` → ``learn.model.yaml``)."""
+    return store_path.with_name(store_path.stem + ".model.yaml").resolve()
+
+
 @dataclass
 class LifelongLearner:
     """Refits ``model_path`` from ``store`` after each episode of a run (episodes go into ``batch``)."""
@@ -57,11 +62,6 @@ class LifelongLearner:
     _attempts: list[Any] = field(default_factory=list, repr=False)  # every attempt on handle_class, store order
     _batches: set[str] = field(default_factory=set, repr=False)
     _episodes: int = 0  # rows of the store behind the attempts
-
-    @classmethod
-    def beside(cls, store: Any, store_path: Path, batch: str, **options: Any) -> LifelongLearner:
-        """A learner whose model file lies beside the store (``learn.sqlite`` → ``learn.model.yaml``)."""
-        return cls(store, store_path.with_name(store_path.stem + ".model.yaml").resolve(), batch, **options)
 
     @property
     def overrides(self) -> dict[str, str]:
