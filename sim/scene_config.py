@@ -18,11 +18,12 @@ import numpy as np
 
 
 def _f(default: Any, doc: str, *, unit: str = "", lo: float | None = None, hi: float | None = None,
-       rand: tuple[float, float] | None = None, pick: tuple[str, ...] | None = None) -> Any:
+       rand: tuple[float, float] | None = None, pick: tuple[str, ...] | None = None,
+       choices: tuple[str, ...] | None = None) -> Any:
     """A scene parameter. ``rand`` is the range a seed draws a number from; ``pick`` the choices a seed
-    picks among (also the only values allowed)."""
+    picks among (also the only values allowed); ``choices`` the values allowed, none drawn by a seed."""
     return field(default=default, metadata={"doc": doc, "unit": unit, "min": lo, "max": hi, "rand": rand,
-                                            "choices": pick, "pick": pick})
+                                            "choices": pick or choices, "pick": pick})
 
 
 @dataclass
@@ -107,7 +108,67 @@ class CabinetScene(RobotStart, HandleParams):
     handle_color: tuple[float, float, float] = _f((0.80, 0.80, 0.82), "RGB colour of the handles.", lo=0.0, hi=1.0)
 
 
-PRESETS: dict[str, type] = {"drawer": DrawerScene, "fridge": FridgeScene, "cabinet": CabinetScene}
+@dataclass
+class KnobCabinetScene(RobotStart):
+    """A wall cabinet whose door swings on a hinge, opened by a round knob on a short stem near its free edge."""
+
+    preset: str = "knob_cabinet"
+    randomize: bool = _f(True, "Draw the parameters not written here from their ranges, by seed.")
+    distance: float = _f(0.72, "Distance from the robot base to the door's front.", unit="m", lo=0.5, hi=1.0)
+    knob_height: float = _f(0.90, "Height of the knob's centre.", unit="m", lo=0.80, hi=1.0, rand=(0.86, 0.94))
+    knob_radius: float = _f(0.020, "Radius of the knob.", unit="m", lo=0.012, hi=0.03, rand=(0.017, 0.023))
+    stem: float = _f(0.030, "Length of the knob's stem, from the door to the knob.", unit="m", lo=0.015, hi=0.06,
+                     rand=(0.025, 0.035))
+    door_width: float = _f(0.40, "Width of the door (hinge to free edge).", unit="m", lo=0.25, hi=0.6,
+                           rand=(0.35, 0.45))
+    hinge_side: str = _f("left", "Which side of the door (as the robot faces it) its hinge is on; the robot is "
+                                 "never told.", pick=("left", "right"))
+    knob_inset: float = _f(0.05, "Distance from the door's free edge to the knob's centre.", unit="m",
+                           lo=0.03, hi=0.15)
+    joint_friction: float = _f(0.5, "Torque resisting the door's motion.", unit="N·m", lo=0.0, hi=10.0,
+                               rand=(0.3, 0.7))
+    handle_friction: float = _f(1.0, "Lateral friction coefficient of the knob.", lo=0.05, hi=2.0, rand=(0.8, 1.0))
+    panel_color: tuple[float, float, float] = _f((0.55, 0.40, 0.30), "RGB colour of the cabinet.", lo=0.0, hi=1.0)
+    handle_color: tuple[float, float, float] = _f((0.80, 0.78, 0.70), "RGB colour of the knob.", lo=0.0, hi=1.0)
+
+
+@dataclass
+class LeverDoorScene(RobotStart):
+    """A tall cupboard door on a hinge, held shut by a latch until its lever is pressed down.
+
+    The lever turns on its own joint against a return spring; a bolt on the lever's shaft hooks behind
+    a keeper in the frame until the lever is turned ``latch_angle`` down (physics: the bolt's contact with
+    the keeper, nothing scripted). The door then swings open toward the robot (``swing: pull``: a cupboard
+    door) or away from it (``swing: push``: a door in a wall's doorway, the room beyond).
+    """
+
+    preset: str = "lever_door"
+    randomize: bool = _f(True, "Draw the parameters not written here from their ranges, by seed.")
+    distance: float = _f(0.72, "Distance from the robot base to the door's front.", unit="m", lo=0.5, hi=1.0)
+    lever_height: float = _f(0.95, "Height of the lever's pivot.", unit="m", lo=0.85, hi=1.05, rand=(0.91, 0.99))
+    lever_length: float = _f(0.12, "Length of the lever's grip.", unit="m", lo=0.08, hi=0.16, rand=(0.10, 0.13))
+    lever_inset: float = _f(0.06, "Distance from the door's free edge to the lever's pivot.", unit="m", lo=0.04,
+                            hi=0.10, rand=(0.05, 0.07))
+    latch_angle: float = _f(30.0, "How far the lever must be turned down before the bolt clears the keeper.",
+                            unit="deg", lo=15.0, hi=45.0, rand=(25.0, 35.0))
+    spring_torque: float = _f(0.8, "Torque of the lever's return spring (preloaded: it holds the lever up until "
+                                   "pressed harder).", unit="N·m", lo=0.1, hi=3.0, rand=(0.5, 1.0))
+    door_width: float = _f(0.55, "Width of the door (hinge to free edge).", unit="m", lo=0.4, hi=0.8,
+                           rand=(0.50, 0.60))
+    hinge_side: str = _f("left", "Which side of the door (as the robot faces it) its hinge is on; the robot is "
+                                 "never told.", pick=("left", "right"))
+    swing: str = _f("pull", "Which way the door opens: pull (toward the robot) or push (away, through a doorway); "
+                            "the robot is never told.", choices=("pull", "push"))
+    joint_friction: float = _f(1.0, "Torque resisting the door's motion.", unit="N·m", lo=0.0, hi=30.0,
+                               rand=(0.6, 1.4))
+    handle_friction: float = _f(1.0, "Lateral friction coefficient of the lever.", lo=0.05, hi=2.0,
+                                rand=(0.8, 1.0))
+    panel_color: tuple[float, float, float] = _f((0.85, 0.83, 0.78), "RGB colour of the cupboard.", lo=0.0, hi=1.0)
+    handle_color: tuple[float, float, float] = _f((0.30, 0.30, 0.33), "RGB colour of the lever.", lo=0.0, hi=1.0)
+
+
+PRESETS: dict[str, type] = {"drawer": DrawerScene, "fridge": FridgeScene, "cabinet": CabinetScene,
+                            "knob_cabinet": KnobCabinetScene, "lever_door": LeverDoorScene}
 DEFAULT_PRESET = "drawer"
 
 

@@ -1,4 +1,5 @@
-"""Scene builders: a drawer cabinet, a fridge, a multi-drawer cabinet, each generated as a URDF.
+"""Scene builders: a drawer cabinet, a fridge, a multi-drawer cabinet, a knob cabinet and a lever door, each
+generated as a URDF (the doors' hardware in :mod:`sim.doors`).
 
 Use :func:`build_scene` with a config from :mod:`sim.scene_config`. Every handle is its own link
 (so segmentation gives the bar alone) whose frame is the *handle frame*: x points out of the panel
@@ -13,11 +14,12 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from sim import doors
 from sim.bullet import p
-from sim.scene_config import CabinetScene, DrawerScene, FridgeScene
+from sim.scene_config import CabinetScene, FridgeScene, KnobCabinetScene, LeverDoorScene
 from sim.urdf_cache import cached_urdf
+from sim.urdf_parts import PANEL, bar_link, box, inertial, materials, standoffs
 
-PANEL = 0.02  # thickness of drawer fronts and doors
 DRAWER_FACE_HEIGHT = 0.16
 # handle frame axes in the parent (panel) frame
 DRAWER_HANDLE_RPY = (0.0, 0.0, np.pi)  # x out (-x world), y along the bar (-y world), z up
@@ -33,13 +35,22 @@ class Articulation:
     body: int
     joint: int
     handle_link: int
-    handle_class: str  # "horizontal_bar" or "vertical_bar"
+    handle_class: str  # "horizontal_bar", "vertical_bar", "knob" or "lever"
     limit: float
-    bar_length: float
-    bar_radius: float
+    handle_half: tuple[float, float, float]  # the handle's half extents in its link's frame (m)
     friction: float
     hinge_axis_world: np.ndarray | None = None  # for doors
     hinge_point_world: np.ndarray | None = None
+    handle_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)  # the handle's centre in its link's frame
+    latch: Latch | None = None  # a door held shut until its lever is pressed
+
+
+@dataclass(frozen=True)
+class Latch:
+    """Ground truth of a latched door: the lever's joint, and how far down it must turn to free the door."""
+
+    lever_joint: int
+    release_angle: float  # rad
 
 
 @dataclass
@@ -56,6 +67,7 @@ class Scene:
     articulations: list[Articulation]
     preset: str
     decoys: list[Decoy]
+    fixtures: tuple[int, ...] = ()  # bodies of the scene besides ``body`` (a latch's keeper)
 
 
 DECOY_SLOTS = ((0.20, -0.22), (-0.20, -0.22), (0.20, -0.40), (-0.20, -0.40))  # (y, z below the top handle)
@@ -73,72 +85,28 @@ def _decoy_links(count: int, front: float, top_handle: float) -> tuple[str, str]
         else:
             name, geometry = f"lever{i}", '<box size="0.02 0.11 0.018"/>'
             origin = '<origin xyz="-0.03 0.04 0"/>'
-        links += (f'<link name="{name}">{_inertial(0.05)}<visual>{origin}<geometry>{geometry}</geometry>'
+        links += (f'<link name="{name}">{inertial(0.05)}<visual>{origin}<geometry>{geometry}</geometry>'
                   f'<material name="handle"/></visual></link>')
         joints += (f'<joint name="{name}_mount" type="fixed"><parent link="{{parent}}"/><child link="{name}"/>'
                    f'<origin xyz="{front:.4f} {y:.4f} {z:.4f}"/></joint>')
     return links, joints
 
 
-def _rgba(color: tuple[float, float, float]) -> str:
-    return f"{color[0]:.3f} {color[1]:.3f} {color[2]:.3f} 1"
-
-
-def _box(xyz, size, material: str, collide: bool = True) -> str:
-    geometry = f'<geometry><box size="{size[0]:.4f} {size[1]:.4f} {size[2]:.4f}"/></geometry>'
-    origin = f'<origin xyz="{xyz[0]:.4f} {xyz[1]:.4f} {xyz[2]:.4f}"/>'
-    out = f'<visual>{origin}{geometry}<material name="{material}"/></visual>'
-    if collide:
-        out += f"<collision>{origin}{geometry}</collision>"
-    return out
-
-
-def _inertial(mass: float) -> str:
-    return (f'<inertial><mass value="{mass}"/><inertia ixx="0.05" ixy="0" ixz="0" iyy="0.05" iyz="0" '
-            f'izz="0.05"/></inertial>')
-
-
-def _bar_link(name: str, length: float, radius: float) -> str:
-    geometry = f'<geometry><cylinder radius="{radius:.4f}" length="{length:.4f}"/></geometry>'
-    origin = f'<origin rpy="{np.pi / 2:.6f} 0 0"/>'
-    return (f'<link name="{name}">{_inertial(0.2)}<visual>{origin}{geometry}<material name="handle"/></visual>'
-            f"<collision>{origin}{geometry}</collision></link>")
-
-
-def _standoffs(face_x: float, y_centre: float, z_centre: float, length: float, standoff: float,
-               along: str) -> str:
-    """Two posts from the panel face (at ``face_x``, panel frame) out to the bar."""
-    out = ""
-    for sign in (-1, 1):
-        if along == "y":
-            xyz = (face_x - standoff / 2, y_centre + sign * (length / 2 - 0.012), z_centre)
-        else:
-            xyz = (face_x - standoff / 2, y_centre, z_centre + sign * (length / 2 - 0.012))
-        out += _box(xyz, (standoff, 0.012, 0.012), "handle", collide=False)
-    return out
-
-
-def _materials(cfg) -> str:
-    return (f'<material name="panel"><color rgba="{_rgba(cfg.panel_color)}"/></material>'
-            f'<material name="handle"><color rgba="{_rgba(cfg.handle_color)}"/></material>'
-            '<material name="dark"><color rgba="0.2 0.2 0.2 1"/></material>')
-
-
 def _drawer_urdf(cfg, heights: list[float]) -> str:
     width, depth = 0.60, 0.50
     top = max(heights) + DRAWER_FACE_HEIGHT / 2 + 0.04
     front = cfg.distance + PANEL  # cabinet carcass front; drawer faces stand PANEL proud of it
-    links = [f'<link name="cabinet">{_inertial(0)}'
-             f'{_box((front + depth / 2, 0, top / 2), (depth, width, top), "panel")}</link>']
+    links = [f'<link name="cabinet">{inertial(0)}'
+             f'{box((front + depth / 2, 0, top / 2), (depth, width, top), "panel")}</link>']
     joints = []
     for i, z in enumerate(heights):
         face_w = width - 0.03
-        drawer = (f'<link name="drawer{i}">{_inertial(2.0)}'
-                  f'{_box((PANEL / 2, 0, 0), (PANEL, face_w, DRAWER_FACE_HEIGHT), "panel")}'
-                  f'{_box((PANEL + 0.21, 0, -0.02), (0.40, face_w - 0.04, 0.10), "dark", collide=False)}'
-                  f"{_standoffs(0.0, 0.0, 0.0, cfg.bar_length, cfg.standoff, 'y')}</link>")
+        drawer = (f'<link name="drawer{i}">{inertial(2.0)}'
+                  f'{box((PANEL / 2, 0, 0), (PANEL, face_w, DRAWER_FACE_HEIGHT), "panel")}'
+                  f'{box((PANEL + 0.21, 0, -0.02), (0.40, face_w - 0.04, 0.10), "dark", collide=False)}'
+                  f"{standoffs(0.0, 0.0, 0.0, cfg.bar_length, cfg.standoff, 'y')}</link>")
         links.append(drawer)
-        links.append(_bar_link(f"handle{i}", cfg.bar_length, cfg.bar_radius))
+        links.append(bar_link(f"handle{i}", cfg.bar_length, cfg.bar_radius))
         joints.append(f'<joint name="drawer{i}_slide" type="prismatic"><parent link="cabinet"/>'
                       f'<child link="drawer{i}"/><origin xyz="{cfg.distance:.4f} 0 {z:.4f}"/>'
                       f'<axis xyz="-1 0 0"/><limit lower="0" upper="{cfg.travel:.4f}" effort="1000" velocity="2"/>'
@@ -149,7 +117,7 @@ def _drawer_urdf(cfg, heights: list[float]) -> str:
                       f'rpy="{DRAWER_HANDLE_RPY[0]:.6f} {DRAWER_HANDLE_RPY[1]:.6f} {DRAWER_HANDLE_RPY[2]:.6f}"/>'
                       "</joint>")
     decoy_links, decoy_joints = _decoy_links(cfg.decoys, front, max(heights))
-    return (f'<?xml version="1.0"?><robot name="{cfg.preset}">{_materials(cfg)}'
+    return (f'<?xml version="1.0"?><robot name="{cfg.preset}">{materials(cfg)}'
             + "".join(links) + decoy_links + "".join(joints) + decoy_joints.replace("{parent}", "cabinet")
             + "</robot>")
 
@@ -161,17 +129,17 @@ def _fridge_urdf(cfg: FridgeScene) -> str:
     hinge_y = side * (width / 2 - 0.01)
     door_h = height - 0.1
     handle_y = -side * (cfg.door_width - cfg.handle_inset)
-    door = (f'<link name="door">{_inertial(4.0)}'
-            f'{_box((PANEL / 2, -side * cfg.door_width / 2, 0), (PANEL, cfg.door_width, door_h), "panel")}'
-            + _standoffs(0.0, handle_y, cfg.handle_height - door_h / 2 - 0.05, cfg.bar_length, cfg.standoff, "z") +
+    door = (f'<link name="door">{inertial(4.0)}'
+            f'{box((PANEL / 2, -side * cfg.door_width / 2, 0), (PANEL, cfg.door_width, door_h), "panel")}'
+            + standoffs(0.0, handle_y, cfg.handle_height - door_h / 2 - 0.05, cfg.bar_length, cfg.standoff, "z") +
             "</link>")
     bar_x = -(cfg.standoff + cfg.bar_radius)
     handle_z = cfg.handle_height - (door_h / 2 + 0.05)
     rpy = DOOR_HANDLE_RPY
-    return (f'<?xml version="1.0"?><robot name="fridge">{_materials(cfg)}'
-            f'<link name="body">{_inertial(0)}'
-            f'{_box((front + depth / 2, 0, height / 2), (depth, width, height), "panel")}</link>'
-            f"{door}{_bar_link('handle0', cfg.bar_length, cfg.bar_radius)}"
+    return (f'<?xml version="1.0"?><robot name="fridge">{materials(cfg)}'
+            f'<link name="body">{inertial(0)}'
+            f'{box((front + depth / 2, 0, height / 2), (depth, width, height), "panel")}</link>'
+            f"{door}{bar_link('handle0', cfg.bar_length, cfg.bar_radius)}"
             f'<joint name="door_hinge" type="revolute"><parent link="body"/><child link="door"/>'
             f'<origin xyz="{cfg.distance:.4f} {hinge_y:.4f} {door_h / 2 + 0.05:.4f}"/><axis xyz="0 0 {-side:g}"/>'
             f'<limit lower="0" upper="2.0" effort="1000" velocity="2"/></joint>'
@@ -194,37 +162,60 @@ def _make_passive(body: int, joint: int, friction: float, client: int) -> None:
     p.changeDynamics(body, joint, jointDamping=0.0, linearDamping=0.0, angularDamping=0.0, physicsClientId=client)
 
 
+def _door(cfg, body: int, handle_class: str, handle_half, client: int, handle_joint: str = "handle0_mount",
+          handle_offset=(0.0, 0.0, 0.0)) -> Articulation:
+    hinge = _joint_named(body, "door_hinge", client)
+    handle = _joint_named(body, handle_joint, client)
+    info = p.getJointInfo(body, hinge, physicsClientId=client)
+    hinge_point = np.array(info[14])  # parent frame position = world (fixed base at the origin)
+    axis = np.array(info[13])  # the joint's axis in its parent's frame: the world's
+    _make_passive(body, hinge, cfg.joint_friction, client)
+    return Articulation("door", "door", body, hinge, handle, handle_class, 2.0, tuple(handle_half),
+                        cfg.handle_friction, axis, hinge_point, tuple(handle_offset))
+
+
+def _load(urdf: str, preset: str, client: int) -> int:
+    return p.loadURDF(cached_urdf(urdf, preset), useFixedBase=True, physicsClientId=client)
+
+
+def _drawers(cfg, client: int) -> tuple[int, list[Articulation]]:
+    if isinstance(cfg, CabinetScene):
+        n = cfg.drawers
+        heights = sorted((cfg.handle_height + (i - (n - 1) / 2) * cfg.drawer_spacing for i in range(n)), reverse=True)
+    else:
+        heights = [cfg.handle_height]
+    body = _load(_drawer_urdf(cfg, heights), cfg.preset, client)
+    arts = []
+    for i in range(len(heights)):
+        joint = _joint_named(body, f"drawer{i}_slide", client)
+        handle = _joint_named(body, f"handle{i}_mount", client)
+        _make_passive(body, joint, cfg.joint_friction, client)
+        arts.append(Articulation(f"drawer{i}" if len(heights) > 1 else "drawer", "drawer", body, joint, handle,
+                                 "horizontal_bar", cfg.travel, (cfg.bar_radius, cfg.bar_length / 2, cfg.bar_radius),
+                                 cfg.handle_friction))
+    return body, arts
+
+
 def build_scene(cfg, client: int) -> Scene:
     """Load the scene's bodies into ``client`` and return its articulations."""
+    fixtures: tuple[int, ...] = ()
     if isinstance(cfg, FridgeScene):
-        body = p.loadURDF(cached_urdf(_fridge_urdf(cfg), "fridge"), useFixedBase=True, physicsClientId=client)
-        hinge = _joint_named(body, "door_hinge", client)
-        handle = _joint_named(body, "handle0_mount", client)
-        info = p.getJointInfo(body, hinge, physicsClientId=client)
-        hinge_point = np.array(info[14])  # parent frame position = world (fixed base at origin)
-        axis = np.array([0.0, 0.0, -1.0 if cfg.hinge_side == "left" else 1.0])
-        art = Articulation("door", "door", body, hinge, handle, "vertical_bar", 2.0, cfg.bar_length,
-                           cfg.bar_radius, cfg.handle_friction, axis, hinge_point)
-        _make_passive(body, hinge, cfg.joint_friction, client)
+        body = _load(_fridge_urdf(cfg), cfg.preset, client)
+        arts = [_door(cfg, body, "vertical_bar", (cfg.bar_radius, cfg.bar_length / 2, cfg.bar_radius), client)]
+    elif isinstance(cfg, KnobCabinetScene):
+        body = _load(doors.knob_cabinet_urdf(cfg), cfg.preset, client)
+        arts = [_door(cfg, body, "knob", (cfg.knob_radius,) * 3, client)]
+    elif isinstance(cfg, LeverDoorScene):
+        body = _load(doors.lever_door_urdf(cfg), cfg.preset, client)
+        half = (doors.LEVER_DEPTH / 2, cfg.lever_length / 2, doors.LEVER_THICKNESS / 2)
+        art = _door(cfg, body, "lever", half, client, "lever_shaft", doors.grip_centre(cfg))
+        art.latch = Latch(art.handle_link, float(np.radians(cfg.latch_angle)))
+        p.changeDynamics(body, art.handle_link, jointDamping=0.0, physicsClientId=client)
+        doors.set_return_spring(body, art.handle_link, cfg.spring_torque, client)
+        fixtures = (doors.add_keeper(cfg, client),)
         arts = [art]
     else:
-        if isinstance(cfg, CabinetScene):
-            n = cfg.drawers
-            heights = [cfg.handle_height + (i - (n - 1) / 2) * cfg.drawer_spacing for i in range(n)]
-            heights = sorted(heights, reverse=True)
-        else:
-            assert isinstance(cfg, DrawerScene)
-            heights = [cfg.handle_height]
-        body = p.loadURDF(cached_urdf(_drawer_urdf(cfg, heights), cfg.preset), useFixedBase=True,
-                          physicsClientId=client)
-        arts = []
-        for i in range(len(heights)):
-            joint = _joint_named(body, f"drawer{i}_slide", client)
-            handle = _joint_named(body, f"handle{i}_mount", client)
-            _make_passive(body, joint, cfg.joint_friction, client)
-            arts.append(Articulation(f"drawer{i}" if len(heights) > 1 else "drawer", "drawer", body, joint,
-                                     handle, "horizontal_bar", cfg.travel, cfg.bar_length, cfg.bar_radius,
-                                     cfg.handle_friction))
+        body, arts = _drawers(cfg, client)
     for art in arts:
         p.changeDynamics(body, art.handle_link, lateralFriction=art.friction, physicsClientId=client)
     decoys = []
@@ -232,4 +223,4 @@ def build_scene(cfg, client: int) -> Scene:
         link_name = p.getJointInfo(body, j, physicsClientId=client)[12].decode()
         if link_name.startswith(("knob", "lever")):
             decoys.append(Decoy(j, "knob" if link_name.startswith("knob") else "lever"))
-    return Scene(body, arts, cfg.preset, decoys)
+    return Scene(body, arts, cfg.preset, decoys, fixtures)

@@ -173,8 +173,8 @@ class SimWorld:
         state = p.getLinkState(art.body, art.handle_link, computeForwardKinematics=True,
                                physicsClientId=self.client)
         rotation = Rotation.from_quat(state[5]).as_matrix()
-        half = np.array([art.bar_radius, art.bar_length / 2, art.bar_radius])
-        return OrientedBox(np.array(state[4]), rotation, half)
+        return OrientedBox(np.array(state[4]) + rotation @ np.array(art.handle_offset), rotation,
+                           np.array(art.handle_half))
 
     def handle_labels(self) -> list[HandleLabel]:
         """Every handle link with its class: the oracle detector's ground truth."""

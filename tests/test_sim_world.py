@@ -43,7 +43,7 @@ def test_a_grasp_3cm_too_shallow_fails(world_of):
 
 def test_a_grasp_beyond_the_bars_end_fails(world_of):
     world = world_of("drawer")
-    beyond = world.target.bar_length / 2 + 0.02
+    beyond = world.target.handle_half[1] + 0.02
     result = scripted_open(world, grasp_local=(0.0, beyond, 0.0))
     assert not result.grasped
     assert result.opened < 0.02
@@ -78,7 +78,7 @@ def test_back_projected_handle_pixels_lie_on_the_true_handle(world_of):
     box = world.handle_box(world.target)
     local = np.array([box.to_local(point) for point in frame.back_project(mask)])
     radial = np.hypot(local[:, 0], local[:, 2])
-    assert np.median(np.abs(radial - world.target.bar_radius)) < 0.003
+    assert np.median(np.abs(radial - world.target.handle_half[0])) < 0.003
     assert np.all(np.abs(local[:, 1]) < box.half_extents[1] + 0.004)
 
 
