@@ -1,6 +1,7 @@
 """Articulation skills: opening what a held handle belongs to.
 
-``pull`` takes what the robot estimated the handle belongs to when it saw it (``detect_handle``'s
+``press_lever`` turns a held lever down about its shaft, drawing the latch of the door it is on, and
+keeps it down. ``pull`` takes what the robot estimated the handle belongs to when it saw it (``detect_handle``'s
 ``opens``: a drawer slides along its front's normal, a door swings about the hinge at its panel's far
 edge) and carries the hand along that path by driving the base, the arm held still. It watches the
 fingers for a slip, and measures how far it opened by its own hand's travel; the line or circle that
@@ -9,15 +10,16 @@ fits the hand's path is its account of what moved.
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any
 
 import numpy as np
 from py_trees.common import Status
 from scipy.spatial.transform import Rotation
 
-from behaviours.handles import bar_thickness, handle_of
+from behaviours.handles import bar_thickness, handle_of, is_knob, lever_frame, lever_shaft
 from behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
-from behaviours.motions import FollowWithBase, door_path, drawer_path
+from behaviours.motions import ArcMove, FollowWithBase, door_path, drawer_path
 from behaviours.sensing import grip, still_holding
 from executive.core.behaviour import FailureReason
 from executive.core.context import EpisodeContext
@@ -26,23 +28,37 @@ from executive.core.registry import node
 from models.articulation import ArticulationModel, fit_path
 from models.task import OPENED_KEY, ArticulationKind, PullMeasurement, format_opening
 
+STRAINED_FOR = 0.1  # s the wrist's load must stay above the pull's max_force to stop it (not a passing spike)
+STARTING = 0.03  # m: until the hand has moved this far, a pull is getting its handle going (the force guard's span)
+
 
 @node("pull", category="articulation", writes=(OPENED_KEY,), params=(
     Param("handle", "mapping", "The handle being held (a detection).", "{handle}", value_type="handle"),
     Param("distance", "float", "How far to pull a drawer out.", 0.30, unit="m", minimum=0.0, maximum=1.0),
     Param("angle", "float", "How far to swing a door open.", 75.0, unit="deg", minimum=0.0, maximum=120.0),
+    Param("swing", "str", "Which way a door opens: toward the robot (pulled) or away from it (pushed, about the "
+                          "same hinge). Drawers always come out toward the robot.", "toward",
+          choices=("toward", "away")),
     Param("speed", "float", "Speed of the hand along the path.", 0.10, unit="m/s", minimum=0.01, maximum=0.5),
     Param("slip_time", "float", "How long the fingers may lose the handle before the pull fails as slipped.",
           0.2, unit="s", minimum=0.0, maximum=5.0),
+    Param("max_force", "float", "The most force the wrist's force-torque sensor may feel along the hand's approach "
+                                "axis (the way a pull or a push loads it) while the pull gets going (its first 3 "
+                                "cm) before it stops: a handle that resists this much is latched or opens the other "
+                                "way.", 40.0, unit="N", minimum=5.0,
+          maximum=500.0),
     Param("output", "str", "Blackboard key the pull's measurement is written to (what moved, how far, by the "
                            "hand's travel).", "opening", blackboard=False, direction="out",
           value_type="opening"),
 ))
 class Pull(MotionBehaviour):
-    """Open the held handle's drawer straight out by ``distance``, or its door along the hinge arc by ``angle``.
+    """Open the held handle's drawer straight out by ``distance``, or its door along the hinge arc by ``angle``
+    (``swing: away`` pushes a door instead).
 
-    Fails with ``missed`` when the hand holds nothing at the start (the grasp check) and ``slipped`` when
-    the fingers close on the way (the handle slipped out from between them).
+    Fails with ``missed`` when the hand holds nothing at the start (the grasp check), ``slipped`` when the
+    fingers close on the way (the handle slipped out from between them) and ``timeout`` when the wrist feels
+    the handle resist more than ``max_force`` before it gets going (a door still latched, or one that opens
+    the other way).
     """
 
     def __init__(self, name: str, params: dict[str, Any], ctx: EpisodeContext):
@@ -54,16 +70,21 @@ class Pull(MotionBehaviour):
         self.start_hand = np.zeros(3)
         self.handle_centre = np.zeros(3)
         self.path: list[np.ndarray] = []
+        self.strained_for = 0.0
 
     def phases(self) -> list[Phase]:
         box, model = handle_of(self)
         self.model = model or ArticulationModel(ArticulationKind.DRAWER, axis=box.rotation[:, 0].copy(),
                                                 evidence="not estimated: a drawer along the handle's normal")
+        if self.model.kind == ArticulationKind.DOOR and self.param("swing") == "away":
+            self.model = dataclasses.replace(self.model, hinge_axis=-self.model.hinge_axis,
+                                             evidence=f"{self.model.evidence}; pushed away about it")
+        self.strained_for = 0.0
         self.thickness, self.lost_for, self.path = bar_thickness(box), 0.0, []
         self.handle_centre = box.centre
 
         def follow():
-            sensed = grip(self.robot, self.thickness)
+            sensed = grip(self.robot, self.thickness, is_knob(self))
             if not sensed.holding:
                 raise PhaseFailure(FailureReason.MISSED, f"the hand holds no handle: {sensed.why}")
             self.gap_at_start = self.robot.finger_gap()
@@ -83,7 +104,18 @@ class Pull(MotionBehaviour):
         return [("pull", follow)]
 
     def monitor(self) -> Status | None:
-        self.path.append(self.robot.ee_pose()[0])
+        hand = self.robot.ee_pose()[0]
+        self.path.append(hand)
+        load = abs(float(self.robot.wrist_wrench()[2]))  # along the hand's approach axis: what a pull or push loads
+        starting = np.linalg.norm(hand - self.start_hand) < STARTING  # a latched handle will not get going
+        strained = starting and load > self.param("max_force")
+        self.strained_for = self.strained_for + self.robot.control_dt if strained else 0.0
+        if self.strained_for >= STRAINED_FOR:
+            self._motion.stop()
+            opened = self._measure()
+            return self.fail(FailureReason.TIMEOUT, f"the handle resists with {load:.0f} N at "
+                                                    f"{format_opening(opened, self.model.kind)} open (latched, or "
+                                                    "it opens the other way): stopped before the grasp gives")
         sensed = still_holding(self.robot, self.gap_at_start)
         if sensed.holding:
             self.lost_for = 0.0
@@ -114,3 +146,65 @@ class Pull(MotionBehaviour):
         if final and measured.opened_enough:
             self.ctx.blackboard.set(OPENED_KEY, [*self.ctx.blackboard.get(OPENED_KEY, []), measured.to_json()])
         return measured.opened
+
+
+@node("press_lever", category="articulation", params=(
+    Param("handle", "mapping", "The lever being held (a detection on a door).", "{handle}", value_type="handle"),
+    Param("angle", "float", "How far to turn the lever down about its shaft (a door's latch typically frees at "
+                            "25-35 deg).", 45.0, unit="deg", minimum=5.0, maximum=80.0),
+    Param("speed", "float", "How fast to turn it.", 30.0, unit="deg/s", minimum=5.0, maximum=180.0),
+    Param("slip_time", "float", "How long the fingers may lose the lever before the press fails as slipped.",
+          0.2, unit="s", minimum=0.0, maximum=5.0),
+))
+class PressLever(MotionBehaviour):
+    """Turn the held lever down by ``angle`` about its shaft, the arm alone, and hold it there: put it
+    between ``verify: {check: grasp}`` and ``pull`` on a lever door (the pull then swings the door with the
+    lever still down).
+
+    The shaft is at the lever's end away from the door's estimated hinge, its axis out of the door.
+    Fails with ``missed`` when the hand holds nothing, ``missing_input`` when the lever is not on a door
+    the robot estimated, ``unreachable`` or ``timeout`` when the arm cannot turn it (a lever that will not
+    turn holds the hand back), ``slipped`` when the fingers lose it.
+    """
+
+    def __init__(self, name: str, params: dict[str, Any], ctx: EpisodeContext):
+        super().__init__(name, params, ctx)
+        self.gap_at_start = 0.0
+        self.lost_for = 0.0
+        self.arc: ArcMove | None = None
+
+    def phases(self) -> list[Phase]:
+        box, model = handle_of(self)
+        self.lost_for, self.arc = 0.0, None
+
+        def turn():
+            if model is None or model.kind != ArticulationKind.DOOR:
+                raise PhaseFailure(FailureReason.MISSING_INPUT, "the lever is not on a door the robot estimated: "
+                                                                "no hinge to tell its shaft's end from its tip")
+            pivot, axis = lever_shaft(lever_frame(box, model))  # whatever the detector called it
+            sensed = grip(self.robot, bar_thickness(box))
+            if not sensed.holding:
+                raise PhaseFailure(FailureReason.MISSED, f"the hand holds no lever: {sensed.why}")
+            self.gap_at_start = self.robot.finger_gap()
+            angle = np.radians(self.param("angle"))
+            self.arc = ArcMove(self.robot, pivot, axis, angle, np.radians(self.param("speed")),
+                               timeout=2.0 + 2 * angle / np.radians(self.param("speed")))
+            return self.arc
+
+        return [("press", turn)]
+
+    def monitor(self) -> Status | None:
+        sensed = still_holding(self.robot, self.gap_at_start)
+        if sensed.holding:
+            self.lost_for = 0.0
+            return None
+        self.lost_for += self.robot.control_dt
+        if self.lost_for > self.param("slip_time"):
+            self._motion.stop()
+            return self.fail(FailureReason.SLIPPED, f"the lever slipped out of the fingers: {sensed.why}")
+        return None
+
+    def finished(self) -> Status:
+        turned = np.degrees(self.arc.turned()) if self.arc is not None else 0.0
+        self.feedback_message = f"lever turned {turned:.0f} deg down by the hand's rotation, held there"
+        return Status.SUCCESS

@@ -15,7 +15,7 @@ import numpy as np
 from py_trees.common import Status
 from scipy.spatial.transform import Rotation
 
-from behaviours.handles import bar_thickness, grasp_target, handle_of
+from behaviours.handles import bar_thickness, grasp_target, handle_of, is_knob
 from behaviours.model_files import load_grasp_model
 from behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
 from behaviours.motions import (
@@ -220,7 +220,7 @@ class Verify(Action):
     def step(self) -> Status:
         if self.param("check") == "grasp":
             box, _ = handle_of(self)
-            sensed = grip(self.robot, bar_thickness(box))
+            sensed = grip(self.robot, bar_thickness(box), is_knob(self))
             if not sensed.holding:
                 return self.fail(FailureReason.MISSED, sensed.why)
             judge(self.ctx, Outcome.GRASP)

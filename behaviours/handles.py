@@ -15,6 +15,7 @@ import numpy as np
 from executive.core.behaviour import Action, ParameterError
 from models.articulation import ArticulationModel
 from models.geometry import OrientedBox
+from models.task import ArticulationKind
 
 
 def _box(value: Any, what: str) -> OrientedBox:
@@ -59,6 +60,38 @@ def handle_of(behaviour: Action, key: str = "handle") -> tuple[OrientedBox, Arti
         return box, ArticulationModel.from_json(opens)
     except (KeyError, TypeError, ValueError) as exc:
         raise ParameterError(f"parameter {key!r}: its 'opens' is not a kinematic model ({exc})") from None
+
+
+def is_knob(behaviour: Action, key: str = "handle") -> bool:
+    """Whether the handle was perceived as a round knob (its grasp is checked as a sphere's)."""
+    handle = behaviour.param(key)
+    return isinstance(handle, dict) and handle.get("class") == "knob"
+
+
+def lever_frame(box: OrientedBox, opens: ArticulationModel) -> OrientedBox:
+    """A lever's box in the lever's own frame: y from its shaft to its tip. A lever on a door points away
+    from the door's free edge, toward the hinge (its shaft is at the edge end); elsewhere it is left as seen."""
+    if opens.kind != ArticulationKind.DOOR:
+        return box
+    toward_hinge = opens.hinge_point - box.centre
+    if box.rotation[:, 1] @ toward_hinge < 0:
+        box.rotation = box.rotation @ np.diag([1.0, -1.0, -1.0])  # turned half a turn about its x (the normal)
+    return box
+
+
+LEVER_SHAFT_INSET = 0.012  # m: a lever's shaft is about this far in from its grip's inner end (door hardware)
+
+
+def lever_shaft(box: OrientedBox) -> tuple[np.ndarray, np.ndarray]:
+    """Where a lever turns: a point on its shaft and the shaft's axis (out of the door, signed so that a
+    positive turn takes the grip's tip down). ``box`` is in the lever's frame, y from the shaft to the tip
+    (:func:`lever_frame`)."""
+    along = box.rotation[:, 1]
+    pivot = box.centre - (box.half_extents[1] - LEVER_SHAFT_INSET) * along
+    axis = box.rotation[:, 0].copy()
+    if np.cross(axis, along)[2] > 0:
+        axis = -axis
+    return pivot, axis
 
 
 PIXEL_WIDENING = 0.002  # m: a box's width across carries about a pixel's widening at the robot's distances

@@ -113,6 +113,51 @@ class CartesianMove(Motion):
         return self.state
 
 
+class ArcMove(Motion):
+    """Turn the hand about an axis through ``pivot`` by ``angle`` (rad) at ``speed`` rad/s, the arm alone
+    (the base still): the hand's position swings round the pivot and its orientation turns with it, as
+    when it holds a lever turning on its shaft."""
+
+    def __init__(self, robot, pivot, axis, angle: float, speed: float = 0.5, tolerance: float = 0.006,
+                 timeout: float = 6.0):
+        super().__init__(robot, timeout)
+        self.pivot = np.asarray(pivot, dtype=float)
+        self.axis = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+        self.angle, self.tolerance = float(angle), tolerance
+        self.start, start_orn = self.robot.ee_pose()
+        self.start_rotation = Rotation.from_quat(start_orn)
+        self.duration = max(abs(self.angle) / speed, robot.control_dt)
+        self.progress = 0.0
+        goal, goal_orn = self.pose_at(1.0)
+        final = self.robot.reachable(goal, goal_orn)
+        if not final.ok:
+            self.fail(FailureReason.UNREACHABLE, f"the arc's end is out of reach (IK residual "
+                                                 f"{final.position_error * 1000:.0f} mm)")
+
+    def pose_at(self, fraction: float) -> tuple[np.ndarray, np.ndarray]:
+        turn = Rotation.from_rotvec(self.axis * self.angle * fraction)
+        return self.pivot + turn.apply(self.start - self.pivot), (turn * self.start_rotation).as_quat()
+
+    def _step(self) -> MotionState:
+        hand, _ = self.robot.ee_pose()
+        if np.linalg.norm(hand - self.pose_at(self.progress)[0]) < TRACKING_LAG:  # wait for a hand held back
+            self.progress = min(1.0, self.progress + self.robot.control_dt / self.duration)
+        waypoint, orientation = self.pose_at(self.progress)
+        solution = self.robot.solve_ik(waypoint, orientation)
+        if not solution.ok:
+            return self.fail(FailureReason.UNREACHABLE, "no IK solution along the arc")
+        self.robot.command_arm(solution.joints)
+        if self.progress >= 1.0 and np.linalg.norm(self.robot.ee_pose()[0] - waypoint) < self.tolerance:
+            self.state = MotionState.DONE
+        return self.state
+
+    def turned(self) -> float:
+        """How far the hand has turned about the axis so far (rad), by its own orientation."""
+        _, orientation = self.robot.ee_pose()
+        relative = Rotation.from_quat(orientation) * self.start_rotation.inv()
+        return float(relative.as_rotvec() @ self.axis)
+
+
 class JointMove(Motion):
     """Drive the arm's joints to a posture (stowing for perception, the ready pose before reaching)."""
 

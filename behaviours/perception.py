@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 from py_trees.common import Status
 
+from behaviours.handles import lever_frame
 from behaviours.motions import JointMove, MotionState
 from executive.core.behaviour import Action, FailureReason, ParameterError
 from executive.core.context import EpisodeContext
@@ -47,7 +48,8 @@ _networks: dict[str, Any] = {}
 
 
 def cnn_detector(frame: Any, truth: Any) -> list[dict[str, Any]]:
-    """2D detections from the trained CNN (``models/params/handle_detector.pt``): boxes, classes, scores.
+    """2D detections from the trained CNN (``models/params/handle_detector.pt``): boxes, classes, scores,
+    one class per handle (the best-scoring where the network gives one handle two).
 
     Sees the RGB-D image only (``truth`` is not used).
     """
@@ -61,7 +63,7 @@ def cnn_detector(frame: Any, truth: Any) -> list[dict[str, Any]]:
             raise InputError.at(str(detector.WEIGHTS), f"cannot load the CNN detector: {exc}; train it with "
                                               "`handlebt detector train` or use detector: oracle") from None
     found = []
-    for d in detector.detect(net, frame.rgb, frame.depth, threshold=CNN_MIN_SCORE):
+    for d in detector.one_per_handle(detector.detect(net, frame.rgb, frame.depth, threshold=CNN_MIN_SCORE)):
         box = detector.pixel_box(d["box2d"], frame.depth.shape)
         if box is not None:
             found.append({"class": detector.CLASSES[d["class"]], "score": d["score"], "mask": None,
@@ -192,6 +194,8 @@ class DetectHandle(Action):
             if faults.get("box_noise", 0.0) > 0:
                 box.centre = box.centre + fault_rng.normal(0.0, faults["box_noise"], 3)
             opens = from_panel(box.centre, box.rotation[:, 0], panel_points(frame, detection["box2d"]))
+            if detection["class"] == "lever":
+                box = lever_frame(box, opens)
             detections.append({
                 "class": detection["class"], "score": float(detection["score"]), "detector": self.params["detector"],
                 "box2d": detection["box2d"], "pixels": detection["pixels"], "box": box.as_dict(),

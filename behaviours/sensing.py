@@ -31,14 +31,16 @@ class Grip:
     why: str
 
 
-def grip(robot: Robot, thickness: float) -> Grip:
+def grip(robot: Robot, thickness: float, round_knob: bool = False) -> Grip:
     """Whether the fingers hold something of about ``thickness`` (m) between them.
 
     Fingers that closed on nothing are narrower than :data:`MIN_GAP`, and fingers narrower than
     :data:`PINCHED` of the handle's thickness only pinch its edge. Fingers that both stopped short
     of their limits were both stopped by what they hold. When one finger went to its limit, the handle
     may be held off-centre against it, or the other finger alone may hook it: the gap then tells, held
-    when it fits the handle (not wider than it by more than :data:`WIDER_THAN_HANDLE`).
+    when it fits the handle (not wider than it by more than :data:`WIDER_THAN_HANDLE`). A ``round_knob``
+    (a sphere: the perceived class says so) is never held against a finger at its limit: that finger
+    passed the sphere's curve, and the other alone hooks it.
     """
     left, right = robot.finger_positions()
     gap = robot.finger_gap()
@@ -50,6 +52,9 @@ def grip(robot: Robot, thickness: float) -> Grip:
         return Grip(False, f"the fingers pinch the edge of the {thickness * 1000:.0f} mm handle ({shown})")
     if gap > 2 * robot.finger_open - MIN_GAP:
         return Grip(False, f"the hand is open ({shown})")
+    if round_knob and min(left, right) < AT_LIMIT:
+        return Grip(False, f"one finger closed to its limit past the {thickness * 1000:.0f} mm knob: the other "
+                           f"alone hooks it ({shown})")
     if min(left, right) < AT_LIMIT and gap > thickness + WIDER_THAN_HANDLE:
         return Grip(False, f"the fingers stopped {gap * 1000:.0f} mm apart, wider than the "
                            f"{thickness * 1000:.0f} mm handle: one finger alone touches it ({shown})")
