@@ -19,6 +19,8 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
+from models.detection_metrics import iou
+
 STRIDE = 4
 CLASSES = ("horizontal_bar", "vertical_bar", "lever", "knob")  # the paper's handle classes, in label order
 WEIGHTS_FORMAT = "handlebt.handle_detector/2"
@@ -116,9 +118,13 @@ def to_tensor(inputs: np.ndarray) -> torch.Tensor:
     return torch.from_numpy(np.ascontiguousarray(inputs))
 
 
+SAME_OBJECT_IOU = 0.5  # boxes of different classes overlapping this much are one handle called two things
+
+
 @torch.inference_mode()
 def detect(net: HandleNet, rgb: np.ndarray, depth: np.ndarray, threshold: float = 0.2, top: int = 20) -> list[dict]:
-    """Detections in one RGB-D frame: class index, score and box (x0, y0, x1, y1 in pixels)."""
+    """Detections in one RGB-D frame, per class (as mAP scores them): class index, score and box (x0, y0,
+    x1, y1 in pixels). To act on them, take :func:`one_per_handle` of these."""
     net.eval()
     heat_logits, size, offset = net(to_tensor(frame_input(rgb, depth)).unsqueeze(0))
     heat = torch.sigmoid(heat_logits)[0]
@@ -134,6 +140,18 @@ def detect(net: HandleNet, rgb: np.ndarray, depth: np.ndarray, threshold: float 
         found.append({"class": int(kinds[i]), "score": float(scores[i]),
                       "box2d": [cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2]})
     return found
+
+
+def one_per_handle(detections: list[dict]) -> list[dict]:
+    """The detections with one class per handle: where boxes of different classes overlap by
+    :data:`SAME_OBJECT_IOU` or more (a lever the network half-believes a short bar too), the best-scoring
+    class is kept. Use it before acting on what :func:`detect` found (a robot must decide what a handle is)."""
+    kept: list[dict] = []
+    for detection in sorted(detections, key=lambda d: -d["score"]):
+        if not kept or iou(detection["box2d"], np.array([k["box2d"] for k in kept])).max() < SAME_OBJECT_IOU:
+            kept.append(detection)
+    return kept
+
 
 
 def pixel_box(box: list[float], shape: tuple[int, int]) -> list[int] | None:

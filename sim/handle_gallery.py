@@ -2,7 +2,8 @@
 
 Use :func:`render_frames` with a seed: each frame is a fresh scene — a wall or cabinet front of random
 colour or a free-standing cabinet's front, one to five handles of the paper's classes (horizontal and
-vertical fixed bars on posts, levers, round knobs) with random sizes and colours, distractor objects
+vertical fixed bars on posts, levers on a shaft, often with a rose behind, round knobs, some on a stem)
+with random sizes and colours, distractor objects
 that are not handles (seams, boxes on the floor, things close below the camera as the robot's own arm
 is), random light — seen by
 the head camera's optics from 0.6 to 2.5 m at a random angle. Labels (2D boxes and classes) come
@@ -72,18 +73,65 @@ def _bar(client: int, kind: str, centre: np.ndarray, rng: np.random.Generator, c
                              physicsClientId=client)
 
 
+def _lever(client: int, centre: np.ndarray, rng: np.random.Generator, colour: list[float]) -> int:
+    """A lever: a grip on a shaft at one end, standing off the wall; most levers rest level, some are turned.
+
+    Often there is a rose (a round plate on the wall) behind the shaft: a body of its own, not labelled,
+    as on a real door the plate is part of the door, not of the lever.
+    """
+    half = [rng.uniform(0.008, 0.012), rng.uniform(0.04, 0.07), rng.uniform(0.007, 0.012)]
+    tilt = rng.uniform(-5, 5) if rng.random() < 0.5 else rng.uniform(-20, 20)
+    standoff = rng.uniform(0.025, 0.04)
+    orientation = Rotation.from_euler("x", tilt, degrees=True)
+    pivot_side = 1.0 if rng.random() < 0.5 else -1.0
+    # the shaft at one end of the grip, from the grip back to the wall (the grip's frame: y along it)
+    shaft_at = [standoff / 2, pivot_side * (half[1] - 0.012), 0.0]
+    shaft_radius = float(rng.uniform(0.006, 0.01))
+    shaft = p.createVisualShape(p.GEOM_CYLINDER, radius=shaft_radius, length=standoff, rgbaColor=colour,
+                                physicsClientId=client)
+    grip_at = centre - [standoff, 0, 0]
+    body = p.createMultiBody(0, -1, _box(client, half, colour), grip_at.tolist(), list(orientation.as_quat()),
+                             linkMasses=[0], linkCollisionShapeIndices=[-1], linkVisualShapeIndices=[shaft],
+                             linkPositions=[shaft_at], linkOrientations=[Rotation.from_euler("y", 90, degrees=True)
+                                                                        .as_quat().tolist()],
+                             linkInertialFramePositions=[[0, 0, 0]], linkInertialFrameOrientations=[[0, 0, 0, 1]],
+                             linkParentIndices=[0], linkJointTypes=[p.JOINT_FIXED], linkJointAxis=[[0, 0, 1]],
+                             physicsClientId=client)
+    if rng.random() < 0.7:
+        radius = float(rng.uniform(0.018, 0.03))
+        rose = p.createVisualShape(p.GEOM_CYLINDER, radius=radius, length=0.006,
+                                   rgbaColor=colour if rng.random() < 0.6 else _colour(rng), physicsClientId=client)
+        at = grip_at + orientation.apply(shaft_at) + [standoff / 2 - 0.003, 0, 0]
+        _body(client, rose, at, Rotation.from_euler("y", 90, degrees=True).as_quat())
+    return body
+
+
+def _knob(client: int, centre: np.ndarray, rng: np.random.Generator, colour: list[float]) -> int:
+    """A round knob, close to the wall or on a visible stem (the stem is part of the knob)."""
+    radius = rng.uniform(0.015, 0.03)
+    shape = p.createVisualShape(p.GEOM_SPHERE, radius=radius, rgbaColor=colour, physicsClientId=client)
+    if rng.random() < 0.5:
+        return _body(client, shape, centre - [radius + 0.01, 0, 0])
+    stem = float(rng.uniform(0.015, 0.04))
+    stem_shape = p.createVisualShape(p.GEOM_CYLINDER, radius=float(rng.uniform(0.005, 0.008)), length=stem,
+                                     rgbaColor=colour, physicsClientId=client)
+    return p.createMultiBody(0, -1, shape, (centre - [radius + stem, 0, 0]).tolist(), [0, 0, 0, 1],
+                             linkMasses=[0], linkCollisionShapeIndices=[-1], linkVisualShapeIndices=[stem_shape],
+                             linkPositions=[[radius + stem / 2, 0, 0]],
+                             linkOrientations=[Rotation.from_euler("y", 90, degrees=True).as_quat().tolist()],
+                             linkInertialFramePositions=[[0, 0, 0]], linkInertialFrameOrientations=[[0, 0, 0, 1]],
+                             linkParentIndices=[0], linkJointTypes=[p.JOINT_FIXED], linkJointAxis=[[0, 0, 1]],
+                             physicsClientId=client)
+
+
 def _handle(client: int, kind: str, centre: np.ndarray, rng: np.random.Generator) -> int:
     """One handle standing off the wall (the wall's normal is -x), as its own body."""
     colour = _colour(rng)
     if kind in ("horizontal_bar", "vertical_bar"):
         return _bar(client, kind, centre, rng, colour)
     if kind == "lever":
-        half = [rng.uniform(0.008, 0.012), rng.uniform(0.04, 0.07), rng.uniform(0.007, 0.012)]
-        yaw = Rotation.from_euler("x", rng.uniform(-20, 20), degrees=True).as_quat()
-        return _body(client, _box(client, half, colour), centre - [0.03, 0, 0], yaw)
-    radius = rng.uniform(0.015, 0.03)
-    shape = p.createVisualShape(p.GEOM_SPHERE, radius=radius, rgbaColor=colour, physicsClientId=client)
-    return _body(client, shape, centre - [radius + 0.01, 0, 0])
+        return _lever(client, centre, rng, colour)
+    return _knob(client, centre, rng, colour)
 
 
 def _scene(client: int, rng: np.random.Generator) -> tuple[dict[int, int], tuple[float, float]]:

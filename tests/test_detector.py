@@ -61,7 +61,7 @@ def test_the_shipped_weights_find_handles_in_scenes_never_trained_on():
 
     net = detector.load_weights(detector.WEIGHTS)
     found = total = 0
-    for frame in render_frames(seed=EVAL_SEED + 77, count=12):
+    for frame in render_frames(seed=EVAL_SEED + 77, count=60):  # ~150 handles: a few misses are not a tenth
         detections = detector.detect(net, frame.rgb, frame.depth)
         for box, kind in zip(frame.boxes, frame.classes, strict=True):
             total += 1

@@ -44,7 +44,7 @@ def test_exact_2d_boxes_of_rendered_handles_give_their_true_centres():
 
     rng = np.random.default_rng(0)
     errors = {name: [] for name in CLASSES}
-    for frame in render_frames(seed=31, count=25):
+    for frame in render_frames(seed=31, count=60):  # enough handles that one occluded by clutter is not a tenth
         for box, kind, centre in zip(frame.boxes.astype(int).tolist(), frame.classes, frame.centres, strict=True):
             if box[0] > 0 and box[1] > 0 and box[2] < 320 and box[3] < 240:
                 located = locate(frame.frame, {"box2d": box}, np.zeros(frame.depth.shape, dtype=bool), rng)
