@@ -29,6 +29,13 @@ def scene_params(preset: str) -> dict[str, Param]:
     return {p.name: p for p in params_of(PRESETS[preset])}
 
 
+def moved_scene(block: dict, preset: str) -> dict:
+    """A tree's ``scene:`` block moved to another preset (``--scene``): what the new preset also declares
+    (friction, the start pose, ...) is kept, the rest was the other scene's."""
+    declared = scene_params(preset)
+    return {"preset": preset, **{name: value for name, value in block.items() if name in declared}}
+
+
 def _unknown_preset(preset: object) -> str:
     return (f"unknown scene preset {preset!r}{suggestion(str(preset), PRESETS)}; "
             f"expected one of {', '.join(PRESETS)}")

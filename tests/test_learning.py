@@ -283,11 +283,11 @@ def test_bench_paper_trains_on_training_scenes_and_scores_on_the_split_asked_for
 
     out = tmp_path / "bench"
     assert main(["bench", "paper", "--episodes", "2", "--workers", "1", "--json", "--out", str(out),
-                 "--split", "validation"]) == 0
+                 "--split", "validation", "--handle", "drawer", "--handle", "lever_door"]) == 0
     report = json.loads(capsys.readouterr().out)
     rows = report["rows"]
     assert [(r["handle"], r["method"]) for r in rows] == [
-        (handle, method) for handle in ("drawer", "fridge")
+        (handle, method) for handle in ("drawer", "lever_door")
         for method in ("uniform", "wmle-5-3-1-paper", "wmle-5-3-1", "success-only", "success-only-half-spread",
                        "success-only-half-spread-oracle", "cem", "lifelong")]
     for row in rows:
@@ -307,6 +307,9 @@ def test_bench_paper_trains_on_training_scenes_and_scores_on_the_split_asked_for
     assert {c["method"] for c in report["curves"]} == {"uniform", "success-only", "cem", "lifelong"}
     for figure in report["figures"]:
         assert Path(figure).stat().st_size > 5000
+    assert main(["bench", "paper", "--handle", "wardrobe", "--out", str(out)]) == 2
+    assert "--handle: no bench for 'wardrobe'; expected one of drawer, fridge, knob_cabinet, lever_door" in \
+        capsys.readouterr().err
 
 def test_training_validation_and_test_scenes_never_meet():
     from executive.learning.splits import BLOCK, RANGES, REPLICATES, Split, seeds, split_of

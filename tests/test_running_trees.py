@@ -176,8 +176,10 @@ def test_the_world_is_built_from_the_scene_and_closed(write_tree):
         scene: {preset: fridge, handle_friction: 0.5}
         root: {wait: {duration: 0.1}}
     """)
+    run_episode(load_tree(path), seed=7, world_factory=factory, scene_override={"preset": "fridge", "distance": 0.6})
+    assert worlds[0].scene == {"preset": "fridge", "handle_friction": 0.5, "distance": 0.6}
     run_episode(load_tree(path), seed=7, world_factory=factory, scene_override={"preset": "drawer"})
-    assert worlds[0].scene == {"preset": "drawer", "handle_friction": 0.5}
+    assert worlds[1].scene == {"preset": "drawer"}  # another preset: the block was the fridge's
     assert worlds[0].seed == 7
     assert worlds[0].closed
 

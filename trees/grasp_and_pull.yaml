@@ -3,7 +3,8 @@
 # W-MLE model when `model` names a usable file, else uniformly in the handle's box inflated by
 # `margin`), reach, close, check, pull, and check it opened. No retries: each episode is one grasp
 # attempt and its outcome, the data `handlebt train` fits and `handlebt bench paper` scores.
-# Works on the drawer and the fridge (`--scene fridge`): pull uses the distance or the angle.
+# Works on every scene (`--scene fridge`, `knob_cabinet`, `lever_door`): pull uses the distance or the
+# angle, and a lever is pressed down (its door's latch drawn) before the pull.
 # It looks with the CNN detector, as the other trees do; `--set detector=oracle` (exact boxes from the
 # simulator's segmentation) keeps detection errors out, the ablation `handlebt bench paper` reports.
 name: grasp-and-pull
@@ -24,5 +25,10 @@ root:
       - approach: {}
       - grasp: {}
       - verify: {check: grasp}
+      - selector:
+          name: press a lever down first
+          children:
+            - condition: {key: handle.class, op: "!=", value: lever}
+            - press_lever: {}
       - pull: {distance: 0.30, angle: 75.0}
       - verify: {check: opened, min_distance: 0.25, min_angle: 60.0}

@@ -1,28 +1,69 @@
 # yaml-language-server: $schema=../handlebt.schema.json
-# Open one drawer of a cabinet with several handles in view (three drawers, a knob and a lever that
-# open nothing). Which one is the policy's choice, stated in the tree rather than left to chance:
-# by default the nearest fixed bar. Choose another with --set: detections are ordered top to bottom,
-# then left to right (drawer0, drawer1, knob, lever, drawer2), so
-# `handlebt run trees/open_any.yaml --set policy=index --set index=4` opens the bottom drawer.
+# Open whatever is in front of the robot: look, choose a handle by the policy, then open it the way its
+# detected class needs. A fixed bar or a knob is grasped and pulled (a drawer straight out, a door along
+# its hinge arc: the pull follows what the robot estimated it is on); a lever is grasped, pressed down
+# about its shaft to draw its door's latch, and then pulled. Each class samples its own learned grasp
+# model. It runs on the `cabinet` scene by default (three drawers, and a knob and a lever that open
+# nothing), choosing the nearest handle; `--scene lever_door`, `--scene knob_cabinet`, `--scene fridge`
+# run it elsewhere. Detections are ordered top to bottom, then left to right (on the cabinet: drawer0,
+# drawer1, knob, lever, drawer2), so `--set policy=index --set index=4` opens the bottom drawer.
 name: open-any
 scene: {preset: cabinet, drawers: 3, decoys: 2}
 parameters:
-  model: ../models/params/horizontal_bar.yaml   # learned by `handlebt bench paper`; --set model=null: uniform
-  policy: class               # nearest | largest | highest_score | class | index
-  handle_class: horizontal_bar
-  index: 0
+  policy: nearest             # nearest | largest | highest_score | highest | lowest | class | index | ...
+  handle_class: horizontal_bar   # for policy: class
+  index: 0                    # for policy: index
+  # each class's learned grasp model (`handlebt bench paper --ship`); --set X_model=null samples uniformly
+  lever_model: ../models/params/lever.yaml
+  knob_model: ../models/params/knob.yaml
+  horizontal_bar_model: ../models/params/horizontal_bar.yaml
+  vertical_bar_model: ../models/params/vertical_bar.yaml
 root:
   retry:
     name: look again after a failed pull
     attempts: 2
     child:
       sequence:
-        name: open the chosen drawer
+        name: open the chosen handle
         children:
           - include: subtrees/look.yaml
           - select_handle: {policy: "${policy}", handle_class: "${handle_class}", index: "${index}"}
-          - retry:
-              name: up to three grasps
-              attempts: 3
-              child: {include: {file: subtrees/attempt_grasp.yaml, with: {model: "${model}"}}}
-          - include: {file: subtrees/pull_open.yaml, with: {distance: 0.30, min_distance: 0.25}}
+          - selector:
+              name: open it as its class needs
+              children:
+                - sequence:
+                    name: a lever, pressed then pulled
+                    children:
+                      - condition: {key: handle.class, op: "==", value: lever}
+                      - retry:
+                          name: up to three grasps on the lever
+                          attempts: 3
+                          child: {include: {file: subtrees/attempt_grasp.yaml, with: {model: "${lever_model}"}}}
+                      - include: subtrees/press_and_pull.yaml
+                - sequence:
+                    name: a knob, pulled
+                    children:
+                      - condition: {key: handle.class, op: "==", value: knob}
+                      - retry:
+                          name: up to three grasps on the knob
+                          attempts: 3
+                          child: {include: {file: subtrees/attempt_grasp.yaml, with: {model: "${knob_model}"}}}
+                      - include: subtrees/pull_open.yaml
+                - sequence:
+                    name: a horizontal bar, pulled
+                    children:
+                      - condition: {key: handle.class, op: "==", value: horizontal_bar}
+                      - retry:
+                          name: up to three grasps on the horizontal bar
+                          attempts: 3
+                          child: {include: {file: subtrees/attempt_grasp.yaml, with: {model: "${horizontal_bar_model}"}}}
+                      - include: subtrees/pull_open.yaml
+                - sequence:
+                    name: a vertical bar, pulled
+                    children:
+                      - condition: {key: handle.class, op: "==", value: vertical_bar}
+                      - retry:
+                          name: up to three grasps on the vertical bar
+                          attempts: 3
+                          child: {include: {file: subtrees/attempt_grasp.yaml, with: {model: "${vertical_bar_model}"}}}
+                      - include: subtrees/pull_open.yaml

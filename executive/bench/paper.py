@@ -1,6 +1,7 @@
 """``handlebt bench paper``: the reference paper's experiment and the baselines beside it, on seed splits.
 
-For each handle (the drawer's horizontal bar, the fridge's vertical bar) every method trains on the
+For each handle (the drawer's horizontal bar, the fridge's vertical bar, the knob cabinet's knob, the
+lever door's lever; ``handles`` chooses some) every method trains on the
 same training scenes (``2 × episodes`` rollouts, the robot at its training pose) and is scored on
 the same ``episodes`` scenes of the evaluation split (validation or test; start pose randomised),
 looking with the CNN detector as the trees do:
@@ -43,7 +44,8 @@ from models.grasp_model import WEIGHTINGS, GraspModel
 from models.task import GraspAttempt, Outcome
 
 TREE = SHIPPED_TREES / "grasp_and_pull.yaml"
-HANDLES = {"drawer": "horizontal_bar", "fridge": "vertical_bar"}
+HANDLES = {"drawer": "horizontal_bar", "fridge": "vertical_bar", "knob_cabinet": "knob", "lever_door": "lever"}
+"""Each scene bench paper learns on, and the class of the handle it opens."""
 # The paper's Table I: successful grasp, successful pull, total success, of 50 rollouts.
 PAPER = {("drawer", "uniform"): (14, 7, 14), ("drawer", "wmle-5-3-1-paper"): (30, 11, 30),
          ("fridge", "uniform"): (13, 6, 13), ("fridge", "wmle-5-3-1-paper"): (20, 7, 20)}
@@ -265,21 +267,26 @@ class _HandleBench:
 
 def bench_paper(episodes: int = 50, replicate: int = 0, split: Split = Split.TEST, workers: int = 2,
                 out: Path = Path("runs/bench-paper"), progress: bool = True,
-                ship: Path | None = None) -> dict[str, Any]:
-    """Run every method on both handles; return the rows, curves, and where figures and models were written.
+                ship: Path | None = None, handles: tuple[str, ...] = tuple(HANDLES)) -> dict[str, Any]:
+    """Run every method on each of ``handles`` (scenes of :data:`HANDLES`); return the rows, curves, and
+    where figures and models were written.
 
     ``ship``: a folder (``models/params``) to write the shipped models to, each with the rollouts it was
     fitted on (``<class>.rollouts.json``) so that refitting them reproduces it.
     """
+    unknown = [h for h in handles if h not in HANDLES]
+    if unknown:
+        raise ValueError(f"no bench for {', '.join(unknown)}; expected some of {', '.join(HANDLES)}")
     out.mkdir(parents=True, exist_ok=True)
-    store_path = out / f"experience-{split}-{replicate}.sqlite"
+    some = "" if tuple(handles) == tuple(HANDLES) else "-" + "-".join(handles)
+    store_path = out / f"experience-{split}-{replicate}{some}.sqlite"
     for stale in out.glob(store_path.name + "*"):
         stale.unlink()
     rows: list[Row] = []
     curves: list[Curve] = []
     shipped: list[str] = []
     with ExperienceStore(store_path) as store:
-        for handle in HANDLES:
+        for handle in handles:
             bench = _HandleBench(handle, store, out, episodes, replicate, split, workers, progress)
             final = bench.all_methods()
             rows += bench.rows
@@ -315,13 +322,13 @@ def refit_shipped(rollouts: Path) -> GraspModel:
 
 def format_table(rows: list[Row]) -> str:
     """Every method's row, and the paper's own numbers beside its two."""
-    head = (f"{'handle':7} {'method':58} {'rollouts':>8} {'grasp':>6} {'pull':>5} {'%':>5}   "
+    head = (f"{'handle':12} {'method':58} {'rollouts':>8} {'grasp':>6} {'pull':>5} {'%':>5}   "
             f"{'paper: grasp':>12} {'pull':>5} {'%':>5}")
     lines = [head, "-" * len(head)]
     for row in rows:
         paper = PAPER.get((row.handle, row.method))
         theirs = f"{paper[0]:>12} {paper[1]:>5} {paper[2] / 50:>5.0%}" if paper else ""
-        lines.append(f"{row.handle:7} {row.sampling[:58]:58} {row.training_rollouts:>8} {row.grasps:>6} "
+        lines.append(f"{row.handle:12} {row.sampling[:58]:58} {row.training_rollouts:>8} {row.grasps:>6} "
                      f"{row.pulls:>5} {row.success_rate:>5.0%}   {theirs}")
     split = rows[0].split if rows else "?"
     lines.append(f"scored on {rows[0].episodes if rows else 0} {split} scenes per row (start pose randomised); grasp: "
@@ -338,8 +345,10 @@ def _figures(rows: list[Row], curves: list[Curve], out: Path) -> list[str]:
     import matplotlib.pyplot as plt
 
     written = []
-    fig, axes = plt.subplots(1, len(HANDLES), figsize=(11, 4), sharey=True)
-    for axis, handle in zip(axes, HANDLES, strict=True):
+    handles = list(dict.fromkeys(row.handle for row in rows))
+    fig, axes = plt.subplots(1, len(handles), figsize=(5.5 * len(handles), 4), sharey=True, squeeze=False)
+    axes = axes[0]
+    for axis, handle in zip(axes, handles, strict=True):
         for curve in (c for c in curves if c.handle == handle):
             (line,) = axis.plot(curve.rollouts, [100 * s for s in curve.success], "o-",
                                 label=f"{curve.method} (training)")
@@ -361,7 +370,7 @@ def _figures(rows: list[Row], curves: list[Curve], out: Path) -> list[str]:
     fig.savefig(path, dpi=110)
     plt.close(fig)
     written.append(str(path))
-    for handle in HANDLES:
+    for handle in handles:
         uniform = next(r for r in rows if r.handle == handle and r.method == "uniform")
         fig, axes = plt.subplots(1, 2, figsize=(8, 3.6))
         for axis, (i, j, xlabel, ylabel) in zip(axes, ((1, 0, "y along the bar (cm)", "x out of the panel (cm)"),

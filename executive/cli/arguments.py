@@ -72,7 +72,8 @@ def episode_options(command: argparse.ArgumentParser) -> None:
     """The options of every command that runs episodes of a tree."""
     command.add_argument("tree", help="the tree file (YAML), or a shipped tree's name (open_drawer, open_fridge, ...)")
     command.add_argument("--seed", type=seed, default=0, help="seed of the first episode (default 0)")
-    command.add_argument("--scene", metavar="PRESET", help="scene preset, overriding the tree's scene: block")
+    command.add_argument("--scene", metavar="PRESET", help="run on this scene preset instead (the tree's scene: "
+                                                           "block is kept when it names the same preset)")
     command.add_argument("--set", type=assignment, action="append", default=[], metavar="NAME=VALUE",
                          help="set one of the tree's parameters: (repeatable), e.g. --set policy=index")
     command.add_argument("--inject", type=assignment, action="append", default=[], metavar="FAULT=LEVEL",
@@ -81,14 +82,15 @@ def episode_options(command: argparse.ArgumentParser) -> None:
                          help="sim-time limit per episode in seconds (default 120)")
 
 
-def scene_override(args: argparse.Namespace) -> dict[str, Any] | None:
-    """``--scene PRESET`` as a scene override (None without it); an unknown preset is an input error."""
+def scene_override(args: argparse.Namespace, written: dict[str, Any] | None = None) -> dict[str, Any] | None:
+    """``--scene PRESET`` as a scene override (None without it), keeping what of the tree's ``written`` scene
+    block the preset also declares; an unknown preset is an input error."""
     if not args.scene:
         return None
-    from executive.simulation import check_preset
+    from executive.simulation import check_preset, moved_scene
 
     check_preset(args.scene, "--scene")
-    return {"preset": args.scene}
+    return moved_scene(written or {}, args.scene)
 
 
 def tree_path(written: str) -> Any:

@@ -36,6 +36,7 @@ BENCHES = {
     "physics": "physics steps per second and the CPU time of scripted episodes (no tree)",
     "sweep": "what a scripted grasp offset along each handle axis achieves (no tree)",
     "speed": "a tree episode's wall time beside a scripted rollout of the same task, world set-up, physics share",
+    "perception": "how well detect_handle finds and places the handles of the robot's own scenes",
 }
 
 
@@ -45,7 +46,7 @@ def register(sub: Any) -> None:
     bench.add_argument("--tree", help="faults: the tree to run (default trees/open_drawer.yaml)")
     bench.add_argument("--episodes", type=count, default=None,
                        help="rollouts per row (paper: default 50, the paper's; faults: 20) or per timing "
-                            "(workers: 24, recording: 3, physics: 5, speed: 10)")
+                            "(workers: 24, recording: 3, physics: 5, speed: 10, perception: 20 scenes per preset)")
     bench.add_argument("--split", choices=("validation", "test"), default="test",
                        help="the scenes scored: validation (for choosing settings) or test (what is reported; "
                             "default)")
@@ -54,6 +55,9 @@ def register(sub: Any) -> None:
     bench.add_argument("--ship", action="store_true",
                        help="paper: write the shipped grasp models (models/params) and the rollouts they were "
                             "fitted on")
+    bench.add_argument("--handle", action="append", dest="handles", metavar="SCENE",
+                       help="paper: a scene to learn on, drawer, fridge, knob_cabinet or lever_door (repeat for "
+                            "several; default all four)")
     bench.add_argument("--workers", type=count, default=2, help="processes running episodes (default 2)")
     bench.add_argument("--out", default="runs/bench-paper", help="folder for the store, models and figures")
     bench.add_argument("--json", action="store_true", help="print the rows as one JSON object")
@@ -62,7 +66,15 @@ def register(sub: Any) -> None:
 
 def bench_command(args: argparse.Namespace) -> int:
     return {"paper": _paper, "workers": _workers, "recording": _recording, "faults": _faults,
-            "physics": _physics, "sweep": _sweep, "speed": _speed}[args.which](args)
+            "physics": _physics, "sweep": _sweep, "speed": _speed, "perception": _perception}[args.which](args)
+
+
+def _perception(args: argparse.Namespace) -> int:
+    from executive.bench.perception import bench_perception, format_table
+
+    episodes = args.episodes or 20
+    rows = bench_perception(episodes, _first_seed(args, episodes))
+    return _print(args, {"rows": rows}, format_table(rows))
 
 
 def _speed(args: argparse.Namespace) -> int:
@@ -125,7 +137,7 @@ def _sweep(args: argparse.Namespace) -> int:
 
 
 def _paper(args: argparse.Namespace) -> int:
-    from executive.bench.paper import bench_paper, format_table
+    from executive.bench.paper import HANDLES, bench_paper, format_table
     from executive.learning.splits import Split
 
     out = Path(args.out)
@@ -136,7 +148,11 @@ def _paper(args: argparse.Namespace) -> int:
         raise option_error("--episodes", f"{episodes} per row needs {2 * episodes} training scenes; a replicate's "
                                          "block holds 10000")
     ship = Path(__file__).resolve().parents[2] / "models" / "params" if args.ship else None
-    report = bench_paper(episodes, args.replicate, Split(args.split), args.workers, out, ship=ship)
+    handles = tuple(dict.fromkeys(args.handles)) if args.handles else tuple(HANDLES)
+    for handle in handles:
+        if handle not in HANDLES:
+            raise option_error("--handle", f"no bench for {handle!r}; expected one of {', '.join(HANDLES)}")
+    report = bench_paper(episodes, args.replicate, Split(args.split), args.workers, out, ship=ship, handles=handles)
     summary = {"rows": [r.to_json() for r in report["rows"]], "curves": [c.to_json() for c in report["curves"]],
                "figures": report["figures"], "models": report["models"], "store": report["store"],
                "shipped": report["shipped"]}

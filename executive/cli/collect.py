@@ -27,7 +27,7 @@ def collect_command(args: argparse.Namespace) -> int:
 
     tree = load(args.tree, dict(args.set))
     faults = parse_injections(args.inject, tree.faults)
-    override = scene_override(args)
+    override = scene_override(args, tree.scene)
     with open_store(args.store) as store:
         before = store.count()
         batch, results = collect(tree, episode_seeds(args.seed, args.episodes), store, args.workers, override,

@@ -56,7 +56,7 @@ def run_command(args: argparse.Namespace) -> int:
 
     learned_model = _learned_model(args)
     tree = load(args.tree, {**dict(args.set), **({"model": str(learned_model)} if learned_model else {})})
-    override = scene_override(args)
+    override = scene_override(args, tree.scene)
     world_factory = simulated_world
     if args.gui:
         if sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):

@@ -80,6 +80,15 @@ def seed_everything(seed: int) -> np.random.Generator:
     return np.random.default_rng(seed)
 
 
+def scene_for(written: dict[str, Any], override: dict[str, Any] | None) -> dict[str, Any]:
+    """The scene an episode runs on: the tree's ``scene:`` block with ``override`` on top. An override that
+    names another preset than the block does replaces the block (its parameters were the other scene's)."""
+    override = override or {}
+    if "preset" in written and override.get("preset", written["preset"]) != written["preset"]:
+        return dict(override)
+    return {**written, **override}
+
+
 def run_episode(
     tree: TreeSpec,
     seed: int,
@@ -101,7 +110,7 @@ def run_episode(
     BlackboardView.clear()
     rng = seed_everything(seed)
     faults = dict(tree.faults if faults is None else faults)
-    scene = {**tree.scene, **(scene_override or {})}
+    scene = scene_for(tree.scene, scene_override)
     if faults.get("slippery") is not None:
         scene["handle_friction"] = faults["slippery"]
     world = world_factory(scene, seed)

@@ -1,0 +1,149 @@
+"""Lever doors and knob cabinets: a latch that physics holds until the lever is pressed, a knob grasp
+the robot checks as a sphere's, and trees that open them from what the robot sees."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from behaviours.handles import LEVER_SHAFT_INSET, lever_frame, lever_shaft
+from behaviours.sensing import grip
+from executive.cli.main import main
+from executive.core.observer import Observer, TickInfo
+from executive.core.runner import run_episode
+from executive.core.tree_loader import load_tree
+from executive.simulation import simulated_world
+from models.articulation import ArticulationModel
+from models.geometry import OrientedBox
+from sim.bullet import p
+from sim.world import build_world
+
+
+def _pull_door_with_lever_at(seed: int, lever_degrees: float) -> float:
+    """Hold the lever at an angle (a strong servo, standing in for a hand), pull the door's handle toward the
+    robot with 30 N for a second, and return how far the door opened (degrees, ground truth)."""
+    world = build_world({"preset": "lever_door"}, seed)
+    try:
+        art = world.target
+        p.setJointMotorControl2(art.body, art.latch.lever_joint, p.POSITION_CONTROL,
+                                targetPosition=np.radians(lever_degrees), force=50, physicsClientId=world.client)
+        for _ in range(60):
+            world.step()
+        for _ in range(60):
+            p.applyExternalForce(art.body, art.handle_link, [-30, 0, 0], world.handle_box(art).centre.tolist(),
+                                 p.WORLD_FRAME, physicsClientId=world.client)
+            world.step()
+        return float(np.degrees(world.opening()))
+    finally:
+        world.close()
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_the_latch_holds_the_door_until_the_lever_is_pressed_past_its_angle(seed):
+    latch = build_world({"preset": "lever_door"}, seed)
+    release = np.degrees(latch.target.latch.release_angle)
+    latch.close()
+    assert _pull_door_with_lever_at(seed, 0.0) < 1.0  # pulled hard with the lever up: the bolt holds
+    assert _pull_door_with_lever_at(seed, release - 6.0) < 1.0  # not pressed far enough
+    assert _pull_door_with_lever_at(seed, release + 3.0) > 10.0  # past the latch: the door swings
+
+
+def test_the_lever_springs_back_when_let_go():
+    world = build_world({"preset": "lever_door"}, 3)
+    try:
+        art = world.target
+        p.resetJointState(art.body, art.latch.lever_joint, np.radians(40), physicsClientId=world.client)
+        for _ in range(60):
+            world.step()
+        angle = p.getJointState(art.body, art.latch.lever_joint, physicsClientId=world.client)[0]
+        assert np.degrees(angle) < 2.0
+    finally:
+        world.close()
+
+
+class FingersAt:
+    """A robot's fingers as its joint encoders report them (m from the hand's centre)."""
+
+    finger_open = 0.04
+
+    def __init__(self, left: float, right: float):
+        self.left, self.right = left, right
+
+    def finger_positions(self):
+        return np.array([self.left, self.right])
+
+    def finger_gap(self):
+        return self.left + self.right
+
+    def finger_efforts(self):
+        return np.array([40.0, 40.0])
+
+
+def test_one_finger_past_a_knobs_curve_is_a_hook_not_a_grasp():
+    hooked = FingersAt(0.0, 0.029)  # one finger closed to its limit under the sphere, the other on its side
+    assert grip(hooked, 0.035).holding  # a bar held off-centre against the closed finger looks like this
+    knob = grip(hooked, 0.035, round_knob=True)
+    assert not knob.holding and "hooks" in knob.why
+    assert grip(FingersAt(0.015, 0.016), 0.035, round_knob=True).holding  # both fingers stopped on the sphere
+
+
+def test_a_levers_shaft_is_at_the_end_away_from_the_tip_and_turning_it_takes_the_tip_down():
+    rotation = np.column_stack([[-1.0, 0, 0], [0, 1.0, 0], [0, 0, -1.0]])  # out of the door, y to the tip
+    box = OrientedBox(np.array([0.7, 0.0, 0.95]), rotation, np.array([0.009, 0.06, 0.008]))
+    pivot, axis = lever_shaft(box)
+    assert np.allclose(pivot, [0.7, -(0.06 - LEVER_SHAFT_INSET), 0.95])
+    tip = box.centre + 0.06 * rotation[:, 1]
+    assert np.cross(axis, tip - pivot)[2] < 0
+
+
+class SeenLever(Observer):
+    """The lever as detect_handle saw it, beside the truth (the test reads both)."""
+
+    def __init__(self):
+        self.seen, self.pivot = None, None
+
+    def tick(self, info: TickInfo) -> None:
+        handle = info.ctx.blackboard.get("handle", None)
+        if handle is not None and self.seen is None:
+            self.seen = handle
+            art = info.world.target
+            state = p.getLinkState(art.body, art.handle_link, physicsClientId=info.world.client)
+            self.pivot = np.array(state[4])  # the lever link's frame is on its shaft
+
+
+def test_the_robot_finds_a_levers_shaft_from_what_it_sees(write_tree):
+    path = write_tree("""
+        scene: {preset: lever_door}
+        root:
+          sequence: [{detect_handle: {}}, {select_handle: {policy: nearest}}]
+    """)
+    for seed in (100000, 100001, 100002):
+        watch = SeenLever()
+        result = run_episode(load_tree(path), seed, simulated_world, observers=(watch,))
+        assert result.status == "SUCCESS", result.failure
+        box = lever_frame(OrientedBox.from_dict(watch.seen["box"]), ArticulationModel.from_json(watch.seen["opens"]))
+        pivot, _ = lever_shaft(box)
+        assert np.linalg.norm(pivot - watch.pivot) < 0.015, seed
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("tree", "scene"), [("open_lever_door", "lever_door"), ("open_knob_cabinet", "knob_cabinet"),
+                                             ("open_any", "lever_door"), ("open_any", "knob_cabinet")])
+def test_a_tree_opens_a_lever_door_and_a_knob_cabinet_from_the_command_line(capsys, tree, scene):
+    code = main(["run", tree, "--scene", scene, "--episodes", "3", "--seed", "200000", "--json", "--no-record"])
+    report = json.loads(capsys.readouterr().out)
+    opened = [e for e in report["episodes"] if e["status"] == "SUCCESS"]
+    assert code in (0, 1) and len(opened) >= 2
+    wanted = "lever" if scene == "lever_door" else "knob"
+    for episode in opened:
+        assert np.degrees(episode["opened"]) >= 60  # the referee's truth
+        assert episode["grasps"][-1]["handle_class"] == wanted  # opened by the skill its class needs
+
+
+def test_a_tree_moved_to_another_scene_keeps_only_what_that_scene_declares():
+    from executive.simulation import moved_scene
+
+    cabinet = {"preset": "cabinet", "drawers": 3, "decoys": 2, "handle_friction": 0.5, "start_dx": 0.05}
+    assert moved_scene(cabinet, "lever_door") == {"preset": "lever_door", "handle_friction": 0.5, "start_dx": 0.05}

@@ -1,0 +1,31 @@
+# yaml-language-server: $schema=../../handlebt.schema.json
+# Open a latched door by its held lever: press the lever down about its shaft (drawing the latch),
+# swing the door `angle` along its hinge arc with the lever still down (the base follows), and check it
+# opened at least `min_angle`. The robot cannot see which way a door opens: it pulls first, and when
+# the door will not come (the pull fails), pushes it the other way, the lever still down. When both
+# fail, open the hand and back off, and fail with the reason so the caller can look again.
+name: press-and-pull
+parameters:
+  press: 45.0       # deg the lever is turned down (latches free at about 25-35)
+  angle: 75.0       # deg the door is swung
+  min_angle: 60.0   # deg it must be open to succeed
+inputs: [handle]   # the held lever (what select_handle writes)
+root:
+  selector:
+    name: press and pull, else back off
+    children:
+      - sequence:
+          name: press, pull and check
+          children:
+            - press_lever: {angle: "${press}"}
+            - pull: {angle: "${angle}", speed: 0.10, swing: toward}
+            - verify: {check: opened, min_angle: "${min_angle}"}
+      - sequence:
+          name: it will not come toward the robot, push it
+          children:
+            - pull: {angle: "${angle}", speed: 0.10, swing: away}
+            - verify: {check: opened, min_angle: "${min_angle}"}
+      - success_is_failure:
+          name: back off
+          child:
+            sequence: [{release: {}}, {retreat: {distance: 0.10}}]
