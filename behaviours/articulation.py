@@ -4,7 +4,8 @@
 keeps it down. ``pull`` takes what the robot estimated the handle belongs to when it saw it (``detect_handle``'s
 ``opens``: a drawer slides along its front's normal, a door swings about the hinge at its panel's far
 edge) and carries the hand along that path by driving the base, the arm held still. It watches the
-fingers for a slip, and measures how far it opened by its own hand's travel; the line or circle that
+fingers for a slip and the wrist's force while the handle gets going (a latch, or a door that opens the
+other way, resists), and measures how far it opened by its own hand's travel; the line or circle that
 fits the hand's path is its account of what moved.
 """
 
@@ -45,8 +46,7 @@ STARTING = 0.03  # m: until the hand has moved this far, a pull is getting its h
     Param("max_force", "float", "The most force the wrist's force-torque sensor may feel along the hand's approach "
                                 "axis (the way a pull or a push loads it) while the pull gets going (its first 3 "
                                 "cm) before it stops: a handle that resists this much is latched or opens the other "
-                                "way.", 40.0, unit="N", minimum=5.0,
-          maximum=500.0),
+                                "way.", 40.0, unit="N", minimum=5.0, maximum=500.0),
     Param("output", "str", "Blackboard key the pull's measurement is written to (what moved, how far, by the "
                            "hand's travel).", "opening", blackboard=False, direction="out",
           value_type="opening"),

@@ -4,6 +4,7 @@ the robot checks as a sphere's, and trees that open them from what the robot see
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -147,3 +148,30 @@ def test_a_tree_moved_to_another_scene_keeps_only_what_that_scene_declares():
 
     cabinet = {"preset": "cabinet", "drawers": 3, "decoys": 2, "handle_friction": 0.5, "start_dx": 0.05}
     assert moved_scene(cabinet, "lever_door") == {"preset": "lever_door", "handle_friction": 0.5, "start_dx": 0.05}
+
+
+def test_a_scene_parameter_set_on_the_command_line_is_checked_and_reaches_the_scene(capsys):
+    assert main(["run", "smoke", "--scene-set", "distance=0.6", "--json", "--no-record"]) == 0
+    assert json.loads(capsys.readouterr().out)["episodes"][0]["scene"]["distance"] == 0.6
+    assert main(["run", "open_lever_door", "--scene-set", "swing=sideways", "--no-record"]) == 2
+    assert "--scene-set: swing is 'sideways'; expected one of 'pull', 'push'" in capsys.readouterr().err
+    assert main(["run", "open_drawer", "--scene-set", "swing=push", "--no-record"]) == 2
+    assert "'swing' is not a parameter of scene 'drawer'" in capsys.readouterr().err
+
+
+def test_a_door_that_opens_the_other_way_stops_the_pull_and_is_pushed(write_tree):
+    path = write_tree("""
+        scene: {preset: lever_door, swing: push}
+        root:
+          sequence:
+            - detect_handle: {detector: oracle}
+            - select_handle: {}
+            - sample_grasp: {margin: 0.0}
+            - approach: {}
+            - grasp: {}
+            - verify: {check: grasp}
+            - include: SUBTREE
+    """.replace("SUBTREE", str(Path(__file__).parents[1] / "trees" / "subtrees" / "press_and_pull.yaml")))
+    result = run_episode(load_tree(path), 1002, simulated_world)
+    assert any("pull: timeout: the handle resists" in event for event in result.events)  # felt, not slipped
+    assert np.degrees(result.report.opened) > 5  # then pushed away: the referee's truth

@@ -74,6 +74,9 @@ def episode_options(command: argparse.ArgumentParser) -> None:
     command.add_argument("--seed", type=seed, default=0, help="seed of the first episode (default 0)")
     command.add_argument("--scene", metavar="PRESET", help="run on this scene preset instead (the tree's scene: "
                                                            "block is kept when it names the same preset)")
+    command.add_argument("--scene-set", type=assignment, action="append", default=[], metavar="NAME=VALUE",
+                         help="set one of the scene's parameters (repeatable; `handlebt fields scenes` lists them), "
+                              "e.g. --scene lever_door --scene-set swing=push")
     command.add_argument("--set", type=assignment, action="append", default=[], metavar="NAME=VALUE",
                          help="set one of the tree's parameters: (repeatable), e.g. --set policy=index")
     command.add_argument("--inject", type=assignment, action="append", default=[], metavar="FAULT=LEVEL",
@@ -83,14 +86,36 @@ def episode_options(command: argparse.ArgumentParser) -> None:
 
 
 def scene_override(args: argparse.Namespace, written: dict[str, Any] | None = None) -> dict[str, Any] | None:
-    """``--scene PRESET`` as a scene override (None without it), keeping what of the tree's ``written`` scene
-    block the preset also declares; an unknown preset is an input error."""
-    if not args.scene:
+    """``--scene PRESET`` and ``--scene-set NAME=VALUE`` as a scene override (None without either), keeping
+    what of the tree's ``written`` scene block the preset also declares; an unknown preset, parameter or a
+    bad value is an input error."""
+    assignments = getattr(args, "scene_set", None) or []
+    if not args.scene and not assignments:
         return None
-    from executive.simulation import check_preset, moved_scene
+    import yaml
 
-    check_preset(args.scene, "--scene")
-    return moved_scene(written or {}, args.scene)
+    from executive.simulation import DEFAULT_PRESET, check_preset, moved_scene, scene_params
+
+    written = written or {}
+    if args.scene:
+        check_preset(args.scene, "--scene")
+        scene = moved_scene(written, args.scene)
+    else:
+        scene = {"preset": written.get("preset", DEFAULT_PRESET), **written}
+    declared = scene_params(scene["preset"])
+    for name, text in assignments:
+        if name not in declared:
+            raise option_error("--scene-set", f"{name!r} is not a parameter of scene {scene['preset']!r}; expected "
+                                              f"one of {', '.join(declared)}")
+        try:
+            parsed = yaml.safe_load(text)
+        except yaml.YAMLError:
+            parsed = text
+        value, problem = declared[name].check(parsed)
+        if problem:
+            raise option_error("--scene-set", problem)
+        scene[name] = value
+    return scene
 
 
 def tree_path(written: str) -> Any:

@@ -79,7 +79,7 @@ def node(
     """
 
     def register(target: Any) -> Any:
-        doc = summary or (target.__doc__ or "").strip().split("\n\n")[0].replace("\n", " ")
+        doc = summary or " ".join((target.__doc__ or "").strip().split("\n\n")[0].split())
         if isinstance(target, type):
             target.declared_params = {p.name: p for p in params}
 
