@@ -16,8 +16,10 @@ from behaviours.robot import Robot
 MIN_GAP = 0.004  # m: fingers this close together hold nothing graspable
 PINCHED = 0.4  # fingers closer than this fraction of the handle's thickness pinch its edge: they hold nothing
 AT_LIMIT = 0.001  # m: a finger this close to the hand's centre is at its joint limit, blocked by nothing
-WIDER_THAN_HANDLE = 0.005  # m: fingers stopped farther apart than the handle's thickness plus this hold
-# something else: one finger presses the handle against nothing (it hooks the handle, it does not hold it)
+WIDER_THAN_HANDLE = 0.002  # m: fingers stopped farther apart than the handle's thickness plus this hold
+# something else: one finger presses the handle against nothing (it hooks the handle, it does not hold it).
+# The perceived thickness is within 1 mm of the truth (p10-p90, validation scenes of the drawer, fridge and
+# lever door); at 5 mm, hooks 3-5 mm wider than the bar passed for holds and taught run --learn to hook
 
 
 SLIP_CLOSING = 0.003  # m: fingers that close this much further than when the pull began have lost their hold
