@@ -335,7 +335,7 @@ def test_training_rounds_refuse_to_run_on_validation_or_test_scenes(tmp_path, ca
 def test_the_shipped_models_are_what_refitting_their_rollouts_gives():
     from executive.bench.paper import refit_shipped
 
-    for name in ("horizontal_bar", "vertical_bar"):
+    for name in ("horizontal_bar", "vertical_bar", "knob", "lever"):
         shipped = load_grasp_model(TREES.parent / "models" / "params" / f"{name}.yaml")
         refit = refit_shipped(TREES.parent / "models" / "params" / f"{name}.rollouts.json")
         mine, theirs = refit.to_dict(), shipped.to_dict()

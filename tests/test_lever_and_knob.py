@@ -157,6 +157,8 @@ def test_a_scene_parameter_set_on_the_command_line_is_checked_and_reaches_the_sc
     assert "--scene-set: swing is 'sideways'; expected one of 'pull', 'push'" in capsys.readouterr().err
     assert main(["run", "open_drawer", "--scene-set", "swing=push", "--no-record"]) == 2
     assert "'swing' is not a parameter of scene 'drawer'" in capsys.readouterr().err
+    assert main(["run", "open_drawer", "--scene-set", "preset=fridge", "--no-record"]) == 2
+    assert "the preset is chosen with --scene PRESET" in capsys.readouterr().err
 
 
 def test_a_door_that_opens_the_other_way_stops_the_pull_and_is_pushed(write_tree):

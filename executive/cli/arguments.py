@@ -104,6 +104,8 @@ def scene_override(args: argparse.Namespace, written: dict[str, Any] | None = No
         scene = {"preset": written.get("preset", DEFAULT_PRESET), **written}
     declared = scene_params(scene["preset"])
     for name, text in assignments:
+        if name == "preset":
+            raise option_error("--scene-set", "the preset is chosen with --scene PRESET")
         if name not in declared:
             raise option_error("--scene-set", f"{name!r} is not a parameter of scene {scene['preset']!r}; expected "
                                               f"one of {', '.join(declared)}")
