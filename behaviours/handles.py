@@ -73,10 +73,10 @@ def lever_frame(box: OrientedBox, opens: ArticulationModel) -> OrientedBox:
     from the door's free edge, toward the hinge (its shaft is at the edge end); elsewhere it is left as seen."""
     if opens.kind != ArticulationKind.DOOR:
         return box
-    toward_hinge = opens.hinge_point - box.centre
-    if box.rotation[:, 1] @ toward_hinge < 0:
-        box.rotation = box.rotation @ np.diag([1.0, -1.0, -1.0])  # turned half a turn about its x (the normal)
-    return box
+    if box.rotation[:, 1] @ (opens.hinge_point - box.centre) >= 0:
+        return box
+    turned = box.rotation @ np.diag([1.0, -1.0, -1.0])  # half a turn about its x (the normal)
+    return OrientedBox(box.centre, turned, box.half_extents)
 
 
 LEVER_SHAFT_INSET = 0.012  # m: a lever's shaft is about this far in from its grip's inner end (door hardware)

@@ -7,7 +7,8 @@ collides with the bolt) stands in its way, and the door swings only once the lev
 up past the keeper's top. A preloaded return spring (a position servo at rest with limited torque) holds
 the lever up. Nothing unlocks a joint from a script. A door that is pulled open is a cupboard's (the
 bolt and keeper inside the body, behind the door); one that is pushed hangs on the face of a wall's
-doorway, the room empty beyond it (the bolt in the door's thickness, the keeper in the jamb behind it).
+doorway, the room empty beyond it (the bolt in the door's thickness, the keeper on the frame beside the
+door's edge, behind the bolt).
 """
 
 from __future__ import annotations
