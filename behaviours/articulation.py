@@ -21,7 +21,7 @@ from scipy.spatial.transform import Rotation
 from behaviours.handles import bar_thickness, handle_of, is_knob, lever_frame, lever_shaft
 from behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
 from behaviours.motions import ArcMove, FollowWithBase, door_path, drawer_path
-from behaviours.sensing import grip, still_holding
+from behaviours.sensing import SlipWatch, grip
 from executive.core.behaviour import FailureReason
 from executive.core.context import EpisodeContext
 from executive.core.params import Param
@@ -65,8 +65,7 @@ class Pull(MotionBehaviour):
         super().__init__(name, params, ctx)
         self.model: ArticulationModel | None = None
         self.thickness = 0.0
-        self.lost_for = 0.0
-        self.gap_at_start = 0.0
+        self.slip: SlipWatch | None = None
         self.start_hand = np.zeros(3)
         self.handle_centre = np.zeros(3)
         self.path: list[np.ndarray] = []
@@ -80,14 +79,15 @@ class Pull(MotionBehaviour):
             self.model = dataclasses.replace(self.model, hinge_axis=-self.model.hinge_axis,
                                              evidence=f"{self.model.evidence}; pushed away about it")
         self.strained_for = 0.0
-        self.thickness, self.lost_for, self.path = bar_thickness(box), 0.0, []
+        self.thickness, self.path = bar_thickness(box), []
+        self.slip = SlipWatch(self.robot, self.param("slip_time"))
         self.handle_centre = box.centre
 
         def follow():
             sensed = grip(self.robot, self.thickness, is_knob(self))
             if not sensed.holding:
                 raise PhaseFailure(FailureReason.MISSED, f"the hand holds no handle: {sensed.why}")
-            self.gap_at_start = self.robot.finger_gap()
+            self.slip.hold()
             hand_position, hand_orientation = self.robot.ee_pose()
             hand_rotation = Rotation.from_quat(hand_orientation).as_matrix()
             self.start_hand = hand_position
@@ -116,16 +116,12 @@ class Pull(MotionBehaviour):
             return self.fail(FailureReason.TIMEOUT, f"the handle resists with {load:.0f} N at "
                                                     f"{format_opening(opened, self.model.kind)} open (latched, or "
                                                     "it opens the other way): stopped before the grasp gives")
-        sensed = still_holding(self.robot, self.gap_at_start)
-        if sensed.holding:
-            self.lost_for = 0.0
-            return None
-        self.lost_for += self.robot.control_dt
-        if self.lost_for > self.param("slip_time"):
+        lost = self.slip.slipped()
+        if lost is not None:
             self._motion.stop()
             opened = self._measure()
             return self.fail(FailureReason.SLIPPED, f"the handle slipped out of the fingers at "
-                                                    f"{format_opening(opened, self.model.kind)} open: {sensed.why}")
+                                                    f"{format_opening(opened, self.model.kind)} open: {lost.why}")
         return None
 
     def finished(self) -> Status:
@@ -169,13 +165,12 @@ class PressLever(MotionBehaviour):
 
     def __init__(self, name: str, params: dict[str, Any], ctx: EpisodeContext):
         super().__init__(name, params, ctx)
-        self.gap_at_start = 0.0
-        self.lost_for = 0.0
+        self.slip: SlipWatch | None = None
         self.arc: ArcMove | None = None
 
     def phases(self) -> list[Phase]:
         box, model = handle_of(self)
-        self.lost_for, self.arc = 0.0, None
+        self.slip, self.arc = SlipWatch(self.robot, self.param("slip_time")), None
 
         def turn():
             if model is None or model.kind != ArticulationKind.DOOR:
@@ -185,7 +180,7 @@ class PressLever(MotionBehaviour):
             sensed = grip(self.robot, bar_thickness(box))
             if not sensed.holding:
                 raise PhaseFailure(FailureReason.MISSED, f"the hand holds no lever: {sensed.why}")
-            self.gap_at_start = self.robot.finger_gap()
+            self.slip.hold()
             angle = np.radians(self.param("angle"))
             self.arc = ArcMove(self.robot, pivot, axis, angle, np.radians(self.param("speed")),
                                timeout=2.0 + 2 * angle / np.radians(self.param("speed")))
@@ -194,15 +189,11 @@ class PressLever(MotionBehaviour):
         return [("press", turn)]
 
     def monitor(self) -> Status | None:
-        sensed = still_holding(self.robot, self.gap_at_start)
-        if sensed.holding:
-            self.lost_for = 0.0
+        lost = self.slip.slipped()
+        if lost is None:
             return None
-        self.lost_for += self.robot.control_dt
-        if self.lost_for > self.param("slip_time"):
-            self._motion.stop()
-            return self.fail(FailureReason.SLIPPED, f"the lever slipped out of the fingers: {sensed.why}")
-        return None
+        self._motion.stop()
+        return self.fail(FailureReason.SLIPPED, f"the lever slipped out of the fingers: {lost.why}")
 
     def finished(self) -> Status:
         turned = np.degrees(self.arc.turned()) if self.arc is not None else 0.0

@@ -71,3 +71,25 @@ def still_holding(robot: Robot, gap_at_start: float) -> Grip:
     if gap < MIN_GAP or gap < gap_at_start - SLIP_CLOSING:
         return Grip(False, f"the fingers closed from {gap_at_start * 1000:.0f} to {gap * 1000:.0f} mm")
     return Grip(True, f"the fingers hold at {gap * 1000:.0f} mm")
+
+
+class SlipWatch:
+    """Notices a held handle slipping out while a motion carries it: the fingers closing from the gap they
+    held it at (:func:`still_holding`) for longer than ``slip_time`` (s). Call :meth:`hold` when the motion
+    begins and :meth:`slipped` every tick; a brief closing (a jolt) is forgiven."""
+
+    def __init__(self, robot: Robot, slip_time: float):
+        self.robot, self.slip_time = robot, slip_time
+        self.gap_at_start, self.lost_for = 0.0, 0.0
+
+    def hold(self) -> None:
+        self.gap_at_start, self.lost_for = self.robot.finger_gap(), 0.0
+
+    def slipped(self) -> Grip | None:
+        """The failing grip once the handle has been lost for longer than ``slip_time``, else None."""
+        sensed = still_holding(self.robot, self.gap_at_start)
+        if sensed.holding:
+            self.lost_for = 0.0
+            return None
+        self.lost_for += self.robot.control_dt
+        return sensed if self.lost_for > self.slip_time else None
