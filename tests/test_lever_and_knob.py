@@ -177,3 +177,15 @@ def test_a_door_that_opens_the_other_way_stops_the_pull_and_is_pushed(write_tree
     result = run_episode(load_tree(path), 1002, simulated_world)
     assert any("pull: timeout: the handle resists" in event for event in result.events)  # felt, not slipped
     assert np.degrees(result.report.opened) > 5  # then pushed away: the referee's truth
+
+
+@pytest.mark.slow
+def test_bench_perception_scores_each_scene_from_one_look(capsys):
+    assert main(["bench", "perception", "--episodes", "2", "--split", "validation", "--json"]) == 0
+    rows = {row["preset"]: row for row in json.loads(capsys.readouterr().out)["rows"]}
+    assert set(rows) == {"drawer", "fridge", "cabinet", "knob_cabinet", "lever_door"}
+    assert rows["cabinet"]["handles"] == 2 * 3 and rows["knob_cabinet"]["handles"] == 2
+    for row in rows.values():
+        assert 0 <= row["right_class"] <= row["found"] <= row["handles"]
+        assert sum(row["called"].values()) == row["found"]
+    assert rows["knob_cabinet"]["found"] == 2 and rows["knob_cabinet"]["center_error_mm_median"] < 3.0
