@@ -154,9 +154,9 @@ def test_a_scene_parameter_set_on_the_command_line_is_checked_and_reaches_the_sc
     assert main(["run", "smoke", "--scene-set", "distance=0.6", "--json", "--no-record"]) == 0
     assert json.loads(capsys.readouterr().out)["episodes"][0]["scene"]["distance"] == 0.6
     assert main(["run", "open_lever_door", "--scene-set", "swing=sideways", "--no-record"]) == 2
-    assert "--scene-set: swing is 'sideways'; expected one of 'pull', 'push'" in capsys.readouterr().err
+    assert "--scene-set swing: swing is 'sideways'; expected one of 'pull', 'push'" in capsys.readouterr().err
     assert main(["run", "open_drawer", "--scene-set", "swing=push", "--no-record"]) == 2
-    assert "'swing' is not a parameter of scene 'drawer'" in capsys.readouterr().err
+    assert "--scene-set swing: unknown drawer scene parameter 'swing'" in capsys.readouterr().err
     assert main(["run", "open_drawer", "--scene-set", "preset=fridge", "--no-record"]) == 2
     assert "the preset is chosen with --scene PRESET" in capsys.readouterr().err
 

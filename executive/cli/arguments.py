@@ -92,8 +92,7 @@ def scene_override(args: argparse.Namespace, written: dict[str, Any] | None = No
     assignments = getattr(args, "scene_set", None) or []
     if not args.scene and not assignments:
         return None
-    import yaml
-
+    from executive.core.params import check_assignments
     from executive.simulation import DEFAULT_PRESET, check_preset, moved_scene, scene_params
 
     written = written or {}
@@ -102,22 +101,10 @@ def scene_override(args: argparse.Namespace, written: dict[str, Any] | None = No
         scene = moved_scene(written, args.scene)
     else:
         scene = {"preset": written.get("preset", DEFAULT_PRESET), **written}
-    declared = scene_params(scene["preset"])
-    for name, text in assignments:
-        if name == "preset":
-            raise option_error("--scene-set", "the preset is chosen with --scene PRESET")
-        if name not in declared:
-            raise option_error("--scene-set", f"{name!r} is not a parameter of scene {scene['preset']!r}; expected "
-                                              f"one of {', '.join(declared)}")
-        try:
-            parsed = yaml.safe_load(text)
-        except yaml.YAMLError:
-            parsed = text
-        value, problem = declared[name].check(parsed)
-        if problem:
-            raise option_error("--scene-set", problem)
-        scene[name] = value
-    return scene
+    if any(name == "preset" for name, _ in assignments):
+        raise option_error("--scene-set", "the preset is chosen with --scene PRESET")
+    return {**scene, **check_assignments(assignments, scene_params(scene["preset"]), "--scene-set",
+                                         f"{scene['preset']} scene parameter")}
 
 
 def tree_path(written: str) -> Any:

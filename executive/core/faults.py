@@ -11,9 +11,9 @@ from typing import Any
 
 import numpy as np
 
-from executive.core.diagnostics import Diagnostic, InputError, Location, suggestion
-from executive.core.params import Param, check_block
-from executive.core.yaml_source import YNode, load_yaml_text
+from executive.core.diagnostics import Diagnostic
+from executive.core.params import Param, check_assignments, check_block
+from executive.core.yaml_source import YNode
 
 FAULTS = (
     Param("detector_miss", "float", "Fraction of camera frames in which the detector finds nothing.", 0.0,
@@ -57,23 +57,7 @@ def validate_faults(block: YNode) -> tuple[dict[str, Any], list[Diagnostic]]:
 
 def parse_injections(assignments: list[tuple[str, str]], base: dict[str, Any]) -> dict[str, Any]:
     """``--inject NAME=VALUE`` options over the tree's faults; InputError when one is wrong."""
-    faults, problems = dict(base), []
-    for name, text in assignments:
-        where = Location(f"--inject {name}", 0)
-        spec = FAULTS_BY_NAME.get(name)
-        if spec is None:
-            problems.append(Diagnostic(where, f"unknown fault {name!r}{suggestion(name, FAULTS_BY_NAME)}; "
-                                              f"expected: {', '.join(FAULTS_BY_NAME)}"))
-            continue
-        node = load_yaml_text(text, f"--inject {name}") if text.strip() else None
-        checked, problem = spec.check(None if node is None else node.plain())
-        if problem:
-            problems.append(Diagnostic(where, problem))
-        else:
-            faults[name] = checked
-    if problems:
-        raise InputError(problems)
-    return faults
+    return {**base, **check_assignments(assignments, FAULTS_BY_NAME, "--inject", "fault")}
 
 
 def active(faults: dict[str, Any]) -> dict[str, Any]:

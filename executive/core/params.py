@@ -19,8 +19,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from executive.core.diagnostics import Diagnostic, suggestion
-from executive.core.yaml_source import YNode
+from executive.core.diagnostics import Diagnostic, InputError, Location, suggestion
+from executive.core.yaml_source import YNode, load_yaml_text
 
 REQUIRED = object()
 """Marks a parameter that has no default and must be written in the tree."""
@@ -356,3 +356,27 @@ def check_block(block: YNode, params: Mapping[str, Param], noun: str, context: s
         if param.required and name not in block.value:
             problems.append(Diagnostic(block.loc, f"missing `{name}` ({param.expected()})"))
     return values, problems
+
+
+def check_assignments(assignments: list[tuple[str, str]], declared: Mapping[str, Param], option: str,
+                      unknown: str) -> dict[str, Any]:
+    """Command-line ``OPTION NAME=VALUE`` assignments (``--inject``, ``--scene-set``) checked against declared
+    parameters: the values, parsed as YAML; InputError with every problem, each at ``OPTION NAME``.
+    ``unknown`` says what an undeclared name is not ("fault", "parameter of scene 'drawer'")."""
+    values, problems = {}, []
+    for name, text in assignments:
+        where = Location(f"{option} {name}", 0)
+        spec = declared.get(name)
+        if spec is None:
+            problems.append(Diagnostic(where, f"unknown {unknown} {name!r}{suggestion(name, declared)}; "
+                                              f"expected: {', '.join(declared)}"))
+            continue
+        node = load_yaml_text(text, f"{option} {name}") if text.strip() else None
+        checked, problem = spec.check(None if node is None else node.plain())
+        if problem:
+            problems.append(Diagnostic(where, problem))
+        else:
+            values[name] = checked
+    if problems:
+        raise InputError(problems)
+    return values
