@@ -74,7 +74,35 @@ def grasp_orientation(rotation: np.ndarray) -> np.ndarray:
     return Rotation.from_matrix(np.column_stack([np.cross(fingers, approach), fingers, approach])).as_quat()
 
 
-class CartesianMove(Motion):
+class PathMove(Motion):
+    """Base class: carry the hand along a path of poses, the arm alone, by IK at every control step.
+
+    Subclasses set ``start``, ``goal`` (the path's last position), ``duration``, ``tolerance`` and
+    :meth:`pose_at`. The path waits for a hand that has fallen behind (a stalled controller, a handle
+    that will not move), and is done once the hand is within ``tolerance`` of the goal.
+    """
+
+    path_name = "the path"
+
+    def pose_at(self, fraction: float) -> tuple[np.ndarray, np.ndarray]:
+        """The hand's position and quaternion after ``fraction`` (0 to 1) of the path."""
+        raise NotImplementedError
+
+    def _step(self) -> MotionState:
+        hand, _ = self.robot.ee_pose()
+        if np.linalg.norm(hand - self.pose_at(self.progress)[0]) < TRACKING_LAG:
+            self.progress = min(1.0, self.progress + self.robot.control_dt / self.duration)
+        waypoint, orientation = self.pose_at(self.progress)
+        solution = self.robot.solve_ik(waypoint, orientation)
+        if not solution.ok:
+            return self.fail(FailureReason.UNREACHABLE, f"no IK solution along {self.path_name}")
+        self.robot.command_arm(solution.joints)
+        if self.progress >= 1.0 and np.linalg.norm(self.robot.ee_pose()[0] - self.goal) < self.tolerance:
+            self.state = MotionState.DONE
+        return self.state
+
+
+class CartesianMove(PathMove):
     """Move the grasp point in a straight line to a pose at ``speed`` m/s."""
 
     def __init__(self, robot, position, orientation, speed: float = 0.2, tolerance: float = 0.004,
@@ -95,28 +123,16 @@ class CartesianMove(Motion):
             self.fail(FailureReason.UNREACHABLE, f"IK residual {final.position_error * 1000:.0f} mm" if np.isfinite(
                 final.position_error) else "no IK solution")
 
-    def _step(self) -> MotionState:
-        hand, _ = self.robot.ee_pose()
-        lag = np.linalg.norm(hand - (self.start + self.progress * (self.goal - self.start)))
-        if lag < TRACKING_LAG:  # the path waits for a hand that has fallen behind (a stalled controller)
-            self.progress = min(1.0, self.progress + self.robot.control_dt / self.duration)
-        waypoint = self.start + self.progress * (self.goal - self.start)
-        orientation = self.slerp([self.progress])[0].as_quat()
-        solution = self.robot.solve_ik(waypoint, orientation)
-        if not solution.ok:
-            return self.fail(FailureReason.UNREACHABLE, "no IK solution along the path")
-        self.robot.command_arm(solution.joints)
-        if self.progress >= 1.0:
-            position, _ = self.robot.ee_pose()
-            if np.linalg.norm(position - self.goal) < self.tolerance:
-                self.state = MotionState.DONE
-        return self.state
+    def pose_at(self, fraction: float) -> tuple[np.ndarray, np.ndarray]:
+        return self.start + fraction * (self.goal - self.start), self.slerp([fraction])[0].as_quat()
 
 
-class ArcMove(Motion):
+class ArcMove(PathMove):
     """Turn the hand about an axis through ``pivot`` by ``angle`` (rad) at ``speed`` rad/s, the arm alone
     (the base still): the hand's position swings round the pivot and its orientation turns with it, as
     when it holds a lever turning on its shaft."""
+
+    path_name = "the arc"
 
     def __init__(self, robot, pivot, axis, angle: float, speed: float = 0.5, tolerance: float = 0.006,
                  timeout: float = 6.0):
@@ -128,8 +144,8 @@ class ArcMove(Motion):
         self.start_rotation = Rotation.from_quat(start_orn)
         self.duration = max(abs(self.angle) / speed, robot.control_dt)
         self.progress = 0.0
-        goal, goal_orn = self.pose_at(1.0)
-        final = self.robot.reachable(goal, goal_orn)
+        self.goal, goal_orn = self.pose_at(1.0)
+        final = self.robot.reachable(self.goal, goal_orn)
         if not final.ok:
             self.fail(FailureReason.UNREACHABLE, f"the arc's end is out of reach (IK residual "
                                                  f"{final.position_error * 1000:.0f} mm)")
@@ -137,19 +153,6 @@ class ArcMove(Motion):
     def pose_at(self, fraction: float) -> tuple[np.ndarray, np.ndarray]:
         turn = Rotation.from_rotvec(self.axis * self.angle * fraction)
         return self.pivot + turn.apply(self.start - self.pivot), (turn * self.start_rotation).as_quat()
-
-    def _step(self) -> MotionState:
-        hand, _ = self.robot.ee_pose()
-        if np.linalg.norm(hand - self.pose_at(self.progress)[0]) < TRACKING_LAG:  # wait for a hand held back
-            self.progress = min(1.0, self.progress + self.robot.control_dt / self.duration)
-        waypoint, orientation = self.pose_at(self.progress)
-        solution = self.robot.solve_ik(waypoint, orientation)
-        if not solution.ok:
-            return self.fail(FailureReason.UNREACHABLE, "no IK solution along the arc")
-        self.robot.command_arm(solution.joints)
-        if self.progress >= 1.0 and np.linalg.norm(self.robot.ee_pose()[0] - waypoint) < self.tolerance:
-            self.state = MotionState.DONE
-        return self.state
 
     def turned(self) -> float:
         """How far the hand has turned about the axis so far (rad), by its own orientation."""
