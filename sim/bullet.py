@@ -38,28 +38,3 @@ def connect(gui: bool = False) -> int:
     """A new physics client (DIRECT unless ``gui``); anything PyBullet prints goes to stderr."""
     with _redirected((1,), 2):
         return p.connect(p.GUI if gui else p.DIRECT)
-
-
-_idle: dict[int, list[int]] = {}  # per process: DIRECT clients whose world was closed, ready for another
-
-
-def acquire(gui: bool = False) -> int:
-    """A physics client for a new world: one this process closed before, reset (its meshes stay in PyBullet's
-    file cache), else a new one. A GUI client is always new."""
-    idle = _idle.get(os.getpid(), [])
-    while idle and not gui:
-        client = idle.pop()
-        if p.isConnected(client):
-            p.resetSimulation(physicsClientId=client)
-            return client
-    return connect(gui)
-
-
-def release(client: int, gui: bool = False) -> None:
-    """Hand a closed world's client back for the next world of this process (a GUI client is disconnected)."""
-    if not p.isConnected(client):
-        return
-    if gui:
-        p.disconnect(client)
-    else:
-        _idle.setdefault(os.getpid(), []).append(client)

@@ -47,10 +47,11 @@ class MobileManipulator:
     """Named arm postures: stow folds the arm out of the camera's view, ready holds the hand level, forward."""
     finger_open = FINGER_OPEN  # m: each finger's travel when the hand is fully open
 
-    def __init__(self, client: int, base_pose: tuple[float, float, float]):
+    def __init__(self, client: int, body: int, base_pose: tuple[float, float, float]):
+        """Take charge of the robot ``body`` already loaded on ``client`` (a :class:`sim.stage.Stage`'s),
+        in whatever state the last world left it, and reset it to ``base_pose``, stowed, hand open."""
         self.client = client
-        self.body = p.loadURDF(robot_urdf_path(), useFixedBase=True, physicsClientId=client,
-                               flags=p.URDF_USE_INERTIA_FROM_FILE)
+        self.body = body
         self.joint_index: dict[str, int] = {}
         self.link_index: dict[str, int] = {}
         self.limits: dict[str, tuple[float, float]] = {}

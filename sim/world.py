@@ -16,15 +16,15 @@ from scipy.spatial.transform import Rotation
 
 from models.geometry import OrientedBox
 from models.task import EpisodeReport, GraspAttempt
-from sim.bullet import acquire, p, release
+from sim.bullet import p
 from sim.camera import Frame, HeadCamera
 from sim.referee import Referee
 from sim.robot import MobileManipulator
 from sim.robot_interface import Odometry, SensorFaults, robot_interface
 from sim.scene_config import scene_from_dict
 from sim.scenes import Articulation, build_scene
+from sim.stage import PHYSICS_HZ, acquire_stage, release_stage
 
-PHYSICS_HZ = 240
 SUBSTEPS = 4  # one control step = 1/60 s
 FINGERS_STILL = 0.02  # m/s: fingers slower than this have stopped closing (or opening)
 
@@ -78,21 +78,15 @@ class SimWorld:
         self.config = config
         self.seed = seed
         self.gui = gui
-        self.client = acquire(gui)
-        p.resetSimulation(physicsClientId=self.client)
-        p.setGravity(0, 0, -9.81, physicsClientId=self.client)
-        p.setTimeStep(1 / PHYSICS_HZ, physicsClientId=self.client)
-        p.setPhysicsEngineParameter(numSolverIterations=80, physicsClientId=self.client)
-        self.ground = p.createMultiBody(0, p.createCollisionShape(p.GEOM_PLANE, physicsClientId=self.client),
-                                        physicsClientId=self.client)
+        self.stage = acquire_stage(gui)
+        self.client = self.stage.client
+        self.ground = self.stage.ground
         self.scene = build_scene(config, self.client)
         self.articulations = self.scene.articulations
         self.target: Articulation = self.articulations[len(self.articulations) // 2]
         self.nominal_base = self.nominal_base_pose(self.target)
         start = self.nominal_base + np.array([config.start_dx, config.start_dy, np.radians(config.start_yaw)])
-        self.robot = MobileManipulator(self.client, tuple(start))
-        p.enableJointForceTorqueSensor(self.robot.body, self.robot.joint_index["panda_hand_joint"], True,
-                                       physicsClientId=self.client)
+        self.robot = MobileManipulator(self.client, self.stage.robot, tuple(start))
         self.camera = HeadCamera()
         self.odometry = Odometry(self.robot.base_pose)
         self.sensor_faults = SensorFaults()
@@ -158,7 +152,7 @@ class SimWorld:
     def close(self) -> None:
         if self.client is not None and p.isConnected(self.client):
             self.robot.close()
-            release(self.client, self.gui)
+            release_stage(self.stage)
         self.client = None
 
     # -- geometry ----------------------------------------------------------------------------

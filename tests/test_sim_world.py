@@ -122,3 +122,41 @@ def test_a_world_built_after_others_in_the_same_process_runs_as_a_fresh_one():
     after_others = episodes("--seed", "11", "--episodes", "3")[-1]  # the third world of its process
     fresh = episodes("--seed", "13", "--episodes", "1")[0]
     assert after_others == fresh
+
+
+_TRACE = """
+import hashlib, sys
+from executive.bench.scripted import scripted_open
+from sim.bullet import p
+from sim.world import build_world
+
+for preset, seed in (arg.split(":") for arg in sys.argv[1:]):
+    world, trace = build_world({"preset": preset}, int(seed)), hashlib.sha1()
+    step = world.step
+
+    def traced():
+        step()
+        for body in (world.robot.body, world.scene.body):
+            for state in p.getJointStates(body, range(p.getNumJoints(body, physicsClientId=world.client)),
+                                          physicsClientId=world.client):
+                trace.update(repr(state).encode())
+
+    world.step = traced
+    scripted_open(world)
+    world.close()
+print(trace.hexdigest())
+"""
+
+
+def test_a_world_on_a_stage_another_scene_used_steps_exactly_as_on_a_new_stage():
+    """The robot stays loaded between worlds; every joint of a fridge episode after a lever door and a drawer
+    episode in the same process matches, step by step, the same episode in a new process."""
+    import subprocess
+    import sys
+
+    def last_trace(*episodes: str) -> str:
+        done = subprocess.run([sys.executable, "-c", _TRACE, *episodes], capture_output=True, text=True,
+                              timeout=300, check=True)
+        return done.stdout.strip()
+
+    assert last_trace("lever_door:5", "drawer:7", "fridge:13") == last_trace("fridge:13")

@@ -1,0 +1,81 @@
+"""The part of a world that stays between episodes: a physics client with its ground and the robot loaded.
+
+Use :func:`acquire_stage` when building a world and :func:`release_stage` when closing it. Loading
+the robot (its meshes for the camera's renderer) is most of what building a world costs, so a
+process keeps each stage it released and hands it to its next world with every other body removed;
+the world then loads its scene and resets the robot's joints and commands. The bodies keep one
+order on a new stage and a reused one (ground, robot, then the scene), and a reused stage runs an
+episode exactly as a new one does (tests/test_sim_world.py checks it).
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+
+from sim.bullet import connect, p
+from sim.robot_model import robot_urdf_path
+
+PHYSICS_HZ = 240
+SOLVER_ITERATIONS = 80
+WRIST_SENSOR_JOINT = "panda_hand_joint"  # the joint whose reaction force is the wrist's force-torque reading
+
+
+@dataclass(frozen=True)
+class Stage:
+    """A physics client holding the ground plane and the robot, and nothing else once acquired."""
+
+    client: int
+    ground: int
+    robot: int  # the robot's body
+    gui: bool
+
+    def clear(self) -> None:
+        """Remove every body but the ground and the robot (the last world's scene)."""
+        kept = {self.ground, self.robot}
+        bodies = [p.getBodyUniqueId(i, physicsClientId=self.client)
+                  for i in range(p.getNumBodies(physicsClientId=self.client))]
+        for body in bodies:
+            if body not in kept:
+                p.removeBody(body, physicsClientId=self.client)
+
+
+_idle: dict[int, list[Stage]] = {}  # per process (a forked child cannot use its parent's clients)
+
+
+def _new_stage(gui: bool) -> Stage:
+    client = connect(gui)
+    p.resetSimulation(physicsClientId=client)
+    p.setGravity(0, 0, -9.81, physicsClientId=client)
+    p.setTimeStep(1 / PHYSICS_HZ, physicsClientId=client)
+    p.setPhysicsEngineParameter(numSolverIterations=SOLVER_ITERATIONS, physicsClientId=client)
+    ground = p.createMultiBody(0, p.createCollisionShape(p.GEOM_PLANE, physicsClientId=client),
+                               physicsClientId=client)
+    robot = p.loadURDF(robot_urdf_path(), useFixedBase=True, physicsClientId=client,
+                       flags=p.URDF_USE_INERTIA_FROM_FILE)
+    for j in range(p.getNumJoints(robot, physicsClientId=client)):
+        if p.getJointInfo(robot, j, physicsClientId=client)[1].decode() == WRIST_SENSOR_JOINT:
+            p.enableJointForceTorqueSensor(robot, j, True, physicsClientId=client)
+    return Stage(client, ground, robot, gui)
+
+
+def acquire_stage(gui: bool = False) -> Stage:
+    """A stage for a new world: one this process released, cleared of its scene, else a new one (a GUI
+    stage is always new: its window belongs to one world)."""
+    idle = _idle.get(os.getpid(), [])
+    while idle and not gui:
+        stage = idle.pop()
+        if p.isConnected(stage.client):
+            stage.clear()
+            return stage
+    return _new_stage(gui)
+
+
+def release_stage(stage: Stage) -> None:
+    """Keep a closed world's stage for this process's next world (a GUI stage is disconnected)."""
+    if not p.isConnected(stage.client):
+        return
+    if stage.gui:
+        p.disconnect(stage.client)
+    else:
+        _idle.setdefault(os.getpid(), []).append(stage)
