@@ -10,6 +10,7 @@ and nothing downloaded: the weights come from our own training only.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -23,7 +24,7 @@ from models.detection_metrics import iou
 
 STRIDE = 4
 CLASSES = ("horizontal_bar", "vertical_bar", "lever", "knob")  # the paper's handle classes, in label order
-WEIGHTS_FORMAT = "handlebt.handle_detector/2"
+WEIGHTS_FORMAT = "handlebt.handle_detector/3"
 WEIGHTS = Path(__file__).resolve().parent / "params" / "handle_detector.pt"  # the shipped, trained weights
 CHANNELS = 4  # red, green, blue, depth relief
 RELIEF_WINDOW = 15  # pixels: the neighbourhood a pixel's depth is compared with
@@ -41,10 +42,14 @@ def frame_input(rgb: np.ndarray, depth: np.ndarray) -> np.ndarray:
     return out
 
 
+def _conv_bn(cin: int, cout: int, stride: int) -> list[nn.Module]:
+    """A 3×3 convolution, batch-normalised, rectified."""
+    return [nn.Conv2d(cin, cout, 3, stride, 1, bias=False), nn.BatchNorm2d(cout), nn.ReLU(inplace=True)]
+
+
 def _down(cin: int, cout: int) -> nn.Sequential:
     """Halve the resolution: a strided 3×3 convolution, then a depthwise-separable one."""
-    return nn.Sequential(nn.Conv2d(cin, cout, 3, 2, 1, bias=False), nn.BatchNorm2d(cout), nn.ReLU(inplace=True),
-                         *_separable(cout, cout))
+    return nn.Sequential(*_conv_bn(cin, cout, 2), *_separable(cout, cout))
 
 
 def _separable(cin: int, cout: int) -> list[nn.Module]:
@@ -60,7 +65,7 @@ class HandleNet(nn.Module):
     def __init__(self, classes: int = len(CLASSES), width: int = 12):
         super().__init__()
         self.classes, self.width = classes, width
-        self.stem = _down(CHANNELS, width)  # /2
+        self.stem = nn.Sequential(*_conv_bn(CHANNELS, width, 2))  # /2: one convolution at the costliest size
         self.down1 = _down(width, width * 2)  # /4
         self.down2 = _down(width * 2, width * 3)  # /8
         self.down3 = _down(width * 3, width * 4)  # /16
@@ -70,6 +75,17 @@ class HandleNet(nn.Module):
         self.size = nn.Conv2d(width * 2, 2, 1)
         self.offset = nn.Conv2d(width * 2, 2, 1)
         nn.init.constant_(self.heat.bias, -2.19)  # start near a 10 % prior: a stable focal loss
+        self.folded = False
+
+    def fold_batch_norm(self) -> HandleNet:
+        """Merge each batch normalisation into the convolution before it, in place, and keep the weights
+        channels-last (oneDNN's fast layout for depthwise convolutions on a CPU): the same outputs (to float
+        rounding) in less time. Use it on a trained network before inference; it cannot train after."""
+        for name, block in list(self.named_children()):
+            if isinstance(block, nn.Sequential):
+                setattr(self, name, nn.Sequential(*_folded(list(block))))
+        self.folded = True
+        return self.to(memory_format=torch.channels_last).eval()
 
     def forward(self, image: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         s4 = self.down1(self.stem(image))
@@ -78,6 +94,24 @@ class HandleNet(nn.Module):
         u8 = self.up2(torch.cat([F.interpolate(s16, size=s8.shape[-2:], mode="nearest"), s8], 1))
         u4 = self.up1(torch.cat([F.interpolate(u8, size=s4.shape[-2:], mode="nearest"), s4], 1))
         return self.heat(u4), self.size(u4), self.offset(u4)
+
+
+def _folded(layers: list[nn.Module]) -> list[nn.Module]:
+    out: list[nn.Module] = []
+    for layer in layers:
+        if isinstance(layer, nn.BatchNorm2d) and out and isinstance(out[-1], nn.Conv2d):
+            conv = out.pop()
+            scale = layer.weight / torch.sqrt(layer.running_var + layer.eps)
+            merged = nn.Conv2d(conv.in_channels, conv.out_channels, conv.kernel_size, conv.stride, conv.padding,
+                               groups=conv.groups, bias=True)
+            with torch.no_grad():
+                merged.weight.copy_(conv.weight * scale.reshape(-1, 1, 1, 1))
+                bias = conv.bias if conv.bias is not None else torch.zeros_like(layer.running_mean)
+                merged.bias.copy_((bias - layer.running_mean) * scale + layer.bias)
+            out.append(merged)
+        else:
+            out.append(layer)
+    return out
 
 
 def targets(boxes: np.ndarray, classes: np.ndarray, shape: tuple[int, int], count: int) -> dict[str, np.ndarray]:
@@ -118,6 +152,7 @@ def to_tensor(inputs: np.ndarray) -> torch.Tensor:
     return torch.from_numpy(np.ascontiguousarray(inputs))
 
 
+_NEIGHBOURS = np.ones((3, 3), np.uint8)
 SAME_OBJECT_IOU = 0.5  # boxes of different classes overlapping this much are one handle called two things
 
 
@@ -125,21 +160,24 @@ SAME_OBJECT_IOU = 0.5  # boxes of different classes overlapping this much are on
 def detect(net: HandleNet, rgb: np.ndarray, depth: np.ndarray, threshold: float = 0.2, top: int = 20) -> list[dict]:
     """Detections in one RGB-D frame, per class (as mAP scores them): class index, score and box (x0, y0,
     x1, y1 in pixels). To act on them, take :func:`one_per_handle` of these."""
-    net.eval()
+    if net.training:
+        net.eval()
     heat_logits, size, offset = net(to_tensor(frame_input(rgb, depth)).unsqueeze(0))
-    heat = torch.sigmoid(heat_logits)[0]
-    peaks = (heat == F.max_pool2d(heat.unsqueeze(0), 3, 1, 1)[0]) & (heat > threshold)
-    scores = heat[peaks]
+    heat = torch.sigmoid(heat_logits)[0].contiguous()
+    heat_values = heat.numpy()
+    peaks = torch.from_numpy(np.stack([(channel > threshold) & (channel == cv2.dilate(channel, _NEIGHBOURS))
+                                       for channel in heat_values]))  # a local maximum among its 8 neighbours
     kinds, ys, xs = torch.nonzero(peaks, as_tuple=True)
-    found = []
-    for i in torch.argsort(scores, descending=True)[:top].tolist():
-        y, x = int(ys[i]), int(xs[i])
-        w, h = size[0, :, y, x].clamp(-1.0, 6.0).exp().tolist()
-        dx, dy = offset[0, :, y, x].tolist()
-        cx, cy = (x + dx) * STRIDE, (y + dy) * STRIDE
-        found.append({"class": int(kinds[i]), "score": float(scores[i]),
-                      "box2d": [cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2]})
-    return found
+    scores = heat[kinds, ys, xs]
+    order = torch.argsort(scores, descending=True)[:top]
+    kinds, ys, xs, scores = kinds[order], ys[order], xs[order], scores[order]
+    sizes = size[0, :, ys, xs].clamp(-1.0, 6.0).exp()  # 2×N: widths, heights
+    centres_x = (xs + offset[0, 0, ys, xs]) * STRIDE
+    centres_y = (ys + offset[0, 1, ys, xs]) * STRIDE
+    boxes = torch.stack([centres_x - sizes[0] / 2, centres_y - sizes[1] / 2, centres_x + sizes[0] / 2,
+                         centres_y + sizes[1] / 2], 1)
+    return [{"class": kind, "score": score, "box2d": box}
+            for kind, score, box in zip(kinds.tolist(), scores.tolist(), boxes.tolist(), strict=True)]
 
 
 def one_per_handle(detections: list[dict]) -> list[dict]:
@@ -163,12 +201,28 @@ def pixel_box(box: list[float], shape: tuple[int, int]) -> list[int] | None:
     return whole if whole[2] > whole[0] and whole[3] > whole[1] else None
 
 
+@dataclass(frozen=True)
+class TrainingFrame:
+    """One labelled frame as training keeps it: the network's input (float16, see :func:`frame_input`),
+    boxes (N×4 pixels) and class indices (N). A tenth of a rendered frame's memory."""
+
+    inputs: np.ndarray
+    boxes: np.ndarray
+    classes: np.ndarray
+
+
+def training_frame(labelled: Any) -> TrainingFrame:
+    """What training needs of a labelled frame (anything with rgb, depth, boxes and classes)."""
+    return TrainingFrame(frame_input(labelled.rgb, labelled.depth).astype(np.float16),
+                         np.asarray(labelled.boxes, np.float32).reshape(-1, 4), np.asarray(labelled.classes))
+
+
 class _Crops:
     """Random training crops of labelled frames, flipped and colour-jittered: many views of few renders."""
 
-    def __init__(self, frames: Sequence, crop: tuple[int, int], rng: np.random.Generator):
-        self.inputs = [frame_input(f.rgb, f.depth).astype(np.float16) for f in frames]
-        self.labels = [(np.asarray(f.boxes, np.float32).reshape(-1, 4), np.asarray(f.classes)) for f in frames]
+    def __init__(self, frames: Sequence[TrainingFrame], crop: tuple[int, int], rng: np.random.Generator):
+        self.inputs = [f.inputs for f in frames]
+        self.labels = [(f.boxes, f.classes) for f in frames]
         self.crop, self.rng = crop, rng
 
     def batch(self, size: int, classes: int) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
@@ -206,9 +260,13 @@ def _one_cycle(optimiser: torch.optim.Optimizer, learning_rate: float, steps: in
 def train(net: HandleNet, frames: Sequence, steps: int, batch_size: int = 32, learning_rate: float = 4e-3,
           crop: tuple[int, int] = (128, 128), seed: int = 0,
           on_progress: Callable[[int, float], None] | None = None, report_every: int = 100) -> list[float]:
-    """Fit ``net`` to labelled frames (rgb, depth, boxes, classes) in ``steps`` batches of random crops,
-    reproducibly for a seed; the mean loss of each ``report_every`` steps."""
+    """Fit ``net`` to labelled frames (:class:`TrainingFrame`, or anything with rgb, depth, boxes and
+    classes) in ``steps`` batches of random crops, reproducibly for a seed; the mean loss of each
+    ``report_every`` steps."""
+    if net.folded:
+        raise ValueError("a network whose batch normalisation was folded for inference cannot train")
     torch.manual_seed(seed)
+    frames = [f if isinstance(f, TrainingFrame) else training_frame(f) for f in frames]
     crops = _Crops(frames, crop, np.random.default_rng(seed))
     optimiser = torch.optim.AdamW(net.parameters(), lr=learning_rate, weight_decay=1e-4)
     schedule = _one_cycle(optimiser, learning_rate, steps)
@@ -241,7 +299,8 @@ def save_weights(net: HandleNet, path, meta: dict | None = None) -> None:
 
 
 def load_weights(path) -> HandleNet:
-    """A trained network from a file written by :func:`save_weights`; ValueError when it is not one."""
+    """A trained network from a file written by :func:`save_weights`, folded for inference (see
+    :meth:`HandleNet.fold_batch_norm`); ValueError when the file is not one."""
     try:
         saved = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as exc:  # torch raises many kinds for a file that is not its own
@@ -249,6 +308,8 @@ def load_weights(path) -> HandleNet:
     if not isinstance(saved, dict) or saved.get("format") != WEIGHTS_FORMAT:
         raise ValueError(f"not a handle detector weights file (expected format {WEIGHTS_FORMAT})")
     net = HandleNet(len(saved["classes"]), int(saved["width"]))
-    net.load_state_dict(saved["state"])
-    net.eval()
-    return net
+    try:
+        net.load_state_dict(saved["state"])
+    except RuntimeError:
+        raise ValueError(f"weights for another layout of the network (expected format {WEIGHTS_FORMAT})") from None
+    return net.fold_batch_norm()

@@ -8,25 +8,27 @@ from pathlib import Path
 from typing import Any
 
 from executive.cli.arguments import EXIT_OK, count, option_error, seed
+from executive.learning.detector_recipe import EVAL_SEED, FRAMES, STEPS, TRAIN_SEED
 
 
 def register(sub: Any) -> None:
     detector = sub.add_parser("detector", help="train or evaluate the CNN handle detector")
     detector.add_argument("action", choices=("train", "eval"))
     detector.add_argument("--frames", type=count, default=None,
-                          help="train: rendered frames (default 5000, as the shipped weights)")
+                          help=f"train: rendered frames (default {FRAMES}, as the shipped weights)")
     detector.add_argument("--steps", type=count, default=None,
-                          help="train: batches of 32 random crops (default 6000, as the shipped weights)")
+                          help=f"train: batches of 32 random crops (default {STEPS}, as the shipped weights)")
     detector.add_argument("--scenes", type=count, default=200, help="eval: held-out scenes (default 200)")
     detector.add_argument("--seed", type=seed, default=None,
-                          help="seed of the scenes (default: 1 to train, 100000 to evaluate: never the same)")
+                          help=f"seed of the scenes (default: {TRAIN_SEED} to train, {EVAL_SEED} to evaluate: "
+                               "never the same)")
     detector.add_argument("--weights", default=None, help="the weights file (default: the shipped one)")
     detector.add_argument("--json", action="store_true", help="eval: print the figures as one JSON object")
     detector.set_defaults(handler=detector_command)
 
 
 def detector_command(args: argparse.Namespace) -> int:
-    from executive.learning.detector_training import EVAL_SEED, FRAMES, STEPS, TRAIN_SEED, evaluate, train_detector
+    from executive.learning.detector_training import evaluate, train_detector
     from models.detector import WEIGHTS
 
     weights = Path(args.weights) if args.weights else WEIGHTS

@@ -15,11 +15,9 @@ from typing import Any
 import numpy as np
 import torch
 
+from executive.learning.detector_recipe import EVAL_SEED, FRAMES, STEPS, TRAIN_SEED
 from models import detector
 from models.detection_metrics import iou, mean_average_precision
-
-TRAIN_SEED, EVAL_SEED = 1, 100_000  # training and evaluation scenes never share a seed
-FRAMES, STEPS = 5000, 6000  # the shipped weights' training: rendered frames, batches of crops
 
 
 def train_detector(frames: int = FRAMES, steps: int = STEPS, seed: int = TRAIN_SEED, out: Path = detector.WEIGHTS,
@@ -33,7 +31,7 @@ def train_detector(frames: int = FRAMES, steps: int = STEPS, seed: int = TRAIN_S
     start = time.perf_counter()
     rendered = []
     for i, frame in enumerate(render_frames(seed, frames)):
-        rendered.append(frame)
+        rendered.append(detector.training_frame(frame))  # keep only what training reads: 10 000 frames fit
         if progress and (i + 1) % max(1, frames // 10) == 0:
             print(f"detector: rendered {i + 1}/{frames} frames, {time.perf_counter() - start:.0f} s", file=sys.stderr,
                   flush=True)
