@@ -7,6 +7,7 @@ declaration beside :class:`models.grasp_model.GraspModel`, and a problem is an
 
 from __future__ import annotations
 
+import copy
 import hashlib
 from functools import cache
 from pathlib import Path
@@ -23,9 +24,29 @@ def grasp_model_fields() -> dict[str, Param]:
     return {p.name: p for p in params_of(GraspModel)}
 
 
+_read: dict[tuple[str, str], GraspModel] = {}  # by file content and name shown: a process reads each once
+READ_CACHE_SIZE = 64
+
+
 def load_grasp_model(path: str | Path, display: str | None = None) -> GraspModel:
-    """Read a grasp model file; raise :class:`InputError` (``file:line:col``) when it is malformed."""
+    """Read a grasp model file; raise :class:`InputError` (``file:line:col``) when it is malformed.
+
+    A file this process read before with the same content is not parsed again (every episode of a run
+    builds its tree anew); the caller gets its own copy."""
     display = display or str(path)
+    try:
+        content = Path(path).read_bytes()
+    except OSError:  # not there, a folder, unreadable: the YAML reader says so at the file
+        return _parse_grasp_model(path, display, "")
+    key = (hashlib.sha256(content).hexdigest(), display)
+    if key not in _read:
+        if len(_read) >= READ_CACHE_SIZE:
+            _read.clear()
+        _read[key] = _parse_grasp_model(path, display, key[0][:12])
+    return copy.deepcopy(_read[key])
+
+
+def _parse_grasp_model(path: str | Path, display: str, model_id: str) -> GraspModel:
     doc = load_yaml_file(path, display)
     if doc is None or not doc.is_map:
         raise InputError.at(display, "a grasp model file is a mapping; expected a file written by `handlebt train`")
@@ -37,5 +58,5 @@ def load_grasp_model(path: str | Path, display: str | None = None) -> GraspModel
     except ModelFileError as exc:
         loc = doc.value[exc.field].loc
         raise InputError.at(loc.file, str(exc), loc.line, loc.column) from None
-    model.model_id = hashlib.sha256(Path(path).read_bytes()).hexdigest()[:12]
+    model.model_id = model_id
     return model

@@ -130,7 +130,8 @@ def run_episode(
         info = TickInfo(behaviour_tree, ctx, episode, world)
         refereed = 0
         while True:
-            behaviour_tree.tick()
+            for _ in root.tick():  # BehaviourTree.tick less its walk over every node for visitors: none here
+                pass
             if referee is not None:  # attempts the skills began this tick, scored from now on
                 for attempt in ctx.record.attempts[refereed:]:
                     referee.attempt_started(attempt)
