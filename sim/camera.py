@@ -55,6 +55,18 @@ class HeadCamera:
         self.intrinsics = np.array([[fy, 0, width / 2], [0, fy, height / 2 - 1], [0, 0, 1.0]])
         self.projection = p.computeProjectionMatrixFOV(vertical_fov_deg, width / height, NEAR, FAR)
 
+    def may_see(self, position: np.ndarray, orientation: np.ndarray, low, high) -> bool:
+        """Whether any part of the world-aligned box ``low``–``high`` may lie in the view from this pose (a
+        box wholly beyond one side of the view's pyramid, or nearer than the near clip, may not)."""
+        rotation = Rotation.from_quat(orientation).as_matrix()
+        corners = np.array(np.meshgrid(*zip(low, high, strict=True), indexing="ij")).reshape(3, -1).T
+        forward, left, up = ((corners - position) @ rotation).T  # the camera link's axes: x ahead
+        half_v = np.tan(np.radians(self.fov) / 2)
+        half_h = half_v * self.width / self.height
+        outside = (np.all(forward < NEAR) or np.all(left > half_h * forward) or np.all(-left > half_h * forward)
+                   or np.all(up > half_v * forward) or np.all(-up > half_v * forward))
+        return not outside
+
     def capture(self, client: int, position: np.ndarray, orientation: np.ndarray,
                 light_direction: list[float] | None = None, light_ambient: float | None = None,
                 light_diffuse: float | None = None) -> Frame:

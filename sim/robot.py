@@ -11,8 +11,8 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
+from models import quaternions
 from sim.bullet import connect, p
 from sim.robot_model import robot_urdf_path
 
@@ -74,6 +74,8 @@ class MobileManipulator:
         for link in self.finger_links:
             p.changeDynamics(self.body, link, lateralFriction=1.0, spinningFriction=0.001,
                              frictionAnchor=True, physicsClientId=client)
+        self.meshes = [(data[1], data[7]) for data in p.getVisualShapeData(body, physicsClientId=client)
+                       if data[2] == p.GEOM_MESH and data[1] >= 0]  # (link, colour): the costly shapes to draw
         self.reset(base_pose, STOW_POSE)
         self._ik = _IKSolver(self)
 
@@ -225,7 +227,7 @@ class _IKSolver:
             p.resetJointState(self.body, joint, float(value), physicsClientId=self.client)
 
     def solve(self, position, orientation, base, start, iterations: int = 150) -> IKResult:
-        target_rot = Rotation.from_quat(orientation)
+        target = np.asarray(orientation, dtype=float) / np.linalg.norm(orientation)
         q = np.clip(start.copy(), self.robot.lower, self.robot.upper)
         fingers = [FINGER_OPEN, FINGER_OPEN]
         damping = 0.03
@@ -236,7 +238,7 @@ class _IKSolver:
                                    physicsClientId=self.client)
             ee_pos, ee_orn = np.array(state[4]), np.array(state[5])
             e_pos = position - ee_pos
-            e_rot = (target_rot * Rotation.from_quat(ee_orn).inv()).as_rotvec()
+            e_rot = quaternions.to_rotvec(quaternions.multiply(target, quaternions.inverse(ee_orn)))
             pos_err, rot_err = float(np.linalg.norm(e_pos)), float(np.linalg.norm(e_rot))
             if pos_err < 5e-4 and rot_err < 5e-3:
                 break

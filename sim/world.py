@@ -27,6 +27,7 @@ from sim.stage import PHYSICS_HZ, acquire_stage, release_stage
 
 SUBSTEPS = 4  # one control step = 1/60 s
 FINGERS_STILL = 0.02  # m/s: fingers slower than this have stopped closing (or opening)
+VIEW_MARGIN = 0.05  # m: how far a link's visual mesh may reach past its collision box
 
 
 @dataclass(frozen=True)
@@ -217,9 +218,27 @@ class SimWorld:
         return positions, quaternions
 
     def camera_frame(self) -> Frame:
-        """Render the head camera (about 40 ms at 320×240), posed truly, with its segmentation (ground truth)."""
+        """Render the head camera (20-45 ms at 320×240), posed truly, with its segmentation (ground truth)."""
         position, orientation = self.robot.link_pose(self.robot.camera_link)
-        return self.camera.capture(self.client, position, orientation)
+        unseen = self._robot_meshes_out_of_view(position, orientation)
+        for link, _ in unseen:  # TinyRenderer draws every triangle it is given; these would colour no pixel
+            p.changeVisualShape(self.robot.body, link, rgbaColor=(0, 0, 0, 0), physicsClientId=self.client)
+        try:
+            return self.camera.capture(self.client, position, orientation)
+        finally:
+            for link, colour in unseen:
+                p.changeVisualShape(self.robot.body, link, rgbaColor=colour, physicsClientId=self.client)
+
+    def _robot_meshes_out_of_view(self, position: np.ndarray, orientation: np.ndarray) -> list[tuple[int, tuple]]:
+        """The robot's mesh links that lie wholly out of the camera's view (their collision box, grown by
+        :data:`VIEW_MARGIN`, to cover the visual mesh)."""
+        unseen = []
+        for link, colour in self.robot.meshes:
+            low, high = p.getAABB(self.robot.body, link, physicsClientId=self.client)
+            if not self.camera.may_see(position, orientation, np.subtract(low, VIEW_MARGIN),
+                                       np.add(high, VIEW_MARGIN)):
+                unseen.append((link, colour))
+        return unseen
 
     def capture(self) -> Frame:
         """Render the head camera for the robot; keep the segmentation for the oracle (ground truth)."""
