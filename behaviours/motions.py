@@ -12,10 +12,11 @@ from __future__ import annotations
 from enum import StrEnum
 
 import numpy as np
-from scipy.spatial.transform import Rotation, Slerp
+from scipy.spatial.transform import Rotation
 
 from behaviours.robot import Robot
 from executive.core.behaviour import FailureReason
+from models import quaternions
 
 
 class MotionState(StrEnum):
@@ -112,7 +113,8 @@ class CartesianMove(PathMove):
         self.goal_orn = np.asarray(orientation, dtype=float)
         self.start, start_orn = self.robot.ee_pose()
         self.distance = float(np.linalg.norm(self.goal - self.start))
-        self.slerp = Slerp([0.0, 1.0], Rotation.from_quat([start_orn, self.goal_orn]))
+        self.start_orn, self.goal_unit = start_orn / np.linalg.norm(start_orn), self.goal_orn / np.linalg.norm(
+            self.goal_orn)
         turn = float((Rotation.from_quat(self.goal_orn) * Rotation.from_quat(start_orn).inv()).magnitude())
         self.duration = max(self.distance / speed, turn / 1.0, robot.control_dt)  # 1 rad/s for turning
         self.speed = speed
@@ -124,7 +126,8 @@ class CartesianMove(PathMove):
                 final.position_error) else "no IK solution")
 
     def pose_at(self, fraction: float) -> tuple[np.ndarray, np.ndarray]:
-        return self.start + fraction * (self.goal - self.start), self.slerp([fraction])[0].as_quat()
+        return self.start + fraction * (self.goal - self.start), quaternions.slerp(self.start_orn, self.goal_unit,
+                                                                                   fraction)
 
 
 class ArcMove(PathMove):
@@ -141,7 +144,7 @@ class ArcMove(PathMove):
         self.axis = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
         self.angle, self.tolerance = float(angle), tolerance
         self.start, start_orn = self.robot.ee_pose()
-        self.start_rotation = Rotation.from_quat(start_orn)
+        self.start_orn = start_orn / np.linalg.norm(start_orn)
         self.duration = max(abs(self.angle) / speed, robot.control_dt)
         self.progress = 0.0
         self.goal, goal_orn = self.pose_at(1.0)
@@ -151,14 +154,15 @@ class ArcMove(PathMove):
                                                  f"{final.position_error * 1000:.0f} mm)")
 
     def pose_at(self, fraction: float) -> tuple[np.ndarray, np.ndarray]:
-        turn = Rotation.from_rotvec(self.axis * self.angle * fraction)
-        return self.pivot + turn.apply(self.start - self.pivot), (turn * self.start_rotation).as_quat()
+        turn = quaternions.from_rotvec(self.axis * self.angle * fraction)
+        return self.pivot + quaternions.rotate(turn, self.start - self.pivot), quaternions.multiply(turn,
+                                                                                                 self.start_orn)
 
     def turned(self) -> float:
         """How far the hand has turned about the axis so far (rad), by its own orientation."""
         _, orientation = self.robot.ee_pose()
-        relative = Rotation.from_quat(orientation) * self.start_rotation.inv()
-        return float(relative.as_rotvec() @ self.axis)
+        relative = quaternions.multiply(orientation / np.linalg.norm(orientation), quaternions.inverse(self.start_orn))
+        return float(quaternions.to_rotvec(relative) @ self.axis)
 
 
 class JointMove(Motion):

@@ -57,19 +57,19 @@ def fit_plane(points: np.ndarray, rng: np.random.Generator, threshold: float = 0
     """RANSAC plane ``n·x = d`` through most of ``points``, refined on its inliers; None if too few points."""
     if len(points) < 10:
         return None
-    best_inliers = None
-    for _ in range(iterations):
-        a, b, c = points[rng.choice(len(points), 3, replace=False)]
-        normal = np.cross(b - a, c - a)
-        norm = np.linalg.norm(normal)
-        if norm < 1e-9:
-            continue
-        normal /= norm
-        inliers = np.abs(points @ normal - normal @ a) < threshold
-        if best_inliers is None or inliers.sum() > best_inliers.sum():
-            best_inliers = inliers
-    if best_inliers is None or best_inliers.sum() < 10:
+    a, b, c = np.moveaxis(points[rng.integers(len(points), size=(iterations, 3))], 1, 0)  # one triple a try
+    normals = np.cross(b - a, c - a)
+    norms = np.linalg.norm(normals, axis=1)
+    usable = norms > 1e-9  # three distinct points, not in a line
+    if not usable.any():
         return None
+    normals = normals[usable] / norms[usable, None]
+    offsets = np.einsum("ij,ij->i", normals, a[usable])
+    counts = (np.abs(points @ normals.T - offsets) < threshold).sum(axis=0)
+    best = int(np.argmax(counts))  # the first of the best, as trying them in turn would keep
+    if counts[best] < 10:
+        return None
+    best_inliers = np.abs(points @ normals[best] - offsets[best]) < threshold
     inlying = points[best_inliers]
     centroid = inlying.mean(axis=0)
     normal = np.linalg.svd(inlying - centroid, full_matrices=False)[2][-1]
