@@ -8,6 +8,7 @@ so any number of workers, or Ray, gives the same set of rows for the same seeds.
 
 from __future__ import annotations
 
+import atexit
 import multiprocessing
 import os
 import signal
@@ -50,14 +51,40 @@ def run_many(tree: TreeSpec, seeds: list[int], workers: int = 1, scene_override:
         for job in jobs:
             yield _episode(job)
         return
-    context = multiprocessing.get_context("spawn")  # no PyBullet state is inherited
-    pool = context.Pool(min(workers, len(jobs)), initializer=_start_worker)
+    pool, finished = _pool(workers), False
     try:
         yield from pool.imap_unordered(_episode, jobs)
-        pool.close()
+        finished = True
     finally:
+        if not finished:  # interrupted, stopped early or failed: nothing keeps running for nobody
+            _discard_pool(workers)
+
+
+_pools: dict[tuple[int, int], Any] = {}  # (process, workers): the pool this process's next run reuses
+
+
+def _pool(workers: int) -> Any:
+    """A pool of ``workers`` spawned processes, kept for this process's later runs: starting one (Python,
+    torch, PyBullet, the robot's meshes, the detector) costs seconds, and bench paper runs dozens of
+    batches. A worker's world runs an episode exactly as a new process's would (tests/test_sim_world.py)."""
+    key = (os.getpid(), workers)
+    if key not in _pools:
+        context = multiprocessing.get_context("spawn")  # no PyBullet state is inherited
+        _pools[key] = context.Pool(workers, initializer=_start_worker)
+    return _pools[key]
+
+
+def _discard_pool(workers: int) -> None:
+    pool = _pools.pop((os.getpid(), workers), None)
+    if pool is not None:
         pool.terminate()
         pool.join()
+
+
+@atexit.register
+def _close_pools() -> None:
+    for key in [key for key in _pools if key[0] == os.getpid()]:
+        _discard_pool(key[1])
 
 
 def _on_ray(jobs: list[tuple], address: str, workers: int) -> Iterator[EpisodeResult]:
