@@ -93,6 +93,18 @@ def test_a_model_file_round_trips_and_reads_as_yaml(tmp_path):
     assert "frame: handle" in path.read_text()
 
 
+def test_a_model_file_rewritten_while_a_process_runs_is_read_anew_and_each_reader_owns_its_copy(tmp_path):
+    path = tmp_path / "drawer.yaml"
+    grasp_model.save(grasp_model.fit("horizontal_bar", attempts_around([0.0, 0.01, 0.0], 20)), path)
+    first, again = load_grasp_model(path), load_grasp_model(path)
+    assert first is not again and np.array_equal(first.mean, again.mean)
+    first.mean[1] = 9.0  # one reader's change reaches no other
+    assert load_grasp_model(path).mean[1] == pytest.approx(0.01, abs=0.005)
+    grasp_model.save(grasp_model.fit("horizontal_bar", attempts_around([0.0, -0.02, 0.0], 20)), path)  # --learn
+    rewritten = load_grasp_model(path)
+    assert rewritten.mean[1] == pytest.approx(-0.02, abs=0.005) and rewritten.model_id != again.model_id
+
+
 @pytest.mark.parametrize(("edit", "message"), [
     (("mean: [", "mean: [0.0, "), "mean is a list of 4 items; expected a list of three numbers (m)"),
     (("format: handlebt.grasp_model/1", "format: other/2"), "format is 'other/2'"),
