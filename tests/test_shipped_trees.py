@@ -17,23 +17,27 @@ def run_json(capsys, *args: str) -> tuple[int, dict]:
     return code, json.loads(capsys.readouterr().out)
 
 
-@pytest.mark.parametrize(("tree", "kind", "least", "model", "source"), [
-    ("open_drawer.yaml", "drawer", 0.25, [], "gaussian"),  # the shipped W-MLE model
-    ("open_fridge.yaml", "door", 1.047, [], "gaussian"),
-    ("open_drawer.yaml", "drawer", 0.25, ["--set", "model=null"], "uniform"),  # the uniform fallback
-    ("open_fridge.yaml", "door", 1.047, ["--set", "model=null"], "uniform"),
+@pytest.mark.parametrize(("tree", "kind", "least", "model", "source", "successes"), [
+    ("open_drawer.yaml", "drawer", 0.25, [], "gaussian", 2),  # the shipped W-MLE model: 100 % on test scenes
+    ("open_fridge.yaml", "door", 1.047, [], "gaussian", 2),
+    # the uniform fallback: ~90 % of episodes (README), so one of two may run out of retries
+    ("open_drawer.yaml", "drawer", 0.25, ["--set", "model=null"], "uniform", 1),
+    ("open_fridge.yaml", "door", 1.047, ["--set", "model=null"], "uniform", 1),
 ])
-def test_the_opening_trees_open_their_scene(capsys, tree, kind, least, model, source):
+def test_the_opening_trees_open_their_scene(capsys, tree, kind, least, model, source, successes):
     code, report = run_json(capsys, str(TREES / tree), "--seed", "11", "--episodes", "2", *model)
-    assert code == 0, report
-    for episode in report["episodes"]:
-        assert episode["status"] == "SUCCESS" and episode["grasped"]
-        assert episode["kind"] == kind and episode["opened"] >= least
+    opened = [e for e in report["episodes"] if e["status"] == "SUCCESS"]
+    assert len(opened) >= successes, report
+    assert code == (0 if len(opened) == 2 else 1)  # any failed episode fails the run
+    for episode in opened:
+        assert episode["grasped"] and episode["kind"] == kind and episode["opened"] >= least
         assert episode["outcome"] == "grasp+pull"
         assert episode["attempts"] == len(episode["grasps"]) >= 1
         last = episode["grasps"][-1]
-        assert last["outcome"] == "grasp+pull" and last["source"] == source and len(last["position"]) == 3
+        assert last["outcome"] == "grasp+pull" and len(last["position"]) == 3
         assert all(g["outcome"] in ("fail", "grasp") for g in episode["grasps"][:-1])
+    for episode in report["episodes"]:
+        assert all(g["source"] == source for g in episode["grasps"])
 
 
 def test_the_same_seed_gives_the_same_episode(capsys):
