@@ -24,7 +24,7 @@ from models.detection_metrics import iou
 
 STRIDE = 4
 CLASSES = ("horizontal_bar", "vertical_bar", "lever", "knob")  # the paper's handle classes, in label order
-WEIGHTS_FORMAT = "handlebt.handle_detector/3"
+WEIGHTS_FORMAT = "handlebt.handle_detector/2"
 WEIGHTS = Path(__file__).resolve().parent / "params" / "handle_detector.pt"  # the shipped, trained weights
 CHANNELS = 4  # red, green, blue, depth relief
 RELIEF_WINDOW = 15  # pixels: the neighbourhood a pixel's depth is compared with
@@ -65,7 +65,7 @@ class HandleNet(nn.Module):
     def __init__(self, classes: int = len(CLASSES), width: int = 12):
         super().__init__()
         self.classes, self.width = classes, width
-        self.stem = nn.Sequential(*_conv_bn(CHANNELS, width, 2))  # /2: one convolution at the costliest size
+        self.stem = _down(CHANNELS, width)  # /2
         self.down1 = _down(width, width * 2)  # /4
         self.down2 = _down(width * 2, width * 3)  # /8
         self.down3 = _down(width * 3, width * 4)  # /16

@@ -4,4 +4,4 @@ Kept apart from the training code so that the CLI can state its defaults without
 """
 
 TRAIN_SEED, EVAL_SEED = 1, 100_000  # training and evaluation scenes never share a seed
-FRAMES, STEPS = 10_000, 12_000  # rendered frames, batches of 32 random crops
+FRAMES, STEPS = 5000, 6000  # rendered frames, batches of 32 random crops

@@ -31,7 +31,7 @@ def train_detector(frames: int = FRAMES, steps: int = STEPS, seed: int = TRAIN_S
     start = time.perf_counter()
     rendered = []
     for i, frame in enumerate(render_frames(seed, frames)):
-        rendered.append(detector.training_frame(frame))  # keep only what training reads: 10 000 frames fit
+        rendered.append(detector.training_frame(frame))  # only what training reads: a tenth of the memory
         if progress and (i + 1) % max(1, frames // 10) == 0:
             print(f"detector: rendered {i + 1}/{frames} frames, {time.perf_counter() - start:.0f} s", file=sys.stderr,
                   flush=True)
