@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: horizontal_bar
 frame: handle
-mean: [-0.00879, -0.016734, -0.001087]
+mean: [-0.011513, 0.006034, -0.003077]
 covariance:
-- [8.3865e-05, -7.2258e-05, 6.05e-06]
-- [-7.2258e-05, 0.001033717, -7.3834e-05]
-- [6.05e-06, -7.3834e-05, 1.4262e-05]
+- [1.984e-05, 3.2238e-05, -1.793e-06]
+- [3.2238e-05, 0.000962011, -8.973e-06]
+- [-1.793e-06, -8.973e-06, 1.1091e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 20, grasp: 1, fail: 4}
+outcomes: {grasp+pull: 23, grasp: 1, fail: 1}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-15T01:03:31+00:00'
+fitted_at: '2026-12-15T03:20:02+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 8a7d4db3041669399f147f06c0f0c52e7ba562b2
+  commit: 69889343a513ec8e751505e455fe15e5c703fa62
   command: handlebt bench paper --split test --ship --json --out runs/bench-paper
   replicate: 0
   training_seeds: [0, 99]

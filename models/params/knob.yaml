@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: knob
 frame: handle
-mean: [-0.003142, 0.006161, 0.005063]
+mean: [-0.006755, 0.003696, 0.00451]
 covariance:
-- [1.9621e-05, -1.9233e-05, 1.2655e-05]
-- [-1.9233e-05, 7.4774e-05, -3.1234e-05]
-- [1.2655e-05, -3.1234e-05, 2.412e-05]
+- [5.078e-05, -1.6369e-05, -1.4797e-05]
+- [-1.6369e-05, 0.000131258, -1.3098e-05]
+- [-1.4797e-05, -1.3098e-05, 2.9249e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 17, grasp: 3, fail: 5}
+outcomes: {grasp+pull: 22, grasp: 1, fail: 2}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-15T01:10:57+00:00'
+fitted_at: '2026-12-15T03:25:05+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 8a7d4db3041669399f147f06c0f0c52e7ba562b2
+  commit: 69889343a513ec8e751505e455fe15e5c703fa62
   command: handlebt bench paper --split test --ship --json --out runs/bench-paper
   replicate: 0
   training_seeds: [0, 99]

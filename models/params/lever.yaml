@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: lever
 frame: handle
-mean: [-0.008044, 0.019711, -0.000438]
+mean: [-0.014017, 0.016669, -0.002201]
 covariance:
-- [1.8521e-05, -3.1308e-05, -2.382e-06]
-- [-3.1308e-05, 0.000459738, -6.222e-05]
-- [-2.382e-06, -6.222e-05, 8.87e-05]
+- [1.9765e-05, 4.652e-06, -2.027e-06]
+- [4.652e-06, 0.000304056, 4.6429e-05]
+- [-2.027e-06, 4.6429e-05, 3.9452e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 21
-outcomes: {grasp+pull: 14, grasp: 1, fail: 6}
+outcomes: {grasp+pull: 16, grasp: 3, fail: 2}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-15T01:14:27+00:00'
+fitted_at: '2026-12-15T03:27:31+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 8a7d4db3041669399f147f06c0f0c52e7ba562b2
+  commit: 69889343a513ec8e751505e455fe15e5c703fa62
   command: handlebt bench paper --split test --ship --json --out runs/bench-paper
   replicate: 0
   training_seeds: [0, 99]

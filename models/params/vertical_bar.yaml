@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: vertical_bar
 frame: handle
-mean: [-0.009365, -0.008849, -0.002519]
+mean: [-0.01246, -0.008813, -0.001268]
 covariance:
-- [4.8091e-05, -7.1712e-05, -5.329e-06]
-- [-7.1712e-05, 0.002371091, 9.1429e-05]
-- [-5.329e-06, 9.1429e-05, 9.543e-06]
+- [5.0925e-05, 9.9231e-05, 6.386e-06]
+- [9.9231e-05, 0.002059187, 0.000108985]
+- [6.386e-06, 0.000108985, 1.4879e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 24, grasp: 0, fail: 1}
+outcomes: {grasp+pull: 22, grasp: 0, fail: 3}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-15T01:06:42+00:00'
+fitted_at: '2026-12-15T03:22:11+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 8a7d4db3041669399f147f06c0f0c52e7ba562b2
+  commit: 69889343a513ec8e751505e455fe15e5c703fa62
   command: handlebt bench paper --split test --ship --json --out runs/bench-paper
   replicate: 0
   training_seeds: [0, 99]
