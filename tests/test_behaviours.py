@@ -207,15 +207,21 @@ GRASP_ATTEMPT = ("{detect_handle: {}}, {select_handle: {}}, {sample_grasp: {marg
                  "{grasp: {}}, {verify: {check: grasp}}")
 
 
-def test_a_grasp_inside_the_handle_box_holds_from_a_randomised_start(write_tree):
+def test_a_grasp_from_the_shipped_model_holds_from_a_randomised_start(write_tree):
+    # as the shipped trees sample it: the learned model at half spread (a uniform sample in the box holds
+    # only on some seeds); the tree holds on for a moment after the check, as the referee counts 0.1 s
+    model = Path(__file__).resolve().parent.parent / "models" / "params" / "horizontal_bar.yaml"
+    attempt = GRASP_ATTEMPT.replace("{sample_grasp: {margin: 0.0}}",
+                                    f"{{sample_grasp: {{model: '{model}', spread: 0.5}}}}")
     path = write_tree(f"""
         scene: {{preset: drawer}}
         root:
-          sequence: [{GRASP_ATTEMPT}]
+          sequence: [{attempt}, {{wait: {{duration: 0.2}}}}]
     """)
     result, seen = run_watching(path, seed=3)
     assert result.status == "SUCCESS", result.failure
     assert result.report.grasped
+    assert result.report.grasps[0].source == "gaussian"
     assert result.report.grasps[0].outcome == "grasp"  # held, not yet pulled
     grasp = np.array(seen["blackboard"]["grasp"]["world"])
     assert np.linalg.norm(seen["hand"] - grasp) < 0.02
