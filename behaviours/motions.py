@@ -113,8 +113,8 @@ class CartesianMove(PathMove):
         self.goal_orn = np.asarray(orientation, dtype=float)
         self.start, start_orn = self.robot.ee_pose()
         self.distance = float(np.linalg.norm(self.goal - self.start))
-        self.start_orn, self.goal_unit = start_orn / np.linalg.norm(start_orn), self.goal_orn / np.linalg.norm(
-            self.goal_orn)
+        self.start_orn = start_orn / np.linalg.norm(start_orn)
+        self.goal_unit = self.goal_orn / np.linalg.norm(self.goal_orn)
         turn = float((Rotation.from_quat(self.goal_orn) * Rotation.from_quat(start_orn).inv()).magnitude())
         self.duration = max(self.distance / speed, turn / 1.0, robot.control_dt)  # 1 rad/s for turning
         self.speed = speed
