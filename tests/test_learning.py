@@ -291,6 +291,21 @@ def test_collect_train_and_refine_from_the_command_line(tmp_path, capsys):
 
 
 @pytest.mark.slow
+def test_bench_paper_gives_the_same_rows_with_two_workers_and_the_lifelong_robot_beside_them(tmp_path, capsys):
+    def rows_and_curves(workers: str) -> tuple[list, list]:
+        assert main(["bench", "paper", "--episodes", "2", "--workers", workers, "--json", "--handle", "drawer",
+                     "--out", str(tmp_path / workers)]) == 0
+        report = json.loads(capsys.readouterr().out)
+        for row in report["rows"]:
+            row.pop("model")  # a path under --out
+        return report["rows"], report["curves"]
+
+    alone, beside = rows_and_curves("1"), rows_and_curves("2")
+    assert alone == beside
+    assert alone[0][-1]["method"] == "lifelong" and any(c["method"] == "lifelong" for c in alone[1])
+
+
+@pytest.mark.slow
 def test_bench_paper_trains_on_training_scenes_and_scores_on_the_split_asked_for(tmp_path, capsys):
     from executive.learning.splits import Split, split_of
 

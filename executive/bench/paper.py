@@ -26,13 +26,14 @@ written says where it came from (``provenance``).
 from __future__ import annotations
 
 import json
+import multiprocessing
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from executive.core.runner import run_episode
 from executive.core.tree_loader import TreeSpec, load_tree
-from executive.learning.collect import collect
+from executive.learning.collect import collect, start_worker
 from executive.learning.lifelong import LifelongLearner
 from executive.learning.provenance import provenance
 from executive.learning.splits import Split, seeds
@@ -161,7 +162,28 @@ class _HandleBench:
     # -- the methods -------------------------------------------------------------------------------
 
     def all_methods(self) -> dict[str, Any]:
-        """Run every method; return the rollouts the shipped (success-only) model was last fitted on."""
+        """Run every method; return the rollouts the shipped (success-only) model was last fitted on.
+
+        With several workers the lifelong robot, whose rollouts must run one after another, trains in a
+        process of its own beside the other methods' batches (it would otherwise leave a core idle)."""
+        if self.workers <= 1:
+            shipped = self.batched_methods()
+            self.score_lifelong(*_lifelong_training(self.handle, self.replicate, self.out,
+                                                    self.training_seeds(0, self.budget)))
+            return shipped
+        lifelong = multiprocessing.get_context("spawn").Pool(1, initializer=start_worker)
+        try:
+            training = lifelong.apply_async(_lifelong_training, (self.handle, self.replicate, self.out,
+                                                                 self.training_seeds(0, self.budget)))
+            shipped = self.batched_methods()
+            self.score_lifelong(*training.get())
+        finally:
+            lifelong.terminate()
+            lifelong.join()
+        return shipped
+
+    def batched_methods(self) -> dict[str, Any]:
+        """Every method but the lifelong one (batches of independent rollouts, on the workers)."""
         uniform_batch, uniform = self.run(self.tree(None), self.training_seeds(0, self.budget), "uniform", True)
         uniform = sorted(uniform, key=lambda r: r.seed)
         self.curve("uniform", _opened(uniform))
@@ -176,7 +198,6 @@ class _HandleBench:
             self.score(name, f"W-MLE 5/3/1 on {count} uniform rollouts", path, count)
         shipped = self.success_only(first_half, half, uniform_batch, uniform[:half])
         self.cross_entropy(uniform[:self.quarter], uniform_batch)
-        self.lifelong()
         return shipped
 
     def success_only(self, first_half: list[GraspAttempt], offset: int, uniform_batch: str,
@@ -242,27 +263,32 @@ class _HandleBench:
         self.curve("cem", opened)
         self.score("cem", f"cross-entropy method (elite {CEM_ELITE:.0%}, smoothing {CEM_SMOOTHING})", path, offset)
 
-    def lifelong(self) -> None:
-        """The robot learning on its own: one rollout after another, refitted after each from its verdicts."""
-        store_path = self.out / f"lifelong-{self.handle}-{self.replicate}.sqlite"
-        for stale in self.out.glob(store_path.name + "*"):
-            stale.unlink()
-        with ExperienceStore(store_path) as store:
-            learner = LifelongLearner(store, (self.out / f"{self.handle}-lifelong.yaml").resolve(),
-                                      f"{self.handle}-lifelong-{self.replicate}")
-            learner.start()
-            tree = load_tree(TREE, overrides={**learner.overrides, "detector": DETECTOR, "spread": str(EXPLOIT_SPREAD)})
-            opened = []
-            for index, episode_seed in enumerate(self.training_seeds(0, self.budget)):
-                result = run_episode(tree, episode_seed, simulated_world,
-                                     scene_override={"preset": self.handle, **TRAINING_POSE})
-                learner.learn(result, tree, index)
-                opened.append(result.report.outcome == Outcome.GRASP_PULL)
+    def score_lifelong(self, opened: list[bool], model: Path | None, label_accuracy: float | None) -> None:
+        """The lifelong robot's training curve and its final model's test score (see :func:`_lifelong_training`)."""
         self.curve("lifelong", opened)
-        model = learner.model_path if learner.refits else None
-        right = f" ({learner.label_accuracy:.0%} right)" if learner.label_accuracy is not None else ""
+        right = f" ({label_accuracy:.0%} right)" if label_accuracy is not None else ""
         self.score("lifelong", f"lifelong: refit per rollout, robot's verdicts{right}", model, self.budget,
                    EXPLOIT_SPREAD)
+
+
+def _lifelong_training(handle: str, replicate: int, out: Path,
+                       training_seeds: list[int]) -> tuple[list[bool], Path | None, float | None]:
+    """The robot learning on its own: one rollout after another, refitted after each from its verdicts.
+    Which rollouts opened the handle, the last model (None before any refit), how often its verdicts were right."""
+    store_path = out / f"lifelong-{handle}-{replicate}.sqlite"
+    for stale in out.glob(store_path.name + "*"):
+        stale.unlink()
+    with ExperienceStore(store_path) as store:
+        learner = LifelongLearner(store, (out / f"{handle}-lifelong.yaml").resolve(), f"{handle}-lifelong-{replicate}")
+        learner.start()
+        tree = load_tree(TREE, overrides={**learner.overrides, "detector": DETECTOR, "spread": str(EXPLOIT_SPREAD)})
+        opened = []
+        for index, episode_seed in enumerate(training_seeds):
+            result = run_episode(tree, episode_seed, simulated_world,
+                                 scene_override={"preset": handle, **TRAINING_POSE})
+            learner.learn(result, tree, index)
+            opened.append(result.report.outcome == Outcome.GRASP_PULL)
+    return opened, learner.model_path if learner.refits else None, learner.label_accuracy
 
 
 def bench_paper(episodes: int = 50, replicate: int = 0, split: Split = Split.TEST, workers: int = 2,

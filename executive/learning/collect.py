@@ -29,7 +29,9 @@ def _episode(job: tuple[TreeSpec, int, dict[str, Any] | None, float, dict[str, A
                        faults=faults)
 
 
-def _start_worker() -> None:
+def start_worker() -> None:
+    """A worker process's set-up (any pool running episodes for this process): the parent handles signals,
+    torch keeps to one core."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides what an interrupt means
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     os.environ["OMP_NUM_THREADS"] = "1"  # one core per worker: the CNN's torch must not spread over all
@@ -70,7 +72,7 @@ def _pool(workers: int) -> Any:
     key = (os.getpid(), workers)
     if key not in _pools:
         context = multiprocessing.get_context("spawn")  # no PyBullet state is inherited
-        _pools[key] = context.Pool(workers, initializer=_start_worker)
+        _pools[key] = context.Pool(workers, initializer=start_worker)
     return _pools[key]
 
 
