@@ -42,14 +42,10 @@ def frame_input(rgb: np.ndarray, depth: np.ndarray) -> np.ndarray:
     return out
 
 
-def _conv_bn(cin: int, cout: int, stride: int) -> list[nn.Module]:
-    """A 3×3 convolution, batch-normalised, rectified."""
-    return [nn.Conv2d(cin, cout, 3, stride, 1, bias=False), nn.BatchNorm2d(cout), nn.ReLU(inplace=True)]
-
-
 def _down(cin: int, cout: int) -> nn.Sequential:
     """Halve the resolution: a strided 3×3 convolution, then a depthwise-separable one."""
-    return nn.Sequential(*_conv_bn(cin, cout, 2), *_separable(cout, cout))
+    return nn.Sequential(nn.Conv2d(cin, cout, 3, 2, 1, bias=False), nn.BatchNorm2d(cout), nn.ReLU(inplace=True),
+                         *_separable(cout, cout))
 
 
 def _separable(cin: int, cout: int) -> list[nn.Module]:

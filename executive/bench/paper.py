@@ -166,15 +166,14 @@ class _HandleBench:
 
         With several workers the lifelong robot, whose rollouts must run one after another, trains in a
         process of its own beside the other methods' batches (it would otherwise leave a core idle)."""
+        job = (self.handle, self.replicate, self.out, self.training_seeds(0, self.budget))
         if self.workers <= 1:
             shipped = self.batched_methods()
-            self.score_lifelong(*_lifelong_training(self.handle, self.replicate, self.out,
-                                                    self.training_seeds(0, self.budget)))
+            self.score_lifelong(*_lifelong_training(*job))
             return shipped
         lifelong = multiprocessing.get_context("spawn").Pool(1, initializer=start_worker)
         try:
-            training = lifelong.apply_async(_lifelong_training, (self.handle, self.replicate, self.out,
-                                                                 self.training_seeds(0, self.budget)))
+            training = lifelong.apply_async(_lifelong_training, job)
             shipped = self.batched_methods()
             self.score_lifelong(*training.get())
         finally:
