@@ -24,7 +24,7 @@ from models.detection_metrics import iou
 
 STRIDE = 4
 CLASSES = ("horizontal_bar", "vertical_bar", "lever", "knob")  # the paper's handle classes, in label order
-WEIGHTS_FORMAT = "handlebt.handle_detector/2"
+WEIGHTS_FORMAT = "handlebt.handle_detector/3"
 WEIGHTS = Path(__file__).resolve().parent / "params" / "handle_detector.pt"  # the shipped, trained weights
 CHANNELS = 4  # red, green, blue, depth relief
 RELIEF_WINDOW = 15  # pixels: the neighbourhood a pixel's depth is compared with
@@ -42,10 +42,14 @@ def frame_input(rgb: np.ndarray, depth: np.ndarray) -> np.ndarray:
     return out
 
 
+def _strided(cin: int, cout: int) -> list[nn.Module]:
+    """Halve the resolution with a strided 3×3 convolution."""
+    return [nn.Conv2d(cin, cout, 3, 2, 1, bias=False), nn.BatchNorm2d(cout), nn.ReLU(inplace=True)]
+
+
 def _down(cin: int, cout: int) -> nn.Sequential:
     """Halve the resolution: a strided 3×3 convolution, then a depthwise-separable one."""
-    return nn.Sequential(nn.Conv2d(cin, cout, 3, 2, 1, bias=False), nn.BatchNorm2d(cout), nn.ReLU(inplace=True),
-                         *_separable(cout, cout))
+    return nn.Sequential(*_strided(cin, cout), *_separable(cout, cout))
 
 
 def _separable(cin: int, cout: int) -> list[nn.Module]:
@@ -61,12 +65,13 @@ class HandleNet(nn.Module):
     def __init__(self, classes: int = len(CLASSES), width: int = 12):
         super().__init__()
         self.classes, self.width = classes, width
-        self.stem = _down(CHANNELS, width)  # /2
+        self.stem = nn.Sequential(*_strided(CHANNELS, width))  # /2: a single convolution where pixels are most
         self.down1 = _down(width, width * 2)  # /4
-        self.down2 = _down(width * 2, width * 3)  # /8
-        self.down3 = _down(width * 3, width * 4)  # /16
-        self.up2 = nn.Sequential(*_separable(width * 4 + width * 3, width * 3))
-        self.up1 = nn.Sequential(*_separable(width * 3 + width * 2, width * 2), *_separable(width * 2, width * 2))
+        # wider where the image is small: telling a lever from a short bar takes context, which costs little there
+        self.down2 = _down(width * 2, width * 4)  # /8
+        self.down3 = _down(width * 4, width * 6)  # /16
+        self.up2 = nn.Sequential(*_separable(width * 6 + width * 4, width * 4))
+        self.up1 = nn.Sequential(*_separable(width * 4 + width * 2, width * 2), *_separable(width * 2, width * 2))
         self.heat = nn.Conv2d(width * 2, classes, 1)
         self.size = nn.Conv2d(width * 2, 2, 1)
         self.offset = nn.Conv2d(width * 2, 2, 1)

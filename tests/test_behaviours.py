@@ -207,16 +207,19 @@ GRASP_ATTEMPT = ("{detect_handle: {}}, {select_handle: {}}, {sample_grasp: {marg
                  "{grasp: {}}, {verify: {check: grasp}}")
 
 
+SHIPPED_MODEL = Path(__file__).resolve().parent.parent / "models" / "params" / "horizontal_bar.yaml"
+LEARNED_GRASP_ATTEMPT = GRASP_ATTEMPT.replace("{sample_grasp: {margin: 0.0}}",
+                                              f"{{sample_grasp: {{model: '{SHIPPED_MODEL}', spread: 0.5}}}}")
+"""A grasp drawn as the shipped trees draw it: the learned model at half spread (a uniform sample in the box
+holds only on some seeds)."""
+
+
 def test_a_grasp_from_the_shipped_model_holds_from_a_randomised_start(write_tree):
-    # as the shipped trees sample it: the learned model at half spread (a uniform sample in the box holds
-    # only on some seeds); the tree holds on for a moment after the check, as the referee counts 0.1 s
-    model = Path(__file__).resolve().parent.parent / "models" / "params" / "horizontal_bar.yaml"
-    attempt = GRASP_ATTEMPT.replace("{sample_grasp: {margin: 0.0}}",
-                                    f"{{sample_grasp: {{model: '{model}', spread: 0.5}}}}")
+    # the tree holds on for a moment after the check, as the referee counts 0.1 s
     path = write_tree(f"""
         scene: {{preset: drawer}}
         root:
-          sequence: [{attempt}, {{wait: {{duration: 0.2}}}}]
+          sequence: [{LEARNED_GRASP_ATTEMPT}, {{wait: {{duration: 0.2}}}}]
     """)
     result, seen = run_watching(path, seed=3)
     assert result.status == "SUCCESS", result.failure
@@ -325,8 +328,9 @@ def test_release_and_retreat_let_go_and_back_the_hand_out(write_tree):
     path = write_tree(f"""
         scene: {FIXED_DRAWER}
         root:
-          sequence: [{GRASP_ATTEMPT}, {{release: {{}}}}, {{retreat: {{distance: 0.10}}}}]
-    """)
+          sequence: [{LEARNED_GRASP_ATTEMPT}, {{wait: {{duration: 0.2}}}}, {{release: {{}}}},
+                     {{retreat: {{distance: 0.10}}}}]
+    """)  # the referee counts a grasp held 0.1 s: the hand holds on a moment before letting go
     result, seen = run_watching(path)
     assert result.status == "SUCCESS", result.failure
     grasp = np.array(seen["blackboard"]["grasp"]["world"])

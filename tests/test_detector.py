@@ -110,5 +110,6 @@ def test_evaluating_without_weights_is_a_clear_error(tmp_path, capsys):
 @pytest.mark.parametrize("steps", ["1", "3", "10"])
 def test_training_works_for_any_number_of_steps(tmp_path, capsys, steps):
     weights = tmp_path / "w.pt"
-    assert main(["detector", "train", "--frames", "1", "--steps", steps, "--weights", str(weights)]) == 0
+    assert main(["detector", "train", "--frames", "1", "--robot-views", "1", "--steps", steps,
+                 "--weights", str(weights)]) == 0
     assert weights.stat().st_size > 10_000 and f"for {steps} steps" in capsys.readouterr().out

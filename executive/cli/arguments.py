@@ -7,6 +7,7 @@ message``, exit 2).
 from __future__ import annotations
 
 import argparse
+from collections.abc import Callable
 from typing import Any
 
 from executive.core.diagnostics import InputError
@@ -27,6 +28,13 @@ def _whole_number(text: str, lowest: int, below: int | None, rule: str) -> int:
 def count(text: str) -> int:
     """A whole number ≥ 1 (episodes, workers, steps)."""
     return _whole_number(text, 1, None, "at least 1")
+
+
+def whole_number_in(lowest: int, highest: int) -> Callable[[str], int]:
+    """An argument type: a whole number in [lowest, highest]."""
+    def parse(text: str) -> int:
+        return _whole_number(text, lowest, highest + 1, f"in [{lowest}, {highest}]")
+    return parse
 
 
 def seed(text: str) -> int:

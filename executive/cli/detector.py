@@ -7,15 +7,18 @@ import json
 from pathlib import Path
 from typing import Any
 
-from executive.cli.arguments import EXIT_OK, count, option_error, seed
-from executive.learning.detector_recipe import EVAL_SEED, FRAMES, STEPS, TRAIN_SEED
+from executive.cli.arguments import EXIT_OK, count, option_error, seed, whole_number_in
+from executive.learning.detector_recipe import EVAL_SEED, FRAMES, MAX_ROBOT_VIEWS, ROBOT_VIEWS, STEPS, TRAIN_SEED
 
 
 def register(sub: Any) -> None:
     detector = sub.add_parser("detector", help="train or evaluate the CNN handle detector")
     detector.add_argument("action", choices=("train", "eval"))
     detector.add_argument("--frames", type=count, default=None,
-                          help=f"train: rendered frames (default {FRAMES}, as the shipped weights)")
+                          help=f"train: rendered gallery frames (default {FRAMES}, as the shipped weights)")
+    detector.add_argument("--robot-views", type=whole_number_in(0, MAX_ROBOT_VIEWS), default=None,
+                          help=f"train: frames from the robot's own camera in its own scenes, training seeds only "
+                               f"(default {ROBOT_VIEWS}, as the shipped weights; at most {MAX_ROBOT_VIEWS})")
     detector.add_argument("--steps", type=count, default=None,
                           help=f"train: batches of 32 random crops (default {STEPS}, as the shipped weights)")
     detector.add_argument("--scenes", type=count, default=200, help="eval: held-out scenes (default 200)")
@@ -35,10 +38,12 @@ def detector_command(args: argparse.Namespace) -> int:
     if args.action == "train":
         if weights.is_dir() or not weights.parent.exists():
             raise option_error("--weights", f"cannot write {weights}: expected a file in an existing folder")
+        robot_views = ROBOT_VIEWS if args.robot_views is None else args.robot_views
         report = train_detector(args.frames or FRAMES, args.steps or STEPS,
-                                TRAIN_SEED if args.seed is None else args.seed, weights)
-        print(f"trained on {report['frames']} frames for {report['steps']} steps in {report['seconds']} s; "
-              f"final loss {report['loss'][-1]}; wrote {report['weights']}")
+                                TRAIN_SEED if args.seed is None else args.seed, weights, robot_views)
+        print(f"trained on {report['frames']} gallery frames and {report['robot_views']} robot views for "
+              f"{report['steps']} steps in {report['seconds']} s; final loss {report['loss'][-1]}; "
+              f"wrote {report['weights']}")
         return EXIT_OK
     if not weights.is_file():
         raise option_error("--weights", f"no weights at {weights}; train them with `handlebt detector train`")

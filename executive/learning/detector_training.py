@@ -8,6 +8,7 @@ the inference latency on one thread.
 
 from __future__ import annotations
 
+import itertools
 import time
 from pathlib import Path
 from typing import Any
@@ -15,26 +16,42 @@ from typing import Any
 import numpy as np
 import torch
 
-from executive.learning.detector_recipe import EVAL_SEED, FRAMES, STEPS, TRAIN_SEED
+from executive.learning.detector_recipe import (
+    EVAL_SEED,
+    FRAMES,
+    MAX_ROBOT_VIEWS,
+    ROBOT_VIEW_OFFSET,
+    ROBOT_VIEWS,
+    STEPS,
+    TRAIN_SEED,
+)
+from executive.learning.splits import Split, seeds
 from models import detector
 from models.detection_metrics import iou, mean_average_precision
 
 
 def train_detector(frames: int = FRAMES, steps: int = STEPS, seed: int = TRAIN_SEED, out: Path = detector.WEIGHTS,
-                   progress: bool = True) -> dict[str, Any]:
-    """Render ``frames`` labelled frames from ``seed``, fit a fresh network in ``steps`` batches, write it."""
+                   robot_views: int = ROBOT_VIEWS, progress: bool = True) -> dict[str, Any]:
+    """Render ``frames`` gallery frames from ``seed`` and ``robot_views`` frames of the robot's own scenes
+    (training-split seeds), fit a fresh network in ``steps`` batches, write it."""
     import sys
 
     from sim.handle_gallery import render_frames
+    from sim.robot_views import render_robot_views
 
+    if robot_views > MAX_ROBOT_VIEWS:
+        raise ValueError(f"at most {MAX_ROBOT_VIEWS} robot views (the training block's seeds left), got {robot_views}")
     torch.set_num_threads(2)
     start = time.perf_counter()
+    total = frames + robot_views
     rendered = []
-    for i, frame in enumerate(render_frames(seed, frames)):
+    sources = itertools.chain(render_frames(seed, frames), render_robot_views(
+        seeds(Split.TRAINING, robot_views, offset=ROBOT_VIEW_OFFSET)))
+    for i, frame in enumerate(sources):
         rendered.append(detector.training_frame(frame))  # only what training reads: a tenth of the memory
-        if progress and (i + 1) % max(1, frames // 10) == 0:
-            print(f"detector: rendered {i + 1}/{frames} frames, {time.perf_counter() - start:.0f} s", file=sys.stderr,
-                  flush=True)
+        if progress and (i + 1) % max(1, total // 10) == 0:
+            print(f"detector: rendered {i + 1}/{total} frames ({frames} gallery, {robot_views} robot views), "
+                  f"{time.perf_counter() - start:.0f} s", file=sys.stderr, flush=True)
     torch.manual_seed(seed)  # the initial weights too: the same command writes the same file
     net = detector.HandleNet()
 
@@ -45,9 +62,10 @@ def train_detector(frames: int = FRAMES, steps: int = STEPS, seed: int = TRAIN_S
 
     history = detector.train(net, rendered, steps, seed=seed, on_progress=report,
                              report_every=max(1, min(100, steps // 10)))
-    detector.save_weights(net, out, {"frames": frames, "steps": steps, "seed": seed, "loss": history})
-    return {"weights": str(out), "frames": frames, "steps": steps, "loss": [round(v, 4) for v in history],
-            "seconds": round(time.perf_counter() - start, 1)}
+    detector.save_weights(net, out, {"frames": frames, "robot_views": robot_views, "steps": steps, "seed": seed,
+                                     "loss": history})
+    return {"weights": str(out), "frames": frames, "robot_views": robot_views, "steps": steps,
+            "loss": [round(v, 4) for v in history], "seconds": round(time.perf_counter() - start, 1)}
 
 
 def _truncated(box: np.ndarray, shape: tuple[int, int]) -> bool:

@@ -1,0 +1,34 @@
+"""A developer trains the detector on the robot's own views too: frames of its scenes, from where it looks,
+labelled from the mask, reproducible, and drawn from training seeds only."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from executive.learning.detector_recipe import MAX_ROBOT_VIEWS, ROBOT_VIEW_OFFSET
+from executive.learning.splits import Split, seeds, split_of
+from models.detector import CLASSES
+from sim.robot_views import render_robot_views
+from sim.scene_config import PRESETS
+
+EXPECTED = {"drawer": {"horizontal_bar"}, "fridge": {"vertical_bar"}, "cabinet": {"horizontal_bar"},
+            "knob_cabinet": {"knob"}, "lever_door": {"lever"}}  # the handle each preset opens (decoys aside)
+
+
+def test_each_preset_is_seen_from_where_the_robot_looks_and_labelled_from_the_mask():
+    frames = list(render_robot_views(range(40, 50)))
+    presets = list(PRESETS) * 2
+    assert len(frames) == 10
+    for preset, frame in zip(presets, frames, strict=True):
+        named = {CLASSES[k] for k in frame.classes}
+        assert EXPECTED[preset] <= named, (preset, named)  # the handle it opens is in view
+        for x0, y0, x1, y1 in frame.boxes:
+            assert 0 <= x0 < x1 <= 320 and 0 <= y0 < y1 <= 240
+            assert np.ptp(frame.rgb[int(y0):int(y1), int(x0):int(x1)]) > 0
+    again = next(render_robot_views([40]))
+    assert np.array_equal(again.rgb, frames[0].rgb) and np.array_equal(again.boxes, frames[0].boxes)
+
+
+def test_the_recipe_takes_robot_views_from_training_scenes_only():
+    chosen = seeds(Split.TRAINING, MAX_ROBOT_VIEWS, offset=ROBOT_VIEW_OFFSET)
+    assert {split_of(s) for s in chosen} == {Split.TRAINING}
