@@ -7,7 +7,15 @@ episode was a sixth of its time. Elsewhere scipy's ``Rotation`` reads better.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+
+
+def length(vector: np.ndarray) -> float:
+    """A float vector's Euclidean length: ``np.linalg.norm``'s result bit for bit (the same dot product and
+    square root), without its ~2 µs of argument handling; for vectors the control loop measures every step."""
+    return math.sqrt(vector.dot(vector))
 
 
 def multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -28,7 +36,7 @@ def inverse(q: np.ndarray) -> np.ndarray:
 def to_rotvec(q: np.ndarray) -> np.ndarray:
     """The rotation vector (axis × angle in radians, angle ≤ π) of a unit quaternion."""
     q = q if q[3] >= 0 else -q
-    sine = float(np.linalg.norm(q[:3]))
+    sine = length(q[:3])
     angle = 2.0 * np.arctan2(sine, q[3])
     scale = angle / sine if sine > 1e-12 else 2.0  # small angles: 2·v (the limit of angle/sin(angle/2))
     return q[:3] * scale
@@ -36,7 +44,7 @@ def to_rotvec(q: np.ndarray) -> np.ndarray:
 
 def from_rotvec(rotvec: np.ndarray) -> np.ndarray:
     """The unit quaternion of a rotation vector."""
-    angle = float(np.linalg.norm(rotvec))
+    angle = length(np.asarray(rotvec, dtype=float))
     scale = np.sin(angle / 2) / angle if angle > 1e-12 else 0.5
     return np.array([*(np.asarray(rotvec) * scale), np.cos(angle / 2)])
 

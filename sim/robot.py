@@ -216,21 +216,22 @@ class _IKSolver:
         self.movable = [j for j in range(p.getNumJoints(self.body, physicsClientId=self.client))
                         if p.getJointInfo(self.body, j, physicsClientId=self.client)[2] != p.JOINT_FIXED]
         self.arm_columns = [self.movable.index(j) for j in robot.arm]
+        self.joints = [*robot.base, *robot.arm]  # what _set resets, in one call
 
     def close(self) -> None:
         """Nothing to release: the kinematic model stays loaded for the process's next world."""
 
     def _set(self, base: np.ndarray, arm: np.ndarray) -> None:
-        for joint, value in zip(self.robot.base, base, strict=True):
-            p.resetJointState(self.body, joint, float(value), physicsClientId=self.client)
-        for joint, value in zip(self.robot.arm, arm, strict=True):
-            p.resetJointState(self.body, joint, float(value), physicsClientId=self.client)
+        """Put the kinematic model's base and arm joints where they are asked to be (one PyBullet call: a
+        solve sets them a few hundred times an episode)."""
+        p.resetJointStatesMultiDof(self.body, self.joints, [[float(v)] for v in (*base, *arm)],
+                                   physicsClientId=self.client)
 
     def solve(self, position, orientation, base, start, iterations: int = 150) -> IKResult:
         target = np.asarray(orientation, dtype=float) / np.linalg.norm(orientation)
         q = np.clip(start.copy(), self.robot.lower, self.robot.upper)
         fingers = [FINGER_OPEN, FINGER_OPEN]
-        damping = 0.03
+        damped = 0.03**2 * np.eye(6)  # damping 0.03
         pos_err = rot_err = np.inf
         for _ in range(iterations):
             self._set(base, q)
@@ -239,7 +240,7 @@ class _IKSolver:
             ee_pos, ee_orn = np.array(state[4]), np.array(state[5])
             e_pos = position - ee_pos
             e_rot = quaternions.to_rotvec(quaternions.multiply(target, quaternions.inverse(ee_orn)))
-            pos_err, rot_err = float(np.linalg.norm(e_pos)), float(np.linalg.norm(e_rot))
+            pos_err, rot_err = quaternions.length(e_pos), quaternions.length(e_rot)
             if pos_err < 5e-4 and rot_err < 5e-3:
                 break
             all_q = [*base, *q, *fingers]
@@ -248,8 +249,8 @@ class _IKSolver:
                                            physicsClientId=self.client)
             jac = np.vstack([np.array(lin)[:, self.arm_columns], np.array(ang)[:, self.arm_columns]])
             error = np.concatenate([e_pos, e_rot])
-            dq = jac.T @ np.linalg.solve(jac @ jac.T + damping**2 * np.eye(6), error)
-            norm = np.linalg.norm(dq)
+            dq = jac.T @ np.linalg.solve(jac @ jac.T + damped, error)
+            norm = quaternions.length(dq)
             if norm > 0.3:
                 dq *= 0.3 / norm
             q = np.clip(q + dq, self.robot.lower, self.robot.upper)
