@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: horizontal_bar
 frame: handle
-mean: [-0.011513, 0.006034, -0.003077]
+mean: [-0.009774, -0.013, -0.002824]
 covariance:
-- [1.984e-05, 3.2238e-05, -1.793e-06]
-- [3.2238e-05, 0.000962011, -8.973e-06]
-- [-1.793e-06, -8.973e-06, 1.1091e-05]
+- [4.6823e-05, 6.446e-05, -1.875e-06]
+- [6.446e-05, 0.001160304, 0.000117261]
+- [-1.875e-06, 0.000117261, 2.6078e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 23, grasp: 1, fail: 1}
+outcomes: {grasp+pull: 25, grasp: 0, fail: 0}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-15T03:20:02+00:00'
+fitted_at: '2026-12-15T05:22:05+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 69889343a513ec8e751505e455fe15e5c703fa62
+  commit: 2a43c33fc504cb8791ab87c01146e5de79c4b10c
   command: handlebt bench paper --split test --ship --json --out runs/bench-paper
   replicate: 0
   training_seeds: [0, 99]

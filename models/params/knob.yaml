@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: knob
 frame: handle
-mean: [-0.006755, 0.003696, 0.00451]
+mean: [-0.005446, -0.002706, 0.001759]
 covariance:
-- [5.078e-05, -1.6369e-05, -1.4797e-05]
-- [-1.6369e-05, 0.000131258, -1.3098e-05]
-- [-1.4797e-05, -1.3098e-05, 2.9249e-05]
+- [5.7782e-05, 2.0902e-05, -2.2213e-05]
+- [2.0902e-05, 0.000116087, -1.382e-06]
+- [-2.2213e-05, -1.382e-06, 3.1483e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 22, grasp: 1, fail: 2}
+outcomes: {grasp+pull: 22, grasp: 2, fail: 1}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-15T03:25:05+00:00'
+fitted_at: '2026-12-15T05:26:38+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 69889343a513ec8e751505e455fe15e5c703fa62
+  commit: 2a43c33fc504cb8791ab87c01146e5de79c4b10c
   command: handlebt bench paper --split test --ship --json --out runs/bench-paper
   replicate: 0
   training_seeds: [0, 99]

@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: lever
 frame: handle
-mean: [-0.014017, 0.016669, -0.002201]
+mean: [-0.012584, 0.0069, -0.001371]
 covariance:
-- [1.9765e-05, 4.652e-06, -2.027e-06]
-- [4.652e-06, 0.000304056, 4.6429e-05]
-- [-2.027e-06, 4.6429e-05, 3.9452e-05]
+- [3.1335e-05, -4.86e-06, 3.34e-07]
+- [-4.86e-06, 0.00047193, 9.847e-06]
+- [3.34e-07, 9.847e-06, 3.522e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
-samples: 21
-outcomes: {grasp+pull: 16, grasp: 3, fail: 2}
+samples: 25
+outcomes: {grasp+pull: 20, grasp: 3, fail: 2}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-15T03:27:31+00:00'
+fitted_at: '2026-12-15T05:29:33+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 69889343a513ec8e751505e455fe15e5c703fa62
+  commit: 2a43c33fc504cb8791ab87c01146e5de79c4b10c
   command: handlebt bench paper --split test --ship --json --out runs/bench-paper
   replicate: 0
   training_seeds: [0, 99]
