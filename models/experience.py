@@ -143,9 +143,11 @@ class ExperienceStore:
         return [dict(zip(names, row, strict=True)) for row in cursor]
 
     def attempts(self, handle_class: str, batch: str | None = None) -> list[GraspAttempt]:
-        """Every grasp attempt on a handle class (all attempts of every episode), for fitting."""
+        """Every grasp attempt on a handle class (all attempts of every episode), for fitting: by episode
+        seed (then as stored), whatever order the workers finished them in, so that a fit (and the
+        cross-entropy method's ranking of equal outcomes) is the same with one worker or several."""
         found = []
-        for row in self.rows(None, batch):
+        for row in sorted(self.rows(None, batch), key=lambda row: (row["seed"], row["id"])):
             for attempt in json.loads(row["grasps"]):
                 if attempt.get("handle_class") == handle_class and attempt.get("position") is not None:
                     found.append(GraspAttempt.from_json(attempt))

@@ -203,6 +203,14 @@ def test_two_processes_write_the_store_at_once_without_losing_a_row(tmp_path):
     assert sqlite3.connect(path).execute("pragma integrity_check").fetchone()[0] == "ok"
 
 
+def test_attempts_come_back_by_seed_whatever_order_the_workers_finished_in(tmp_path):
+    with ExperienceStore(tmp_path / "s.sqlite") as store:
+        for seed in (5, 2, 9, 1):  # as two workers might hand them back
+            store.add(fake_result(seed), FakeTree, "batch")
+        assert [round(a.position[0] * 1000) for a in store.attempts("horizontal_bar")] == [1, 2, 5, 9]
+        assert [r["seed"] for r in store.rows()] == [5, 2, 9, 1]  # the rows themselves: as stored
+
+
 def test_a_file_that_is_not_a_store_is_a_clear_error(tmp_path, capsys):
     bogus = tmp_path / "notes.sqlite"
     bogus.write_text("these are my notes, not a database\n" * 100)
