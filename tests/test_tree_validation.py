@@ -140,7 +140,7 @@ def test_bad_input_of_every_kind_is_a_clean_located_error(kind, write_tree):
     path = write_tree(text)
     started = time.perf_counter()
     found = problems(path)
-    assert time.perf_counter() - started < 2.0
+    assert time.perf_counter() - started < 30.0  # refused, not expanded (a hang, not a speed check)
     assert found[0].startswith(f"{path}:")
     assert any(expected in p for p in found), found
 

@@ -12,10 +12,10 @@ samples: 25
 outcomes: {grasp+pull: 22, grasp: 2, fail: 1}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-15T05:26:38+00:00'
+fitted_at: '2026-12-15T06:16:48+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 2a43c33fc504cb8791ab87c01146e5de79c4b10c
+  commit: 95501196587cb1408fd268e5e98bfa1aa12f5320
   command: handlebt bench paper --split test --ship --json --out runs/bench-paper
   replicate: 0
   training_seeds: [0, 99]
