@@ -34,3 +34,13 @@ def test_no_turn_and_a_tiny_turn_are_exact():
     tiny = np.array([1e-9, 0.0, 0.0])
     assert np.allclose(quaternions.to_rotvec(quaternions.from_rotvec(tiny)), tiny, atol=1e-15)
     assert np.allclose(quaternions.slerp(identity, identity, 0.5), identity)
+
+
+def test_a_vector_length_is_numpys_norm_bit_for_bit():
+    # the IK measures its errors with it: any other rounding would change every episode
+    rng = np.random.default_rng(4)
+    for size in (3, 4, 6):
+        vectors = rng.normal(size=(1000, size)) * 10.0 ** rng.uniform(-6, 3, (1000, 1))  # mm errors to km
+        for vector in vectors:
+            assert quaternions.length(vector) == float(np.linalg.norm(vector))
+    assert quaternions.length(np.array([0.0, 1.0, 2.0])[1:]) == float(np.linalg.norm([1.0, 2.0]))  # a view
