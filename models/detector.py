@@ -306,7 +306,11 @@ def load_weights(path) -> HandleNet:
         saved = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as exc:  # torch raises many kinds for a file that is not its own
         raise ValueError(f"not a handle detector weights file ({type(exc).__name__})") from None
-    if not isinstance(saved, dict) or saved.get("format") != WEIGHTS_FORMAT:
+    found = saved.get("format") if isinstance(saved, dict) else None
+    if isinstance(found, str) and found.startswith(WEIGHTS_FORMAT.rsplit("/", 1)[0] + "/") and found != WEIGHTS_FORMAT:
+        raise ValueError(f"handle detector weights of another version of the network ({found}; this handlebt "
+                         f"reads {WEIGHTS_FORMAT}): retrain them with `handlebt detector train`")
+    if found != WEIGHTS_FORMAT:
         raise ValueError(f"not a handle detector weights file (expected format {WEIGHTS_FORMAT})")
     net = HandleNet(len(saved["classes"]), int(saved["width"]))
     try:

@@ -41,6 +41,9 @@ def test_a_short_training_run_learns_and_its_weights_round_trip(tmp_path):
     (tmp_path / "bogus.pt").write_bytes(b"not weights")
     with pytest.raises(ValueError, match="not a handle detector weights file"):
         detector.load_weights(tmp_path / "bogus.pt")
+    torch.save({"format": "handlebt.handle_detector/2", "width": 12, "classes": [], "state": {}}, tmp_path / "old.pt")
+    with pytest.raises(ValueError, match=r"another version of the network .* retrain them"):
+        detector.load_weights(tmp_path / "old.pt")
 
 
 @pytest.mark.slow
