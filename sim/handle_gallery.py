@@ -28,6 +28,15 @@ from sim.camera import Frame, HeadCamera
 MIN_PIXELS = 20  # a handle showing fewer pixels than this is not labelled (and not expected to be found)
 
 
+def mask_box(mask: np.ndarray) -> list[int] | None:
+    """The label box (x0, y0, x1, y1 in pixels) of a handle's pixels; None when it shows fewer than
+    :data:`MIN_PIXELS`. Use it for every labelled frame, so that all label their boxes alike."""
+    rows, cols = np.nonzero(mask)
+    if len(rows) < MIN_PIXELS:
+        return None
+    return [cols.min(), rows.min(), cols.max() + 1, rows.max() + 1]
+
+
 @dataclass
 class LabelledFrame:
     """One rendered frame and its labels: boxes (N×4, x0 y0 x1 y1 in pixels), class indices (N) and the
@@ -215,9 +224,9 @@ def render_frames(seed: int, count: int, camera: HeadCamera | None = None) -> It
                                    light_diffuse=float(rng.uniform(0.3, 0.7)))
             boxes, classes, centres = [], [], []
             for body, kind in handles.items():
-                rows, cols = np.nonzero((frame.segmentation >= 0) & (frame.segmentation & 0xFFFFFF == body))
-                if len(rows) >= MIN_PIXELS:
-                    boxes.append([cols.min(), rows.min(), cols.max() + 1, rows.max() + 1])
+                box = mask_box((frame.segmentation >= 0) & (frame.segmentation & 0xFFFFFF == body))
+                if box is not None:
+                    boxes.append(box)
                     classes.append(kind)
                     centres.append(p.getBasePositionAndOrientation(body, physicsClientId=client)[0])
             yield LabelledFrame(frame.rgb, frame.depth, np.array(boxes, dtype=np.float32).reshape(-1, 4),

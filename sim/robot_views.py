@@ -17,9 +17,9 @@ import numpy as np
 
 from models.detector import CLASSES
 from sim.bullet import p
-from sim.handle_gallery import MIN_PIXELS, LabelledFrame
+from sim.handle_gallery import LabelledFrame, mask_box
 from sim.scene_config import PRESETS, scene_fields
-from sim.world import build_world
+from sim.world import SimWorld, build_world
 
 BACK = (-0.45, 0.1)  # m: the base's offset along the approach axis from the nominal pose (negative: back)
 SIDEWAYS, YAW = 0.2, 15.0  # m and degrees either way
@@ -41,7 +41,7 @@ def render_robot_views(seeds: Sequence[int], presets: Sequence[str] = tuple(PRES
             world.close()
 
 
-def _view(world, rng: np.random.Generator, seed: int) -> LabelledFrame:
+def _view(world: SimWorld, rng: np.random.Generator, seed: int) -> LabelledFrame:
     """Pose the robot and the scene at random, look once, label the handles in view."""
     robot, client = world.robot, world.client
     base = world.nominal_base + np.array([rng.uniform(*BACK), rng.uniform(-SIDEWAYS, SIDEWAYS),
@@ -56,13 +56,12 @@ def _view(world, rng: np.random.Generator, seed: int) -> LabelledFrame:
     centres = {art.body + ((art.handle_link + 1) << 24): world.handle_box(art).centre for art in world.articulations}
     boxes, classes, where = [], [], []
     for label in world.handle_labels():
-        rows, cols = np.nonzero(frame.segmentation == label.segment)
-        if len(rows) < MIN_PIXELS:
+        box = mask_box(frame.segmentation == label.segment)
+        if box is None:
             continue
-        boxes.append([cols.min(), rows.min(), cols.max() + 1, rows.max() + 1])
+        boxes.append(box)
         classes.append(CLASSES.index(label.handle_class))
-        link = (label.segment >> 24) - 1
-        where.append(centres[label.segment] if label.segment in centres else
-                     p.getLinkState(label.segment & 0xFFFFFF, link, physicsClientId=client)[4])
+        body, link = label.segment & 0xFFFFFF, (label.segment >> 24) - 1  # a decoy: its link's origin
+        where.append(centres[label.segment] if label.segment in centres else world.link_poses([(body, link)])[0][0])
     return LabelledFrame(frame.rgb, frame.depth, np.array(boxes, dtype=np.float32).reshape(-1, 4),
                          np.array(classes, dtype=np.int64), np.array(where, dtype=float).reshape(-1, 3), frame, seed)
