@@ -27,13 +27,14 @@ from __future__ import annotations
 
 import json
 import multiprocessing
+from collections.abc import Callable, Generator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from executive.core.runner import run_episode
 from executive.core.tree_loader import TreeSpec, load_tree
-from executive.learning.collect import collect, start_worker
+from executive.learning.collect import Batch, collect_batches, start_worker
 from executive.learning.lifelong import LifelongLearner
 from executive.learning.provenance import provenance
 from executive.learning.splits import Split, seeds
@@ -105,8 +106,17 @@ def _opened(results: list[Any]) -> list[bool]:
     return [r.report.outcome == Outcome.GRASP_PULL for r in sorted(results, key=lambda r: r.seed)]
 
 
+METHODS = ("uniform", "wmle-5-3-1-paper", "wmle-5-3-1", "success-only", "success-only-half-spread",
+           "success-only-half-spread-oracle", "cem", "lifelong")  # the order of the rows, and of the curves
+Method = Generator[list[Batch], list[list[Any]], None]
+"""A method as it runs beside the others: it yields the batches it needs next and is sent their results."""
+
+
 class _HandleBench:
-    """The methods on one handle: training on the training split, scoring on the evaluation split."""
+    """The methods on one handle: training on the training split, scoring on the evaluation split.
+
+    The methods run side by side (:meth:`side_by_side`): each pass of the workers runs every method's
+    next batches together, so that no worker waits at the end of one method's batch for another's."""
 
     def __init__(self, handle: str, store: ExperienceStore, out: Path, episodes: int, replicate: int,
                  split: Split, workers: int, progress: bool):
@@ -118,6 +128,7 @@ class _HandleBench:
         self.evaluation = seeds(split, episodes, replicate)
         self.rows: list[Row] = []
         self.curves: list[Curve] = []
+        self.shipped: dict[str, Any] = {}
 
     def training_seeds(self, offset: int, count: int) -> list[int]:
         return seeds(Split.TRAINING, count, self.replicate, offset)
@@ -127,14 +138,32 @@ class _HandleBench:
                      "detector": detector}
         return load_tree(TREE, overrides=overrides)
 
-    def run(self, tree: TreeSpec, episode_seeds: list[int], label: str, training: bool) -> tuple[str, list[Any]]:
+    def batch(self, tree: TreeSpec, episode_seeds: list[int], label: str, training: bool) -> Batch:
         scene = {"preset": self.handle, **(TRAINING_POSE if training else {})}
-        return collect(tree, episode_seeds, self.store, self.workers, scene_override=scene,
-                       batch=f"{self.handle}-{label}-{self.split}-{self.replicate}", progress=self.progress)
+        return Batch(tree, episode_seeds, f"{self.handle}-{label}-{self.split}-{self.replicate}", scene)
+
+    def side_by_side(self, methods: list[Method], late: Method, late_ready: Callable[[], bool]) -> None:
+        """Run ``methods`` to their ends, each pass of the workers running every method's next batches;
+        ``late`` joins once ``late_ready()`` (or when nothing else is left to run)."""
+        waiting = [(m, batches) for m in methods if (batches := _advance(m, None)) is not None]
+        while waiting or late is not None:
+            if late is not None and (late_ready() or not waiting):
+                if (batches := _advance(late, None)) is not None:
+                    waiting.append((late, batches))
+                late = None
+            if not waiting:
+                continue
+            done = collect_batches([b for _, batches in waiting for b in batches], self.store, self.workers,
+                                   progress=self.progress)
+            waiting = [(m, after) for m, batches in waiting
+                       if (after := _advance(m, [done[b.name] for b in batches])) is not None]
+        self.rows.sort(key=lambda row: METHODS.index(row.method))
+        self.curves.sort(key=lambda curve: METHODS.index(curve.method))
 
     def score(self, method: str, sampling: str, model: Path | None, training_rollouts: int, spread: float = 1.0,
-              detector: str = DETECTOR) -> None:
-        _, results = self.run(self.tree(model, spread, detector), self.evaluation, f"eval-{method}", False)
+              detector: str = DETECTOR) -> Method:
+        """Score a method on the evaluation scenes: a step of a method (``yield from`` it)."""
+        (results,) = yield [self.batch(self.tree(model, spread, detector), self.evaluation, f"eval-{method}", False)]
         ordered = sorted(results, key=lambda r: r.seed)
         attempts = [r.report.grasps[0] for r in ordered if r.report.grasps]
         outcomes = [r.report.outcome for r in ordered]
@@ -143,6 +172,13 @@ class _HandleBench:
                              outcomes.count(Outcome.GRASP_PULL), len(ordered), training_rollouts,
                              sum(a.source == "gaussian" for a in attempts), str(model) if model else None,
                              [a.position for a in attempts], [str(a.outcome) for a in attempts]))
+
+    def scores(self, *methods: Method) -> Method:
+        """Several :meth:`score` steps in one pass."""
+        wanted = [next(m) for m in methods]
+        results = yield [b for batches in wanted for b in batches]
+        for m in methods:
+            _advance(m, [results.pop(0)])
 
     def save(self, model: GraspModel, name: str, batches: list[str], rollouts: int, **facts: Any) -> Path:
         first, last = self.training_seeds(0, 1)[0], self.training_seeds(0, self.budget)[-1]
@@ -161,57 +197,56 @@ class _HandleBench:
 
     # -- the methods -------------------------------------------------------------------------------
 
-    def all_methods(self) -> dict[str, Any]:
+    def all_methods(self, lifelong_pool: Any | None) -> dict[str, Any]:
         """Run every method; return the rollouts the shipped (success-only) model was last fitted on.
 
-        With several workers the lifelong robot, whose rollouts must run one after another, trains in a
-        process of its own beside the other methods' batches (it would otherwise leave a core idle)."""
+        With a pool (one process), the lifelong robot, whose rollouts must run one after another, trains
+        there beside the other methods' batches (it would otherwise leave a core idle)."""
         job = (self.handle, self.replicate, self.out, self.training_seeds(0, self.budget))
-        if self.workers <= 1:
-            shipped = self.batched_methods()
-            self.score_lifelong(*_lifelong_training(*job))
-            return shipped
-        lifelong = multiprocessing.get_context("spawn").Pool(1, initializer=start_worker)
-        try:
-            training = lifelong.apply_async(_lifelong_training, job)
-            shipped = self.batched_methods()
-            self.score_lifelong(*training.get())
-        finally:
-            lifelong.terminate()
-            lifelong.join()
-        return shipped
-
-    def batched_methods(self) -> dict[str, Any]:
-        """Every method but the lifelong one (batches of independent rollouts, on the workers)."""
-        uniform_batch, uniform = self.run(self.tree(None), self.training_seeds(0, self.budget), "uniform", True)
-        uniform = sorted(uniform, key=lambda r: r.seed)
+        if lifelong_pool is None:
+            trained, ready = (lambda: _lifelong_training(*job)), (lambda: False)
+        else:
+            pending = lifelong_pool.apply_async(_lifelong_training, job)
+            trained, ready = pending.get, pending.ready
+        uniform_batch = self.batch(self.tree(None), self.training_seeds(0, self.budget), "uniform", True)
+        uniform = sorted(collect_batches([uniform_batch], self.store, self.workers, progress=self.progress)
+                         [uniform_batch.name], key=lambda r: r.seed)
         self.curve("uniform", _opened(uniform))
-        self.score("uniform", "uniform", None, 0)
+        half = self.budget // 2
+        self.side_by_side([self.paper_methods(uniform, uniform_batch.name),
+                           self.success_only(uniform[:half], uniform_batch.name),
+                           self.cross_entropy(uniform[:self.quarter], uniform_batch.name)],
+                          self.lifelong(trained), ready)
+        return self.shipped
+
+    def paper_methods(self, uniform: list[Any], uniform_batch: str) -> Method:
+        """Uniform sampling, and the paper's W-MLE 5/3/1 fitted once on its rollouts."""
         half = self.budget // 2
         first_half = [a for r in uniform[:half] for a in r.report.grasps]
         every = [a for r in uniform for a in r.report.grasps]
+        steps = [self.score("uniform", "uniform", None, 0)]
         for name, attempts, count in (("wmle-5-3-1-paper", first_half, half), ("wmle-5-3-1", every, self.budget)):
             path = self.fit_and_save(lambda attempts=attempts: grasp_model.fit(self.handle_class, attempts,
                                                                                WEIGHTINGS["paper"]),
                                      name, [uniform_batch], count, weighting="5,3,1", method=name)
-            self.score(name, f"W-MLE 5/3/1 on {count} uniform rollouts", path, count)
-        shipped = self.success_only(first_half, half, uniform_batch, uniform[:half])
-        self.cross_entropy(uniform[:self.quarter], uniform_batch)
-        return shipped
+            steps.append(self.score(name, f"W-MLE 5/3/1 on {count} uniform rollouts", path, count))
+        yield from self.scores(*steps)
 
-    def success_only(self, first_half: list[GraspAttempt], offset: int, uniform_batch: str,
-                     uniform: list[Any]) -> dict[str, Any]:
+    def success_only(self, uniform: list[Any], uniform_batch: str) -> Method:
+        first_half = [a for r in uniform for a in r.report.grasps]
+        offset = len(uniform)
         batches, opened, fitted_on = [uniform_batch], _opened(uniform), first_half
         path = self.fit_and_save(lambda: grasp_model.fit(self.handle_class, first_half, WEIGHTINGS["success_only"]),
                                  "success_only-1rounds", batches, offset, weighting="success_only",
                                  method="success-only")
         for round_number in range(2, ROUNDS + 1):
-            batch, results = self.run(self.tree(path), self.training_seeds(offset, self.quarter),
-                                      f"success-only-round{round_number}", True)
+            batch = self.batch(self.tree(path), self.training_seeds(offset, self.quarter),
+                               f"success-only-round{round_number}", True)
+            (results,) = yield [batch]
             offset += self.quarter
-            batches.append(batch)
+            batches.append(batch.name)
             opened += _opened(results)
-            attempts = self.store.attempts(self.handle_class, batch)
+            attempts = self.store.attempts(self.handle_class, batch.name)
             refined = [a for a in attempts if a.source == "gaussian"] if path is not None else attempts
             refit = self.fit_and_save(
                 lambda refined=refined, round_number=round_number: grasp_model.fit(
@@ -221,12 +256,13 @@ class _HandleBench:
             if refit is not None:  # else nothing opened this round: keep the last model
                 path, fitted_on = refit, refined
         self.curve("success-only", opened)
-        self.score("success-only", f"success-only W-MLE, {ROUNDS} rounds", path, offset)
-        self.score("success-only-half-spread", f"success-only W-MLE, {ROUNDS} rounds, half spread", path, offset,
-                   EXPLOIT_SPREAD)
-        self.score("success-only-half-spread-oracle", "the same, oracle detector (ablation)", path, offset,
-                   EXPLOIT_SPREAD, "oracle")
-        return {"model": path, "attempts": fitted_on}
+        yield from self.scores(
+            self.score("success-only", f"success-only W-MLE, {ROUNDS} rounds", path, offset),
+            self.score("success-only-half-spread", f"success-only W-MLE, {ROUNDS} rounds, half spread", path,
+                       offset, EXPLOIT_SPREAD),
+            self.score("success-only-half-spread-oracle", "the same, oracle detector (ablation)", path, offset,
+                       EXPLOIT_SPREAD, "oracle"))
+        self.shipped = {"model": path, "attempts": fitted_on}
 
     def fit_and_save(self, fit: Any, name: str, batches: list[str], rollouts: int, **facts: Any) -> Path | None:
         """Fit and save; None when the rollouts cannot make a model (nothing with a positive weight), and
@@ -237,7 +273,7 @@ class _HandleBench:
             return None
         return self.save(model, name, batches, rollouts, **facts)
 
-    def cross_entropy(self, first: list[Any], uniform_batch: str) -> None:
+    def cross_entropy(self, first: list[Any], uniform_batch: str) -> Method:
         attempts = [a for r in first for a in r.report.grasps]
         batches, opened, offset = [uniform_batch], _opened(first), len(first)
         facts = {"method": "cem", "elite_fraction": CEM_ELITE, "smoothing": CEM_SMOOTHING}
@@ -249,25 +285,36 @@ class _HandleBench:
             path = None
         while offset < self.budget:
             count = min(self.quarter, self.budget - offset)
-            batch, results = self.run(self.tree(path), self.training_seeds(offset, count), f"cem-{offset}", True)
+            batch = self.batch(self.tree(path), self.training_seeds(offset, count), f"cem-{offset}", True)
+            (results,) = yield [batch]
             offset += count
-            batches.append(batch)
+            batches.append(batch.name)
             opened += _opened(results)
             try:
-                model = grasp_model.cem_fit(self.handle_class, self.store.attempts(self.handle_class, batch),
+                model = grasp_model.cem_fit(self.handle_class, self.store.attempts(self.handle_class, batch.name),
                                             CEM_ELITE, model, CEM_SMOOTHING)
             except ValueError:
                 continue
             path = self.save(model, f"cem-{model.rounds}", list(batches), offset, **facts)
         self.curve("cem", opened)
-        self.score("cem", f"cross-entropy method (elite {CEM_ELITE:.0%}, smoothing {CEM_SMOOTHING})", path, offset)
+        yield from self.score("cem", f"cross-entropy method (elite {CEM_ELITE:.0%}, smoothing {CEM_SMOOTHING})",
+                              path, offset)
 
-    def score_lifelong(self, opened: list[bool], model: Path | None, label_accuracy: float | None) -> None:
+    def lifelong(self, trained: Callable[[], tuple[list[bool], Path | None, float | None]]) -> Method:
         """The lifelong robot's training curve and its final model's test score (see :func:`_lifelong_training`)."""
+        opened, model, label_accuracy = trained()
         self.curve("lifelong", opened)
         right = f" ({label_accuracy:.0%} right)" if label_accuracy is not None else ""
-        self.score("lifelong", f"lifelong: refit per rollout, robot's verdicts{right}", model, self.budget,
-                   EXPLOIT_SPREAD)
+        yield from self.score("lifelong", f"lifelong: refit per rollout, robot's verdicts{right}", model, self.budget,
+                              EXPLOIT_SPREAD)
+
+
+def _advance(method: Method, results: list[list[Any]] | None) -> list[Batch] | None:
+    """A method's next batches, once sent the results of its last (None: it has finished)."""
+    try:
+        return method.send(results)
+    except StopIteration:
+        return None
 
 
 def _lifelong_training(handle: str, replicate: int, out: Path,
@@ -310,14 +357,21 @@ def bench_paper(episodes: int = 50, replicate: int = 0, split: Split = Split.TES
     rows: list[Row] = []
     curves: list[Curve] = []
     shipped: list[str] = []
-    with ExperienceStore(store_path) as store:
-        for handle in handles:
-            bench = _HandleBench(handle, store, out, episodes, replicate, split, workers, progress)
-            final = bench.all_methods()
-            rows += bench.rows
-            curves += bench.curves
-            if ship is not None:
-                shipped += ship_model(final["model"], final["attempts"], ship)
+    # the lifelong robot's own process, for every handle (starting one costs seconds)
+    lifelong = multiprocessing.get_context("spawn").Pool(1, initializer=start_worker) if workers > 1 else None
+    try:
+        with ExperienceStore(store_path) as store:
+            for handle in handles:
+                bench = _HandleBench(handle, store, out, episodes, replicate, split, workers, progress)
+                final = bench.all_methods(lifelong)
+                rows += bench.rows
+                curves += bench.curves
+                if ship is not None:
+                    shipped += ship_model(final["model"], final["attempts"], ship)
+    finally:
+        if lifelong is not None:
+            lifelong.terminate()
+            lifelong.join()
     figures = _figures(rows, curves, out)
     return {"rows": rows, "curves": curves, "figures": figures, "store": str(store_path),
             "models": sorted(map(str, out.glob("*.yaml"))), "shipped": shipped}

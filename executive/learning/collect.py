@@ -1,6 +1,7 @@
 """Run many episodes of a tree, in one process or a pool, and append each to the experience store.
 
-Use :func:`collect` (``handlebt collect`` does). Workers (processes, or Ray tasks) only run episodes;
+Use :func:`collect` (``handlebt collect`` does), or :func:`collect_batches` for several batches in one
+pass of the workers (none waits for another's last episode). Workers (processes, or Ray tasks) only run episodes;
 the calling process writes every finished episode to the store as it arrives, in its own transaction,
 so an interrupted collection keeps every episode that finished. Episodes are independent and seeded,
 so any number of workers, or Ray, gives the same set of rows for the same seeds.
@@ -14,6 +15,7 @@ import os
 import signal
 import uuid
 from collections.abc import Callable, Iterator
+from dataclasses import dataclass
 from typing import Any
 
 from executive.core.diagnostics import InputError
@@ -22,11 +24,17 @@ from executive.core.tree_loader import TreeSpec
 from executive.observers.progress import Progress
 from executive.simulation import simulated_world
 
+Job = tuple[TreeSpec, int, "dict[str, Any] | None", float, "dict[str, Any] | None"]
 
-def _episode(job: tuple[TreeSpec, int, dict[str, Any] | None, float, dict[str, Any] | None]) -> EpisodeResult:
+
+def _episode(job: Job) -> EpisodeResult:
     tree, seed, scene_override, max_sim_time, faults = job
     return run_episode(tree, seed, simulated_world, scene_override=scene_override, max_sim_time=max_sim_time,
                        faults=faults)
+
+
+def _numbered_episode(numbered: tuple[int, Job]) -> tuple[int, EpisodeResult]:
+    return numbered[0], _episode(numbered[1])
 
 
 def start_worker() -> None:
@@ -46,16 +54,22 @@ def run_many(tree: TreeSpec, seeds: list[int], workers: int = 1, scene_override:
     (``workers`` CPUs), anything else is the address of a running cluster (``"auto"``, ``"ray://host:10001"``).
     """
     jobs = [(tree, seed, scene_override, max_sim_time, faults) for seed in seeds]
+    for _, result in _run_jobs(jobs, workers, ray_address):
+        yield result
+
+
+def _run_jobs(jobs: list[Job], workers: int, ray_address: str | None) -> Iterator[tuple[int, EpisodeResult]]:
+    """Each job's index in ``jobs`` and its episode: in order with one worker, as they finish with several."""
     if ray_address is not None:
         yield from _on_ray(jobs, ray_address, workers)
         return
     if workers <= 1 or len(jobs) <= 1:
-        for job in jobs:
-            yield _episode(job)
+        for index, job in enumerate(jobs):
+            yield index, _episode(job)
         return
     pool, finished = _pool(workers), False
     try:
-        yield from pool.imap_unordered(_episode, jobs)
+        yield from pool.imap_unordered(_numbered_episode, enumerate(jobs))
         finished = True
     finally:
         if not finished:  # interrupted, stopped early or failed: nothing keeps running for nobody
@@ -89,7 +103,7 @@ def _close_pools() -> None:
         _discard_pool(key[1])
 
 
-def _on_ray(jobs: list[tuple], address: str, workers: int) -> Iterator[EpisodeResult]:
+def _on_ray(jobs: list[Job], address: str, workers: int) -> Iterator[tuple[int, EpisodeResult]]:
     """Each episode a Ray task; results come back to this process (which writes the store) as they finish."""
     try:
         import ray
@@ -106,8 +120,8 @@ def _on_ray(jobs: list[tuple], address: str, workers: int) -> Iterator[EpisodeRe
             raise InputError.at("--ray", f"cannot reach a Ray cluster at {address!r}: {exc}", line=0) from None
     pending: list[Any] = []
     try:
-        task = ray.remote(_episode)
-        pending = [task.remote(job) for job in jobs]
+        task = ray.remote(_numbered_episode)
+        pending = [task.remote(numbered) for numbered in enumerate(jobs)]
         while pending:
             done, pending = ray.wait(pending, num_returns=1)
             yield ray.get(done[0])
@@ -118,19 +132,48 @@ def _on_ray(jobs: list[tuple], address: str, workers: int) -> Iterator[EpisodeRe
             ray.shutdown()
 
 
+@dataclass(frozen=True)
+class Batch:
+    """Episodes of one tree on some seeds, stored under one batch id (see :func:`collect_batches`)."""
+
+    tree: TreeSpec
+    seeds: list[int]
+    name: str
+    scene_override: dict[str, Any] | None = None
+
+
 def collect(tree: TreeSpec, seeds: list[int], store: Any, workers: int = 1,
             scene_override: dict[str, Any] | None = None, max_sim_time: float = DEFAULT_MAX_SIM_TIME,
             batch: str | None = None, progress: bool = True,
             on_result: Callable[[EpisodeResult], None] | None = None,
             faults: dict[str, Any] | None = None, ray_address: str | None = None) -> tuple[str, list[EpisodeResult]]:
     """Run the episodes and store each; return the batch id and the results (in the order they finished)."""
-    batch = batch or f"{tree.name}-{uuid.uuid4().hex[:10]}"
-    bar = Progress(len(seeds), f"collect {batch}") if progress else None
-    results = []
+    name = batch or f"{tree.name}-{uuid.uuid4().hex[:10]}"
+    results = collect_batches([Batch(tree, seeds, name, scene_override)], store, workers, max_sim_time, progress,
+                              on_result, faults, ray_address)
+    return name, results[name]
+
+
+def collect_batches(batches: list[Batch], store: Any, workers: int = 1, max_sim_time: float = DEFAULT_MAX_SIM_TIME,
+                    progress: bool = True, on_result: Callable[[EpisodeResult], None] | None = None,
+                    faults: dict[str, Any] | None = None,
+                    ray_address: str | None = None) -> dict[str, list[EpisodeResult]]:
+    """Run several batches' episodes in one pass and store each under its batch; each batch's results (in
+    the order they finished), by batch id. Use it for batches that do not wait on one another: the workers
+    stay busy to the end of all of them, not idle at the end of each."""
+    names = [b.name for b in batches]
+    if len(set(names)) != len(names):
+        raise ValueError(f"batch ids must differ: {names}")
+    jobs = [(b.tree, seed, b.scene_override, max_sim_time, faults) for b in batches for seed in b.seeds]
+    owners = [b for b in batches for _ in b.seeds]
+    label = names[0] if len(names) == 1 else f"{names[0]} and {len(names) - 1} more batches"
+    bar = Progress(len(jobs), f"collect {label}") if progress else None
+    results: dict[str, list[EpisodeResult]] = {name: [] for name in names}
     try:
-        for result in run_many(tree, seeds, workers, scene_override, max_sim_time, faults, ray_address):
-            store.add(result, tree, batch)
-            results.append(result)
+        for index, result in _run_jobs(jobs, workers, ray_address):
+            owner = owners[index]
+            store.add(result, owner.tree, owner.name)
+            results[owner.name].append(result)
             if bar:
                 bar.advance(result.succeeded)
             if on_result:
@@ -138,4 +181,4 @@ def collect(tree: TreeSpec, seeds: list[int], store: Any, workers: int = 1,
     finally:
         if bar:
             bar.close()
-    return batch, results
+    return results
