@@ -15,6 +15,9 @@ import cv2
 import numpy as np
 
 UP = np.array([0.0, 0.0, 1.0])
+# percent of a handle's seen surface trimmed at each end of each extent (stray pixels), by area; chosen on
+# gallery seed 400000 (not an evaluation seed): 0.25 % against 1 % by count before, centre error 2.51 -> 2.18 mm
+EXTENT_TRIM = 0.25
 
 
 @dataclass
@@ -131,8 +134,11 @@ def handle_box_from_points(handle: np.ndarray, panel: np.ndarray, camera: np.nda
         y_axis = np.cross(z_axis, x_axis)
     rotation = np.column_stack([x_axis, y_axis, z_axis])
     local = (handle - axis_point) @ rotation
-    low = np.percentile(local, 1, axis=0) - footprint / 2
-    high = np.percentile(local, 99, axis=0) + footprint / 2
+    # each pixel's point stands for a patch of surface growing with its range squared: percentiles by
+    # that area, not by count (by count, the far end of an oblique bar, seen in fewer pixels, is cut more)
+    area = ((handle - camera) ** 2).sum(axis=1)
+    low = _weighted_percentile(local, area, EXTENT_TRIM) - footprint / 2
+    high = _weighted_percentile(local, area, 100 - EXTENT_TRIM) + footprint / 2
     mid = (low + high) / 2
     mid[0] = 0.0  # depth: the axis point is on the axis
     if fitted and not elongated:
@@ -141,6 +147,17 @@ def handle_box_from_points(handle: np.ndarray, panel: np.ndarray, camera: np.nda
     half = np.maximum((high - low) / 2, radius)
     half[0] = radius
     return OrientedBox(centre, rotation, half)
+
+
+def _weighted_percentile(values: np.ndarray, weights: np.ndarray, q: float) -> np.ndarray:
+    """Each column's ``q``-th percentile (0-100) of ``values`` (N×D) with each row weighted."""
+    out = np.empty(values.shape[1])
+    for column in range(values.shape[1]):
+        order = np.argsort(values[:, column])
+        cumulative = np.cumsum(weights[order])
+        cumulative = (cumulative - weights[order] / 2) / cumulative[-1]
+        out[column] = np.interp(q / 100, cumulative, values[order, column])
+    return out
 
 
 def _fit_sphere(points: np.ndarray) -> tuple[np.ndarray, float] | None:
