@@ -262,6 +262,33 @@ def test_one_worker_or_two_give_the_same_rows(tmp_path):
 
 
 @pytest.mark.slow
+def test_batches_run_together_are_stored_as_if_run_apart(tmp_path):
+    from executive.core.tree_loader import load_tree
+    from executive.learning.collect import Batch, collect, collect_batches
+
+    shipped = Path(__file__).resolve().parent.parent / "models" / "params" / "horizontal_bar.yaml"
+    uniform, learned = load_tree(GRASP_ONCE), load_tree(GRASP_ONCE, overrides={"model": str(shipped)})
+    batches = [Batch(uniform, [70, 71, 72], "uniform"), Batch(learned, [71, 72], "learned")]  # seeds shared
+    compared = ("batch", "seed", "source", "outcome", "gx", "gy", "gz", "ticks")
+
+    def rows(path):
+        with ExperienceStore(path) as store:
+            return sorted(tuple(r[k] for k in compared) for r in store.rows())
+
+    with ExperienceStore(tmp_path / "together.sqlite") as store:
+        results = collect_batches(batches, store, workers=2, progress=False)
+    assert {name: sorted(r.seed for r in found) for name, found in results.items()} == {
+        "uniform": [70, 71, 72], "learned": [71, 72]}
+    with ExperienceStore(tmp_path / "apart.sqlite") as store:
+        for batch in batches:
+            collect(batch.tree, batch.seeds, store, workers=1, batch=batch.name, progress=False)
+    assert rows(tmp_path / "together.sqlite") == rows(tmp_path / "apart.sqlite")
+    assert {r[2] for r in rows(tmp_path / "apart.sqlite") if r[0] == "learned"} == {"gaussian"}
+    with pytest.raises(ValueError, match="batch ids must differ"):
+        collect_batches([batches[0], batches[0]], store, progress=False)
+
+
+@pytest.mark.slow
 def test_ray_gives_the_same_rows_as_the_process_pool(tmp_path, capsys):
     pytest.importorskip("ray")
     pool, on_ray = tmp_path / "pool.sqlite", tmp_path / "ray.sqlite"
