@@ -209,8 +209,11 @@ class _HandleBench:
             pending = lifelong_pool.apply_async(_lifelong_training, job)
             trained, ready = pending.get, pending.ready
         uniform_batch = self.batch(self.tree(None), self.training_seeds(0, self.budget), "uniform", True)
-        uniform = sorted(collect_batches([uniform_batch], self.store, self.workers, progress=self.progress)
-                         [uniform_batch.name], key=lambda r: r.seed)
+        uniform_score = self.score("uniform", "uniform", None, 0)  # needs no training: scored beside it
+        (score_batch,) = next(uniform_score)
+        done = collect_batches([uniform_batch, score_batch], self.store, self.workers, progress=self.progress)
+        _advance(uniform_score, [done[score_batch.name]])
+        uniform = sorted(done[uniform_batch.name], key=lambda r: r.seed)
         self.curve("uniform", _opened(uniform))
         half = self.budget // 2
         self.side_by_side([self.paper_methods(uniform, uniform_batch.name),
@@ -220,11 +223,11 @@ class _HandleBench:
         return self.shipped
 
     def paper_methods(self, uniform: list[Any], uniform_batch: str) -> Method:
-        """Uniform sampling, and the paper's W-MLE 5/3/1 fitted once on its rollouts."""
+        """The paper's W-MLE 5/3/1 fitted once on the uniform rollouts."""
         half = self.budget // 2
         first_half = [a for r in uniform[:half] for a in r.report.grasps]
         every = [a for r in uniform for a in r.report.grasps]
-        steps = [self.score("uniform", "uniform", None, 0)]
+        steps = []
         for name, attempts, count in (("wmle-5-3-1-paper", first_half, half), ("wmle-5-3-1", every, self.budget)):
             path = self.fit_and_save(lambda attempts=attempts: grasp_model.fit(self.handle_class, attempts,
                                                                                WEIGHTINGS["paper"]),
