@@ -137,8 +137,8 @@ def handle_box_from_points(handle: np.ndarray, panel: np.ndarray, camera: np.nda
     # each pixel's point stands for a patch of surface growing with its range squared: percentiles by
     # that area, not by count (by count, the far end of an oblique bar, seen in fewer pixels, is cut more)
     area = ((handle - camera) ** 2).sum(axis=1)
-    low = _weighted_percentile(local, area, EXTENT_TRIM) - footprint / 2
-    high = _weighted_percentile(local, area, 100 - EXTENT_TRIM) + footprint / 2
+    low, high = _weighted_percentiles(local, area, (EXTENT_TRIM, 100 - EXTENT_TRIM))
+    low, high = low - footprint / 2, high + footprint / 2
     mid = (low + high) / 2
     mid[0] = 0.0  # depth: the axis point is on the axis
     if fitted and not elongated:
@@ -149,14 +149,15 @@ def handle_box_from_points(handle: np.ndarray, panel: np.ndarray, camera: np.nda
     return OrientedBox(centre, rotation, half)
 
 
-def _weighted_percentile(values: np.ndarray, weights: np.ndarray, q: float) -> np.ndarray:
-    """Each column's ``q``-th percentile (0-100) of ``values`` (N×D) with each row weighted."""
-    out = np.empty(values.shape[1])
+def _weighted_percentiles(values: np.ndarray, weights: np.ndarray, qs: tuple[float, ...]) -> np.ndarray:
+    """Each column's percentiles ``qs`` (0-100) of ``values`` (N×D), each row weighted: len(qs)×D."""
+    out = np.empty((len(qs), values.shape[1]))
+    wanted = np.asarray(qs, dtype=float) / 100
     for column in range(values.shape[1]):
         order = np.argsort(values[:, column])
-        cumulative = np.cumsum(weights[order])
-        cumulative = (cumulative - weights[order] / 2) / cumulative[-1]
-        out[column] = np.interp(q / 100, cumulative, values[order, column])
+        ordered = weights[order]
+        cumulative = np.cumsum(ordered)
+        out[:, column] = np.interp(wanted, (cumulative - ordered / 2) / cumulative[-1], values[order, column])
     return out
 
 

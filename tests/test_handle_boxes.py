@@ -52,3 +52,21 @@ def test_exact_2d_boxes_of_rendered_handles_give_their_true_centres():
     assert np.median(np.concatenate(list(errors.values()))) < 0.003
     assert np.median(errors["knob"]) < 0.001  # a sphere fitted to a knob's seen cap: its centre, from one view
     assert max(np.percentile(e, 90) for e in errors.values()) < 0.012
+
+
+def test_a_bar_seen_obliquely_is_centred_by_its_surface_not_its_pixel_count():
+    from models.geometry import handle_box_from_points
+
+    # a 30 cm bar along y, 1 cm radius, 4 cm in front of a wall at x = 0, seen from far off to one side:
+    # its near end fills more pixels per centimetre than its far end
+    camera = np.array([1.0, 0.8, 0.0])
+    rng = np.random.default_rng(3)
+    along = np.linspace(-0.15, 0.15, 4000)
+    angle = rng.uniform(-np.pi / 2, np.pi / 2, along.size)
+    surface = np.column_stack([0.05 + 0.01 * np.cos(angle), along, 0.01 * np.sin(angle)])
+    ranges = np.linalg.norm(surface - camera, axis=1)
+    seen = surface[rng.random(along.size) < (ranges.min() / ranges) ** 2]  # a pixel's share falls with range²
+    wall = np.column_stack([np.zeros(400), rng.uniform(-0.3, 0.3, 400), rng.uniform(-0.1, 0.1, 400)])
+    box = handle_box_from_points(seen, wall, camera, rng, pixel_angle=1 / 290)
+    assert abs(box.centre[1]) < 0.0002  # along the bar; by count of points it moved 0.4 mm toward the near end
+    assert box.half_extents[1] == pytest.approx(0.15, abs=0.002)
