@@ -32,14 +32,18 @@ RELIEF_SCALE = 0.05  # metres of standing out that reads as 1
 
 
 def frame_input(rgb: np.ndarray, depth: np.ndarray) -> np.ndarray:
-    """The network's input for one frame, 4×H×W float32: colour in 0–1 and the depth relief in −1–1."""
+    """The network's input for one frame, 4×H×W float32: colour in 0–1 and the depth relief in −1–1.
+
+    Laid out channels-last in memory (a 4×H×W view of an H×W×4 array): the layout the convolutions run
+    in, so that inference copies nothing."""
     depth = np.asarray(depth, dtype=np.float32)
-    out = np.empty((CHANNELS, *depth.shape), np.float32)
-    np.multiply(np.moveaxis(rgb, 2, 0), np.float32(1 / 255.0), out=out[:3])
+    out = cv2.cvtColor(np.ascontiguousarray(rgb, dtype=np.uint8), cv2.COLOR_RGB2RGBA).astype(np.float32)
+    out *= np.float32(1 / 255.0)
     relief = cv2.blur(depth, (RELIEF_WINDOW, RELIEF_WINDOW), borderType=cv2.BORDER_REPLICATE)
     relief -= depth
-    np.clip(relief * np.float32(1 / RELIEF_SCALE), -1.0, 1.0, out=out[3])
-    return out
+    relief *= np.float32(1 / RELIEF_SCALE)
+    np.clip(relief, -1.0, 1.0, out=out[..., 3])
+    return np.moveaxis(out, 2, 0)
 
 
 def _strided(cin: int, cout: int) -> list[nn.Module]:
@@ -85,6 +89,11 @@ class HandleNet(nn.Module):
         for name, block in list(self.named_children()):
             if isinstance(block, nn.Sequential):
                 setattr(self, name, nn.Sequential(*_folded(list(block))))
+        self.heads = nn.Conv2d(self.heat.in_channels, self.classes + 4, 1)  # the three heads in one convolution
+        with torch.no_grad():
+            self.heads.weight.copy_(torch.cat([self.heat.weight, self.size.weight, self.offset.weight]))
+            self.heads.bias.copy_(torch.cat([self.heat.bias, self.size.bias, self.offset.bias]))
+        del self.heat, self.size, self.offset
         self.folded = True
         return self.to(memory_format=torch.channels_last).eval()
 
@@ -94,6 +103,8 @@ class HandleNet(nn.Module):
         s16 = self.down3(s8)
         u8 = self.up2(torch.cat([F.interpolate(s16, size=s8.shape[-2:], mode="nearest"), s8], 1))
         u4 = self.up1(torch.cat([F.interpolate(u8, size=s4.shape[-2:], mode="nearest"), s4], 1))
+        if self.folded:
+            return torch.split(self.heads(u4), [self.classes, 2, 2], 1)
         return self.heat(u4), self.size(u4), self.offset(u4)
 
 
@@ -163,20 +174,20 @@ def detect(net: HandleNet, rgb: np.ndarray, depth: np.ndarray, threshold: float 
     x1, y1 in pixels). To act on them, take :func:`one_per_handle` of these."""
     if net.training:
         net.eval()
-    heat_logits, size, offset = net(to_tensor(frame_input(rgb, depth)).unsqueeze(0))
-    heat = torch.sigmoid(heat_logits)[0].contiguous()
-    heat_values = heat.numpy()
-    peaks = torch.from_numpy(np.stack([(channel > threshold) & (channel == cv2.dilate(channel, _NEIGHBOURS))
-                                       for channel in heat_values]))  # a local maximum among its 8 neighbours
-    kinds, ys, xs = torch.nonzero(peaks, as_tuple=True)
+    inputs = torch.from_numpy(frame_input(rgb, depth)).unsqueeze(0)  # channels-last, as the network runs
+    heat_logits, size, offset = net(inputs)
+    heat = np.ascontiguousarray(torch.sigmoid(heat_logits)[0].numpy())
+    peaks = (heat > threshold) & (heat == np.stack([cv2.dilate(channel, _NEIGHBOURS) for channel in heat]))
+    kinds, ys, xs = np.nonzero(peaks)  # local maxima among their 8 neighbours
     scores = heat[kinds, ys, xs]
-    order = torch.argsort(scores, descending=True)[:top]
+    order = np.argsort(-scores, kind="stable")[:top]
     kinds, ys, xs, scores = kinds[order], ys[order], xs[order], scores[order]
-    sizes = size[0, :, ys, xs].clamp(-1.0, 6.0).exp()  # 2×N: widths, heights
-    centres_x = (xs + offset[0, 0, ys, xs]) * STRIDE
-    centres_y = (ys + offset[0, 1, ys, xs]) * STRIDE
-    boxes = torch.stack([centres_x - sizes[0] / 2, centres_y - sizes[1] / 2, centres_x + sizes[0] / 2,
-                         centres_y + sizes[1] / 2], 1)
+    size, offset = size[0].numpy(), offset[0].numpy()
+    widths, heights = np.exp(np.clip(size[:, ys, xs], -1.0, 6.0))
+    centres_x = (xs + offset[0, ys, xs]) * STRIDE
+    centres_y = (ys + offset[1, ys, xs]) * STRIDE
+    boxes = np.stack([centres_x - widths / 2, centres_y - heights / 2, centres_x + widths / 2,
+                      centres_y + heights / 2], 1)
     return [{"class": kind, "score": score, "box2d": box}
             for kind, score, box in zip(kinds.tolist(), scores.tolist(), boxes.tolist(), strict=True)]
 
@@ -292,6 +303,8 @@ def train(net: HandleNet, frames: Sequence, steps: int, batch_size: int = 32, le
 
 def save_weights(net: HandleNet, path, meta: dict | None = None) -> None:
     """Write the network's weights with what is needed to rebuild it (atomically)."""
+    if net.folded:
+        raise ValueError("a network folded for inference has another layout: save it before folding")
     path = Path(path)
     partial = path.with_name(path.name + ".partial")
     torch.save({"format": WEIGHTS_FORMAT, "width": net.width, "classes": list(CLASSES),

@@ -59,6 +59,23 @@ def test_training_is_reproducible_for_a_seed():
         assert torch.equal(a, b)
 
 
+def test_the_network_folded_for_inference_gives_what_it_gave_in_training():
+    torch.manual_seed(0)
+    net = detector.HandleNet()
+    for module in net.modules():  # batch statistics that are not the identity, so that folding matters
+        if isinstance(module, torch.nn.BatchNorm2d):
+            module.running_mean.uniform_(-0.2, 0.2)
+            module.running_var.uniform_(0.5, 2.0)
+    frame = next(render_frames(seed=9, count=1))
+    image = torch.from_numpy(detector.frame_input(frame.rgb, frame.depth)).unsqueeze(0)
+    assert image.is_contiguous(memory_format=torch.channels_last)  # the layout the network runs in
+    with torch.no_grad():
+        before = net.eval()(image)
+        after = net.fold_batch_norm()(image)
+    for was, now in zip(before, after, strict=True):
+        assert torch.allclose(was, now, atol=1e-4)
+
+
 def test_the_shipped_weights_find_handles_in_scenes_never_trained_on():
     from executive.learning.detector_training import EVAL_SEED
 
