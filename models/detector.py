@@ -89,6 +89,8 @@ class HandleNet(nn.Module):
         for name, block in list(self.named_children()):
             if isinstance(block, nn.Sequential):
                 setattr(self, name, nn.Sequential(*_folded(list(block))))
+        self.up2 = _FoldedUp(self.up2, self.width * 6)
+        self.up1 = _FoldedUp(self.up1, self.width * 4)
         self.heads = nn.Conv2d(self.heat.in_channels, self.classes + 4, 1)  # the three heads in one convolution
         with torch.no_grad():
             self.heads.weight.copy_(torch.cat([self.heat.weight, self.size.weight, self.offset.weight]))
@@ -101,11 +103,34 @@ class HandleNet(nn.Module):
         s4 = self.down1(self.stem(image))
         s8 = self.down2(s4)
         s16 = self.down3(s8)
+        if self.folded:
+            return torch.split(self.heads(self.up1(self.up2(s16, s8), s4)), [self.classes, 2, 2], 1)
         u8 = self.up2(torch.cat([F.interpolate(s16, size=s8.shape[-2:], mode="nearest"), s8], 1))
         u4 = self.up1(torch.cat([F.interpolate(u8, size=s4.shape[-2:], mode="nearest"), s4], 1))
-        if self.folded:
-            return torch.split(self.heads(u4), [self.classes, 2, 2], 1)
         return self.heat(u4), self.size(u4), self.offset(u4)
+
+
+class _FoldedUp(nn.Module):
+    """A decoder block as inference runs it: its first 1×1 convolution, over the upsampled coarse map and
+    the skip concatenated, split in two, the coarse half applied before upsampling (a 1×1 convolution and
+    nearest upsampling commute). The same outputs, without the concatenation, and that half's work on a
+    quarter of the pixels."""
+
+    def __init__(self, block: nn.Sequential, coarse_channels: int):
+        super().__init__()
+        first = block[0]
+        assert isinstance(first, nn.Conv2d) and first.kernel_size == (1, 1) and first.bias is None
+        self.coarse = nn.Conv2d(coarse_channels, first.out_channels, 1, bias=False)
+        self.skip = nn.Conv2d(first.in_channels - coarse_channels, first.out_channels, 1, bias=False)
+        with torch.no_grad():
+            self.coarse.weight.copy_(first.weight[:, :coarse_channels])
+            self.skip.weight.copy_(first.weight[:, coarse_channels:])
+        self.rest = nn.Sequential(*list(block)[1:])
+
+    def forward(self, coarse: torch.Tensor, skip: torch.Tensor) -> torch.Tensor:
+        merged = self.skip(skip)
+        merged += F.interpolate(self.coarse(coarse), size=skip.shape[-2:], mode="nearest")
+        return self.rest(merged)
 
 
 def _folded(layers: list[nn.Module]) -> list[nn.Module]:
