@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: horizontal_bar
 frame: handle
-mean: [-0.009774, -0.013, -0.002824]
+mean: [-0.009773, -0.013061, -0.002824]
 covariance:
-- [4.6823e-05, 6.446e-05, -1.875e-06]
-- [6.446e-05, 0.001160304, 0.000117261]
-- [-1.875e-06, 0.000117261, 2.6078e-05]
+- [4.6807e-05, 6.4512e-05, -1.898e-06]
+- [6.4512e-05, 0.001170403, 0.000117828]
+- [-1.898e-06, 0.000117828, 2.6084e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
 outcomes: {grasp+pull: 25, grasp: 0, fail: 0}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-15T06:12:06+00:00'
+fitted_at: '2026-12-15T08:05:12+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 95501196587cb1408fd268e5e98bfa1aa12f5320
+  commit: 2736d1fd2f92391f0eb061279ffc4e9807de18c6
   command: handlebt bench paper --split test --ship --json --out runs/bench-paper
   replicate: 0
   training_seeds: [0, 99]

@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: knob
 frame: handle
-mean: [-0.005446, -0.002706, 0.001759]
+mean: [-0.005181, -0.003846, 0.000692]
 covariance:
-- [5.7782e-05, 2.0902e-05, -2.2213e-05]
-- [2.0902e-05, 0.000116087, -1.382e-06]
-- [-2.2213e-05, -1.382e-06, 3.1483e-05]
+- [4.5624e-05, 2.3227e-05, -1.159e-05]
+- [2.3227e-05, 0.000130269, -4.067e-06]
+- [-1.159e-05, -4.067e-06, 3.3396e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 22, grasp: 2, fail: 1}
+outcomes: {grasp+pull: 21, grasp: 1, fail: 3}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-15T06:16:48+00:00'
+fitted_at: '2026-12-15T08:09:45+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 95501196587cb1408fd268e5e98bfa1aa12f5320
+  commit: 2736d1fd2f92391f0eb061279ffc4e9807de18c6
   command: handlebt bench paper --split test --ship --json --out runs/bench-paper
   replicate: 0
   training_seeds: [0, 99]

@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: lever
 frame: handle
-mean: [-0.012584, 0.0069, -0.001371]
+mean: [-0.012752, 0.007534, -0.001584]
 covariance:
-- [3.1335e-05, -4.86e-06, 3.34e-07]
-- [-4.86e-06, 0.00047193, 9.847e-06]
-- [3.34e-07, 9.847e-06, 3.522e-05]
+- [3.2509e-05, -3.038e-06, -3.01e-07]
+- [-3.038e-06, 0.000497573, 1.3088e-05]
+- [-3.01e-07, 1.3088e-05, 3.6326e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 20, grasp: 3, fail: 2}
+outcomes: {grasp+pull: 19, grasp: 4, fail: 2}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-15T06:19:50+00:00'
+fitted_at: '2026-12-15T08:12:43+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 95501196587cb1408fd268e5e98bfa1aa12f5320
+  commit: 2736d1fd2f92391f0eb061279ffc4e9807de18c6
   command: handlebt bench paper --split test --ship --json --out runs/bench-paper
   replicate: 0
   training_seeds: [0, 99]

@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: vertical_bar
 frame: handle
-mean: [-0.01246, -0.008885, -0.001271]
+mean: [-0.012362, -0.005563, -0.000895]
 covariance:
-- [5.0872e-05, 9.8913e-05, 6.379e-06]
-- [9.8913e-05, 0.002060826, 0.000108954]
-- [6.379e-06, 0.000108954, 1.4888e-05]
+- [5.0049e-05, 7.0882e-05, 3.606e-06]
+- [7.0882e-05, 0.00149998, 5.4087e-05]
+- [3.606e-06, 5.4087e-05, 9.818e-06]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 22, grasp: 0, fail: 3}
+outcomes: {grasp+pull: 21, grasp: 0, fail: 4}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-15T06:14:26+00:00'
+fitted_at: '2026-12-15T08:07:39+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 95501196587cb1408fd268e5e98bfa1aa12f5320
+  commit: 2736d1fd2f92391f0eb061279ffc4e9807de18c6
   command: handlebt bench paper --split test --ship --json --out runs/bench-paper
   replicate: 0
   training_seeds: [0, 99]
