@@ -83,9 +83,11 @@ class HandleNet(nn.Module):
         self.folded = False
 
     def fold_batch_norm(self) -> HandleNet:
-        """Merge each batch normalisation into the convolution before it, in place, and keep the weights
-        channels-last (oneDNN's fast layout for depthwise convolutions on a CPU): the same outputs (to float
-        rounding) in less time. Use it on a trained network before inference; it cannot train after."""
+        """Merge each batch normalisation into the convolution before it, the three heads into one
+        convolution and each decoder block's concatenation away (:class:`_FoldedUp`), in place, and keep the
+        weights channels-last (oneDNN's fast layout for depthwise convolutions on a CPU): the same outputs
+        (to float rounding) in less time. Use it on a trained network before inference; it cannot train
+        or be saved after."""
         for name, block in list(self.named_children()):
             if isinstance(block, nn.Sequential):
                 setattr(self, name, nn.Sequential(*_folded(list(block))))
