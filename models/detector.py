@@ -91,8 +91,8 @@ class HandleNet(nn.Module):
         for name, block in list(self.named_children()):
             if isinstance(block, nn.Sequential):
                 setattr(self, name, nn.Sequential(*_folded(list(block))))
-        self.up2 = _FoldedUp(self.up2, self.width * 6)
-        self.up1 = _FoldedUp(self.up1, self.width * 4)
+        self.up2 = _FoldedUp(self.up2, coarse_channels=_out_channels(self.down3))
+        self.up1 = _FoldedUp(self.up1, coarse_channels=_out_channels(self.up2.rest))
         self.heads = nn.Conv2d(self.heat.in_channels, self.classes + 4, 1)  # the three heads in one convolution
         with torch.no_grad():
             self.heads.weight.copy_(torch.cat([self.heat.weight, self.size.weight, self.offset.weight]))
@@ -110,6 +110,10 @@ class HandleNet(nn.Module):
         u8 = self.up2(torch.cat([F.interpolate(s16, size=s8.shape[-2:], mode="nearest"), s8], 1))
         u4 = self.up1(torch.cat([F.interpolate(u8, size=s4.shape[-2:], mode="nearest"), s4], 1))
         return self.heat(u4), self.size(u4), self.offset(u4)
+
+
+def _out_channels(block: nn.Sequential) -> int:
+    return next(layer.out_channels for layer in reversed(block) if isinstance(layer, nn.Conv2d))
 
 
 class _FoldedUp(nn.Module):
