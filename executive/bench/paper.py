@@ -142,7 +142,8 @@ class _HandleBench:
         scene = {"preset": self.handle, **(TRAINING_POSE if training else {})}
         return Batch(tree, episode_seeds, f"{self.handle}-{label}-{self.split}-{self.replicate}", scene)
 
-    def side_by_side(self, methods: list[Method], late: Method, late_ready: Callable[[], bool]) -> None:
+    def side_by_side(self, methods: list[Method], late: Method | None = None,
+                     late_ready: Callable[[], bool] = lambda: False) -> None:
         """Run ``methods`` to their ends, each pass of the workers running every method's next batches;
         ``late`` joins once ``late_ready()`` (or when nothing else is left to run)."""
         waiting = [(m, batches) for m in methods if (batches := _advance(m, None)) is not None]
@@ -209,11 +210,10 @@ class _HandleBench:
             pending = lifelong_pool.apply_async(_lifelong_training, job)
             trained, ready = pending.get, pending.ready
         uniform_batch = self.batch(self.tree(None), self.training_seeds(0, self.budget), "uniform", True)
-        uniform_score = self.score("uniform", "uniform", None, 0)  # needs no training: scored beside it
-        (score_batch,) = next(uniform_score)
-        done = collect_batches([uniform_batch, score_batch], self.store, self.workers, progress=self.progress)
-        _advance(uniform_score, [done[score_batch.name]])
-        uniform = sorted(done[uniform_batch.name], key=lambda r: r.seed)
+        rollouts: list[Any] = []
+        # uniform sampling needs no training: it is scored beside the rollouts the others learn from
+        self.side_by_side([self.rollouts(uniform_batch, rollouts), self.score("uniform", "uniform", None, 0)])
+        uniform = sorted(rollouts, key=lambda r: r.seed)
         self.curve("uniform", _opened(uniform))
         half = self.budget // 2
         self.side_by_side([self.paper_methods(uniform, uniform_batch.name),
@@ -221,6 +221,11 @@ class _HandleBench:
                            self.cross_entropy(uniform[:self.quarter], uniform_batch.name)],
                           self.lifelong(trained), ready)
         return self.shipped
+
+    def rollouts(self, batch: Batch, into: list[Any]) -> Method:
+        """One batch's episodes, put ``into`` a list: a step with nothing to fit."""
+        (results,) = yield [batch]
+        into.extend(results)
 
     def paper_methods(self, uniform: list[Any], uniform_batch: str) -> Method:
         """The paper's W-MLE 5/3/1 fitted once on the uniform rollouts."""
