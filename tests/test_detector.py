@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 import torch
@@ -124,6 +126,19 @@ def test_cnn_detections_are_named_and_clipped_to_the_image(monkeypatch, tmp_path
 def test_evaluating_without_weights_is_a_clear_error(tmp_path, capsys):
     assert main(["detector", "eval", "--weights", str(tmp_path / "none.pt")]) == 2
     assert "--weights: no weights at" in capsys.readouterr().err
+
+
+def test_a_detector_is_judged_on_several_seeds_by_its_mean_and_its_worst(capsys):
+    assert main(["detector", "eval", "--scenes", "3", "--seed", "400000", "--seed", "500000", "--json"]) == 0
+    figures = json.loads(capsys.readouterr().out)
+    maps = [run["map50"] for run in figures["seeds"]]
+    assert [run["seed"] for run in figures["seeds"]] == [400000, 500000]
+    assert figures["map50_min"] == min(maps) and figures["map50_mean"] == pytest.approx(sum(maps) / 2, abs=1e-4)
+    for name, lowest in figures["per_class_min"].items():
+        seen = [run["per_class"][name] for run in figures["seeds"] if run["per_class"][name] is not None]
+        assert lowest == (min(seen) if seen else None)
+    assert main(["detector", "train", "--seed", "1", "--seed", "2"]) == 2  # frames come from one seed
+    assert "--seed: train renders its frames from one seed, got 2" in capsys.readouterr().err
 
 
 @pytest.mark.slow

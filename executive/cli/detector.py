@@ -22,40 +22,57 @@ def register(sub: Any) -> None:
     detector.add_argument("--steps", type=count, default=None,
                           help=f"train: batches of 32 random crops (default {STEPS}, as the shipped weights)")
     detector.add_argument("--scenes", type=count, default=200, help="eval: held-out scenes (default 200)")
-    detector.add_argument("--seed", type=seed, default=None,
+    detector.add_argument("--seed", type=seed, action="append", default=None,
                           help=f"seed of the scenes (default: {TRAIN_SEED} to train, {EVAL_SEED} to evaluate: "
-                               "never the same)")
+                               "never the same); eval takes it more than once, and reports each seed and the mean "
+                               "and minimum over them")
     detector.add_argument("--weights", default=None, help="the weights file (default: the shipped one)")
     detector.add_argument("--json", action="store_true", help="eval: print the figures as one JSON object")
     detector.set_defaults(handler=detector_command)
 
 
 def detector_command(args: argparse.Namespace) -> int:
-    from executive.learning.detector_training import evaluate, train_detector
+    from executive.learning.detector_training import evaluate, evaluate_seeds, train_detector
     from models.detector import WEIGHTS
 
     weights = Path(args.weights) if args.weights else WEIGHTS
     if args.action == "train":
         if weights.is_dir() or not weights.parent.exists():
             raise option_error("--weights", f"cannot write {weights}: expected a file in an existing folder")
+        if args.seed is not None and len(args.seed) > 1:
+            raise option_error("--seed", f"train renders its frames from one seed, got {len(args.seed)}")
         robot_views = ROBOT_VIEWS if args.robot_views is None else args.robot_views
         report = train_detector(args.frames or FRAMES, args.steps or STEPS,
-                                TRAIN_SEED if args.seed is None else args.seed, weights, robot_views)
+                                TRAIN_SEED if args.seed is None else args.seed[0], weights, robot_views)
         print(f"trained on {report['frames']} gallery frames and {report['robot_views']} robot views for "
               f"{report['steps']} steps in {report['seconds']} s; final loss {report['loss'][-1]}; "
               f"wrote {report['weights']}")
         return EXIT_OK
     if not weights.is_file():
         raise option_error("--weights", f"no weights at {weights}; train them with `handlebt detector train`")
+    seeds = list(dict.fromkeys(args.seed or [EVAL_SEED]))
     try:
-        figures = evaluate(args.scenes, EVAL_SEED if args.seed is None else args.seed, weights)
+        if len(seeds) == 1:
+            figures = evaluate(args.scenes, seeds[0], weights)
+        else:
+            figures = evaluate_seeds(args.scenes, seeds, weights)
     except ValueError as exc:
         raise option_error("--weights", f"{weights}: {exc}") from None
     if args.json:
         print(json.dumps(figures, indent=2))
+    elif len(seeds) == 1:
+        print(_one_seed(figures))
     else:
-        per_class = ", ".join(f"{k} {v}" for k, v in figures["per_class"].items())
-        print(f"{figures['scenes']} held-out scenes: mAP@0.5 {figures['map50']} ({per_class}); 3D centre error "
-              f"median {figures['center_error_mm_median']} mm, p90 {figures['center_error_mm_p90']} mm; "
-              f"{figures['latency_ms_median']} ms per frame on one thread")
+        for run in figures["seeds"]:
+            print(f"seed {run['seed']}: {_one_seed(run)}")
+        lowest = ", ".join(f"{k} {v}" for k, v in figures["per_class_min"].items())
+        print(f"over {len(seeds)} seeds: mAP@0.5 mean {figures['map50_mean']}, minimum {figures['map50_min']}; "
+              f"each class's lowest AP: {lowest}")
     return EXIT_OK
+
+
+def _one_seed(figures: dict[str, Any]) -> str:
+    per_class = ", ".join(f"{k} {v}" for k, v in figures["per_class"].items())
+    return (f"{figures['scenes']} held-out scenes: mAP@0.5 {figures['map50']} ({per_class}); 3D centre error "
+            f"median {figures['center_error_mm_median']} mm, p90 {figures['center_error_mm_p90']} mm; "
+            f"{figures['latency_ms_median']} ms per frame on one thread")

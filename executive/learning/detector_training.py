@@ -113,3 +113,13 @@ def evaluate(scenes: int = 200, seed: int = EVAL_SEED, weights: Path = detector.
             "centres_measured": len(errors),
             "latency_ms_median": round(float(np.median(latencies)), 2)}
 
+
+def evaluate_seeds(scenes: int, seeds: list[int], weights: Path = detector.WEIGHTS) -> dict[str, Any]:
+    """:func:`evaluate` on several held-out seeds, and what holds over all of them: the mean and minimum
+    mAP@0.5 and each class's lowest AP (a detector that must hold on any seed is judged by its worst)."""
+    runs = [{"seed": seed, **evaluate(scenes, seed, weights)} for seed in seeds]
+    maps = [run["map50"] for run in runs]
+    lowest = {name: min((run["per_class"][name] for run in runs if run["per_class"][name] is not None), default=None)
+              for name in detector.CLASSES}
+    return {"seeds": runs, "map50_mean": round(float(np.mean(maps)), 4), "map50_min": min(maps),
+            "per_class_min": lowest}
