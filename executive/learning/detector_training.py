@@ -79,10 +79,13 @@ def evaluate(scenes: int = 200, seed: int = EVAL_SEED, weights: Path = detector.
     The centre error is over the handles found (IoU ≥ 0.5, right class) that lie wholly in view: the
     centre of a handle the image cuts is not seen.
     """
+    return _evaluate(detector.load_weights(weights), scenes, seed)
+
+
+def _evaluate(net: detector.HandleNet, scenes: int, seed: int) -> dict[str, Any]:
     from behaviours.perception import locate
     from sim.handle_gallery import render_frames
 
-    net = detector.load_weights(weights)
     torch.set_num_threads(1)
     truth, found, latencies, errors = [], [], [], []
     rng = np.random.default_rng(seed)
@@ -117,7 +120,8 @@ def evaluate(scenes: int = 200, seed: int = EVAL_SEED, weights: Path = detector.
 def evaluate_seeds(scenes: int, seeds: list[int], weights: Path = detector.WEIGHTS) -> dict[str, Any]:
     """:func:`evaluate` on several held-out seeds, and what holds over all of them: the mean and minimum
     mAP@0.5 and each class's lowest AP (a detector that must hold on any seed is judged by its worst)."""
-    runs = [{"seed": seed, **evaluate(scenes, seed, weights)} for seed in seeds]
+    net = detector.load_weights(weights)
+    runs = [{"seed": seed, **_evaluate(net, scenes, seed)} for seed in seeds]
     maps = [run["map50"] for run in runs]
     lowest = {name: min((run["per_class"][name] for run in runs if run["per_class"][name] is not None), default=None)
               for name in detector.CLASSES}
