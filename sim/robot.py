@@ -120,6 +120,12 @@ class MobileManipulator:
         """Distance between the fingers' inner faces (m)."""
         return float(np.sum(self.joint_positions(self.fingers)))
 
+    def finger_readings(self) -> tuple[float, float]:
+        """:meth:`finger_gap` (m) and :meth:`grip_force_measured` (N) from one query of the finger joints: for
+        what samples both at every tick (a recording)."""
+        states = p.getJointStates(self.body, self.fingers, physicsClientId=self.client)
+        return float(np.sum([s[0] for s in states])), float(sum(abs(s[3]) for s in states))
+
     def contacts_with(self, body: int, link: int | None = None) -> list[list[tuple]]:
         """Contact points of each finger with ``body`` (or one of its links)."""
         out = []

@@ -61,9 +61,14 @@ def test_a_run_records_the_tree_the_world_and_the_camera(tmp_path, capsys):
     assert rows["/blackboard/handle"] >= 2 and rows["/blackboard/grasp"] == attempts
     assert rows["/tree"] > 4  # the graph's edges, then its node colours whenever a status changes
     lanes = [name for name in rows if name.startswith("/tree/timeline/")]
-    assert len(lanes) >= 20 and all(rows[lane] >= 2 for lane in lanes)  # a lane per node: its style, its changes
+    assert len(lanes) >= 20 and all(rows[lane] >= 1 for lane in lanes)  # a lane per node, styled once per run
+    root = max(lanes)  # lanes are numbered in py_trees' iteration order: the root comes last
+    assert rows[root] == 1 + 2 * len(report["episodes"])  # its style, then running and its end in each episode
     assert rows["/log"] > 10
     assert any(name.startswith("/world/robot/panda_link3/shape") for name in rows)  # the arm's meshes
+    # what is the same in every episode and look is logged once: the legend, the camera's intrinsics
+    camera_looks = rows["/world/robot/head_camera/camera/rgb"]
+    assert rows["/tree/legend"] == 1 and rows["/world/robot/head_camera/camera"] <= 1 + camera_looks
 
 
 def test_recording_is_on_by_default_and_can_be_turned_off(tmp_path, monkeypatch, capsys):
@@ -205,3 +210,22 @@ def test_stills_are_what_reruns_viewer_shows(tmp_path):
     shots = sorted((tmp_path / "stills").glob("*.png"))
     assert [p.name for p in shots] == ["tick00000-tick.png", "tick00020-tick.png"]
     assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and p.stat().st_size > 20_000 for p in shots)
+
+
+def test_link_poses_go_out_as_reruns_own_transform_columns():
+    """The recorder builds each moving link's pose columns itself (cheaper): they are rerun's, field for field."""
+    import numpy as np
+    import rerun as rr
+
+    from executive.observers.recorder import _pose_columns
+
+    rng = np.random.default_rng(0)
+    positions, quaternions = rng.normal(size=(7, 3)), rng.normal(size=(7, 4))
+    theirs = rr.Transform3D.columns(translation=positions, quaternion=quaternions)
+    ours = _pose_columns(positions, quaternions)
+
+    def by_component(columns) -> list:
+        return sorted(((str(column.descriptor), column.as_arrow_array()) for column in columns), key=lambda c: c[0])
+
+    assert by_component(ours) == by_component(theirs)  # pyarrow arrays compare by value
+    assert by_component(_pose_columns(positions, quaternions[::-1])) != by_component(theirs)

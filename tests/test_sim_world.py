@@ -29,6 +29,14 @@ def test_a_centred_grasp_opens_the_drawer(world_of):
     assert result.opened >= 0.25
 
 
+def test_the_fingers_read_in_one_query_as_in_two(world_of):
+    world = world_of("drawer")
+    scripted_open(world)  # the fingers closed on the bar, their motors pushing
+    gap, force = world.robot.finger_readings()
+    assert (gap, force) == (world.robot.finger_gap(), world.robot.grip_force_measured())
+    assert force > 0 and 0 < gap < 2 * world.robot.finger_open
+
+
 def test_a_centred_grasp_opens_the_fridge_door_past_60_degrees(world_of):
     result = scripted_open(world_of("fridge"))
     assert result.grasped

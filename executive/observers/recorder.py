@@ -6,10 +6,12 @@ text log), the robot and the scene (link transforms), the opening, gripper force
 behaviours perceive or sample it logs the camera's RGB and depth, the 2D and 3D detections, the grasp
 sample, every past sample coloured by its outcome, and the W-MLE Gaussian as an ellipsoid.
 
-The world's state is sampled every :data:`WORLD_EVERY` ticks and on every tick a status changes,
-buffered and sent as columns every :data:`SEND_EVERY` seconds of wall time, then flushed to the file;
-tree events are logged as they happen. Recording stays cheap, an interrupted run flushes everything,
-and a killed one leaves a file that reads up to its last flush.
+The world's state is sampled every :data:`WORLD_EVERY` ticks and on every tick a status changes; it
+and the text log's lines are buffered and sent as columns every :data:`SEND_EVERY` seconds of wall time,
+then flushed to the file; the other events (status changes, node colours, what behaviours perceived or
+sampled) are logged as they happen. What stays the same across a run's episodes
+(the robot, each lane's style, a scene shape that did not change) is logged once. Recording stays cheap,
+an interrupted run flushes everything, and a killed one leaves a file that reads up to its last flush.
 """
 
 from __future__ import annotations
@@ -170,7 +172,9 @@ class Recorder(Observer):
         self.time_offset = 0.0
         self._ctx: Any = None
         self._buffer: dict[str, list[Any]] = {}
-        self._robot_logged = False
+        self._shown: dict[tuple[str, str], Any] = {}  # what each entity last showed, by path and kind (_log_new)
+        self._lines: list[tuple[int, float, int, str, str]] = []  # text log lines not yet sent
+        self._episode = 0
         self._sent_at = time.perf_counter()
         # the episode in progress (reset by _begin)
         self._statuses: list[Status] = []  # each node's status at the last tick, in tree order
@@ -222,39 +226,36 @@ class Recorder(Observer):
         self._looks = 0
         self._ticks, self._times = [], []
         self._now = (self.tick_offset, self.time_offset)
+        self._episode = info.episode
         self._stamped = False
         self.rec.set_time("tick", sequence=self.tick_offset)
         self.rec.set_time("sim_time", duration=self.time_offset)
         self.rec.set_time("episode", sequence=info.episode)
-        self.rec.log("log", rr.TextLog(f"episode {info.episode} (seed {ctx.seed}) begins", level="INFO"))
+        self._say(f"episode {info.episode} (seed {ctx.seed}) begins", "INFO")
         self._log_tree_structure(info.tree.root)
         self._links, self._link_paths = [], []
         self._drawable = isinstance(world, DrawableWorld)
         if self._drawable:
-            self.rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+            self._log_new("world", "z up", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
             for index, shape in enumerate(world.visual_shapes()):
                 key = (shape.body, shape.link)
                 if key not in self._links:
                     self._links.append(key)
                     self._link_paths.append(f"world/{shape.name}")
-                # the robot is the same every episode (logged once); the scene is drawn anew each episode
-                robot = shape.name.startswith("robot/")
-                if not robot or not self._robot_logged:
-                    self._log_shape(f"world/{shape.name}/shape{index}", shape, static=robot)
-            self._robot_logged = True
+                # the robot is the same every episode; the scene's shapes are drawn again where they differ
+                self._log_shape(f"world/{shape.name}/shape{index}", shape, static=shape.name.startswith("robot/"))
 
     def episode_end(self, result: Any) -> None:
         """Close the episode's timeline span: send what is buffered, log the outcome."""
         if self._ctx is None:
             return
-        self._send_columns()
         report = result.report
         opened = format_opening(report.opened, report.kind) if report is not None else "unknown"
         reason = f", {result.failure.get('reason')} at {result.failure.get('node')!r}" if result.failure else ""
         level = "INFO" if result.succeeded else "WARN"
-        self._stamped = False
-        self._log("log", rr.TextLog(f"episode (seed {result.seed}) {result.status}: opened {opened}, "
-                                       f"{result.attempts} attempt(s){reason}", level=level))
+        self._say(f"episode (seed {result.seed}) {result.status}: opened {opened}, {result.attempts} attempt(s)"
+                  f"{reason}", level)
+        self._send_columns()
         self.tick_offset += result.ticks
         self.time_offset += result.sim_time + self._ctx.clock.dt
         self._ctx = None
@@ -274,22 +275,38 @@ class Recorder(Observer):
             self._stamped = True
         self.rec.log(path, *data)
 
+    def _log_new(self, path: str, shows: Any, *data: Any, static: bool = False) -> None:
+        """Log ``data`` unless the last of its kind logged at ``path`` showed the same (``shows``, comparable):
+        what is the same from one episode or look to the next (the robot, the tree's edges, the camera's
+        intrinsics) is logged once, and the viewer shows it on until it changes."""
+        key = (path, type(data[0]).__name__)
+        if key not in self._shown or self._shown[key] != shows:
+            self._shown[key] = shows
+            if static:
+                self.rec.log(path, *data, static=True)
+            else:
+                self._log(path, *data)
+
+    def _say(self, text: str, level: str) -> None:
+        """A line of the text log, at this tick's time: buffered, sent with the world's state."""
+        self._lines.append((self._now[0], self._now[1], self._episode, text, level))
+
     def _log_tree_structure(self, root: Any) -> None:
         self._nodes = list(root.iterate())
         self._ids = {node.id: f"{i}:{node.name}" for i, node in enumerate(self._nodes)}
         self._labels = tree_labels(root)
         self._positions = tree_layout(root)
         edges = [(self._ids[node.id], self._ids[child.id]) for node in self._nodes for child in node.children]
-        self.rec.log("tree", rr.GraphEdges(edges, graph_type="directed"))
+        self._log_new("tree", edges, rr.GraphEdges(edges, graph_type="directed"))
         width = len(str(len(self._nodes)))
         self._lanes = {node.id: TIMELINE + "/" + rr.escape_entity_path_part(f"{i:0{width}d} {self._labels[node.id]}")
                        for i, node in enumerate(self._nodes)}
         configuration = rr.StateConfiguration(values=[s.value for _, s in LEGEND], labels=[n for n, _ in LEGEND],
                                               colors=[STATUS_COLOURS[s] for _, s in LEGEND])
         for lane in self._lanes.values():
-            self.rec.log(lane, configuration, static=True)
+            self._log_new(lane, "legend", configuration, static=True)
         legend = list(LEGEND)
-        self.rec.log("tree/legend", rr.GraphNodes([f"legend:{name}" for name, _ in legend],
+        self._log_new("tree/legend", "legend", rr.GraphNodes([f"legend:{name}" for name, _ in legend],
                                                   labels=[name for name, _ in legend],
                                                   colors=[STATUS_COLOURS[status] for _, status in legend],
                                                   positions=[(-LAYOUT_DX + i * LAYOUT_DX, -LAYOUT_DY)
@@ -315,7 +332,7 @@ class Recorder(Observer):
             self._log(self._lanes[node.id], rr.StateChange(state=now.value))
             message = f" — {node.feedback_message}" if node.feedback_message else ""
             level = "WARN" if now == Status.FAILURE else "DEBUG" if node.children else "INFO"
-            self._log("log", rr.TextLog(f"{node.name}: {was.value} → {now.value}{message}", level=level))
+            self._say(f"{node.name}: {was.value} → {now.value}{message}", level)
         self._log_node_colours()
         return True
 
@@ -367,9 +384,10 @@ class Recorder(Observer):
             link = np.eye(4)
             link[:3, :3], link[:3, 3] = _rotation(quaternion[0]), position[0]
             pose = np.linalg.inv(link) @ pose
-        self._log(CAMERA, rr.Transform3D(translation=pose[:3, 3], mat3x3=pose[:3, :3]))
-        self._log(CAMERA, rr.Pinhole(image_from_camera=frame.intrinsics, width=width, height=height,
-                                                camera_xyz=rr.ViewCoordinates.RDF, image_plane_distance=0.3))
+        self._log_new(CAMERA, pose.tobytes(), rr.Transform3D(translation=pose[:3, 3], mat3x3=pose[:3, :3]))
+        self._log_new(CAMERA, (np.asarray(frame.intrinsics).tobytes(), width, height),
+                      rr.Pinhole(image_from_camera=frame.intrinsics, width=width, height=height,
+                                 camera_xyz=rr.ViewCoordinates.RDF, image_plane_distance=0.3))
         self._log(f"{CAMERA}/rgb", rr.Image(frame.rgb))
         self._log(f"{CAMERA}/depth", rr.DepthImage(frame.depth, meter=1.0))
         detections = ctx.blackboard.get("detections", None) or []
@@ -393,40 +411,52 @@ class Recorder(Observer):
         positions, quaternions = world.link_poses(self._links)
         self._buffer.setdefault("positions", []).append(positions)
         self._buffer.setdefault("quaternions", []).append(quaternions)
+        gap, force = world.robot.finger_readings()
         self._buffer.setdefault("opening", []).append(world.opening())
-        self._buffer.setdefault("gripper_force", []).append(world.robot.grip_force_measured())
-        self._buffer.setdefault("finger_gap", []).append(1000 * world.robot.finger_gap())  # mm
+        self._buffer.setdefault("gripper_force", []).append(force)
+        self._buffer.setdefault("finger_gap", []).append(1000 * gap)  # mm
 
     def _send_columns(self) -> None:
+        self._sent_at = time.perf_counter()
+        if self._lines:
+            ticks, times, episodes, texts, levels = zip(*self._lines, strict=True)
+            self.rec.send_columns("log", indexes=[rr.TimeColumn("tick", sequence=ticks),
+                                                  rr.TimeColumn("sim_time", duration=times),
+                                                  rr.TimeColumn("episode", sequence=episodes)],
+                                  columns=rr.TextLog.columns(text=texts, level=levels))
+            self._lines = []
         ticks = self._ticks
         if not ticks:
             return
         indexes = [rr.TimeColumn("tick", sequence=ticks), rr.TimeColumn("sim_time", duration=self._times)]
         if self._buffer.get("positions"):
-            positions = np.stack(self._buffer["positions"])
+            positions = np.stack(self._buffer["positions"])  # samples × links × 3
             quaternions = np.stack(self._buffer["quaternions"])
-            for i, path in enumerate(self._link_paths):
-                moved = np.ptp(positions[:, i], axis=0).max() > 1e-6 or np.ptp(quaternions[:, i], axis=0).max() > 1e-6
+            moving = (np.ptp(positions, axis=0).max(axis=1) > 1e-6) | (np.ptp(quaternions, axis=0).max(axis=1) > 1e-6)
+            first = [rr.TimeColumn("tick", sequence=ticks[:1]), rr.TimeColumn("sim_time", duration=self._times[:1])]
+            for i, (path, moved) in enumerate(zip(self._link_paths, moving.tolist(), strict=True)):
                 if not moved and i in self._still:
                     continue  # a link that stays put (the cabinet, a closed drawer) is not sent again
                 if moved:
                     self._still.discard(i)
-                    self.rec.send_columns(path, indexes=indexes, columns=rr.Transform3D.columns(
-                        translation=positions[:, i], quaternion=quaternions[:, i]))
+                    self.rec.send_columns(path, indexes=indexes,
+                                          columns=_pose_columns(positions[:, i], quaternions[:, i]))
                 else:
                     self._still.add(i)
-                    first = [rr.TimeColumn("tick", sequence=ticks[:1]),
-                             rr.TimeColumn("sim_time", duration=self._times[:1])]
-                    self.rec.send_columns(path, indexes=first, columns=rr.Transform3D.columns(
-                        translation=positions[:1, i], quaternion=quaternions[:1, i]))
+                    self.rec.send_columns(path, indexes=first,
+                                          columns=_pose_columns(positions[:1, i], quaternions[:1, i]))
             for name, _ in PLOTS:
                 self.rec.send_columns(f"plots/{name}", indexes=indexes,
-                                      columns=rr.Scalars.columns(scalars=self._buffer[name]))
+                                      columns=[_column(rr.components.ScalarBatch, rr.Scalars.descriptor_scalars(),
+                                                       self._buffer[name])])
         self._buffer = {}
         self._ticks, self._times = [], []
-        self._sent_at = time.perf_counter()
 
     def _log_shape(self, path: str, shape: Any, static: bool) -> None:
+        drawn = (shape.geometry, shape.size, shape.mesh, shape.position, shape.quaternion, shape.rgba)
+        if self._shown.get((path, "shape")) == drawn:  # as the last episode drew it (not which body it is)
+            return
+        self._shown[(path, "shape")] = drawn
         colour = [int(255 * c) for c in shape.rgba]
         self.rec.log(path, rr.Transform3D(translation=shape.position, quaternion=shape.quaternion), static=static)
         if shape.geometry == "box":
@@ -441,6 +471,19 @@ class Recorder(Observer):
         else:
             return
         self.rec.log(path, geometry, static=static)
+
+
+def _column(batch: type, descriptor: Any, values: Any) -> Any:
+    """One component's values over time, as the column ``rr.<Archetype>.columns`` makes of them, built from
+    the component directly: the same column in a quarter of the time (an archetype's ``columns`` checks
+    and converts every field it has). Use it for what is sent every flush."""
+    return batch(values).described(descriptor).partition()
+
+
+def _pose_columns(positions: np.ndarray, quaternions: np.ndarray) -> list[Any]:
+    """A link's poses over time: the translation and quaternion columns of ``rr.Transform3D.columns``."""
+    return [_column(rr.components.Translation3DBatch, rr.Transform3D.descriptor_translation(), positions),
+            _column(rr.components.RotationQuatBatch, rr.Transform3D.descriptor_quaternion(), quaternions)]
 
 
 def _rotation(quaternion: np.ndarray) -> np.ndarray:
