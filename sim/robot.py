@@ -118,7 +118,7 @@ class MobileManipulator:
 
     def finger_gap(self) -> float:
         """Distance between the fingers' inner faces (m)."""
-        return float(np.sum(self.joint_positions(self.fingers)))
+        return self.finger_readings()[0]
 
     def finger_readings(self) -> tuple[float, float]:
         """:meth:`finger_gap` (m) and :meth:`grip_force_measured` (N) from one query of the finger joints: for
@@ -138,8 +138,7 @@ class MobileManipulator:
 
     def grip_force_measured(self) -> float:
         """The force the finger motors apply now (N, summed over both fingers)."""
-        states = p.getJointStates(self.body, self.fingers, physicsClientId=self.client)
-        return float(sum(abs(s[3]) for s in states))
+        return self.finger_readings()[1]
 
     # -- commands ----------------------------------------------------------------------------
 
