@@ -172,7 +172,7 @@ class Recorder(Observer):
         self.time_offset = 0.0
         self._ctx: Any = None
         self._buffer: dict[str, list[Any]] = {}
-        self._shown: dict[tuple[str, str], Any] = {}  # what each entity last showed, by path and kind (_log_new)
+        self._shown: dict[tuple[str, str], Any] = {}  # what each entity last showed, by path and kind (_changed)
         self._lines: list[tuple[int, float, int, str, str]] = []  # text log lines not yet sent
         self._episode = 0
         self._sent_at = time.perf_counter()
@@ -279,13 +279,18 @@ class Recorder(Observer):
         """Log ``data`` unless the last of its kind logged at ``path`` showed the same (``shows``, comparable):
         what is the same from one episode or look to the next (the robot, the tree's edges, the camera's
         intrinsics) is logged once, and the viewer shows it on until it changes."""
-        key = (path, type(data[0]).__name__)
-        if key not in self._shown or self._shown[key] != shows:
-            self._shown[key] = shows
+        if self._changed(path, type(data[0]).__name__, shows):
             if static:
                 self.rec.log(path, *data, static=True)
             else:
                 self._log(path, *data)
+
+    def _changed(self, path: str, kind: str, shows: Any) -> bool:
+        """Whether ``path``'s last ``kind`` of data showed other than ``shows`` (or none was logged); remembers it."""
+        if (path, kind) in self._shown and self._shown[(path, kind)] == shows:
+            return False
+        self._shown[(path, kind)] = shows
+        return True
 
     def _say(self, text: str, level: str) -> None:
         """A line of the text log, at this tick's time: buffered, sent with the world's state."""
@@ -384,7 +389,7 @@ class Recorder(Observer):
             link = np.eye(4)
             link[:3, :3], link[:3, 3] = _rotation(quaternion[0]), position[0]
             pose = np.linalg.inv(link) @ pose
-        self._log_new(CAMERA, pose.tobytes(), rr.Transform3D(translation=pose[:3, 3], mat3x3=pose[:3, :3]))
+        self._log(CAMERA, rr.Transform3D(translation=pose[:3, 3], mat3x3=pose[:3, :3]))  # computed: never quite equal
         self._log_new(CAMERA, (np.asarray(frame.intrinsics).tobytes(), width, height),
                       rr.Pinhole(image_from_camera=frame.intrinsics, width=width, height=height,
                                  camera_xyz=rr.ViewCoordinates.RDF, image_plane_distance=0.3))
@@ -454,9 +459,8 @@ class Recorder(Observer):
 
     def _log_shape(self, path: str, shape: Any, static: bool) -> None:
         drawn = (shape.geometry, shape.size, shape.mesh, shape.position, shape.quaternion, shape.rgba)
-        if self._shown.get((path, "shape")) == drawn:  # as the last episode drew it (not which body it is)
+        if not self._changed(path, "shape", drawn):  # as the last episode drew it (not which body it is)
             return
-        self._shown[(path, "shape")] = drawn
         colour = [int(255 * c) for c in shape.rgba]
         self.rec.log(path, rr.Transform3D(translation=shape.position, quaternion=shape.quaternion), static=static)
         if shape.geometry == "box":
