@@ -70,3 +70,68 @@ def mean_average_precision(truth: Sequence[tuple[np.ndarray, np.ndarray]], found
         per_class.append(average_precision(recall, precision))
     present = [ap for ap in per_class if not np.isnan(ap)]
     return (float(np.mean(present)) if present else 0.0), per_class
+
+
+LOOSE_IOU = 0.25  # a same-class box overlapping a true one this much, but under the match's 0.5, found it loosely
+
+MISS_KINDS = ("loose_box", "wrong_class", "not_found")  # why a true box was not found, in the order they are tried
+
+
+def misses(truth: Sequence[tuple[np.ndarray, np.ndarray]], found: Sequence[list[dict]], classes: int,
+           threshold: float = 0.5) -> list[dict[str, int]]:
+    """Per class, how many true boxes no detection of their class matches (IoU ≥ ``threshold``), and why:
+    ``loose_box`` (one of their class overlaps them by :data:`LOOSE_IOU` or more: found, its box a few pixels
+    off), ``wrong_class`` (one of another class matches them: found, called something else), ``not_found``.
+    Use it beside :func:`mean_average_precision` to see what a detector loses, not only how much."""
+    counts = [{"handles": 0, "found": 0, **dict.fromkeys(MISS_KINDS, 0)} for _ in range(classes)]
+    for (boxes, labels), detections in zip(truth, found, strict=True):
+        by_class = [np.array([d["box2d"] for d in detections if d["class"] == kind]).reshape(-1, 4)
+                    for kind in range(classes)]
+        others = [np.concatenate([b for k, b in enumerate(by_class) if k != kind]) for kind in range(classes)]
+        for box, kind in zip(boxes, labels, strict=True):
+            tally = counts[int(kind)]
+            tally["handles"] += 1
+            mine = iou(box, by_class[kind]).max(initial=0.0)
+            if mine >= threshold:
+                tally["found"] += 1
+            elif mine >= LOOSE_IOU:
+                tally["loose_box"] += 1
+            elif iou(box, others[kind]).max(initial=0.0) >= threshold:
+                tally["wrong_class"] += 1
+            else:
+                tally["not_found"] += 1
+    return counts
+
+
+FALSE_KINDS = ("another_handle", "duplicate", "loose_box", "background")  # what a false detection lies on
+
+
+def false_detections(truth: Sequence[tuple[np.ndarray, np.ndarray]], found: Sequence[list[dict]], classes: int,
+                     threshold: float = 0.5) -> list[dict[str, int]]:
+    """Per class, its detections that mAP counts false (matched best score first, as
+    :func:`mean_average_precision` does), and what each lies on: ``another_handle`` (a true box of another
+    class, IoU ≥ :data:`LOOSE_IOU`: a handle called two things), ``duplicate`` (a true box of its class
+    that a better-scoring detection already matched), ``loose_box`` (a true box of its class at IoU
+    :data:`LOOSE_IOU`–``threshold``), ``background`` (no handle). Use it beside :func:`misses`: a
+    detector that finds every handle still loses AP to false detections scored above true ones."""
+    counts = [{"detections": 0, **dict.fromkeys(FALSE_KINDS, 0)} for _ in range(classes)]
+    for (boxes, labels), detections in zip(truth, found, strict=True):
+        for kind in range(classes):
+            mine, others = boxes[labels == kind], boxes[labels != kind]
+            matched = np.zeros(len(mine), dtype=bool)
+            for detection in sorted((d for d in detections if d["class"] == kind), key=lambda d: -d["score"]):
+                tally = counts[kind]
+                tally["detections"] += 1
+                overlaps = iou(detection["box2d"], mine)
+                best = int(np.argmax(overlaps)) if len(overlaps) else -1
+                if best >= 0 and overlaps[best] >= threshold and not matched[best]:
+                    matched[best] = True
+                elif best >= 0 and overlaps[best] >= threshold:
+                    tally["duplicate"] += 1
+                elif best >= 0 and overlaps[best] >= LOOSE_IOU:
+                    tally["loose_box"] += 1
+                elif iou(detection["box2d"], others).max(initial=0.0) >= LOOSE_IOU:
+                    tally["another_handle"] += 1
+                else:
+                    tally["background"] += 1
+    return counts

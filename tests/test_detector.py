@@ -27,6 +27,39 @@ def test_mean_average_precision_scores_perfect_missed_and_wrong_detections():
     assert iou([0, 0, 10, 10], np.array([[5, 0, 15, 10]]))[0] == pytest.approx(1 / 3)
 
 
+def test_what_a_detector_missed_is_told_apart_from_how_much():
+    from models.detection_metrics import misses
+
+    truth = [(np.array([[10, 10, 50, 14], [100, 100, 110, 160], [200, 20, 230, 50], [0, 200, 20, 220]], float),
+              np.array([0, 0, 2, 3]))]
+    found = [[{"class": 0, "score": 0.9, "box2d": [10, 10, 50, 14]},  # found
+              {"class": 0, "score": 0.8, "box2d": [100, 125, 110, 160]},  # the right class, IoU 0.58: found
+              {"class": 3, "score": 0.7, "box2d": [201, 20, 230, 50]},  # a lever called a knob
+              {"class": 3, "score": 0.6, "box2d": [0, 200, 20, 207]}]]  # the knob's box, IoU 0.35: loose
+    bars, vertical, levers, knobs = misses(truth, found, 4)
+    assert bars == {"handles": 2, "found": 2, "loose_box": 0, "wrong_class": 0, "not_found": 0}
+    assert vertical["handles"] == 0
+    assert levers == {"handles": 1, "found": 0, "loose_box": 0, "wrong_class": 1, "not_found": 0}
+    assert knobs == {"handles": 1, "found": 0, "loose_box": 1, "wrong_class": 0, "not_found": 0}
+    (_, _, levers, _) = misses(truth, [found[0][:2]], 4)
+    assert levers["not_found"] == 1
+
+
+def test_false_detections_are_told_by_what_they_lie_on():
+    from models.detection_metrics import false_detections
+
+    truth = [(np.array([[10, 10, 50, 14], [200, 20, 230, 50]], float), np.array([0, 2]))]
+    found = [[{"class": 0, "score": 0.9, "box2d": [10, 10, 50, 14]},  # true
+              {"class": 0, "score": 0.5, "box2d": [10, 10, 48, 14]},  # the same bar again
+              {"class": 0, "score": 0.4, "box2d": [200, 30, 230, 42]},  # the lever's arm called a bar
+              {"class": 0, "score": 0.3, "box2d": [10, 10, 22, 14]},  # a third of the bar
+              {"class": 0, "score": 0.2, "box2d": [300, 200, 310, 210]},  # nothing there
+              {"class": 2, "score": 0.8, "box2d": [200, 20, 230, 50]}]]  # true
+    bars, _, levers, _ = false_detections(truth, found, 4)
+    assert bars == {"detections": 5, "another_handle": 1, "duplicate": 1, "loose_box": 1, "background": 1}
+    assert levers == {"detections": 1, "another_handle": 0, "duplicate": 0, "loose_box": 0, "background": 0}
+
+
 @pytest.mark.slow
 def test_a_short_training_run_learns_and_its_weights_round_trip(tmp_path):
     frames = list(render_frames(seed=7, count=16))
@@ -79,7 +112,7 @@ def test_the_network_folded_for_inference_gives_what_it_gave_in_training():
 
 
 def test_the_shipped_weights_find_handles_in_scenes_never_trained_on():
-    from executive.learning.detector_training import EVAL_SEED
+    from executive.learning.detector_recipe import EVAL_SEED
 
     net = detector.load_weights(detector.WEIGHTS)
     found = total = 0
@@ -128,6 +161,17 @@ def test_evaluating_without_weights_is_a_clear_error(tmp_path, capsys):
     assert "--weights: no weights at" in capsys.readouterr().err
 
 
+def test_one_seed_is_reported_with_what_each_class_missed(capsys):
+    assert main(["detector", "eval", "--scenes", "2", "--seed", "400000"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("seed 400000: 2 held-out scenes: mAP@0.5 ")
+    assert "handles not found (loose box/wrong class/not found): horizontal_bar " in out
+    assert "false detections, on (another handle/duplicate/loose box/background): horizontal_bar " in out
+    assert main(["detector", "eval", "--scenes", "2", "--seed", "400000", "--json"]) == 0
+    figures = json.loads(capsys.readouterr().out)  # one seed: its figures alone, as before
+    assert "seed" not in figures and set(figures["misses"]) == set(figures["false_detections"]) == set(detector.CLASSES)
+
+
 def test_a_detector_is_judged_on_several_seeds_by_its_mean_and_its_worst(capsys):
     assert main(["detector", "eval", "--scenes", "3", "--seed", "400000", "--seed", "500000", "--json"]) == 0
     figures = json.loads(capsys.readouterr().out)
@@ -137,6 +181,9 @@ def test_a_detector_is_judged_on_several_seeds_by_its_mean_and_its_worst(capsys)
     for name, lowest in figures["per_class_min"].items():
         seen = [run["per_class"][name] for run in figures["seeds"] if run["per_class"][name] is not None]
         assert lowest == (min(seen) if seen else None)
+    for run in figures["seeds"]:  # each class's handles are found or missed for one of the reasons named
+        for tally in run["misses"].values():
+            assert tally["handles"] == tally["found"] + tally["loose_box"] + tally["wrong_class"] + tally["not_found"]
     assert main(["detector", "train", "--seed", "1", "--seed", "2"]) == 2  # frames come from one seed
     assert "--seed: train renders its frames from one seed, got 2" in capsys.readouterr().err
 

@@ -9,6 +9,7 @@ from typing import Any
 
 from executive.cli.arguments import EXIT_OK, count, option_error, seed, whole_number_in
 from executive.learning.detector_recipe import EVAL_SEED, FRAMES, MAX_ROBOT_VIEWS, ROBOT_VIEWS, STEPS, TRAIN_SEED
+from models.detection_metrics import FALSE_KINDS, MISS_KINDS
 
 
 def register(sub: Any) -> None:
@@ -32,7 +33,7 @@ def register(sub: Any) -> None:
 
 
 def detector_command(args: argparse.Namespace) -> int:
-    from executive.learning.detector_training import evaluate, evaluate_seeds, train_detector
+    from executive.learning.detector_training import evaluate_seeds, train_detector
     from models.detector import WEIGHTS
 
     weights = Path(args.weights) if args.weights else WEIGHTS
@@ -52,19 +53,16 @@ def detector_command(args: argparse.Namespace) -> int:
         raise option_error("--weights", f"no weights at {weights}; train them with `handlebt detector train`")
     seeds = list(dict.fromkeys(args.seed or [EVAL_SEED]))
     try:
-        if len(seeds) == 1:
-            figures = evaluate(args.scenes, seeds[0], weights)
-        else:
-            figures = evaluate_seeds(args.scenes, seeds, weights)
+        figures = evaluate_seeds(args.scenes, seeds, weights)
     except ValueError as exc:
         raise option_error("--weights", f"{weights}: {exc}") from None
-    if args.json:
-        print(json.dumps(figures, indent=2))
-    elif len(seeds) == 1:
-        print(_one_seed(figures))
-    else:
-        for run in figures["seeds"]:
-            print(f"seed {run['seed']}: {_one_seed(run)}")
+    runs = figures["seeds"]
+    if args.json:  # one seed: its own figures, as they have always been printed
+        print(json.dumps({k: v for k, v in runs[0].items() if k != "seed"} if len(runs) == 1 else figures, indent=2))
+        return EXIT_OK
+    for run in runs:
+        print(f"seed {run['seed']}: {_one_seed(run)}")
+    if len(runs) > 1:
         lowest = ", ".join(f"{k} {v}" for k, v in figures["per_class_min"].items())
         print(f"over {len(seeds)} seeds: mAP@0.5 mean {figures['map50_mean']}, minimum {figures['map50_min']}; "
               f"each class's lowest AP: {lowest}")
@@ -73,6 +71,18 @@ def detector_command(args: argparse.Namespace) -> int:
 
 def _one_seed(figures: dict[str, Any]) -> str:
     per_class = ", ".join(f"{k} {v}" for k, v in figures["per_class"].items())
+    missed = ", ".join(f"{name} {tally['handles'] - tally['found']} of {tally['handles']} ("
+                       + "/".join(str(tally[kind]) for kind in MISS_KINDS) + ")"
+                       for name, tally in figures["misses"].items())
+    false = ", ".join(f"{name} {sum(tally[kind] for kind in FALSE_KINDS)} of {tally['detections']} ("
+                      + "/".join(str(tally[kind]) for kind in FALSE_KINDS) + ")"
+                      for name, tally in figures["false_detections"].items())
     return (f"{figures['scenes']} held-out scenes: mAP@0.5 {figures['map50']} ({per_class}); 3D centre error "
             f"median {figures['center_error_mm_median']} mm, p90 {figures['center_error_mm_p90']} mm; "
-            f"{figures['latency_ms_median']} ms per frame on one thread")
+            f"{figures['latency_ms_median']} ms per frame on one thread\n"
+            f"  handles not found ({_kinds(MISS_KINDS)}): {missed}\n"
+            f"  false detections, on ({_kinds(FALSE_KINDS)}): {false}")
+
+
+def _kinds(kinds: tuple[str, ...]) -> str:
+    return "/".join(kind.replace("_", " ") for kind in kinds)

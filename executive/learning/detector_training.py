@@ -17,7 +17,6 @@ import numpy as np
 import torch
 
 from executive.learning.detector_recipe import (
-    EVAL_SEED,
     FRAMES,
     MAX_ROBOT_VIEWS,
     ROBOT_VIEW_OFFSET,
@@ -27,7 +26,7 @@ from executive.learning.detector_recipe import (
 )
 from executive.learning.splits import Split, seeds
 from models import detector
-from models.detection_metrics import iou, mean_average_precision
+from models.detection_metrics import false_detections, iou, mean_average_precision, misses
 
 
 def train_detector(frames: int = FRAMES, steps: int = STEPS, seed: int = TRAIN_SEED, out: Path = detector.WEIGHTS,
@@ -73,15 +72,6 @@ def _truncated(box: np.ndarray, shape: tuple[int, int]) -> bool:
     return bool(box[0] <= 0 or box[1] <= 0 or box[2] >= shape[1] or box[3] >= shape[0])
 
 
-def evaluate(scenes: int = 200, seed: int = EVAL_SEED, weights: Path = detector.WEIGHTS) -> dict[str, Any]:
-    """mAP@0.5 (overall, per class), 3D centre error and latency of a weights file on held-out scenes.
-
-    The centre error is over the handles found (IoU ≥ 0.5, right class) that lie wholly in view: the
-    centre of a handle the image cuts is not seen.
-    """
-    return _evaluate(detector.load_weights(weights), scenes, seed)
-
-
 def _evaluate(net: detector.HandleNet, scenes: int, seed: int) -> dict[str, Any]:
     from behaviours.perception import locate
     from sim.handle_gallery import render_frames
@@ -111,6 +101,9 @@ def _evaluate(net: detector.HandleNet, scenes: int, seed: int) -> dict[str, Any]
     return {"scenes": scenes, "map50": round(overall, 4),
             "per_class": {name: (None if np.isnan(ap) else round(ap, 4)) for name, ap in zip(detector.CLASSES,
                                                                                              per_class, strict=True)},
+            "misses": dict(zip(detector.CLASSES, misses(truth, found, len(detector.CLASSES)), strict=True)),
+            "false_detections": dict(zip(detector.CLASSES, false_detections(truth, found, len(detector.CLASSES)),
+                                         strict=True)),
             "center_error_mm_median": round(float(np.median(errors)), 2) if errors else None,
             "center_error_mm_p90": round(float(np.percentile(errors, 90)), 2) if errors else None,
             "centres_measured": len(errors),
@@ -118,8 +111,15 @@ def _evaluate(net: detector.HandleNet, scenes: int, seed: int) -> dict[str, Any]
 
 
 def evaluate_seeds(scenes: int, seeds: list[int], weights: Path = detector.WEIGHTS) -> dict[str, Any]:
-    """:func:`evaluate` on several held-out seeds, and what holds over all of them: the mean and minimum
-    mAP@0.5 and each class's lowest AP (a detector that must hold on any seed is judged by its worst)."""
+    """A weights file on held-out scenes of each seed: mAP@0.5 (overall, per class), what each class missed
+    and what its false detections lie on (:func:`models.detection_metrics.misses` and
+    :func:`~models.detection_metrics.false_detections`, over every detection :func:`models.detector.detect`
+    gives), the 3D centre error and the latency; and what holds over all the seeds: the mean and minimum
+    mAP@0.5 and each class's lowest AP (a detector that must hold on any seed is judged by its worst).
+
+    The centre error is over the handles found (IoU ≥ 0.5, right class) that lie wholly in view: the
+    centre of a handle the image cuts is not seen.
+    """
     net = detector.load_weights(weights)
     runs = [{"seed": seed, **_evaluate(net, scenes, seed)} for seed in seeds]
     maps = [run["map50"] for run in runs]
