@@ -35,6 +35,22 @@ def average_precision(recall: np.ndarray, precision: np.ndarray) -> float:
     return float(np.sum((r[changes + 1] - r[changes]) * p[changes + 1]))
 
 
+def _matched(detections: list[dict], mine: np.ndarray, threshold: float) -> list[tuple[dict, float, bool]]:
+    """One class's detections in one frame, best score first, each with its best IoU with a true box of
+    the class and whether it matches one (IoU ≥ ``threshold``, that box not matched by a better one)."""
+    taken = np.zeros(len(mine), dtype=bool)
+    out = []
+    for detection in sorted(detections, key=lambda d: -d["score"]):
+        overlaps = iou(detection["box2d"], mine)
+        best = int(np.argmax(overlaps)) if len(overlaps) else -1
+        overlap = float(overlaps[best]) if best >= 0 else 0.0
+        hit = overlap >= threshold and not taken[best]
+        if hit:
+            taken[best] = True
+        out.append((detection, overlap, hit))
+    return out
+
+
 def mean_average_precision(truth: Sequence[tuple[np.ndarray, np.ndarray]], found: Sequence[list[dict]],
                            classes: int, threshold: float = 0.5) -> tuple[float, list[float]]:
     """mAP over the classes that occur, and AP per class (NaN for a class with no true box)."""
@@ -42,35 +58,22 @@ def mean_average_precision(truth: Sequence[tuple[np.ndarray, np.ndarray]], found
     for kind in range(classes):
         scored = []
         positives = 0
-        matched: list[np.ndarray] = []
-        for frame_index, ((boxes, labels), detections) in enumerate(zip(truth, found, strict=True)):
+        for (boxes, labels), detections in zip(truth, found, strict=True):
             mine = boxes[labels == kind]
             positives += len(mine)
-            matched.append(np.zeros(len(mine), dtype=bool))
-            for d in detections:
-                if d["class"] == kind:
-                    scored.append((d["score"], frame_index, d["box2d"]))
+            scored += [(d["score"], hit) for d, _, hit in _matched([d for d in detections if d["class"] == kind],
+                                                                    mine, threshold)]
         if positives == 0:
             per_class.append(float("nan"))
             continue
-        scored.sort(key=lambda item: -item[0])
-        hits = np.zeros(len(scored))
-        for i, (_, frame_index, box) in enumerate(scored):
-            boxes, labels = truth[frame_index]
-            mine = boxes[labels == kind]
-            overlaps = iou(box, mine)
-            if len(overlaps):
-                best = int(np.argmax(overlaps))
-                if overlaps[best] >= threshold and not matched[frame_index][best]:
-                    matched[frame_index][best] = True
-                    hits[i] = 1
+        scored.sort(key=lambda item: -item[0])  # stable: within a frame, the order it was matched in
+        hits = np.array([hit for _, hit in scored], dtype=float)
         true_positives = np.cumsum(hits)
         recall = true_positives / positives
         precision = true_positives / np.arange(1, len(scored) + 1) if len(scored) else np.zeros(0)
         per_class.append(average_precision(recall, precision))
     present = [ap for ap in per_class if not np.isnan(ap)]
     return (float(np.mean(present)) if present else 0.0), per_class
-
 
 LOOSE_IOU = 0.25  # a same-class box overlapping a true one this much, but under the match's 0.5, found it loosely
 
@@ -117,18 +120,15 @@ def false_detections(truth: Sequence[tuple[np.ndarray, np.ndarray]], found: Sequ
     counts = [{"detections": 0, **dict.fromkeys(FALSE_KINDS, 0)} for _ in range(classes)]
     for (boxes, labels), detections in zip(truth, found, strict=True):
         for kind in range(classes):
-            mine, others = boxes[labels == kind], boxes[labels != kind]
-            matched = np.zeros(len(mine), dtype=bool)
-            for detection in sorted((d for d in detections if d["class"] == kind), key=lambda d: -d["score"]):
-                tally = counts[kind]
+            tally, others = counts[kind], boxes[labels != kind]
+            for detection, overlap, hit in _matched([d for d in detections if d["class"] == kind],
+                                                    boxes[labels == kind], threshold):
                 tally["detections"] += 1
-                overlaps = iou(detection["box2d"], mine)
-                best = int(np.argmax(overlaps)) if len(overlaps) else -1
-                if best >= 0 and overlaps[best] >= threshold and not matched[best]:
-                    matched[best] = True
-                elif best >= 0 and overlaps[best] >= threshold:
+                if hit:
+                    continue
+                if overlap >= threshold:
                     tally["duplicate"] += 1
-                elif best >= 0 and overlaps[best] >= LOOSE_IOU:
+                elif overlap >= LOOSE_IOU:
                     tally["loose_box"] += 1
                 elif iou(detection["box2d"], others).max(initial=0.0) >= LOOSE_IOU:
                     tally["another_handle"] += 1
