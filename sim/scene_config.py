@@ -26,6 +26,47 @@ def _f(default: Any, doc: str, *, unit: str = "", lo: float | None = None, hi: f
                                             "choices": pick or choices, "pick": pick})
 
 
+# Parameters several scenes declare alike, written once here. Each call makes a fresh field (a field belongs
+# to one dataclass); each scene still lists them among its own fields, in its own order, which fixes the
+# order of every seed's draws.
+
+def _randomize() -> Any:
+    return _f(True, "Draw the parameters not written here from their ranges, by seed.")
+
+
+def _distance(front: str) -> Any:
+    return _f(0.72, f"Distance from the robot base to {front}.", unit="m", lo=0.5, hi=1.0)
+
+
+def _travel(drawer: str) -> Any:
+    return _f(0.35, f"How far {drawer} slides out.", unit="m", lo=0.1, hi=0.6)
+
+
+def _drawer_friction(drawer: str) -> Any:
+    return _f(6.0, f"Force resisting {drawer}'s motion.", unit="N", lo=0.0, hi=100.0, rand=(4.0, 8.0))
+
+
+def _door_friction(default: float = 1.0, hi: float = 30.0, rand: tuple[float, float] = (0.6, 1.4)) -> Any:
+    return _f(default, "Torque resisting the door's motion.", unit="N·m", lo=0.0, hi=hi, rand=rand)
+
+
+def _hinge_side() -> Any:
+    return _f("left", "Which side of the door (as the robot faces it) its hinge is on; the robot is never told.",
+              pick=("left", "right"))
+
+
+def _decoys() -> Any:
+    return _f(0, "Visual-only round knobs and levers on the carcass (perception's other classes).", lo=0, hi=4)
+
+
+def _handle_friction(handle: str) -> Any:
+    return _f(1.0, f"Lateral friction coefficient of {handle}.", lo=0.05, hi=2.0, rand=(0.8, 1.0))
+
+
+def _colour(default: tuple[float, float, float], of: str) -> Any:
+    return _f(default, f"RGB colour of {of}.", lo=0.0, hi=1.0)
+
+
 @dataclass
 class RobotStart:
     """Where the robot's base starts, relative to its nominal pose in front of the handle."""
@@ -44,8 +85,7 @@ class HandleParams:
     bar_radius: float = _f(0.010, "Radius of the bar.", unit="m", lo=0.005, hi=0.02, rand=(0.008, 0.012))
     standoff: float = _f(0.040, "Clearance between the panel and the bar's near surface.", unit="m",
                          lo=0.02, hi=0.08, rand=(0.035, 0.045))
-    handle_friction: float = _f(1.0, "Lateral friction coefficient of the handle.", lo=0.05, hi=2.0,
-                                rand=(0.8, 1.0))
+    handle_friction: float = _handle_friction("the handle")
 
 
 @dataclass
@@ -53,17 +93,15 @@ class DrawerScene(RobotStart, HandleParams):
     """A cabinet with one drawer on a prismatic joint and a horizontal bar handle."""
 
     preset: str = "drawer"
-    randomize: bool = _f(True, "Draw the parameters not written here from their ranges, by seed.")
-    distance: float = _f(0.72, "Distance from the robot base to the drawer front.", unit="m", lo=0.5, hi=1.0)
+    randomize: bool = _randomize()
+    distance: float = _distance("the drawer front")
     handle_height: float = _f(0.92, "Height of the handle's centre.", unit="m", lo=0.80, hi=1.05,
                               rand=(0.88, 0.96))
-    travel: float = _f(0.35, "How far the drawer slides out.", unit="m", lo=0.1, hi=0.6)
-    joint_friction: float = _f(6.0, "Force resisting the drawer's motion.", unit="N", lo=0.0, hi=100.0,
-                               rand=(4.0, 8.0))
-    decoys: int = _f(0, "Visual-only round knobs and levers on the carcass (perception's other classes).",
-                     lo=0, hi=4)
-    panel_color: tuple[float, float, float] = _f((0.76, 0.66, 0.52), "RGB colour of the cabinet.", lo=0.0, hi=1.0)
-    handle_color: tuple[float, float, float] = _f((0.55, 0.57, 0.60), "RGB colour of the handle.", lo=0.0, hi=1.0)
+    travel: float = _travel("the drawer")
+    joint_friction: float = _drawer_friction("the drawer")
+    decoys: int = _decoys()
+    panel_color: tuple[float, float, float] = _colour((0.76, 0.66, 0.52), "the cabinet")
+    handle_color: tuple[float, float, float] = _colour((0.55, 0.57, 0.60), "the handle")
 
 
 @dataclass
@@ -71,19 +109,17 @@ class FridgeScene(RobotStart, HandleParams):
     """A tall body whose door swings on a hinge, with a vertical bar handle near the free edge."""
 
     preset: str = "fridge"
-    randomize: bool = _f(True, "Draw the parameters not written here from their ranges, by seed.")
-    distance: float = _f(0.72, "Distance from the robot base to the door's front.", unit="m", lo=0.5, hi=1.0)
+    randomize: bool = _randomize()
+    distance: float = _distance("the door's front")
     handle_height: float = _f(0.95, "Height of the handle's centre.", unit="m", lo=0.80, hi=1.05,
                               rand=(0.91, 0.99))
     door_width: float = _f(0.55, "Width of the door (hinge to free edge).", unit="m", lo=0.3, hi=0.9)
-    hinge_side: str = _f("left", "Which side of the door (as the robot faces it) its hinge is on; the robot is "
-                                 "never told.", pick=("left", "right"))
+    hinge_side: str = _hinge_side()
     handle_inset: float = _f(0.06, "Distance from the door's free edge to the handle.", unit="m",
                              lo=0.03, hi=0.2)
-    joint_friction: float = _f(1.0, "Torque resisting the door's motion.", unit="N·m", lo=0.0, hi=30.0,
-                               rand=(0.6, 1.4))
-    panel_color: tuple[float, float, float] = _f((0.92, 0.92, 0.94), "RGB colour of the fridge.", lo=0.0, hi=1.0)
-    handle_color: tuple[float, float, float] = _f((0.35, 0.36, 0.40), "RGB colour of the handle.", lo=0.0, hi=1.0)
+    joint_friction: float = _door_friction()
+    panel_color: tuple[float, float, float] = _colour((0.92, 0.92, 0.94), "the fridge")
+    handle_color: tuple[float, float, float] = _colour((0.35, 0.36, 0.40), "the handle")
     bar_length: float = _f(0.24, "Length of the bar.", unit="m", lo=0.06, hi=0.40, rand=(0.20, 0.28))
 
 
@@ -92,20 +128,18 @@ class CabinetScene(RobotStart, HandleParams):
     """A cabinet of two or three drawers, several handles in view (for handle selection)."""
 
     preset: str = "cabinet"
-    randomize: bool = _f(True, "Draw the parameters not written here from their ranges, by seed.")
-    distance: float = _f(0.72, "Distance from the robot base to the drawer fronts.", unit="m", lo=0.5, hi=1.0)
+    randomize: bool = _randomize()
+    distance: float = _distance("the drawer fronts")
     drawers: int = _f(3, "Number of drawers, stacked.", lo=2, hi=3)
     handle_height: float = _f(0.97, "Height of the middle drawer's handle (the arm reaches handles from "
                                     "about 0.78 m up).", unit="m", lo=0.80, hi=1.05)
     drawer_spacing: float = _f(0.17, "Vertical distance between the drawers' handles.", unit="m",
                                lo=0.17, hi=0.25)
-    travel: float = _f(0.35, "How far each drawer slides out.", unit="m", lo=0.1, hi=0.6)
-    joint_friction: float = _f(6.0, "Force resisting each drawer's motion.", unit="N", lo=0.0, hi=100.0,
-                               rand=(4.0, 8.0))
-    decoys: int = _f(0, "Visual-only round knobs and levers on the carcass (perception's other classes).",
-                     lo=0, hi=4)
-    panel_color: tuple[float, float, float] = _f((0.60, 0.45, 0.35), "RGB colour of the cabinet.", lo=0.0, hi=1.0)
-    handle_color: tuple[float, float, float] = _f((0.80, 0.80, 0.82), "RGB colour of the handles.", lo=0.0, hi=1.0)
+    travel: float = _travel("each drawer")
+    joint_friction: float = _drawer_friction("each drawer")
+    decoys: int = _decoys()
+    panel_color: tuple[float, float, float] = _colour((0.60, 0.45, 0.35), "the cabinet")
+    handle_color: tuple[float, float, float] = _colour((0.80, 0.80, 0.82), "the handles")
 
 
 @dataclass
@@ -113,23 +147,21 @@ class KnobCabinetScene(RobotStart):
     """A wall cabinet whose door swings on a hinge, opened by a round knob on a short stem near its free edge."""
 
     preset: str = "knob_cabinet"
-    randomize: bool = _f(True, "Draw the parameters not written here from their ranges, by seed.")
-    distance: float = _f(0.72, "Distance from the robot base to the door's front.", unit="m", lo=0.5, hi=1.0)
+    randomize: bool = _randomize()
+    distance: float = _distance("the door's front")
     knob_height: float = _f(0.90, "Height of the knob's centre.", unit="m", lo=0.80, hi=1.0, rand=(0.86, 0.94))
     knob_radius: float = _f(0.020, "Radius of the knob.", unit="m", lo=0.012, hi=0.03, rand=(0.017, 0.023))
     stem: float = _f(0.030, "Length of the knob's stem, from the door to the knob.", unit="m", lo=0.015, hi=0.06,
                      rand=(0.025, 0.035))
     door_width: float = _f(0.40, "Width of the door (hinge to free edge).", unit="m", lo=0.25, hi=0.6,
                            rand=(0.35, 0.45))
-    hinge_side: str = _f("left", "Which side of the door (as the robot faces it) its hinge is on; the robot is "
-                                 "never told.", pick=("left", "right"))
+    hinge_side: str = _hinge_side()
     knob_inset: float = _f(0.05, "Distance from the door's free edge to the knob's centre.", unit="m",
                            lo=0.03, hi=0.15)
-    joint_friction: float = _f(0.5, "Torque resisting the door's motion.", unit="N·m", lo=0.0, hi=10.0,
-                               rand=(0.3, 0.7))
-    handle_friction: float = _f(1.0, "Lateral friction coefficient of the knob.", lo=0.05, hi=2.0, rand=(0.8, 1.0))
-    panel_color: tuple[float, float, float] = _f((0.55, 0.40, 0.30), "RGB colour of the cabinet.", lo=0.0, hi=1.0)
-    handle_color: tuple[float, float, float] = _f((0.80, 0.78, 0.70), "RGB colour of the knob.", lo=0.0, hi=1.0)
+    joint_friction: float = _door_friction(0.5, hi=10.0, rand=(0.3, 0.7))
+    handle_friction: float = _handle_friction("the knob")
+    panel_color: tuple[float, float, float] = _colour((0.55, 0.40, 0.30), "the cabinet")
+    handle_color: tuple[float, float, float] = _colour((0.80, 0.78, 0.70), "the knob")
 
 
 @dataclass
@@ -143,8 +175,8 @@ class LeverDoorScene(RobotStart):
     """
 
     preset: str = "lever_door"
-    randomize: bool = _f(True, "Draw the parameters not written here from their ranges, by seed.")
-    distance: float = _f(0.72, "Distance from the robot base to the door's front.", unit="m", lo=0.5, hi=1.0)
+    randomize: bool = _randomize()
+    distance: float = _distance("the door's front")
     lever_height: float = _f(0.95, "Height of the lever's pivot.", unit="m", lo=0.85, hi=1.05, rand=(0.91, 0.99))
     lever_length: float = _f(0.12, "Length of the lever's grip.", unit="m", lo=0.08, hi=0.16, rand=(0.10, 0.13))
     lever_inset: float = _f(0.06, "Distance from the door's free edge to the lever's pivot.", unit="m", lo=0.04,
@@ -155,16 +187,13 @@ class LeverDoorScene(RobotStart):
                                    "pressed harder).", unit="N·m", lo=0.1, hi=3.0, rand=(0.5, 1.0))
     door_width: float = _f(0.55, "Width of the door (hinge to free edge).", unit="m", lo=0.4, hi=0.8,
                            rand=(0.50, 0.60))
-    hinge_side: str = _f("left", "Which side of the door (as the robot faces it) its hinge is on; the robot is "
-                                 "never told.", pick=("left", "right"))
+    hinge_side: str = _hinge_side()
     swing: str = _f("pull", "Which way the door opens: pull (toward the robot) or push (away, through a doorway); "
                             "the robot is never told.", choices=("pull", "push"))
-    joint_friction: float = _f(1.0, "Torque resisting the door's motion.", unit="N·m", lo=0.0, hi=30.0,
-                               rand=(0.6, 1.4))
-    handle_friction: float = _f(1.0, "Lateral friction coefficient of the lever.", lo=0.05, hi=2.0,
-                                rand=(0.8, 1.0))
-    panel_color: tuple[float, float, float] = _f((0.85, 0.83, 0.78), "RGB colour of the cupboard.", lo=0.0, hi=1.0)
-    handle_color: tuple[float, float, float] = _f((0.30, 0.30, 0.33), "RGB colour of the lever.", lo=0.0, hi=1.0)
+    joint_friction: float = _door_friction()
+    handle_friction: float = _handle_friction("the lever")
+    panel_color: tuple[float, float, float] = _colour((0.85, 0.83, 0.78), "the cupboard")
+    handle_color: tuple[float, float, float] = _colour((0.30, 0.30, 0.33), "the lever")
 
 
 PRESETS: dict[str, type] = {"drawer": DrawerScene, "fridge": FridgeScene, "cabinet": CabinetScene,
