@@ -44,7 +44,7 @@ def _matched(detections: list[dict], mine: np.ndarray, threshold: float) -> list
         overlaps = iou(detection["box2d"], mine)
         best = int(np.argmax(overlaps)) if len(overlaps) else -1
         overlap = float(overlaps[best]) if best >= 0 else 0.0
-        hit = overlap >= threshold and not taken[best]
+        hit = best >= 0 and overlap >= threshold and not taken[best]
         if hit:
             taken[best] = True
         out.append((detection, overlap, hit))
