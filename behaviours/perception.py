@@ -48,22 +48,24 @@ _networks: dict[str, Any] = {}
 
 
 def cnn_detector(frame: Any, truth: Any) -> list[dict[str, Any]]:
-    """2D detections from the trained CNN (``models/params/handle_detector.pt``): boxes, classes, scores,
+    """2D detections from the trained CNN (``models/params/handle_detector.pt``, and its second stage
+    ``handle_refiner.pt`` where one is trained): boxes, classes, scores,
     one class per handle (the best-scoring where the network gives one handle two).
 
     Sees the RGB-D image only (``truth`` is not used).
     """
     from models import detector
 
-    net = _networks.get("cnn")
-    if net is None:
+    if "cnn" not in _networks:
         try:
-            net = _networks["cnn"] = detector.load_weights(detector.WEIGHTS)
+            _networks["cnn"] = detector.load_detector(detector.WEIGHTS)
         except (OSError, ValueError) as exc:
             raise InputError.at(str(detector.WEIGHTS), f"cannot load the CNN detector: {exc}; train it with "
                                               "`handlebt detector train` or use detector: oracle") from None
+    net, refiner = _networks["cnn"]
     found = []
-    for d in detector.one_per_handle(detector.detect(net, frame.rgb, frame.depth, threshold=CNN_MIN_SCORE)):
+    for d in detector.one_per_handle(detector.detect(net, frame.rgb, frame.depth, threshold=CNN_MIN_SCORE,
+                                                     refiner=refiner)):
         box = detector.pixel_box(d["box2d"], frame.depth.shape)
         if box is not None:
             found.append({"class": detector.CLASSES[d["class"]], "score": d["score"], "mask": None,

@@ -21,6 +21,7 @@ from torch import nn
 from torch.nn import functional as F
 
 from models.detection_metrics import iou
+from models.refiner import Candidates, HandleRefiner, refine
 
 STRIDE = 4
 CLASSES = ("horizontal_bar", "vertical_bar", "lever", "knob")  # the paper's handle classes, in label order
@@ -29,6 +30,9 @@ WEIGHTS = Path(__file__).resolve().parent / "params" / "handle_detector.pt"  # t
 CHANNELS = 4  # red, green, blue, depth relief
 RELIEF_WINDOW = 15  # pixels: the neighbourhood a pixel's depth is compared with
 RELIEF_SCALE = 0.05  # metres of standing out that reads as 1
+REFINER_WEIGHTS = Path(__file__).resolve().parent / "params" / "handle_refiner.pt"  # the second stage, if trained
+CANDIDATE_THRESHOLD = 0.1  # with a refiner, dense peaks this strong are looked at again
+CANDIDATES = 20  # at most this many of them a frame
 
 
 def frame_input(rgb: np.ndarray, depth: np.ndarray) -> np.ndarray:
@@ -200,16 +204,14 @@ SAME_OBJECT_IOU = 0.5  # boxes of different classes overlapping this much are on
 
 
 @torch.inference_mode()
-def detect(net: HandleNet, rgb: np.ndarray, depth: np.ndarray, threshold: float = 0.2, top: int = 20) -> list[dict]:
-    """Detections in one RGB-D frame, per class (as mAP scores them): class index, score and box (x0, y0,
-    x1, y1 in pixels). To act on them, take :func:`one_per_handle` of these."""
-    if net.training:
-        net.eval()
-    inputs = torch.from_numpy(frame_input(rgb, depth)).unsqueeze(0)  # channels-last, as the network runs
+def candidates(net: HandleNet, inputs: torch.Tensor, threshold: float, top: int) -> Candidates:
+    """The dense network's candidates in one frame's input (1×4×H×W): its class heat-maps' peaks (local
+    maxima among their 8 neighbours) above ``threshold``, the ``top`` best, each with its box and every
+    class's score there."""
     heat_logits, size, offset = net(inputs)
     heat = np.ascontiguousarray(torch.sigmoid(heat_logits)[0].numpy())
     peaks = (heat > threshold) & (heat == np.stack([cv2.dilate(channel, _NEIGHBOURS) for channel in heat]))
-    kinds, ys, xs = np.nonzero(peaks)  # local maxima among their 8 neighbours
+    kinds, ys, xs = np.nonzero(peaks)
     scores = heat[kinds, ys, xs]
     order = np.argsort(-scores, kind="stable")[:top]
     kinds, ys, xs, scores = kinds[order], ys[order], xs[order], scores[order]
@@ -218,9 +220,27 @@ def detect(net: HandleNet, rgb: np.ndarray, depth: np.ndarray, threshold: float 
     centres_x = (xs + offset[0, ys, xs]) * STRIDE
     centres_y = (ys + offset[1, ys, xs]) * STRIDE
     boxes = np.stack([centres_x - widths / 2, centres_y - heights / 2, centres_x + widths / 2,
-                      centres_y + heights / 2], 1)
+                      centres_y + heights / 2], 1).reshape(-1, 4)
+    return Candidates(boxes, kinds, scores, heat[:, ys, xs].T.reshape(-1, net.classes))
+
+
+@torch.inference_mode()
+def detect(net: HandleNet, rgb: np.ndarray, depth: np.ndarray, threshold: float = 0.2, top: int = 20,
+           refiner: HandleRefiner | None = None) -> list[dict]:
+    """Detections in one RGB-D frame, per class (as mAP scores them): class index, score and box (x0, y0,
+    x1, y1 in pixels), the ``top`` best above ``threshold``. With a ``refiner`` (:mod:`models.refiner`),
+    the dense network's peaks above :data:`CANDIDATE_THRESHOLD` are its candidates and it classes and
+    boxes them. To act on them, take :func:`one_per_handle` of these."""
+    if net.training:
+        net.eval()
+    inputs = torch.from_numpy(frame_input(rgb, depth))  # channels-last, as the network runs
+    if refiner is not None:
+        found = candidates(net, inputs.unsqueeze(0), CANDIDATE_THRESHOLD, CANDIDATES)
+        return refine(refiner, inputs, found, threshold, top)
+    found = candidates(net, inputs.unsqueeze(0), threshold, top)
     return [{"class": kind, "score": score, "box2d": box}
-            for kind, score, box in zip(kinds.tolist(), scores.tolist(), boxes.tolist(), strict=True)]
+            for kind, score, box in zip(found.classes.tolist(), found.scores.tolist(), found.boxes.tolist(),
+                                        strict=True)]
 
 
 def one_per_handle(detections: list[dict]) -> list[dict]:
@@ -362,3 +382,23 @@ def load_weights(path) -> HandleNet:
     except RuntimeError:
         raise ValueError(f"weights for another layout of the network (expected format {WEIGHTS_FORMAT})") from None
     return net.fold_batch_norm()
+
+
+def file_digest(path) -> str:
+    """The SHA-256 of a weights file's bytes: which dense network a refiner was trained over."""
+    import hashlib
+
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def load_detector(weights=WEIGHTS, refiner_path=None) -> tuple[HandleNet, HandleRefiner | None]:
+    """The dense network in ``weights`` and the refiner in ``refiner_path`` (by default the shipped one,
+    :data:`REFINER_WEIGHTS`, where there is one): what evaluation and perception detect with. ValueError
+    when a file is not one, or the refiner was trained over other dense weights."""
+    from models.refiner import load_refiner
+
+    net = load_weights(weights)
+    path = Path(refiner_path) if refiner_path is not None else REFINER_WEIGHTS
+    if refiner_path is None and not path.is_file():
+        return net, None
+    return net, load_refiner(path, file_digest(weights))

@@ -149,7 +149,7 @@ def test_cnn_detections_are_named_and_clipped_to_the_image(monkeypatch, tmp_path
     monkeypatch.setattr(behaviours.perception, "_networks", {})
     raw = [{"class": 1, "score": 0.7, "box2d": [-5.5, 100.2, 12.4, 180.9]},
            {"class": 3, "score": 0.4, "box2d": [330.0, 10.0, 340.0, 20.0]}]  # wholly outside: dropped
-    monkeypatch.setattr(detector, "detect", lambda net, rgb, depth, threshold: raw)
+    monkeypatch.setattr(detector, "detect", lambda net, rgb, depth, threshold, refiner: raw)
     frame = next(render_frames(seed=9, count=1)).frame
     (found,) = behaviours.perception.cnn_detector(frame, [])
     assert found["class"] == "vertical_bar" and found["score"] == 0.7 and found["mask"] is None
@@ -164,7 +164,7 @@ def test_evaluating_without_weights_is_a_clear_error(tmp_path, capsys):
 def test_one_seed_is_reported_with_what_each_class_missed(capsys):
     assert main(["detector", "eval", "--scenes", "2", "--seed", "400000"]) == 0
     out = capsys.readouterr().out
-    assert out.startswith("seed 400000: 2 held-out scenes: mAP@0.5 ")
+    assert out.startswith("seed 400000: 2 held-out scenes (dense network): mAP@0.5 ")
     assert "handles not found (loose box/wrong class/not found): horizontal_bar " in out
     assert "false detections, on (another handle/duplicate/loose box/background): horizontal_bar " in out
     assert main(["detector", "eval", "--scenes", "2", "--seed", "400000", "--json"]) == 0
@@ -195,3 +195,46 @@ def test_training_works_for_any_number_of_steps(tmp_path, capsys, steps):
     assert main(["detector", "train", "--frames", "1", "--robot-views", "1", "--steps", steps,
                  "--weights", str(weights)]) == 0
     assert weights.stat().st_size > 10_000 and f"for {steps} steps" in capsys.readouterr().out
+
+
+def test_the_refiner_looks_at_a_candidate_square_for_its_class_and_stretched_for_its_edges():
+    from models import refiner
+
+    inputs = torch.zeros(4, 240, 320)
+    inputs[:, 100:180, 150:154] = 1.0  # a vertical bar 4 pixels wide, 80 tall
+    square, stretched = refiner.crops(inputs, np.array([[150.0, 100.0, 154.0, 180.0]], np.float32))
+    assert square.shape == stretched.shape == (1, 4, refiner.CROP, refiner.CROP)
+    across = stretched[0, 0, refiner.CROP // 2]  # the middle row: the bar's 4 pixels of the crop's 12, magnified
+    assert 10 <= int((across > 0.5).sum()) <= 11 and across[:8].max() == 0 and across[-8:].max() == 0
+    down = square[0, 0, :, refiner.CROP // 2]  # the bar's 80 pixels fit in 24 of the square crop's 32
+    assert 22 <= int((down > 0.5).sum()) <= 25
+
+
+@pytest.mark.slow
+def test_a_user_trains_a_refiner_over_the_dense_network_and_evaluates_both(tmp_path, capsys, monkeypatch):
+    second = tmp_path / "refiner.pt"
+    assert main(["detector", "train", "--stage", "refiner", "--frames", "6", "--robot-views", "2", "--steps", "4",
+                 "--refiner", str(second)]) == 0
+    assert "trained the refiner over" in capsys.readouterr().out and second.is_file()
+    assert main(["detector", "eval", "--scenes", "3", "--seed", "400000", "--refiner", str(second), "--json"]) == 0
+    figures = json.loads(capsys.readouterr().out)
+    assert figures["refined"] is True and 0.0 <= figures["map50"] <= 1.0
+    monkeypatch.setattr(detector, "REFINER_WEIGHTS", second)  # trained where perception looks: the robot uses it
+    assert detector.load_detector()[1] is not None
+    monkeypatch.setattr(detector, "REFINER_WEIGHTS", tmp_path / "none.pt")  # none there: the dense network alone
+    assert detector.load_detector()[1] is None
+    other = tmp_path / "other_dense.pt"  # a refiner refines the candidates of the network it was trained over
+    other.write_bytes(detector.WEIGHTS.read_bytes() + b"\0")
+    assert main(["detector", "eval", "--scenes", "1", "--weights", str(other), "--refiner", str(second)]) == 2
+    assert "trained over other dense weights" in capsys.readouterr().err
+
+
+def test_refiner_options_that_do_not_fit_are_told(tmp_path, capsys):
+    assert main(["detector", "train", "--refiner", str(tmp_path / "r.pt"), "--steps", "1"]) == 2
+    assert "--refiner: names the refiner's file, which only train --stage refiner writes" in capsys.readouterr().err
+    assert main(["detector", "train", "--stage", "refiner", "--weights", str(tmp_path / "none.pt")]) == 2
+    assert "--weights: no dense network at" in capsys.readouterr().err
+    assert main(["detector", "train", "--robot-views", "2500"]) == 2
+    assert "--robot-views: must be in [0, 2000] for the dense network" in capsys.readouterr().err
+    assert main(["detector", "eval", "--refiner", str(tmp_path / "none.pt")]) == 2
+    assert "--refiner: no refiner at" in capsys.readouterr().err

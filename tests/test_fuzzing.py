@@ -157,7 +157,7 @@ TREE = str(TREES / "smoke.yaml")
     (["train", "--store", "x.sqlite", "--handle", "knob", "--out", "m.yaml", "--rounds", "2"],
      "--rounds: rounds after the first"),
     (["bench", "paper", "--out", TREE], "--out:"),
-    (["detector", "train", "--robot-views", "6000"], "--robot-views: must be in [0, 5000], got 6000"),
+    (["detector", "train", "--robot-views", "6000"], "--robot-views: must be in [0, 3000], got 6000"),
 ])
 def test_bad_command_lines_exit_2_with_a_message(argv, message, capsys):
     try:

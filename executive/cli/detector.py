@@ -8,26 +8,49 @@ from pathlib import Path
 from typing import Any
 
 from executive.cli.arguments import EXIT_OK, count, option_error, seed, whole_number_in
-from executive.learning.detector_recipe import EVAL_SEED, FRAMES, MAX_ROBOT_VIEWS, ROBOT_VIEWS, STEPS, TRAIN_SEED
+from executive.learning.detector_recipe import (
+    EVAL_SEED,
+    FRAMES,
+    MAX_REFINER_ROBOT_VIEWS,
+    MAX_ROBOT_VIEWS,
+    REFINER_FRAMES,
+    REFINER_ROBOT_VIEWS,
+    REFINER_SEED,
+    REFINER_STEPS,
+    ROBOT_VIEWS,
+    STEPS,
+    TRAIN_SEED,
+)
 from models.detection_metrics import FALSE_KINDS, MISS_KINDS
 
 
 def register(sub: Any) -> None:
     detector = sub.add_parser("detector", help="train or evaluate the CNN handle detector")
     detector.add_argument("action", choices=("train", "eval"))
+    detector.add_argument("--stage", choices=("dense", "refiner"), default="dense",
+                          help="train: the dense network (default) or its second stage, the refiner, over the "
+                               "dense network in --weights")
     detector.add_argument("--frames", type=count, default=None,
-                          help=f"train: rendered gallery frames (default {FRAMES}, as the shipped weights)")
-    detector.add_argument("--robot-views", type=whole_number_in(0, MAX_ROBOT_VIEWS), default=None,
+                          help=f"train: rendered gallery frames (default {FRAMES} for the dense network, as the "
+                               f"shipped weights; {REFINER_FRAMES} for the refiner)")
+    detector.add_argument("--robot-views", type=whole_number_in(0, max(MAX_ROBOT_VIEWS, MAX_REFINER_ROBOT_VIEWS)),
+                          default=None,
                           help=f"train: frames from the robot's own camera in its own scenes, training seeds only "
-                               f"(default {ROBOT_VIEWS}, as the shipped weights; at most {MAX_ROBOT_VIEWS})")
+                               f"(default {ROBOT_VIEWS}, at most {MAX_ROBOT_VIEWS}, for the dense network; "
+                               f"{REFINER_ROBOT_VIEWS}, at most {MAX_REFINER_ROBOT_VIEWS}, of other scenes for the "
+                               "refiner)")
     detector.add_argument("--steps", type=count, default=None,
-                          help=f"train: batches of 32 random crops (default {STEPS}, as the shipped weights)")
+                          help=f"train: batches (default {STEPS} of 32 random crops for the dense network, as the "
+                               f"shipped weights; {REFINER_STEPS} of 256 candidates for the refiner)")
     detector.add_argument("--scenes", type=count, default=200, help="eval: held-out scenes (default 200)")
     detector.add_argument("--seed", type=seed, action="append", default=None,
                           help=f"seed of the scenes (default: {TRAIN_SEED} to train, {EVAL_SEED} to evaluate: "
                                "never the same); eval takes it more than once, and reports each seed and the mean "
                                "and minimum over them")
-    detector.add_argument("--weights", default=None, help="the weights file (default: the shipped one)")
+    detector.add_argument("--weights", default=None, help="the dense network's weights file (default: the shipped one)")
+    detector.add_argument("--refiner", default=None,
+                          help="the refiner's weights file: written by train --stage refiner, used by eval "
+                               "(default: models/params/handle_refiner.pt, where one is trained)")
     detector.add_argument("--json", action="store_true", help="eval: print the figures as one JSON object")
     detector.set_defaults(handler=detector_command)
 
@@ -35,13 +58,21 @@ def register(sub: Any) -> None:
 def detector_command(args: argparse.Namespace) -> int:
     from executive.learning.detector_training import evaluate_seeds, train_detector
     from models.detector import WEIGHTS
+    from models.refiner import RefinerFileError
 
     weights = Path(args.weights) if args.weights else WEIGHTS
     if args.action == "train":
-        if weights.is_dir() or not weights.parent.exists():
-            raise option_error("--weights", f"cannot write {weights}: expected a file in an existing folder")
         if args.seed is not None and len(args.seed) > 1:
             raise option_error("--seed", f"train renders its frames from one seed, got {len(args.seed)}")
+        if args.stage == "refiner":
+            return _train_refiner(args, weights)
+        if args.refiner is not None:
+            raise option_error("--refiner", "names the refiner's file, which only train --stage refiner writes")
+        if weights.is_dir() or not weights.parent.exists():
+            raise option_error("--weights", f"cannot write {weights}: expected a file in an existing folder")
+        if args.robot_views is not None and args.robot_views > MAX_ROBOT_VIEWS:
+            raise option_error("--robot-views", f"must be in [0, {MAX_ROBOT_VIEWS}] for the dense network, "
+                                                f"got {args.robot_views}")
         robot_views = ROBOT_VIEWS if args.robot_views is None else args.robot_views
         report = train_detector(args.frames or FRAMES, args.steps or STEPS,
                                 TRAIN_SEED if args.seed is None else args.seed[0], weights, robot_views)
@@ -51,10 +82,15 @@ def detector_command(args: argparse.Namespace) -> int:
         return EXIT_OK
     if not weights.is_file():
         raise option_error("--weights", f"no weights at {weights}; train them with `handlebt detector train`")
+    if args.refiner and not Path(args.refiner).is_file():
+        raise option_error("--refiner", f"no refiner at {args.refiner}; train one with "
+                                        "`handlebt detector train --stage refiner`")
     seeds = list(dict.fromkeys(args.seed or [EVAL_SEED]))
     try:
-        figures = evaluate_seeds(args.scenes, seeds, weights)
-    except ValueError as exc:
+        figures = evaluate_seeds(args.scenes, seeds, weights, Path(args.refiner) if args.refiner else None)
+    except RefinerFileError as exc:
+        raise option_error("--refiner", str(exc)) from None
+    except (OSError, ValueError) as exc:
         raise option_error("--weights", f"{weights}: {exc}") from None
     runs = figures["seeds"]
     if args.json:  # one seed: its own figures, as they have always been printed
@@ -69,6 +105,31 @@ def detector_command(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _train_refiner(args: argparse.Namespace, weights: Path) -> int:
+    from executive.learning.detector_training import train_refiner
+    from models.detector import REFINER_WEIGHTS
+
+    out = Path(args.refiner) if args.refiner else REFINER_WEIGHTS
+    if out.is_dir() or not out.parent.exists():
+        raise option_error("--refiner", f"cannot write {out}: expected a file in an existing folder")
+    if not weights.is_file():
+        raise option_error("--weights", f"no dense network at {weights} to train a refiner over; train it with "
+                                        "`handlebt detector train`")
+    robot_views = REFINER_ROBOT_VIEWS if args.robot_views is None else args.robot_views
+    if robot_views > MAX_REFINER_ROBOT_VIEWS:
+        raise option_error("--robot-views", f"must be in [0, {MAX_REFINER_ROBOT_VIEWS}] for the refiner, "
+                                            f"got {robot_views}")
+    try:
+        report = train_refiner(weights, out, args.frames or REFINER_FRAMES, robot_views, args.steps or REFINER_STEPS,
+                               REFINER_SEED if args.seed is None else args.seed[0])
+    except ValueError as exc:
+        raise option_error("--weights", f"{weights}: {exc}") from None
+    print(f"trained the refiner over {report['weights']} on {report['candidates']} candidates in {report['frames']} "
+          f"gallery frames and {report['robot_views']} robot views for {report['steps']} steps in "
+          f"{report['seconds']} s; final loss {report['loss'][-1]}; wrote {report['refiner']}")
+    return EXIT_OK
+
+
 def _one_seed(figures: dict[str, Any]) -> str:
     per_class = ", ".join(f"{k} {v}" for k, v in figures["per_class"].items())
     missed = ", ".join(f"{name} {tally['handles'] - tally['found']} of {tally['handles']} ("
@@ -77,8 +138,9 @@ def _one_seed(figures: dict[str, Any]) -> str:
     false = ", ".join(f"{name} {sum(tally[kind] for kind in FALSE_KINDS)} of {tally['detections']} ("
                       + "/".join(str(tally[kind]) for kind in FALSE_KINDS) + ")"
                       for name, tally in figures["false_detections"].items())
-    return (f"{figures['scenes']} held-out scenes: mAP@0.5 {figures['map50']} ({per_class}); 3D centre error "
-            f"median {figures['center_error_mm_median']} mm, p90 {figures['center_error_mm_p90']} mm; "
+    stages = "dense network and refiner" if figures.get("refined") else "dense network"
+    return (f"{figures['scenes']} held-out scenes ({stages}): mAP@0.5 {figures['map50']} ({per_class}); "
+            f"3D centre error median {figures['center_error_mm_median']} mm, p90 {figures['center_error_mm_p90']} mm; "
             f"{figures['latency_ms_median']} ms per frame on one thread\n"
             f"  handles not found ({_kinds(MISS_KINDS)}): {missed}\n"
             f"  false detections, on ({_kinds(FALSE_KINDS)}): {false}")

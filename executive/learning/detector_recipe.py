@@ -9,4 +9,12 @@ TRAIN_SEED, EVAL_SEED = 1, 100_000  # gallery scenes: training and evaluation ne
 FRAMES, STEPS = 8000, 12000  # rendered gallery frames; batches of 32 random crops
 ROBOT_VIEWS = 2000  # frames from the robot's own camera in its own scenes (training-split seeds only)
 ROBOT_VIEW_OFFSET = 5000  # where in the training split's first block those scenes start
-MAX_ROBOT_VIEWS = BLOCK - ROBOT_VIEW_OFFSET  # the seeds left in that block
+
+# The optional second stage (models/refiner.py): trained on the dense network's candidates in frames it
+# never saw, gallery frames of their own seed and robot views of training scenes after the dense network's.
+REFINER_SEED = TRAIN_SEED + 1
+REFINER_FRAMES, REFINER_STEPS = 14000, 6000  # gallery frames; batches of 256 candidates
+REFINER_ROBOT_VIEWS = 3000
+REFINER_ROBOT_VIEW_OFFSET = 7000
+MAX_ROBOT_VIEWS = REFINER_ROBOT_VIEW_OFFSET - ROBOT_VIEW_OFFSET  # the dense network's, up to the refiner's
+MAX_REFINER_ROBOT_VIEWS = BLOCK - REFINER_ROBOT_VIEW_OFFSET  # the seeds left in that block

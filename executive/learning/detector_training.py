@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import itertools
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -18,14 +19,20 @@ import torch
 
 from executive.learning.detector_recipe import (
     FRAMES,
+    MAX_REFINER_ROBOT_VIEWS,
     MAX_ROBOT_VIEWS,
+    REFINER_FRAMES,
+    REFINER_ROBOT_VIEW_OFFSET,
+    REFINER_ROBOT_VIEWS,
+    REFINER_SEED,
+    REFINER_STEPS,
     ROBOT_VIEW_OFFSET,
     ROBOT_VIEWS,
     STEPS,
     TRAIN_SEED,
 )
 from executive.learning.splits import Split, seeds
-from models import detector
+from models import detector, refiner
 from models.detection_metrics import false_detections, iou, mean_average_precision, misses
 
 
@@ -67,12 +74,63 @@ def train_detector(frames: int = FRAMES, steps: int = STEPS, seed: int = TRAIN_S
             "loss": [round(v, 4) for v in history], "seconds": round(time.perf_counter() - start, 1)}
 
 
+def train_refiner(weights: Path = detector.WEIGHTS, out: Path = detector.REFINER_WEIGHTS,
+                  frames: int = REFINER_FRAMES, robot_views: int = REFINER_ROBOT_VIEWS, steps: int = REFINER_STEPS,
+                  seed: int = REFINER_SEED, progress: bool = True) -> dict[str, Any]:
+    """Train the second stage over the dense network in ``weights``: render ``frames`` gallery frames of
+    ``seed`` and ``robot_views`` robot views of training scenes the dense network never saw, take its
+    candidates in them (as inference finds them), fit a fresh refiner in ``steps`` batches, write it."""
+    import sys
+
+    from sim.handle_gallery import render_frames
+    from sim.robot_views import render_robot_views
+
+    if robot_views > MAX_REFINER_ROBOT_VIEWS:
+        raise ValueError(f"at most {MAX_REFINER_ROBOT_VIEWS} robot views for the refiner, got {robot_views}")
+    dense = detector.load_weights(weights)  # its robot views end where the refiner's begin (the recipe)
+    torch.set_num_threads(2)
+    start = time.perf_counter()
+
+    def say(message: str) -> None:
+        if progress:
+            print(f"refiner: {message}, {time.perf_counter() - start:.0f} s", file=sys.stderr, flush=True)
+
+    total = frames + robot_views
+    sources = itertools.chain(render_frames(seed, frames), render_robot_views(
+        seeds(Split.TRAINING, robot_views, offset=REFINER_ROBOT_VIEW_OFFSET)))
+
+    def looked_at() -> Iterator[tuple[torch.Tensor, refiner.Candidates, np.ndarray, np.ndarray]]:
+        """Each frame with the dense network's candidates in it, as inference finds them (one at a time: a
+        frame's input is 1.2 MB, its candidates' crops a few kB)."""
+        for i, frame in enumerate(sources):
+            inputs = torch.from_numpy(detector.frame_input(frame.rgb, frame.depth))
+            yield (inputs, detector.candidates(dense, inputs.unsqueeze(0), detector.CANDIDATE_THRESHOLD,
+                                               detector.CANDIDATES),
+                   np.asarray(frame.boxes, np.float32).reshape(-1, 4), np.asarray(frame.classes))
+            if (i + 1) % max(1, total // 10) == 0:
+                say(f"rendered {i + 1}/{total} frames ({frames} gallery, {robot_views} robot views)")
+
+    data = refiner.examples(looked_at(), dense.classes)
+    torch.manual_seed(seed)  # the initial weights too: the same command writes the same file
+    stage = refiner.HandleRefiner(dense.classes, detector.CHANNELS)
+    history = refiner.fit(stage, data, steps, seed=seed, report_every=max(1, min(500, steps // 10)),
+                          on_progress=lambda step, value: say(f"step {step}/{steps} on {len(data.classes)} "
+                                                              f"candidates, loss {value:.3f}"))
+    refiner.save_refiner(stage, out, detector.file_digest(weights), {
+        "frames": frames, "robot_views": robot_views, "steps": steps, "seed": seed,
+        "candidates": len(data.classes), "loss": history})
+    return {"refiner": str(out), "weights": str(weights), "frames": frames, "robot_views": robot_views,
+            "steps": steps, "candidates": len(data.classes), "loss": [round(v, 4) for v in history],
+            "seconds": round(time.perf_counter() - start, 1)}
+
+
 def _truncated(box: np.ndarray, shape: tuple[int, int]) -> bool:
     """Whether a 2D box touches the image's edge: part of its handle is out of view."""
     return bool(box[0] <= 0 or box[1] <= 0 or box[2] >= shape[1] or box[3] >= shape[0])
 
 
-def _evaluate(net: detector.HandleNet, scenes: int, seed: int) -> dict[str, Any]:
+def _evaluate(net: detector.HandleNet, second: refiner.HandleRefiner | None, scenes: int,
+              seed: int) -> dict[str, Any]:
     from behaviours.perception import locate
     from sim.handle_gallery import render_frames
 
@@ -81,7 +139,7 @@ def _evaluate(net: detector.HandleNet, scenes: int, seed: int) -> dict[str, Any]
     rng = np.random.default_rng(seed)
     for labelled in render_frames(seed, scenes):
         start = time.perf_counter()
-        detections = detector.detect(net, labelled.rgb, labelled.depth)
+        detections = detector.detect(net, labelled.rgb, labelled.depth, refiner=second)
         latencies.append(1000 * (time.perf_counter() - start))
         truth.append((labelled.boxes, labelled.classes))
         found.append(detections)
@@ -110,9 +168,11 @@ def _evaluate(net: detector.HandleNet, scenes: int, seed: int) -> dict[str, Any]
             "latency_ms_median": round(float(np.median(latencies)), 2)}
 
 
-def evaluate_seeds(scenes: int, seeds: list[int], weights: Path = detector.WEIGHTS) -> dict[str, Any]:
-    """A weights file on held-out scenes of each seed: mAP@0.5 (overall, per class), what each class missed
-    and what its false detections lie on (:func:`models.detection_metrics.misses` and
+def evaluate_seeds(scenes: int, seeds: list[int], weights: Path = detector.WEIGHTS,
+                   refiner_path: Path | None = None) -> dict[str, Any]:
+    """A detector (the dense network in ``weights``, and the refiner :func:`models.detector.load_detector`
+    finds) on held-out scenes of each seed: mAP@0.5 (overall, per class), what each class missed and what
+    its false detections lie on (:func:`models.detection_metrics.misses` and
     :func:`~models.detection_metrics.false_detections`, over every detection :func:`models.detector.detect`
     gives), the 3D centre error and the latency; and what holds over all the seeds: the mean and minimum
     mAP@0.5 and each class's lowest AP (a detector that must hold on any seed is judged by its worst).
@@ -120,8 +180,8 @@ def evaluate_seeds(scenes: int, seeds: list[int], weights: Path = detector.WEIGH
     The centre error is over the handles found (IoU ≥ 0.5, right class) that lie wholly in view: the
     centre of a handle the image cuts is not seen.
     """
-    net = detector.load_weights(weights)
-    runs = [{"seed": seed, **_evaluate(net, scenes, seed)} for seed in seeds]
+    net, second = detector.load_detector(weights, refiner_path)
+    runs = [{"seed": seed, "refined": second is not None, **_evaluate(net, second, scenes, seed)} for seed in seeds]
     maps = [run["map50"] for run in runs]
     lowest = {name: min((run["per_class"][name] for run in runs if run["per_class"][name] is not None), default=None)
               for name in detector.CLASSES}
