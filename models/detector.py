@@ -31,6 +31,8 @@ CHANNELS = 4  # red, green, blue, depth relief
 RELIEF_WINDOW = 15  # pixels: the neighbourhood a pixel's depth is compared with
 RELIEF_SCALE = 0.05  # metres of standing out that reads as 1
 REFINER_WEIGHTS = Path(__file__).resolve().parent / "params" / "handle_refiner.pt"  # the second stage, if trained
+DENSE_THRESHOLD = 0.2  # the weakest dense peak detect gives by default
+REFINED_THRESHOLD = 0.05  # and the weakest refined score (the geometric mean of its probability and its peak's)
 CANDIDATE_THRESHOLD = 0.1  # with a refiner, dense peaks this strong are looked at again
 CANDIDATES = 20  # at most this many of them a frame
 
@@ -225,19 +227,20 @@ def candidates(net: HandleNet, inputs: torch.Tensor, threshold: float, top: int)
 
 
 @torch.inference_mode()
-def detect(net: HandleNet, rgb: np.ndarray, depth: np.ndarray, threshold: float = 0.2, top: int = 20,
+def detect(net: HandleNet, rgb: np.ndarray, depth: np.ndarray, threshold: float | None = None, top: int = 20,
            refiner: HandleRefiner | None = None) -> list[dict]:
     """Detections in one RGB-D frame, per class (as mAP scores them): class index, score and box (x0, y0,
-    x1, y1 in pixels), the ``top`` best above ``threshold``. With a ``refiner`` (:mod:`models.refiner`),
-    the dense network's peaks above :data:`CANDIDATE_THRESHOLD` are its candidates and it classes and
-    boxes them. To act on them, take :func:`one_per_handle` of these."""
+    x1, y1 in pixels), the ``top`` best above ``threshold`` (by default :data:`DENSE_THRESHOLD`, or
+    :data:`REFINED_THRESHOLD` with a refiner: the two stages' scores are not on one scale). With a
+    ``refiner`` (:mod:`models.refiner`), the dense network's peaks above :data:`CANDIDATE_THRESHOLD` are
+    its candidates and it classes and boxes them. To act on them, take :func:`one_per_handle` of these."""
     if net.training:
         net.eval()
     inputs = torch.from_numpy(frame_input(rgb, depth))  # channels-last, as the network runs
     if refiner is not None:
         found = candidates(net, inputs.unsqueeze(0), CANDIDATE_THRESHOLD, CANDIDATES)
-        return refine(refiner, inputs, found, threshold, top)
-    found = candidates(net, inputs.unsqueeze(0), threshold, top)
+        return refine(refiner, inputs, found, REFINED_THRESHOLD if threshold is None else threshold, top)
+    found = candidates(net, inputs.unsqueeze(0), DENSE_THRESHOLD if threshold is None else threshold, top)
     return [{"class": kind, "score": score, "box2d": box}
             for kind, score, box in zip(found.classes.tolist(), found.scores.tolist(), found.boxes.tolist(),
                                         strict=True)]
