@@ -22,6 +22,7 @@ from torch.nn import functional as F
 
 from models.detection_metrics import iou
 from models.refiner import Candidates, HandleRefiner, refine
+from models.training_steps import run_steps
 
 STRIDE = 4
 CLASSES = ("horizontal_bar", "vertical_bar", "lever", "knob")  # the paper's handle classes, in label order
@@ -336,21 +337,13 @@ def train(net: HandleNet, frames: Sequence, steps: int, batch_size: int = 32, le
     crops = _Crops(frames, crop, np.random.default_rng(seed))
     optimiser = torch.optim.AdamW(net.parameters(), lr=learning_rate, weight_decay=1e-4)
     schedule = _one_cycle(optimiser, learning_rate, steps)
-    history, total = [], 0.0
     net.train()
-    for step in range(steps):
+
+    def batch_loss() -> torch.Tensor:
         images, batch = crops.batch(batch_size, net.classes)
-        value = loss(net(images), batch)
-        optimiser.zero_grad()
-        value.backward()
-        optimiser.step()
-        schedule.step()
-        total += value.item()
-        if (step + 1) % report_every == 0 or step + 1 == steps:
-            history.append(total / ((step % report_every) + 1))
-            total = 0.0
-            if on_progress:
-                on_progress(step + 1, history[-1])
+        return loss(net(images), batch)
+
+    history = run_steps(optimiser, schedule, steps, batch_loss, on_progress, report_every)
     net.eval()
     return history
 

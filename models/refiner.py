@@ -23,6 +23,7 @@ from torch import nn
 from torch.nn import functional as F
 
 from models.detection_metrics import iou
+from models.training_steps import run_steps
 
 CROP = 32  # pixels of a crop's side
 BOX_SPAN = 24  # a box's longer side is at most this many of the square crop's pixels
@@ -206,27 +207,19 @@ def fit(refiner: HandleRefiner, data: Examples, steps: int, batch_size: int = 25
     generator = torch.Generator().manual_seed(seed)
     optimiser = torch.optim.AdamW(refiner.parameters(), lr=learning_rate, weight_decay=1e-4)
     schedule = torch.optim.lr_scheduler.LambdaLR(optimiser, lambda step: 0.5 * (1 + np.cos(np.pi * step / steps)))
-    history, total = [], 0.0
     refiner.train()
-    for step in range(steps):
+
+    def batch_loss() -> torch.Tensor:
         pick = torch.randint(len(data.classes), (batch_size,), generator=generator)
         mirror = torch.rand(batch_size, generator=generator) < 0.5
         square, stretched, edges = _mirrored(data.square[pick].float(), data.stretched[pick].float(),
                                              data.edges[pick].clone(), mirror)
         logits, deltas = refiner(square, stretched, data.features[pick])
         matched = data.matched[pick].float().unsqueeze(1)
-        value = (F.binary_cross_entropy_with_logits(logits, data.classes[pick], reduction="sum")
-                 + (torch.abs(deltas - edges) * matched).sum() / 4) / batch_size
-        optimiser.zero_grad()
-        value.backward()
-        optimiser.step()
-        schedule.step()
-        total += value.item()
-        if (step + 1) % report_every == 0 or step + 1 == steps:
-            history.append(total / ((step % report_every) + 1))
-            total = 0.0
-            if on_progress:
-                on_progress(step + 1, history[-1])
+        return (F.binary_cross_entropy_with_logits(logits, data.classes[pick], reduction="sum")
+                + (torch.abs(deltas - edges) * matched).sum() / 4) / batch_size
+
+    history = run_steps(optimiser, schedule, steps, batch_loss, on_progress, report_every)
     refiner.eval()
     return history
 
