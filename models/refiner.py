@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import torch
@@ -234,8 +235,6 @@ class RefinerFileError(ValueError):
 def save_refiner(refiner: HandleRefiner, path, dense_digest: str, meta: dict | None = None) -> None:
     """Write the refiner's weights (atomically) with the digest of the dense weights file it was trained
     over: it refines that network's candidates and no other's."""
-    from pathlib import Path
-
     path = Path(path)
     partial = path.with_name(path.name + ".partial")
     torch.save({"format": REFINER_FORMAT, "classes": refiner.classes, "width": refiner.width,
