@@ -25,6 +25,16 @@ def iou(box: Sequence[float], boxes: np.ndarray) -> np.ndarray:
     return inter / np.maximum(area + areas - inter, 1e-9)
 
 
+def pairwise_iou(boxes: np.ndarray) -> np.ndarray:
+    """Intersection over union of every pair of ``boxes`` (N×4 → N×N), as :func:`iou` row by row: for
+    suppressing overlaps among a frame's boxes in one computation."""
+    first, second = boxes[:, None, :], boxes[None, :, :]
+    inter = (np.clip(np.minimum(first[..., 2], second[..., 2]) - np.maximum(first[..., 0], second[..., 0]), 0, None)
+             * np.clip(np.minimum(first[..., 3], second[..., 3]) - np.maximum(first[..., 1], second[..., 1]), 0, None))
+    areas = (boxes[:, 2] - boxes[:, 0]) * (boxes[:, 3] - boxes[:, 1])
+    return inter / np.maximum(areas[:, None] + areas[None, :] - inter, 1e-9)
+
+
 def average_precision(recall: np.ndarray, precision: np.ndarray) -> float:
     """The area under the precision-recall curve, precision made monotone (all-point interpolation)."""
     r = np.concatenate([[0.0], recall, [1.0]])
