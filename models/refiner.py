@@ -234,6 +234,10 @@ class RefinerFileError(ValueError):
     """A refiner weights file that cannot be used: not one, another layout, or over other dense weights."""
 
 
+class OtherDenseWeightsError(RefinerFileError):
+    """A refiner trained over other dense weights than those it is offered: it refines that network alone."""
+
+
 def save_refiner(refiner: HandleRefiner, path, dense_digest: str, meta: dict | None = None) -> None:
     """Write the refiner's weights (atomically) with the digest of the dense weights file it was trained
     over: it refines that network's candidates and no other's."""
@@ -246,8 +250,8 @@ def save_refiner(refiner: HandleRefiner, path, dense_digest: str, meta: dict | N
 
 def load_refiner(path, dense_digest: str) -> HandleRefiner:
     """A refiner from a file written by :func:`save_refiner`, for inference; ValueError when the file is not
-    one, or when it was trained over another dense network than the one whose weights digest is given
-    (:class:`RefinerFileError`)."""
+    one (:class:`RefinerFileError`), or when it was trained over another dense network than the one whose
+    weights digest is given (:class:`OtherDenseWeightsError`)."""
     try:
         saved = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as exc:  # torch raises many kinds for a file that is not its own
@@ -255,8 +259,8 @@ def load_refiner(path, dense_digest: str) -> HandleRefiner:
     if not isinstance(saved, dict) or saved.get("format") != REFINER_FORMAT:
         raise RefinerFileError(f"not a handle refiner weights file (expected format {REFINER_FORMAT})")
     if saved.get("dense_sha256") != dense_digest:
-        raise RefinerFileError("a refiner trained over other dense weights than these: train it again with "
-                         "`handlebt detector train --stage refiner`")
+        raise OtherDenseWeightsError("a refiner trained over other dense weights than these: train it again "
+                                     "with `handlebt detector train --stage refiner`")
     refiner = HandleRefiner(int(saved["classes"]), width=int(saved["width"]))
     try:
         refiner.load_state_dict(saved["state"])

@@ -27,6 +27,15 @@ def test_mean_average_precision_scores_perfect_missed_and_wrong_detections():
     assert iou([0, 0, 10, 10], np.array([[5, 0, 15, 10]]))[0] == pytest.approx(1 / 3)
 
 
+def test_pairwise_overlaps_among_a_frames_boxes_equal_iou_box_by_box():
+    from models.detection_metrics import pairwise_iou
+
+    boxes = np.array([[0, 0, 10, 10], [5, 0, 15, 10], [40, 40, 44, 80], [41, 40, 45, 80]], np.float32)
+    overlaps = pairwise_iou(boxes)
+    assert np.array_equal(overlaps, np.stack([iou(box, boxes) for box in boxes]))
+    assert overlaps[0, 1] == pytest.approx(1 / 3) and overlaps[0, 2] == 0.0 and np.allclose(np.diag(overlaps), 1)
+
+
 def test_what_a_detector_missed_is_told_apart_from_how_much():
     from models.detection_metrics import misses
 
@@ -146,6 +155,7 @@ def test_cnn_detections_are_named_and_clipped_to_the_image(monkeypatch, tmp_path
     weights = tmp_path / "handle_detector.pt"
     detector.save_weights(detector.HandleNet(), weights)
     monkeypatch.setattr(detector, "WEIGHTS", weights)
+    monkeypatch.setattr(detector, "REFINER_WEIGHTS", tmp_path / "no_refiner.pt")  # the shipped one refines others
     monkeypatch.setattr(behaviours.perception, "_networks", {})
     raw = [{"class": 1, "score": 0.7, "box2d": [-5.5, 100.2, 12.4, 180.9]},
            {"class": 3, "score": 0.4, "box2d": [330.0, 10.0, 340.0, 20.0]}]  # wholly outside: dropped
@@ -164,12 +174,30 @@ def test_evaluating_without_weights_is_a_clear_error(tmp_path, capsys):
 def test_one_seed_is_reported_with_what_each_class_missed(capsys):
     assert main(["detector", "eval", "--scenes", "2", "--seed", "400000"]) == 0
     out = capsys.readouterr().out
-    assert out.startswith("seed 400000: 2 held-out scenes (dense network): mAP@0.5 ")
+    assert out.startswith("seed 400000: 2 held-out scenes (dense network and refiner): mAP@0.5 ")  # as shipped
     assert "handles not found (loose box/wrong class/not found): horizontal_bar " in out
     assert "false detections, on (another handle/duplicate/loose box/background): horizontal_bar " in out
     assert main(["detector", "eval", "--scenes", "2", "--seed", "400000", "--json"]) == 0
     figures = json.loads(capsys.readouterr().out)  # one seed: its figures alone, as before
     assert "seed" not in figures and set(figures["misses"]) == set(figures["false_detections"]) == set(detector.CLASSES)
+    assert main(["detector", "eval", "--scenes", "2", "--seed", "400000", "--no-refiner"]) == 0
+    assert capsys.readouterr().out.startswith("seed 400000: 2 held-out scenes (dense network): mAP@0.5 ")
+
+
+def test_the_robot_looks_with_both_shipped_stages_and_another_dense_network_is_measured_alone(tmp_path, capsys):
+    _, second = detector.load_detector()
+    assert second is not None  # models/params/handle_refiner.pt, trained over the shipped dense weights
+    other = tmp_path / "mine.pt"
+    detector.save_weights(detector.HandleNet(), other)
+    assert main(["detector", "eval", "--scenes", "1", "--weights", str(other)]) == 2  # the shipped refiner: not its
+    err = capsys.readouterr().err
+    assert "--weights: the refiner" in err and "add --no-refiner" in err and "Traceback" not in err
+    assert main(["detector", "eval", "--scenes", "1", "--weights", str(other), "--no-refiner"]) == 0
+    assert "(dense network)" in capsys.readouterr().out
+    assert main(["detector", "eval", "--no-refiner", "--refiner", str(detector.REFINER_WEIGHTS)]) == 2
+    assert "--no-refiner: measures the dense network alone" in capsys.readouterr().err
+    assert main(["detector", "train", "--no-refiner"]) == 2
+    assert "--no-refiner: chooses what eval measures" in capsys.readouterr().err
 
 
 def test_a_detector_is_judged_on_several_seeds_by_its_mean_and_its_worst(capsys):
@@ -195,6 +223,19 @@ def test_training_works_for_any_number_of_steps(tmp_path, capsys, steps):
     assert main(["detector", "train", "--frames", "1", "--robot-views", "1", "--steps", steps,
                  "--weights", str(weights)]) == 0
     assert weights.stat().st_size > 10_000 and f"for {steps} steps" in capsys.readouterr().out
+
+
+@pytest.mark.slow
+def test_retraining_the_dense_network_where_the_robot_loads_it_says_its_refiner_must_follow(tmp_path, capsys,
+                                                                                             monkeypatch):
+    monkeypatch.setattr(detector, "WEIGHTS", tmp_path / "handle_detector.pt")
+    refiner_copy = tmp_path / "handle_refiner.pt"
+    refiner_copy.write_bytes(detector.REFINER_WEIGHTS.read_bytes())  # trained over the shipped dense weights
+    monkeypatch.setattr(detector, "REFINER_WEIGHTS", refiner_copy)
+    assert main(["detector", "train", "--frames", "1", "--robot-views", "0", "--steps", "1"]) == 0
+    err = capsys.readouterr().err
+    assert f"note: {refiner_copy}: a refiner trained over other dense weights" in err
+    assert "--stage refiner" in err
 
 
 def test_the_refiner_looks_at_a_candidate_square_for_its_class_and_stretched_for_its_edges():
@@ -238,3 +279,7 @@ def test_refiner_options_that_do_not_fit_are_told(tmp_path, capsys):
     assert "--robot-views: must be in [0, 2000] for the dense network" in capsys.readouterr().err
     assert main(["detector", "eval", "--refiner", str(tmp_path / "none.pt")]) == 2
     assert "--refiner: no refiner at" in capsys.readouterr().err
+    garbage = tmp_path / "garbage.pt"
+    garbage.write_bytes(b"not torch")
+    assert main(["detector", "eval", "--scenes", "1", "--refiner", str(garbage)]) == 2
+    assert f"--refiner: {garbage}: not a handle refiner weights file" in capsys.readouterr().err

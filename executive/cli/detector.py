@@ -51,14 +51,16 @@ def register(sub: Any) -> None:
     detector.add_argument("--refiner", default=None,
                           help="the refiner's weights file: written by train --stage refiner, used by eval "
                                "(default: models/params/handle_refiner.pt, where one is trained)")
+    detector.add_argument("--no-refiner", action="store_true",
+                          help="eval: the dense network alone, even where a refiner is trained")
     detector.add_argument("--json", action="store_true", help="eval: print the figures as one JSON object")
     detector.set_defaults(handler=detector_command)
 
 
 def detector_command(args: argparse.Namespace) -> int:
     from executive.learning.detector_training import evaluate_seeds, train_detector
-    from models.detector import WEIGHTS
-    from models.refiner import RefinerFileError
+    from models.detector import REFINER_WEIGHTS, WEIGHTS
+    from models.refiner import OtherDenseWeightsError, RefinerFileError
 
     weights = Path(args.weights) if args.weights else WEIGHTS
     if args.action == "train":
@@ -68,6 +70,8 @@ def detector_command(args: argparse.Namespace) -> int:
             return _train_refiner(args, weights)
         if args.refiner is not None:
             raise option_error("--refiner", "names the refiner's file, which only train --stage refiner writes")
+        if args.no_refiner:
+            raise option_error("--no-refiner", "chooses what eval measures; train writes one stage, --stage")
         if weights.is_dir() or not weights.parent.exists():
             raise option_error("--weights", f"cannot write {weights}: expected a file in an existing folder")
         if args.robot_views is not None and args.robot_views > MAX_ROBOT_VIEWS:
@@ -79,17 +83,28 @@ def detector_command(args: argparse.Namespace) -> int:
         print(f"trained on {report['frames']} gallery frames and {report['robot_views']} robot views for "
               f"{report['steps']} steps in {report['seconds']} s; final loss {report['loss'][-1]}; "
               f"wrote {report['weights']}")
+        _warn_if_refiner_orphaned(weights)
         return EXIT_OK
     if not weights.is_file():
         raise option_error("--weights", f"no weights at {weights}; train them with `handlebt detector train`")
+    if args.no_refiner and args.refiner:
+        raise option_error("--no-refiner", "measures the dense network alone; it cannot go with --refiner")
     if args.refiner and not Path(args.refiner).is_file():
         raise option_error("--refiner", f"no refiner at {args.refiner}; train one with "
                                         "`handlebt detector train --stage refiner`")
     seeds = list(dict.fromkeys(args.seed or [EVAL_SEED]))
     try:
-        figures = evaluate_seeds(args.scenes, seeds, weights, Path(args.refiner) if args.refiner else None)
+        figures = evaluate_seeds(args.scenes, seeds, weights, Path(args.refiner) if args.refiner else None,
+                                 dense_only=args.no_refiner)
+    except OtherDenseWeightsError as exc:
+        if args.refiner:
+            raise option_error("--refiner", str(exc)) from None
+        raise option_error("--weights", f"the refiner used by default, {REFINER_WEIGHTS}, was trained over other "
+                                        f"dense weights than {weights}: add --no-refiner to measure them alone, or "
+                                        "train a refiner over them (`handlebt detector train --stage refiner "
+                                        f"--weights {weights} --refiner FILE`) and pass --refiner FILE") from None
     except RefinerFileError as exc:
-        raise option_error("--refiner", str(exc)) from None
+        raise option_error("--refiner", f"{args.refiner or REFINER_WEIGHTS}: {exc}") from None
     except (OSError, ValueError) as exc:
         raise option_error("--weights", f"{weights}: {exc}") from None
     runs = figures["seeds"]
@@ -128,6 +143,23 @@ def _train_refiner(args: argparse.Namespace, weights: Path) -> int:
           f"gallery frames and {report['robot_views']} robot views for {report['steps']} steps in "
           f"{report['seconds']} s; final loss {report['loss'][-1]}; wrote {report['refiner']}")
     return EXIT_OK
+
+
+def _warn_if_refiner_orphaned(weights: Path) -> None:
+    """After the dense network is written where the robot loads it: say so when the shipped refiner was
+    trained over other weights (perception refuses the pair until it is retrained)."""
+    import sys
+
+    from models.detector import REFINER_WEIGHTS, WEIGHTS, file_digest
+    from models.refiner import RefinerFileError, load_refiner
+
+    if weights.resolve() != WEIGHTS.resolve() or not REFINER_WEIGHTS.is_file():
+        return
+    try:
+        load_refiner(REFINER_WEIGHTS, file_digest(weights))
+    except RefinerFileError as exc:
+        print(f"note: {REFINER_WEIGHTS}: {exc} (until then the robot's perception refuses the pair)",
+              file=sys.stderr)
 
 
 def _one_seed(figures: dict[str, Any]) -> str:

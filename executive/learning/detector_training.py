@@ -169,10 +169,10 @@ def _evaluate(net: detector.HandleNet, second: refiner.HandleRefiner | None, sce
 
 
 def evaluate_seeds(scenes: int, seeds: list[int], weights: Path = detector.WEIGHTS,
-                   refiner_path: Path | None = None) -> dict[str, Any]:
+                   refiner_path: Path | None = None, dense_only: bool = False) -> dict[str, Any]:
     """A detector (the dense network in ``weights``, and the refiner :func:`models.detector.load_detector`
-    finds) on held-out scenes of each seed: mAP@0.5 (overall, per class), what each class missed and what
-    its false detections lie on (:func:`models.detection_metrics.misses` and
+    finds unless ``dense_only``) on held-out scenes of each seed: mAP@0.5 (overall, per class), what each
+    class missed and what its false detections lie on (:func:`models.detection_metrics.misses` and
     :func:`~models.detection_metrics.false_detections`, over every detection :func:`models.detector.detect`
     gives), the 3D centre error and the latency; and what holds over all the seeds: the mean and minimum
     mAP@0.5 and each class's lowest AP (a detector that must hold on any seed is judged by its worst).
@@ -180,7 +180,10 @@ def evaluate_seeds(scenes: int, seeds: list[int], weights: Path = detector.WEIGH
     The centre error is over the handles found (IoU ≥ 0.5, right class) that lie wholly in view: the
     centre of a handle the image cuts is not seen.
     """
-    net, second = detector.load_detector(weights, refiner_path)
+    if dense_only:
+        net, second = detector.load_weights(weights), None
+    else:
+        net, second = detector.load_detector(weights, refiner_path)
     runs = [{"seed": seed, "refined": second is not None, **_evaluate(net, second, scenes, seed)} for seed in seeds]
     maps = [run["map50"] for run in runs]
     lowest = {name: min((run["per_class"][name] for run in runs if run["per_class"][name] is not None), default=None)

@@ -12,10 +12,10 @@ samples: 25
 outcomes: {grasp+pull: 25, grasp: 0, fail: 0}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-15T08:05:12+00:00'
+fitted_at: '2026-12-17T17:42:41+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 2736d1fd2f92391f0eb061279ffc4e9807de18c6
+  commit: cf8e9b166dd2cfbd9de2eda75f0d9480ca3053e1-dirty
   command: handlebt bench paper --split test --ship --json --out runs/bench-paper
   replicate: 0
   training_seeds: [0, 99]

@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: knob
 frame: handle
-mean: [-0.005181, -0.003846, 0.000692]
+mean: [-0.008233, -0.002451, 0.002893]
 covariance:
-- [4.5624e-05, 2.3227e-05, -1.159e-05]
-- [2.3227e-05, 0.000130269, -4.067e-06]
-- [-1.159e-05, -4.067e-06, 3.3396e-05]
+- [7.27e-05, 1.4728e-05, -8.033e-06]
+- [1.4728e-05, 0.000109362, 4.376e-06]
+- [-8.033e-06, 4.376e-06, 2.5096e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 21, grasp: 1, fail: 3}
+outcomes: {grasp+pull: 22, grasp: 1, fail: 2}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-15T08:09:45+00:00'
+fitted_at: '2026-12-17T17:51:11+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 2736d1fd2f92391f0eb061279ffc4e9807de18c6
+  commit: cf8e9b166dd2cfbd9de2eda75f0d9480ca3053e1-dirty
   command: handlebt bench paper --split test --ship --json --out runs/bench-paper
   replicate: 0
   training_seeds: [0, 99]

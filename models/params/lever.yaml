@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: lever
 frame: handle
-mean: [-0.012752, 0.007534, -0.001584]
+mean: [-0.013364, 0.008113, -0.003395]
 covariance:
-- [3.2509e-05, -3.038e-06, -3.01e-07]
-- [-3.038e-06, 0.000497573, 1.3088e-05]
-- [-3.01e-07, 1.3088e-05, 3.6326e-05]
+- [2.092e-05, 6.37e-07, -1.327e-06]
+- [6.37e-07, 0.000457582, 1.6389e-05]
+- [-1.327e-06, 1.6389e-05, 2.4336e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
 outcomes: {grasp+pull: 19, grasp: 4, fail: 2}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-15T08:12:43+00:00'
+fitted_at: '2026-12-17T17:55:26+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 2736d1fd2f92391f0eb061279ffc4e9807de18c6
+  commit: cf8e9b166dd2cfbd9de2eda75f0d9480ca3053e1-dirty
   command: handlebt bench paper --split test --ship --json --out runs/bench-paper
   replicate: 0
   training_seeds: [0, 99]
