@@ -55,10 +55,16 @@ def cnn_detector(frame: Any, truth: Any) -> list[dict[str, Any]]:
     Sees the RGB-D image only (``truth`` is not used).
     """
     from models import detector
+    from models.refiner import OtherDenseWeightsError
 
     if "cnn" not in _networks:
         try:
             _networks["cnn"] = detector.load_detector(detector.WEIGHTS)
+        except OtherDenseWeightsError:
+            raise InputError.at(str(detector.REFINER_WEIGHTS), "the CNN's second stage was trained over other dense "
+                                f"weights than {detector.WEIGHTS.name}: train it again with `handlebt detector "
+                                "train --stage refiner`, or remove it to look with the dense network alone",
+                                line=0) from None
         except (OSError, ValueError) as exc:
             raise InputError.at(str(detector.WEIGHTS), f"cannot load the CNN detector: {exc}; train it with "
                                               "`handlebt detector train` or use detector: oracle") from None

@@ -149,6 +149,24 @@ def test_a_tree_asking_for_the_cnn_without_trained_weights_is_told_how_to_get_th
     assert "cannot load the CNN detector" in err and "handlebt detector train" in err and "Traceback" not in err
 
 
+def test_a_tree_whose_refiner_refines_other_dense_weights_is_told_to_retrain_it(write_tree, monkeypatch, tmp_path,
+                                                                              capsys):
+    import behaviours.perception
+
+    weights = tmp_path / "handle_detector.pt"  # a dense network retrained in place of the shipped one
+    detector.save_weights(detector.HandleNet(), weights)
+    monkeypatch.setattr(detector, "WEIGHTS", weights)
+    monkeypatch.setattr(behaviours.perception, "_networks", {})
+    path = write_tree("""
+        scene: {preset: drawer}
+        root: {detect_handle: {detector: cnn}}
+    """)
+    assert main(["run", str(path), "--no-record"]) == 2
+    err = capsys.readouterr().err
+    assert f"{detector.REFINER_WEIGHTS}: the CNN's second stage was trained over other dense weights" in err
+    assert "--stage refiner" in err and "Traceback" not in err
+
+
 def test_cnn_detections_are_named_and_clipped_to_the_image(monkeypatch, tmp_path):
     import behaviours.perception
 
