@@ -146,7 +146,8 @@ def false_detections(frame: Any, count: int, rng: np.random.Generator) -> list[t
 
 @node("detect_handle", category="perception", params=(
     Param("detector", "str", "Which detector finds handles in the image: cnn, the shipped network "
-                             "(models/params/handle_detector.pt, from the RGB-D image alone); oracle reads the "
+                             "(models/params/handle_detector.pt and its second stage handle_refiner.pt, from the "
+                             "RGB-D image alone); oracle reads the "
                              "simulator's segmentation mask (exact 2D boxes and pixels, for tests and "
                              "ablations). 3D boxes come from depth either way.",
           "cnn", choices=tuple(DETECTORS), blackboard=False),
