@@ -387,6 +387,14 @@ def file_digest(path) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
+def loaded_files(weights=WEIGHTS) -> dict[str, str]:
+    """Each file :func:`load_detector` loads by default (the dense weights, the refiner where one is
+    trained) by name, with the first 16 hex digits of its SHA-256: for a model fitted on what the CNN saw,
+    which networks looked."""
+    files = [Path(weights)] + ([REFINER_WEIGHTS] if REFINER_WEIGHTS.is_file() else [])
+    return {path.name: file_digest(path)[:16] for path in files}
+
+
 def load_detector(weights=WEIGHTS, refiner_path=None) -> tuple[HandleNet, HandleRefiner | None]:
     """The dense network in ``weights`` and the refiner in ``refiner_path`` (by default the shipped one,
     :data:`REFINER_WEIGHTS`, where there is one): what evaluation and perception detect with. ValueError

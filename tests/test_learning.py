@@ -367,6 +367,7 @@ def test_bench_paper_trains_on_training_scenes_and_scores_on_the_split_asked_for
         facts = load_grasp_model(model).provenance
         assert {"handlebt", "command", "store", "batches", "detector", "rollouts"} <= set(facts), model
         assert facts["command"].startswith("handlebt bench paper")
+        assert set(facts["detector_files"]) == {"handle_detector.pt", "handle_refiner.pt"}  # which networks looked
     assert {c["method"] for c in report["curves"]} == {"uniform", "success-only", "cem", "lifelong"}
     for figure in report["figures"]:
         assert Path(figure).stat().st_size > 5000
@@ -397,6 +398,7 @@ def test_training_rounds_refuse_to_run_on_validation_or_test_scenes(tmp_path, ca
 
 def test_the_shipped_models_are_what_refitting_their_rollouts_gives():
     from executive.bench.paper import refit_shipped
+    from models.detector import loaded_files
 
     for name in ("horizontal_bar", "vertical_bar", "knob", "lever"):
         shipped = load_grasp_model(TREES.parent / "models" / "params" / f"{name}.yaml")
@@ -406,6 +408,7 @@ def test_the_shipped_models_are_what_refitting_their_rollouts_gives():
             assert mine[key] == theirs[key], key
         assert shipped.provenance["command"].startswith("handlebt bench paper") and "--ship" in shipped.provenance[
             "command"]
+        assert shipped.provenance["detector_files"] == loaded_files()  # fitted on what the shipped networks saw
 
 
 def test_a_robot_learning_on_its_own_refits_after_every_episode_from_its_verdicts(tmp_path, capsys):
@@ -428,6 +431,7 @@ def test_a_robot_learning_on_its_own_refits_after_every_episode_from_its_verdict
     if learning["refits"]:
         model = load_grasp_model(learning["model"])
         assert model.provenance["labels"] == "judged" and model.provenance["store"] == str(store)
+        assert model.provenance["detectors"] == ["oracle"] and "detector_files" not in model.provenance
     with ExperienceStore(store) as db:
         assert db.count() == 14
     # a second run goes on from what the store holds

@@ -183,8 +183,11 @@ class _HandleBench:
 
     def save(self, model: GraspModel, name: str, batches: list[str], rollouts: int, **facts: Any) -> Path:
         first, last = self.training_seeds(0, 1)[0], self.training_seeds(0, self.budget)[-1]
+        from models.detector import loaded_files
+
         model.provenance = provenance(replicate=self.replicate, training_seeds=[first, last],
                                       store=str(self.store.path), batches=batches, detector=DETECTOR,
+                                      detector_files=loaded_files() if DETECTOR == "cnn" else None,
                                       rollouts=rollouts, rounds=model.rounds, **facts)
         path = self.out / f"{self.handle}-{name}.yaml"
         grasp_model.save(model, path)

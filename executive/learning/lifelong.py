@@ -115,7 +115,7 @@ class LifelongLearner:
             model, covariance=scale**2 * model.covariance,
             provenance=provenance(store=str(self.store.path), batches=sorted(self._batches), rollouts=self._episodes,
                                   attempts=len(attempts), weighting=self.weighting, labels="judged",
-                                  spread_scale=round(scale, 4)))
+                                  spread_scale=round(scale, 4), **_detectors(attempts)))
         grasp_model.save(model, self.model_path)
         refit = Refit(episode, len(attempts), successes, scale, [float(v) for v in model.mean])
         self.refits.append(refit)
@@ -132,3 +132,10 @@ class LifelongLearner:
                 "refits": [r.to_json() for r in self.refits], "label_accuracy": self.label_accuracy}
 
 
+def _detectors(attempts: list[Any]) -> dict[str, Any]:
+    """Which detectors looked for these attempts (this process's, as it learns), and with the CNN the
+    files it loaded."""
+    from models.detector import loaded_files
+
+    used = sorted({a.detector for a in attempts if a.detector})
+    return {"detectors": used or None, "detector_files": loaded_files() if "cnn" in used else None}
