@@ -12,16 +12,17 @@ samples: 25
 outcomes: {grasp+pull: 25, grasp: 0, fail: 0}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-17T17:42:41+00:00'
+fitted_at: '2026-12-17T18:44:13+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: cf8e9b166dd2cfbd9de2eda75f0d9480ca3053e1-dirty
+  commit: 7e508e31aa03f9c00ead516e67bf4d0b6e057f3e
   command: handlebt bench paper --split test --ship --json --out runs/bench-paper
   replicate: 0
   training_seeds: [0, 99]
   store: runs/bench-paper/experience-test-0.sqlite
   batches: [drawer-uniform-test-0, drawer-success-only-round2-test-0, drawer-success-only-round3-test-0]
   detector: cnn
+  detector_files: {handle_detector.pt: 5167dd1466d3c0ea, handle_refiner.pt: 1dfd8a2d3ecb65f7}
   rollouts: 100
   rounds: 3
   weighting: success_only

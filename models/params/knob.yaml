@@ -12,10 +12,10 @@ samples: 25
 outcomes: {grasp+pull: 22, grasp: 1, fail: 2}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-17T17:51:11+00:00'
+fitted_at: '2026-12-17T18:51:34+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: cf8e9b166dd2cfbd9de2eda75f0d9480ca3053e1-dirty
+  commit: 7e508e31aa03f9c00ead516e67bf4d0b6e057f3e
   command: handlebt bench paper --split test --ship --json --out runs/bench-paper
   replicate: 0
   training_seeds: [0, 99]
@@ -23,6 +23,7 @@ provenance:
   batches: [knob_cabinet-uniform-test-0, knob_cabinet-success-only-round2-test-0,
     knob_cabinet-success-only-round3-test-0]
   detector: cnn
+  detector_files: {handle_detector.pt: 5167dd1466d3c0ea, handle_refiner.pt: 1dfd8a2d3ecb65f7}
   rollouts: 100
   rounds: 3
   weighting: success_only
