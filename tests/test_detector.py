@@ -134,35 +134,32 @@ def test_the_shipped_weights_find_handles_in_scenes_never_trained_on():
     assert total >= 20 and found / total >= 0.9
 
 
-def test_a_tree_asking_for_the_cnn_without_trained_weights_is_told_how_to_get_them(write_tree, monkeypatch,
-                                                                                   tmp_path, capsys):
+def _refused_look_with_the_cnn(write_tree, monkeypatch, capsys) -> str:
+    """What a user running a tree that looks with the CNN is told when its files cannot be used (exit 2)."""
     import behaviours.perception
 
-    monkeypatch.setattr(detector, "WEIGHTS", tmp_path / "handle_detector.pt")
     monkeypatch.setattr(behaviours.perception, "_networks", {})
     path = write_tree("""
         scene: {preset: drawer}
         root: {detect_handle: {detector: cnn}}
     """)
     assert main(["run", str(path), "--no-record"]) == 2
-    err = capsys.readouterr().err
+    return capsys.readouterr().err
+
+
+def test_a_tree_asking_for_the_cnn_without_trained_weights_is_told_how_to_get_them(write_tree, monkeypatch,
+                                                                                   tmp_path, capsys):
+    monkeypatch.setattr(detector, "WEIGHTS", tmp_path / "handle_detector.pt")
+    err = _refused_look_with_the_cnn(write_tree, monkeypatch, capsys)
     assert "cannot load the CNN detector" in err and "handlebt detector train" in err and "Traceback" not in err
 
 
 def test_a_tree_whose_refiner_refines_other_dense_weights_is_told_to_retrain_it(write_tree, monkeypatch, tmp_path,
                                                                               capsys):
-    import behaviours.perception
-
     weights = tmp_path / "handle_detector.pt"  # a dense network retrained in place of the shipped one
     detector.save_weights(detector.HandleNet(), weights)
     monkeypatch.setattr(detector, "WEIGHTS", weights)
-    monkeypatch.setattr(behaviours.perception, "_networks", {})
-    path = write_tree("""
-        scene: {preset: drawer}
-        root: {detect_handle: {detector: cnn}}
-    """)
-    assert main(["run", str(path), "--no-record"]) == 2
-    err = capsys.readouterr().err
+    err = _refused_look_with_the_cnn(write_tree, monkeypatch, capsys)
     assert f"{detector.REFINER_WEIGHTS}: the CNN's second stage was trained over other dense weights" in err
     assert "--stage refiner" in err and "Traceback" not in err
 

@@ -62,6 +62,17 @@ class LifelongLearner:
     _attempts: list[Any] = field(default_factory=list, repr=False)  # every attempt on handle_class, store order
     _batches: set[str] = field(default_factory=set, repr=False)
     _episodes: int = 0  # rows of the store behind the attempts
+    _cnn_files: dict[str, str] | None = field(default=None, repr=False)  # read once: the files this process loaded
+
+    def _detectors(self, attempts: list[Any]) -> dict[str, Any]:
+        """Which detectors looked for these attempts, and with the CNN the files this process loaded (hashed
+        once, not at every refit)."""
+        from models.detector import loaded_files
+
+        used = sorted({a.detector for a in attempts if a.detector})
+        if "cnn" in used and self._cnn_files is None:
+            self._cnn_files = loaded_files()
+        return {"detectors": used or None, "detector_files": self._cnn_files if "cnn" in used else None}
 
     @property
     def overrides(self) -> dict[str, str]:
@@ -115,7 +126,7 @@ class LifelongLearner:
             model, covariance=scale**2 * model.covariance,
             provenance=provenance(store=str(self.store.path), batches=sorted(self._batches), rollouts=self._episodes,
                                   attempts=len(attempts), weighting=self.weighting, labels="judged",
-                                  spread_scale=round(scale, 4), **_detectors(attempts)))
+                                  spread_scale=round(scale, 4), **self._detectors(attempts)))
         grasp_model.save(model, self.model_path)
         refit = Refit(episode, len(attempts), successes, scale, [float(v) for v in model.mean])
         self.refits.append(refit)
@@ -130,12 +141,3 @@ class LifelongLearner:
         return {"model": str(self.model_path), "store": str(self.store.path), "batch": self.batch,
                 "handle_class": self.handle_class, "weighting": self.weighting, "labels": "judged",
                 "refits": [r.to_json() for r in self.refits], "label_accuracy": self.label_accuracy}
-
-
-def _detectors(attempts: list[Any]) -> dict[str, Any]:
-    """Which detectors looked for these attempts (this process's, as it learns), and with the CNN the
-    files it loaded."""
-    from models.detector import loaded_files
-
-    used = sorted({a.detector for a in attempts if a.detector})
-    return {"detectors": used or None, "detector_files": loaded_files() if "cnn" in used else None}
