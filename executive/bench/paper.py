@@ -129,6 +129,10 @@ class _HandleBench:
         self.rows: list[Row] = []
         self.curves: list[Curve] = []
         self.shipped: dict[str, Any] = {}
+        from models.detector import loaded_files  # torch: only once a bench runs
+
+        # the files the training rollouts looked with, hashed once for every model this handle's methods save
+        self.detector_files = loaded_files() if DETECTOR == "cnn" else None
 
     def training_seeds(self, offset: int, count: int) -> list[int]:
         return seeds(Split.TRAINING, count, self.replicate, offset)
@@ -183,11 +187,9 @@ class _HandleBench:
 
     def save(self, model: GraspModel, name: str, batches: list[str], rollouts: int, **facts: Any) -> Path:
         first, last = self.training_seeds(0, 1)[0], self.training_seeds(0, self.budget)[-1]
-        from models.detector import loaded_files
-
         model.provenance = provenance(replicate=self.replicate, training_seeds=[first, last],
                                       store=str(self.store.path), batches=batches, detector=DETECTOR,
-                                      detector_files=loaded_files() if DETECTOR == "cnn" else None,
+                                      detector_files=self.detector_files,
                                       rollouts=rollouts, rounds=model.rounds, **facts)
         path = self.out / f"{self.handle}-{name}.yaml"
         grasp_model.save(model, path)
