@@ -82,6 +82,7 @@ class MobileManipulator:
     # -- state -------------------------------------------------------------------------------
 
     def reset(self, base_pose: tuple[float, float, float], arm: tuple[float, ...]) -> None:
+        self.stepped = False  # set by the world's first physics step (see joint_feedback)
         for joint, value in zip(self.base, base_pose, strict=True):
             p.resetJointState(self.body, joint, value, physicsClientId=self.client)
         for joint, value in zip(self.arm, arm, strict=True):
@@ -95,6 +96,15 @@ class MobileManipulator:
     def posture(self, name: str) -> np.ndarray:
         """The arm's joint positions in a named posture (see :attr:`POSTURES`)."""
         return np.array(self.POSTURES[name])
+
+    def joint_feedback(self, joints: list[int]) -> list[tuple]:
+        """PyBullet's state of each joint (position, velocity, reaction wrench, motor effort), the efforts as the
+        last physics step measured them: none (zeros) before this world's first step, as on a new stage, where
+        a reused stage still holds its last world's. Read efforts through it; :meth:`joint_positions` for poses."""
+        states = p.getJointStates(self.body, joints, physicsClientId=self.client)
+        if self.stepped:
+            return states
+        return [(s[0], s[1], (0.0,) * 6, 0.0) for s in states]
 
     def joint_positions(self, joints: list[int]) -> np.ndarray:
         states = p.getJointStates(self.body, joints, physicsClientId=self.client)
@@ -123,7 +133,7 @@ class MobileManipulator:
     def finger_readings(self) -> tuple[float, float]:
         """:meth:`finger_gap` (m) and :meth:`grip_force_measured` (N) from one query of the finger joints: for
         what samples both at every tick (a recording)."""
-        states = p.getJointStates(self.body, self.fingers, physicsClientId=self.client)
+        states = self.joint_feedback(self.fingers)
         return float(np.sum([s[0] for s in states])), float(sum(abs(s[3]) for s in states))
 
     def contacts_with(self, body: int, link: int | None = None) -> list[list[tuple]]:

@@ -15,7 +15,6 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from sim.bullet import p
 from sim.camera import Frame
 from sim.robot import FINGER_OPEN
 
@@ -96,22 +95,22 @@ def robot_interface(world: SimWorld) -> Any:
             return arm.arm_positions
 
         def arm_velocities(self) -> np.ndarray:
-            return np.array([s[1] for s in p.getJointStates(arm.body, arm.arm, physicsClientId=arm.client)])
+            return np.array([s[1] for s in arm.joint_feedback(arm.arm)])
 
         def arm_efforts(self) -> np.ndarray:
-            return np.array([s[3] for s in p.getJointStates(arm.body, arm.arm, physicsClientId=arm.client)])
+            return np.array([s[3] for s in arm.joint_feedback(arm.arm)])
 
         def finger_positions(self) -> np.ndarray:
             return arm.joint_positions(arm.fingers)
 
         def finger_efforts(self) -> np.ndarray:
-            return -np.array([s[3] for s in p.getJointStates(arm.body, arm.fingers, physicsClientId=arm.client)])
+            return -np.array([s[3] for s in arm.joint_feedback(arm.fingers)])
 
         def finger_gap(self) -> float:
             return arm.finger_gap()
 
         def wrist_wrench(self) -> np.ndarray:
-            reading = np.array(p.getJointState(arm.body, wrist, physicsClientId=arm.client)[2], dtype=float)
+            reading = np.array(arm.joint_feedback([wrist])[0][2], dtype=float)
             if faults.ft_noise > 0:
                 reading += faults.rng.normal(0.0, faults.ft_noise, 6) * np.array([1, 1, 1, 0.1, 0.1, 0.1])
             return reading

@@ -1,11 +1,14 @@
-"""The part of a world that stays between episodes: a physics client with its ground and the robot loaded.
+"""The part of a world that stays between episodes: a physics client with the robot loaded.
 
 Use :func:`acquire_stage` when building a world and :func:`release_stage` when closing it. Loading
 the robot (its meshes for the camera's renderer) is most of what building a world costs, so a
 process keeps each stage it released and hands it to its next world with every other body removed;
-the world then loads its scene and resets the robot's joints and commands. The bodies keep one
-order on a new stage and a reused one (ground, robot, then the scene), and a reused stage runs an
-episode exactly as a new one does (tests/test_sim_world.py checks it).
+the world then loads its scene and resets the robot's joints and commands. Each world lays its own
+ground: Bullet keeps a contact manifold, with the impulses it warm-starts the solver from, for as long
+as both bodies stay, and the robot's chassis rests on the ground, so a kept ground handed the last
+episode's contact to the next (one episode in some thousands went otherwise after some histories).
+The bodies keep one order on a new stage and a reused one (robot, ground, then the scene), and a reused
+stage runs an episode exactly as a new one does, whatever ran on it before (tests/test_sim_world.py).
 """
 
 from __future__ import annotations
@@ -21,23 +24,25 @@ SOLVER_ITERATIONS = 80
 WRIST_SENSOR_JOINT = "panda_hand_joint"  # the joint whose reaction force is the wrist's force-torque reading
 
 
-@dataclass(frozen=True)
+@dataclass
 class Stage:
-    """A physics client holding the ground plane and the robot, and nothing else once acquired."""
+    """A physics client holding the robot and, once acquired, a new ground plane and nothing else."""
 
     client: int
-    ground: int
     robot: int  # the robot's body
     gui: bool
+    ground_shape: int  # the plane's collision shape, made once per client
+    ground: int = -1  # this world's ground body (see :meth:`clear`)
 
     def clear(self) -> None:
-        """Remove every body but the ground and the robot (the last world's scene)."""
-        kept = {self.ground, self.robot}
+        """Remove every body but the robot (the last world's scene and ground, and with them every contact
+        the robot had), then lay a new ground."""
         bodies = [p.getBodyUniqueId(i, physicsClientId=self.client)
                   for i in range(p.getNumBodies(physicsClientId=self.client))]
         for body in bodies:
-            if body not in kept:
+            if body != self.robot:
                 p.removeBody(body, physicsClientId=self.client)
+        self.ground = p.createMultiBody(0, self.ground_shape, physicsClientId=self.client)
 
 
 _idle: dict[int, list[Stage]] = {}  # per process (a forked child cannot use its parent's clients)
@@ -49,14 +54,14 @@ def _new_stage(gui: bool) -> Stage:
     p.setGravity(0, 0, -9.81, physicsClientId=client)
     p.setTimeStep(1 / PHYSICS_HZ, physicsClientId=client)
     p.setPhysicsEngineParameter(numSolverIterations=SOLVER_ITERATIONS, physicsClientId=client)
-    ground = p.createMultiBody(0, p.createCollisionShape(p.GEOM_PLANE, physicsClientId=client),
-                               physicsClientId=client)
     robot = p.loadURDF(robot_urdf_path(), useFixedBase=True, physicsClientId=client,
                        flags=p.URDF_USE_INERTIA_FROM_FILE)
     for j in range(p.getNumJoints(robot, physicsClientId=client)):
         if p.getJointInfo(robot, j, physicsClientId=client)[1].decode() == WRIST_SENSOR_JOINT:
             p.enableJointForceTorqueSensor(robot, j, True, physicsClientId=client)
-    return Stage(client, ground, robot, gui)
+    stage = Stage(client, robot, gui, p.createCollisionShape(p.GEOM_PLANE, physicsClientId=client))
+    stage.clear()
+    return stage
 
 
 def acquire_stage(gui: bool = False) -> Stage:

@@ -168,3 +168,24 @@ def test_a_world_on_a_stage_another_scene_used_steps_exactly_as_on_a_new_stage()
         return done.stdout.strip()
 
     assert last_trace("lever_door:5", "drawer:7", "fridge:13") == last_trace("fridge:13")
+
+
+def test_a_reused_stage_hands_its_next_world_no_contact_and_no_effort_of_the_last(world_of):
+    """Bullet warm-starts each contact from the impulses it kept for the pair: a world on a reused stage must
+    begin, as on a new one, with no contact and no measured effort left by the episode before it."""
+    from sim.bullet import p
+
+    last = world_of("drawer", seed=3)
+    for _ in range(30):  # the chassis settles on the ground, the motors hold the arm
+        last.step()
+    assert p.getContactPoints(physicsClientId=last.client)
+    client = last.client
+    last.close()
+
+    world = world_of("fridge", seed=4)
+    assert world.client == client  # the stage was reused
+    assert p.getContactPoints(physicsClientId=world.client) == ()
+    senses = world.robot_interface()
+    assert not senses.wrist_wrench().any() and not senses.arm_efforts().any() and not senses.finger_efforts().any()
+    world.step()
+    assert senses.arm_efforts().any()  # measured from the first step on
