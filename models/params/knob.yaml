@@ -12,11 +12,11 @@ samples: 25
 outcomes: {grasp+pull: 22, grasp: 1, fail: 2}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-17T18:51:34+00:00'
+fitted_at: '2026-12-17T20:01:42+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 7e508e31aa03f9c00ead516e67bf4d0b6e057f3e
-  command: handlebt bench paper --split test --ship --json --out runs/bench-paper
+  commit: 26c560a9bc67eb26a2043f58d9a2255aad94e440
+  command: handlebt bench paper --split test --ship --json
   replicate: 0
   training_seeds: [0, 99]
   store: runs/bench-paper/experience-test-0.sqlite
