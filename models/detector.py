@@ -387,20 +387,22 @@ def file_digest(path) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
-def loaded_files(weights=WEIGHTS) -> dict[str, str]:
-    """Each file :func:`load_detector` loads by default (the dense weights, the refiner where one is
-    trained) by name, with the first 16 hex digits of its SHA-256: for a model fitted on what the CNN saw,
-    which networks looked."""
-    files = [Path(weights)] + ([REFINER_WEIGHTS] if REFINER_WEIGHTS.is_file() else [])
+def loaded_files(weights=None) -> dict[str, str]:
+    """Each file :func:`load_detector` loads by default (the dense weights, :data:`WEIGHTS` unless
+    ``weights``, the refiner where one is trained) by name, with the first 16 hex digits of its SHA-256:
+    for a model fitted on what the CNN saw, which networks looked."""
+    dense = Path(weights if weights is not None else WEIGHTS)
+    files = [dense] + ([REFINER_WEIGHTS] if REFINER_WEIGHTS.is_file() else [])
     return {path.name: file_digest(path)[:16] for path in files}
 
 
-def load_detector(weights=WEIGHTS, refiner_path=None) -> tuple[HandleNet, HandleRefiner | None]:
-    """The dense network in ``weights`` and the refiner in ``refiner_path`` (by default the shipped one,
-    :data:`REFINER_WEIGHTS`, where there is one): what evaluation and perception detect with. ValueError
-    when a file is not one, or the refiner was trained over other dense weights."""
+def load_detector(weights=None, refiner_path=None) -> tuple[HandleNet, HandleRefiner | None]:
+    """The dense network in ``weights`` (by default :data:`WEIGHTS`) and the refiner in ``refiner_path`` (by
+    default the shipped one, :data:`REFINER_WEIGHTS`, where there is one): what evaluation and perception
+    detect with. ValueError when a file is not one, or the refiner was trained over other dense weights."""
     from models.refiner import load_refiner
 
+    weights = weights if weights is not None else WEIGHTS
     net = load_weights(weights)
     path = Path(refiner_path) if refiner_path is not None else REFINER_WEIGHTS
     if refiner_path is None and not path.is_file():
