@@ -21,7 +21,6 @@ from sim.robot_model import robot_urdf_path
 
 PHYSICS_HZ = 240
 SOLVER_ITERATIONS = 80
-DEFAULT_FILTER, STATIC_FILTER, ALL_FILTER = 1, 2, -1  # Bullet's broadphase filter groups (btBroadphaseProxy)
 WRIST_SENSOR_JOINT = "panda_hand_joint"  # the joint whose reaction force is the wrist's force-torque reading
 
 
@@ -37,19 +36,12 @@ class Stage:
 
     def clear(self) -> None:
         """Remove every body but the robot (the last world's scene and ground, and with them every contact
-        the robot had), put the robot's links into the broadphase afresh, then lay a new ground."""
+        the robot had), then lay a new ground."""
         bodies = [p.getBodyUniqueId(i, physicsClientId=self.client)
                   for i in range(p.getNumBodies(physicsClientId=self.client))]
         for body in bodies:
             if body != self.robot:
                 p.removeBody(body, physicsClientId=self.client)
-        # Setting a link's collision filter takes it out of the broadphase and puts it back: the pairs it
-        # forms with the next world's bodies then come in the order they come in on a new stage, not in
-        # one the last episodes' motions left (one episode in some hundreds went otherwise). These are
-        # the filters loadURDF gives: the fixed base static, every other link dynamic.
-        for link in range(-1, p.getNumJoints(self.robot, physicsClientId=self.client)):
-            group, mask = (STATIC_FILTER, ALL_FILTER ^ STATIC_FILTER) if link == -1 else (DEFAULT_FILTER, ALL_FILTER)
-            p.setCollisionFilterGroupMask(self.robot, link, group, mask, physicsClientId=self.client)
         self.ground = p.createMultiBody(0, self.ground_shape, physicsClientId=self.client)
 
 
