@@ -8,7 +8,8 @@ ground: Bullet keeps a contact manifold, with the impulses it warm-starts the so
 as both bodies stay, and the robot's chassis rests on the ground, so a kept ground handed the last
 episode's contact to the next (one episode in some thousands went otherwise after some histories).
 The bodies keep one order on a new stage and a reused one (robot, ground, then the scene), and a reused
-stage runs an episode exactly as a new one does, whatever ran on it before (tests/test_sim_world.py).
+stage runs an episode exactly as a new one does after the histories tests/test_sim_world.py runs; not
+yet after every history (the README's "the world is reused" names two that still move an episode).
 """
 
 from __future__ import annotations
