@@ -3,13 +3,19 @@
 Use :func:`acquire_stage` when building a world and :func:`release_stage` when closing it. Loading
 the robot (its meshes for the camera's renderer) is most of what building a world costs, so a
 process keeps each stage it released and hands it to its next world with every other body removed;
-the world then loads its scene and resets the robot's joints and commands. Each world lays its own
-ground: Bullet keeps a contact manifold, with the impulses it warm-starts the solver from, for as long
-as both bodies stay, and the robot's chassis rests on the ground, so a kept ground handed the last
-episode's contact to the next (one episode in some thousands went otherwise after some histories).
-The bodies keep one order on a new stage and a reused one (robot, ground, then the scene), and a reused
-stage runs an episode exactly as a new one does after the histories tests/test_sim_world.py runs; not
-yet after every history (the README's "the world is reused" names two that still move an episode).
+the world then loads its scene and resets the robot's joints and commands. What a reused stage still
+holds of its past must not reach the next episode:
+
+- Each world lays its own ground. Bullet keeps a contact manifold, with the impulses it warm-starts
+  the solver from, for as long as both bodies stay, and the robot's chassis rests on the ground.
+- Bullet's broadphase keeps its pairs, and the solver its contacts, in the order the last episodes'
+  motions left; the stage asks Bullet to sort them (``deterministicOverlappingPairs``), so that they
+  come in one order whatever ran before.
+- The bodies are removed last first, so that the next world's bodies get the ids they get on a new
+  stage (robot, ground, then the scene).
+
+A reused stage then runs an episode bit for bit as a new one does (tests/test_sim_world.py runs
+histories of episodes of every preset and fault and compares the traces).
 """
 
 from __future__ import annotations
@@ -37,10 +43,11 @@ class Stage:
 
     def clear(self) -> None:
         """Remove every body but the robot (the last world's scene and ground, and with them every contact
-        the robot had), then lay a new ground."""
+        the robot had), then lay a new ground. The bodies go last first, so that PyBullet, which hands
+        out the ids it freed last first, gives the next world's bodies the ids they have on a new stage."""
         bodies = [p.getBodyUniqueId(i, physicsClientId=self.client)
                   for i in range(p.getNumBodies(physicsClientId=self.client))]
-        for body in bodies:
+        for body in sorted(bodies, reverse=True):
             if body != self.robot:
                 p.removeBody(body, physicsClientId=self.client)
         self.ground = p.createMultiBody(0, self.ground_shape, physicsClientId=self.client)
@@ -54,7 +61,8 @@ def _new_stage(gui: bool) -> Stage:
     p.resetSimulation(physicsClientId=client)
     p.setGravity(0, 0, -9.81, physicsClientId=client)
     p.setTimeStep(1 / PHYSICS_HZ, physicsClientId=client)
-    p.setPhysicsEngineParameter(numSolverIterations=SOLVER_ITERATIONS, physicsClientId=client)
+    p.setPhysicsEngineParameter(numSolverIterations=SOLVER_ITERATIONS, deterministicOverlappingPairs=1,
+                                physicsClientId=client)
     robot = p.loadURDF(robot_urdf_path(), useFixedBase=True, physicsClientId=client,
                        flags=p.URDF_USE_INERTIA_FROM_FILE)
     for j in range(p.getNumJoints(robot, physicsClientId=client)):

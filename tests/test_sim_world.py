@@ -170,6 +170,85 @@ def test_a_world_on_a_stage_another_scene_used_steps_exactly_as_on_a_new_stage()
     assert last_trace("lever_door:5", "drawer:7", "fridge:13") == last_trace("fridge:13")
 
 
+_LEVER_MODEL = """format: handlebt.grasp_model/1
+handle_class: lever
+frame: handle
+mean: [-0.005224, 0.000927, 0.001961]
+covariance:
+- [0.000216824, -8.2042e-05, 5.654e-06]
+- [-8.2042e-05, 0.001763816, 5.3239e-05]
+- [5.654e-06, 5.3239e-05, 0.000186116]
+weights: {grasp+pull: 5.0, grasp: 3.0, fail: 1.0}
+samples: 100
+outcomes: {grasp+pull: 19, grasp: 9, fail: 72}
+floor: 0.002
+rounds: 1
+"""
+
+_HISTORY_THEN_LEVER = """
+import hashlib, random, sys, torch
+import sim.world
+from executive.bench import faults, paper
+from executive.core.tree_loader import load_tree
+from executive.learning.collect import _episode
+from sim.bullet import p
+
+torch.set_num_threads(1)
+model, history = sys.argv[1], int(sys.argv[2])
+lever = load_tree(paper.TREE, overrides={"model": model, "min_samples": "1", "spread": "1.0", "detector": "cnn"})
+uniform = load_tree(paper.TREE, overrides={"model": "null", "min_samples": "1", "spread": "1.0", "detector": "cnn"})
+drawer = load_tree(faults.TREE)
+picks = random.Random(2)
+for _ in range(history):
+    if picks.random() < 0.5:
+        seed = picks.randrange(5000, 7000)
+        preset = picks.choice(["knob_cabinet", "fridge", "drawer", "lever_door"])
+        _episode((uniform, seed, {"preset": preset}, 120.0, None))
+    else:
+        seed = picks.randrange(200000, 200100)
+        fault = picks.choice([None, {"detector_miss": 0.3}, {"false_positives": 1}])
+        _episode((drawer, seed, None, 120.0, fault))
+trace, step = hashlib.sha1(), sim.world.SimWorld.step
+
+def traced(world):
+    step(world)
+    for body in (world.robot.body, world.scene.body):
+        for state in p.getJointStates(body, range(p.getNumJoints(body, physicsClientId=world.client)),
+                                      physicsClientId=world.client):
+            trace.update(repr(state).encode())
+
+sim.world.SimWorld.step = traced
+episode = _episode((lever, 200012, {"preset": "lever_door"}, 120.0, None))
+print(episode.report.outcome, trace.hexdigest())
+"""
+
+
+@pytest.mark.slow
+def test_a_lever_episode_after_eight_trees_of_every_kind_steps_exactly_as_on_a_new_stage(tmp_path):
+    """Bullet keeps its broadphase pairs in the order past motions left them: without sorting them, this
+    lever episode (a learned model, the CNN detector) opened after this history and not on a new stage."""
+    import subprocess
+    import sys
+
+    model = tmp_path / "lever.yaml"
+    model.write_text(_LEVER_MODEL)
+
+    def lever_after(history: int) -> str:
+        done = subprocess.run([sys.executable, "-c", _HISTORY_THEN_LEVER, str(model), str(history)],
+                              capture_output=True, text=True, timeout=600, check=True)
+        return done.stdout.strip()
+
+    assert lever_after(8) == lever_after(0)
+
+
+def test_a_world_on_a_reused_stage_numbers_its_bodies_as_a_new_stage_does(world_of):
+    """A new stage loads the robot, the ground, then the scene; a reused one must hand out the same ids (a
+    recording, or anything else keyed by body, then reads the same whatever ran before)."""
+    world_of("cabinet", drawers=2).close()
+    world = world_of("fridge", seed=4)
+    assert (world.robot.body, world.ground, world.scene.body) == (0, 1, 2)
+
+
 def test_a_reused_stage_hands_its_next_world_no_contact_and_no_effort_of_the_last(world_of):
     """Bullet warm-starts each contact from the impulses it kept for the pair: a world on a reused stage must
     begin, as on a new one, with no contact and no measured effort left by the episode before it."""
