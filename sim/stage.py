@@ -14,8 +14,9 @@ holds of its past must not reach the next episode:
 - The bodies are removed last first, so that the next world's bodies get the ids they get on a new
   stage (robot, ground, then the scene).
 
-A reused stage then runs an episode bit for bit as a new one does (tests/test_sim_world.py runs
-histories of episodes of every preset and fault and compares the traces).
+A reused stage then runs an episode bit for bit as a new one does: tests/test_sim_world.py compares,
+joint by joint at every step, a scripted fridge episode after a lever door and a drawer, and a lever-door
+tree episode after eight episodes of other trees and faults, with the same episodes on a new stage.
 """
 
 from __future__ import annotations
