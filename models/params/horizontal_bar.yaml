@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: horizontal_bar
 frame: handle
-mean: [-0.009773, -0.013061, -0.002824]
+mean: [-0.013025, -0.007162, -0.002885]
 covariance:
-- [4.6807e-05, 6.4512e-05, -1.898e-06]
-- [6.4512e-05, 0.001170403, 0.000117828]
-- [-1.898e-06, 0.000117828, 2.6084e-05]
+- [4.8196e-05, 5.4154e-05, 4.643e-06]
+- [5.4154e-05, 0.001371784, 3.3537e-05]
+- [4.643e-06, 3.3537e-05, 1.5344e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 25, grasp: 0, fail: 0}
+outcomes: {grasp+pull: 24, grasp: 0, fail: 1}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-17T19:52:13+00:00'
+fitted_at: '2026-12-17T22:41:09+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 26c560a9bc67eb26a2043f58d9a2255aad94e440
+  commit: c079a40a4dcc45bcb711edc592908788735daae0
   command: handlebt bench paper --split test --ship --json
   replicate: 0
   training_seeds: [0, 99]

@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: knob
 frame: handle
-mean: [-0.008233, -0.002451, 0.002893]
+mean: [-0.007017, 0.005949, 0.002715]
 covariance:
-- [7.27e-05, 1.4728e-05, -8.033e-06]
-- [1.4728e-05, 0.000109362, 4.376e-06]
-- [-8.033e-06, 4.376e-06, 2.5096e-05]
+- [7.4546e-05, 5.66e-06, -8.69e-06]
+- [5.66e-06, 6.7604e-05, 1.891e-06]
+- [-8.69e-06, 1.891e-06, 2.4537e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 22, grasp: 1, fail: 2}
+outcomes: {grasp+pull: 22, grasp: 0, fail: 3}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-17T20:01:42+00:00'
+fitted_at: '2026-12-17T22:46:45+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 26c560a9bc67eb26a2043f58d9a2255aad94e440
+  commit: c079a40a4dcc45bcb711edc592908788735daae0
   command: handlebt bench paper --split test --ship --json
   replicate: 0
   training_seeds: [0, 99]

@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: lever
 frame: handle
-mean: [-0.013364, 0.008113, -0.003395]
+mean: [-0.012141, 0.004298, -0.002784]
 covariance:
-- [2.092e-05, 6.37e-07, -1.327e-06]
-- [6.37e-07, 0.000457582, 1.6389e-05]
-- [-1.327e-06, 1.6389e-05, 2.4336e-05]
+- [2.5549e-05, -5.3321e-05, -2.054e-06]
+- [-5.3321e-05, 0.00072365, 1.6384e-05]
+- [-2.054e-06, 1.6384e-05, 2.2566e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 19, grasp: 4, fail: 2}
+outcomes: {grasp+pull: 21, grasp: 1, fail: 3}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-17T20:07:27+00:00'
+fitted_at: '2026-12-17T22:50:25+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 26c560a9bc67eb26a2043f58d9a2255aad94e440
+  commit: c079a40a4dcc45bcb711edc592908788735daae0
   command: handlebt bench paper --split test --ship --json
   replicate: 0
   training_seeds: [0, 99]

@@ -12,10 +12,10 @@ samples: 25
 outcomes: {grasp+pull: 21, grasp: 0, fail: 4}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-17T19:57:21+00:00'
+fitted_at: '2026-12-17T22:44:14+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 26c560a9bc67eb26a2043f58d9a2255aad94e440
+  commit: c079a40a4dcc45bcb711edc592908788735daae0
   command: handlebt bench paper --split test --ship --json
   replicate: 0
   training_seeds: [0, 99]
