@@ -6,8 +6,8 @@ things) and a pixel of a thin bar's width. :class:`HandleRefiner` looks again at
 in the network's own input at full resolution: a square crop centred on the box (its longer side at
 most 24 of the crop's 32 pixels) gives each class's probability, and a crop stretched to the box (each
 side 4/3 of the box's, at least 12 pixels: a far vertical bar 4 pixels wide spans 11 of its 32, where
-the square crop gives it about one) gives its four edges corrected, applied to tall boxes (vertical
-bars; on wide ones they were measured to cost more than they mend).
+the square crop gives it about one) gives its four edges corrected, on every box (applied to tall ones
+alone, as at first, the horizontal bar's AP fell to 0.923 on one of six validation seeds).
 Use :func:`refine` on the dense network's :class:`Candidates`; :func:`fit` trains it on
 :func:`examples` from frames the dense network never saw.
 """
@@ -115,10 +115,8 @@ def features(candidates: Candidates) -> torch.Tensor:
 
 
 def corrected(boxes: np.ndarray, deltas: np.ndarray) -> np.ndarray:
-    """The boxes with their edge corrections applied where they help: to tall boxes."""
-    sides = _sides(boxes)
-    tall = (sides[:, 1] > sides[:, 0])[:, None]
-    return boxes + deltas * np.tile(sides, 2) * tall
+    """The boxes with their edge corrections (in units of each box's width and height) applied."""
+    return boxes + deltas * np.tile(_sides(boxes), 2)
 
 
 @torch.inference_mode()
