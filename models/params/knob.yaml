@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: knob
 frame: handle
-mean: [-0.007017, 0.005949, 0.002715]
+mean: [-0.007401, -0.002506, 0.002557]
 covariance:
-- [7.4546e-05, 5.66e-06, -8.69e-06]
-- [5.66e-06, 6.7604e-05, 1.891e-06]
-- [-8.69e-06, 1.891e-06, 2.4537e-05]
+- [7.5168e-05, 2.9913e-05, 2.095e-06]
+- [2.9913e-05, 0.000122565, 1.2707e-05]
+- [2.095e-06, 1.2707e-05, 2.4242e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 22, grasp: 0, fail: 3}
+outcomes: {grasp+pull: 23, grasp: 0, fail: 2}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-17T22:46:45+00:00'
+fitted_at: '2026-12-17T23:47:09+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: c079a40a4dcc45bcb711edc592908788735daae0
+  commit: 9e4fef09b288c365771e53d61e256fcec3f0a0ca
   command: handlebt bench paper --split test --ship --json
   replicate: 0
   training_seeds: [0, 99]

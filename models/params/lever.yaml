@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: lever
 frame: handle
-mean: [-0.012141, 0.004298, -0.002784]
+mean: [-0.012065, 0.003548, -0.002435]
 covariance:
-- [2.5549e-05, -5.3321e-05, -2.054e-06]
-- [-5.3321e-05, 0.00072365, 1.6384e-05]
-- [-2.054e-06, 1.6384e-05, 2.2566e-05]
+- [2.4506e-05, -5.207e-05, -1.416e-06]
+- [-5.207e-05, 0.000702567, 1.0129e-05]
+- [-1.416e-06, 1.0129e-05, 2.4091e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 21, grasp: 1, fail: 3}
+outcomes: {grasp+pull: 22, grasp: 0, fail: 3}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-17T22:50:25+00:00'
+fitted_at: '2026-12-17T23:51:12+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: c079a40a4dcc45bcb711edc592908788735daae0
+  commit: 9e4fef09b288c365771e53d61e256fcec3f0a0ca
   command: handlebt bench paper --split test --ship --json
   replicate: 0
   training_seeds: [0, 99]
