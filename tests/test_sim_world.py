@@ -132,24 +132,30 @@ def test_a_world_built_after_others_in_the_same_process_runs_as_a_fresh_one():
     assert after_others == fresh
 
 
-_TRACE = """
-import hashlib, sys
-from executive.bench.scripted import scripted_open
+_STEP_TRACE = """
+import hashlib
+import sim.world
 from sim.bullet import p
+
+trace, _step = hashlib.sha1(), sim.world.SimWorld.step
+
+def _traced(world):
+    _step(world)
+    for body in (world.robot.body, world.scene.body):
+        for state in p.getJointStates(body, range(p.getNumJoints(body, physicsClientId=world.client)),
+                                      physicsClientId=world.client):
+            trace.update(repr(state).encode())
+
+sim.world.SimWorld.step = _traced
+"""  # a subprocess script's prelude: `trace` hashes every joint of the robot and the scene at every step
+
+_TRACE = _STEP_TRACE + """
+import sys
+from executive.bench.scripted import scripted_open
 from sim.world import build_world
 
 for preset, seed in (arg.split(":") for arg in sys.argv[1:]):
     world, trace = build_world({"preset": preset}, int(seed)), hashlib.sha1()
-    step = world.step
-
-    def traced():
-        step()
-        for body in (world.robot.body, world.scene.body):
-            for state in p.getJointStates(body, range(p.getNumJoints(body, physicsClientId=world.client)),
-                                          physicsClientId=world.client):
-                trace.update(repr(state).encode())
-
-    world.step = traced
     scripted_open(world)
     world.close()
 print(trace.hexdigest())
@@ -185,13 +191,11 @@ floor: 0.002
 rounds: 1
 """
 
-_HISTORY_THEN_LEVER = """
-import hashlib, random, sys, torch
-import sim.world
+_HISTORY_THEN_LEVER = _STEP_TRACE + """
+import random, sys, torch
 from executive.bench import faults, paper
 from executive.core.tree_loader import load_tree
 from executive.learning.collect import _episode
-from sim.bullet import p
 
 torch.set_num_threads(1)
 model, history = sys.argv[1], int(sys.argv[2])
@@ -208,16 +212,7 @@ for _ in range(history):
         seed = picks.randrange(200000, 200100)
         fault = picks.choice([None, {"detector_miss": 0.3}, {"false_positives": 1}])
         _episode((drawer, seed, None, 120.0, fault))
-trace, step = hashlib.sha1(), sim.world.SimWorld.step
-
-def traced(world):
-    step(world)
-    for body in (world.robot.body, world.scene.body):
-        for state in p.getJointStates(body, range(p.getNumJoints(body, physicsClientId=world.client)),
-                                      physicsClientId=world.client):
-            trace.update(repr(state).encode())
-
-sim.world.SimWorld.step = traced
+trace = hashlib.sha1()
 episode = _episode((lever, 200012, {"preset": "lever_door"}, 120.0, None))
 print(episode.report.outcome, trace.hexdigest())
 """
