@@ -195,7 +195,8 @@ _HISTORY_THEN_LEVER = _STEP_TRACE + """
 import random, sys, torch
 from executive.bench import faults, paper
 from executive.core.tree_loader import load_tree
-from executive.learning.collect import _episode
+from executive.core.runner import run_episode
+from executive.simulation import simulated_world
 
 torch.set_num_threads(1)
 model, history = sys.argv[1], int(sys.argv[2])
@@ -207,13 +208,13 @@ for _ in range(history):
     if picks.random() < 0.5:
         seed = picks.randrange(5000, 7000)
         preset = picks.choice(["knob_cabinet", "fridge", "drawer", "lever_door"])
-        _episode((uniform, seed, {"preset": preset}, 120.0, None))
+        run_episode(uniform, seed, simulated_world, scene_override={"preset": preset})
     else:
         seed = picks.randrange(200000, 200100)
         fault = picks.choice([None, {"detector_miss": 0.3}, {"false_positives": 1}])
-        _episode((drawer, seed, None, 120.0, fault))
+        run_episode(drawer, seed, simulated_world, faults=fault)
 trace = hashlib.sha1()
-episode = _episode((lever, 200012, {"preset": "lever_door"}, 120.0, None))
+episode = run_episode(lever, 200012, simulated_world, scene_override={"preset": "lever_door"})
 print(episode.report.outcome, trace.hexdigest())
 """
 
