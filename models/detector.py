@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 import cv2
 import numpy as np
@@ -21,7 +21,10 @@ from torch import nn
 from torch.nn import functional as F
 
 from models.detection_metrics import iou
-from models.refiner import Candidates, HandleRefiner, refine
+from models.refiner import Candidates, Refiner, refine
+
+if TYPE_CHECKING:
+    from models.onnx_inference import CompiledHandleNet, CompiledRefiner
 from models.training_steps import run_steps
 
 STRIDE = 4
@@ -119,6 +122,15 @@ class HandleNet(nn.Module):
         return self.heat(u4), self.size(u4), self.offset(u4)
 
 
+class DenseNetwork(Protocol):
+    """What :func:`detect` looks with: a :class:`HandleNet`, or one compiled for ONNX Runtime
+    (:class:`models.onnx_inference.CompiledHandleNet`, what :func:`load_detector` gives)."""
+
+    classes: int
+
+    def __call__(self, image: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]: ...
+
+
 def _out_channels(block: nn.Sequential) -> int:
     return next(layer.out_channels for layer in reversed(block) if isinstance(layer, nn.Conv2d))
 
@@ -207,7 +219,7 @@ SAME_OBJECT_IOU = 0.5  # boxes of different classes overlapping this much are on
 
 
 @torch.inference_mode()
-def candidates(net: HandleNet, inputs: torch.Tensor, threshold: float, top: int) -> Candidates:
+def candidates(net: DenseNetwork, inputs: torch.Tensor, threshold: float, top: int) -> Candidates:
     """The dense network's candidates in one frame's input (1×4×H×W): its class heat-maps' peaks (local
     maxima among their 8 neighbours) above ``threshold``, the ``top`` best, each with its box and every
     class's score there."""
@@ -228,14 +240,14 @@ def candidates(net: HandleNet, inputs: torch.Tensor, threshold: float, top: int)
 
 
 @torch.inference_mode()
-def detect(net: HandleNet, rgb: np.ndarray, depth: np.ndarray, threshold: float | None = None, top: int = 20,
-           refiner: HandleRefiner | None = None) -> list[dict]:
+def detect(net: DenseNetwork, rgb: np.ndarray, depth: np.ndarray, threshold: float | None = None, top: int = 20,
+           refiner: Refiner | None = None) -> list[dict]:
     """Detections in one RGB-D frame, per class (as mAP scores them): class index, score and box (x0, y0,
     x1, y1 in pixels), the ``top`` best above ``threshold`` (by default :data:`DENSE_THRESHOLD`, or
     :data:`REFINED_THRESHOLD` with a refiner: the two stages' scores are not on one scale). With a
     ``refiner`` (:mod:`models.refiner`), the dense network's peaks above :data:`CANDIDATE_THRESHOLD` are
     its candidates and it classes and boxes them. To act on them, take :func:`one_per_handle` of these."""
-    if net.training:
+    if isinstance(net, nn.Module) and net.training:
         net.eval()
     inputs = torch.from_numpy(frame_input(rgb, depth))  # channels-last, as the network runs
     if refiner is not None:
@@ -396,15 +408,18 @@ def loaded_files(weights=None) -> dict[str, str]:
     return {path.name: file_digest(path)[:16] for path in files}
 
 
-def load_detector(weights=None, refiner_path=None) -> tuple[HandleNet, HandleRefiner | None]:
+def load_detector(weights=None, refiner_path=None,
+                  dense_only: bool = False) -> tuple[CompiledHandleNet, CompiledRefiner | None]:
     """The dense network in ``weights`` (by default :data:`WEIGHTS`) and the refiner in ``refiner_path`` (by
-    default the shipped one, :data:`REFINER_WEIGHTS`, where there is one): what evaluation and perception
-    detect with. ValueError when a file is not one, or the refiner was trained over other dense weights."""
+    default the shipped one, :data:`REFINER_WEIGHTS`, where there is one; none if ``dense_only``), compiled
+    for ONNX Runtime (:mod:`models.onnx_inference`): what evaluation and perception detect with. ValueError
+    when a file is not one, or the refiner was trained over other dense weights."""
+    from models.onnx_inference import CompiledHandleNet, CompiledRefiner
     from models.refiner import load_refiner
 
     weights = weights if weights is not None else WEIGHTS
-    net = load_weights(weights)
+    net = CompiledHandleNet(load_weights(weights))
     path = Path(refiner_path) if refiner_path is not None else REFINER_WEIGHTS
-    if refiner_path is None and not path.is_file():
+    if dense_only or (refiner_path is None and not path.is_file()):
         return net, None
-    return net, load_refiner(path, file_digest(weights))
+    return net, CompiledRefiner(load_refiner(path, file_digest(weights)))

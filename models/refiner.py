@@ -17,6 +17,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Protocol
 
 import numpy as np
 import torch
@@ -76,6 +77,16 @@ class HandleRefiner(nn.Module):
         return _run(self.kind, square, features), _run(self.edges, stretched, features)
 
 
+class Refiner(Protocol):
+    """What :func:`refine` runs: a :class:`HandleRefiner`, or one compiled for ONNX Runtime
+    (:class:`models.onnx_inference.CompiledRefiner`)."""
+
+    classes: int
+
+    def __call__(self, square: torch.Tensor, stretched: torch.Tensor,
+                 features: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]: ...
+
+
 def _sides(boxes: np.ndarray) -> np.ndarray:
     """Each box's width and height (N×2), at least a pixel."""
     return np.maximum(boxes[:, 2:] - boxes[:, :2], 1.0).astype(np.float32)
@@ -120,7 +131,7 @@ def corrected(boxes: np.ndarray, deltas: np.ndarray) -> np.ndarray:
 
 
 @torch.inference_mode()
-def refine(refiner: HandleRefiner, inputs: torch.Tensor, candidates: Candidates, threshold: float,
+def refine(refiner: Refiner, inputs: torch.Tensor, candidates: Candidates, threshold: float,
            top: int) -> list[dict]:
     """Detections (class, score, box2d) from one frame's candidates: each candidate is offered as every
     class, scored by the geometric mean of the refiner's probability and the dense peak's score, with its

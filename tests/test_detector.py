@@ -120,6 +120,48 @@ def test_the_network_folded_for_inference_gives_what_it_gave_in_training():
         assert torch.allclose(was, now, atol=1e-4)
 
 
+def test_the_robot_runs_the_trained_networks_on_onnx_runtime_and_sees_what_torch_sees():
+    from executive.learning.detector_recipe import EVAL_SEED
+    from models.onnx_inference import CompiledHandleNet, CompiledRefiner
+    from models.refiner import crops, features, load_refiner
+
+
+    net = detector.load_weights(detector.WEIGHTS)
+    second = load_refiner(detector.REFINER_WEIGHTS, detector.file_digest(detector.WEIGHTS))
+    compiled_net, compiled_refiner = detector.load_detector()
+    assert isinstance(compiled_net, CompiledHandleNet) and isinstance(compiled_refiner, CompiledRefiner)
+    frames = list(render_frames(seed=EVAL_SEED + 5, count=4))
+    with torch.inference_mode():
+        for frame in frames:
+            image = torch.from_numpy(detector.frame_input(frame.rgb, frame.depth)).unsqueeze(0)
+            for mine, torch_s in zip(compiled_net(image), net(image), strict=True):
+                assert mine.shape == torch_s.shape and torch.allclose(mine, torch_s, atol=1e-4)
+            found = detector.candidates(net, image, detector.CANDIDATE_THRESHOLD, detector.CANDIDATES)
+            assert len(found.boxes) > 0
+            inputs = (*crops(image[0], found.boxes), features(found))
+            for mine, torch_s in zip(compiled_refiner(*inputs), second(*inputs), strict=True):
+                assert torch.allclose(mine, torch_s, atol=1e-4)
+            mine = detector.detect(compiled_net, frame.rgb, frame.depth, refiner=compiled_refiner)
+            theirs = detector.detect(net, frame.rgb, frame.depth, refiner=second)
+            assert [d["class"] for d in mine] == [d["class"] for d in theirs]  # the boxes to float rounding:
+            assert np.allclose([d["box2d"] for d in mine], [d["box2d"] for d in theirs], atol=1e-3)
+        odd = torch.rand(1, 4, 61, 87)  # any size: the decoder's upsampling matches torch's where it is not 2x
+        channels_last = odd.contiguous(memory_format=torch.channels_last)
+        for mine, torch_s in zip(compiled_net(channels_last), net(odd), strict=True):
+            assert mine.shape == torch_s.shape and torch.allclose(mine, torch_s, atol=1e-4)
+
+
+def test_only_the_layers_the_networks_use_are_translated():
+    from models.onnx_inference import CompiledHandleNet
+
+    net = detector.HandleNet().fold_batch_norm()
+    net.stem.append(torch.nn.Sigmoid())
+    with pytest.raises(TypeError, match="no ONNX translation for Sigmoid"):
+        CompiledHandleNet(net)
+    with pytest.raises(ValueError, match="fold the network"):
+        CompiledHandleNet(detector.HandleNet())
+
+
 def test_the_shipped_weights_find_handles_in_scenes_never_trained_on():
     from executive.learning.detector_recipe import EVAL_SEED
 

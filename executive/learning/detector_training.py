@@ -129,7 +129,7 @@ def _truncated(box: np.ndarray, shape: tuple[int, int]) -> bool:
     return bool(box[0] <= 0 or box[1] <= 0 or box[2] >= shape[1] or box[3] >= shape[0])
 
 
-def _evaluate(net: detector.HandleNet, second: refiner.HandleRefiner | None, scenes: int,
+def _evaluate(net: detector.DenseNetwork, second: refiner.Refiner | None, scenes: int,
               seed: int) -> dict[str, Any]:
     from behaviours.perception import locate
     from sim.handle_gallery import render_frames
@@ -180,10 +180,7 @@ def evaluate_seeds(scenes: int, seeds: list[int], weights: Path = detector.WEIGH
     The centre error is over the handles found (IoU ≥ 0.5, right class) that lie wholly in view: the
     centre of a handle the image cuts is not seen.
     """
-    if dense_only:
-        net, second = detector.load_weights(weights), None
-    else:
-        net, second = detector.load_detector(weights, refiner_path)
+    net, second = detector.load_detector(weights, refiner_path, dense_only)
     runs = [{"seed": seed, "refined": second is not None, **_evaluate(net, second, scenes, seed)} for seed in seeds]
     maps = [run["map50"] for run in runs]
     lowest = {name: min((run["per_class"][name] for run in runs if run["per_class"][name] is not None), default=None)
