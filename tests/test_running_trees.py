@@ -238,3 +238,30 @@ def test_for_each_over_nothing_or_not_a_list(write_tree, fake_world):
     """, "scalar.yaml")
     result = run(scalar, fake_world)
     assert result.status == "FAILURE" and result.failure["reason"] == "bad_parameter"
+
+
+def test_a_process_freezes_what_outlives_its_first_episode_out_of_the_garbage_collectors_walks(write_tree):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    path = write_tree("""
+        root: {wait: {duration: 0.1}}
+    """)
+    script = f"""
+import gc
+from executive.core.runner import run_episode
+from executive.core.tree_loader import load_tree
+from tests.conftest import FakeWorld
+tree = load_tree({str(path)!r})
+counts = [gc.get_freeze_count()]
+for seed in range(3):
+    run_episode(tree, seed, FakeWorld)
+    counts.append(gc.get_freeze_count())
+print(*counts)
+"""
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True,
+                          cwd=Path(__file__).resolve().parents[1])
+    before, first, second, third = map(int, done.stdout.split())
+    assert before == 0 and first > 1000  # the modules and all that outlived the first episode
+    assert third <= second <= first  # frozen once (some frozen objects are freed): later ones stay collectable

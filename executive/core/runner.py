@@ -7,6 +7,7 @@ tree, and ticks until the root finishes or the episode's sim-time limit runs out
 
 from __future__ import annotations
 
+import gc
 import random
 import sys
 import time
@@ -165,6 +166,22 @@ def run_episode(
     finally:
         world.close()
         BlackboardView.clear()
+        _freeze_long_lived_objects()
+
+
+_long_lived_frozen = False
+
+
+def _freeze_long_lived_objects() -> None:
+    """Once per process, after its first episode: collect that episode's garbage, then move every object
+    still alive (modules, the detector's networks, the physics stage, caches) out of the cyclic garbage
+    collector's sight. Without this, each full collection walks those ~200 000 objects: a 0.1-0.2 s pause
+    inside the control loop about once in ten drawer episodes. Objects made later are collected as ever."""
+    global _long_lived_frozen
+    if not _long_lived_frozen:
+        _long_lived_frozen = True
+        gc.collect()
+        gc.freeze()
 
 
 def episode_seeds(seed: int, episodes: int) -> list[int]:
