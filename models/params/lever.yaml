@@ -12,10 +12,10 @@ samples: 25
 outcomes: {grasp+pull: 22, grasp: 0, fail: 3}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-17T23:51:12+00:00'
+fitted_at: '2026-12-18T01:13:57+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 9e4fef09b288c365771e53d61e256fcec3f0a0ca
+  commit: 1200b8081bcc3d4b96baae21aa7bfca161cf0c6e
   command: handlebt bench paper --split test --ship --json
   replicate: 0
   training_seeds: [0, 99]
