@@ -1,6 +1,7 @@
 """Learned and estimated models, and the task's vocabulary: no PyBullet, no behaviour trees.
 
 :mod:`.task` (a grasp attempt, its outcome levels, what counts as opened), :mod:`.grasp_model` (the
-W-MLE Gaussian), :mod:`.experience` (the store of rollouts), :mod:`.detector` and
-:mod:`.detection_metrics` (the CNN handle detector), :mod:`.geometry` (handle boxes from depth).
+W-MLE Gaussian), :mod:`.experience` (the store of rollouts), :mod:`.detector`, :mod:`.refiner` and
+:mod:`.detection_metrics` (the CNN handle detector, trained in torch; :mod:`.onnx_inference` runs it on
+ONNX Runtime), :mod:`.geometry` (handle boxes from depth).
 """
