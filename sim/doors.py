@@ -171,6 +171,8 @@ def lever_door_urdf(cfg: LeverDoorScene) -> str:
 def add_keeper(cfg: LeverDoorScene, client: int) -> int:
     """The keeper the bolt hooks behind: a fixed box in the frame (collision only, hidden in the body)."""
     g = LeverGeometry.of(cfg)
+    # PyBullet keeps this shape for the client's life (removeCollisionShape frees none: "TODO: dealloc"),
+    # so a reused stage holds one small box more per lever-door world; measured, not mended
     shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=[s / 2 for s in g.keeper_size], physicsClientId=client)
     centre = np.add(g.hinge, g.keeper_centre)
     return p.createMultiBody(0, shape, -1, centre.tolist(), physicsClientId=client)

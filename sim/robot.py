@@ -82,7 +82,7 @@ class MobileManipulator:
     # -- state -------------------------------------------------------------------------------
 
     def reset(self, base_pose: tuple[float, float, float], arm: tuple[float, ...]) -> None:
-        self.stepped = False  # set by the world's first physics step (see joint_feedback)
+        self.stepped = False  # until the world's first physics step (see after_physics_step, joint_feedback)
         for joint, value in zip(self.base, base_pose, strict=True):
             p.resetJointState(self.body, joint, value, physicsClientId=self.client)
         for joint, value in zip(self.arm, arm, strict=True):
@@ -92,6 +92,10 @@ class MobileManipulator:
         self.command_base(base_pose)
         self.command_arm(np.array(arm))
         self.command_gripper(FINGER_OPEN, 20.0)
+
+    def after_physics_step(self) -> None:
+        """Call when the world has stepped physics: the efforts PyBullet reports are this world's from now."""
+        self.stepped = True
 
     def posture(self, name: str) -> np.ndarray:
         """The arm's joint positions in a named posture (see :attr:`POSTURES`)."""

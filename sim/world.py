@@ -134,7 +134,7 @@ class SimWorld:
             self._maybe_stall()
         for _ in range(SUBSTEPS):
             p.stepSimulation(physicsClientId=self.client)
-        self.robot.stepped = True
+        self.robot.after_physics_step()
         self.steps += SUBSTEPS
         self.sim_time += self.control_dt
         if self.sensor_faults.odometry_noise > 0:
