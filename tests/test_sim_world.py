@@ -113,6 +113,7 @@ def test_a_cabinet_has_several_handles_and_visual_only_knobs_and_levers(world_of
     assert all(world.opening(a) < 0.01 for a in world.articulations if a is not world.target)
 
 
+@pytest.mark.slow  # 18 s: two processes of the CLI; the step-by-step trace test below checks the same quickly
 def test_a_world_built_after_others_in_the_same_process_runs_as_a_fresh_one():
     """Worlds reuse their process's physics client and kinematic model; an episode must not notice."""
     import json
