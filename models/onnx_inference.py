@@ -4,8 +4,9 @@ Training stays in torch (:mod:`models.detector`, :mod:`models.refiner`); a train
 here, layer by layer, into an ONNX graph and run by ONNX Runtime on one CPU thread, which fuses each
 convolution with its activation and runs them in a blocked layout: about half torch's time for these
 small networks on one core. The same outputs to float rounding (``tests/test_detector.py`` checks it).
-Use :func:`compiled_dense` and :func:`compiled_refiner` on networks loaded for inference; both give what
-the torch modules give, as torch tensors, so :func:`models.detector.detect` takes either.
+Wrap networks loaded for inference in :class:`CompiledHandleNet` and :class:`CompiledRefiner` (what
+:func:`models.detector.load_detector` does); both are called as the torch modules are and give torch
+tensors, so :func:`models.detector.detect` takes either.
 
 The graphs are built from the modules' own weights (no exporter): this knows the layers the two
 networks use, and refuses any other.
@@ -24,6 +25,9 @@ from models.refiner import CROP, FEATURES
 
 if TYPE_CHECKING:
     import onnx
+
+    from models.detector import HandleNet
+    from models.refiner import HandleRefiner
 
 OPSET = 17  # ONNX operator set: Conv, Relu, Resize, Gemm as these graphs use them
 IR_VERSION = 8  # read by every onnxruntime since 1.10
@@ -84,13 +88,16 @@ class _Graph:
     def upsampled_to(self, coarse: str, like: str) -> str:
         """``coarse`` upsampled (nearest) to the height and width of ``like``, as torch's
         ``F.interpolate(mode="nearest")`` does: source pixel floor(destination × in / out)."""
-        batch_channels = self.node("Slice", [self.node("Shape", [coarse]), self.weight("start", np.array([0])),
-                                             self.weight("end", np.array([2]))])
-        height_width = self.node("Slice", [self.node("Shape", [like]), self.weight("start", np.array([2])),
-                                           self.weight("end", np.array([4]))])
+        batch_channels = self.dimensions(coarse, 0, 2)
+        height_width = self.dimensions(like, 2, 4)
         sizes = self.node("Concat", [batch_channels, height_width], axis=0)
         return self.node("Resize", [coarse, "", "", sizes], mode="nearest",
                          coordinate_transformation_mode="asymmetric", nearest_mode="floor")
+
+    def dimensions(self, value: str, start: int, end: int) -> str:
+        """The sizes of ``value``'s dimensions ``start`` to ``end`` (exclusive), as a 1-D int64 tensor."""
+        return self.node("Slice", [self.node("Shape", [value]), self.weight("start", np.array([start], np.int64)),
+                                   self.weight("end", np.array([end], np.int64))])
 
     def value(self, name: str, shape: list[str | int]) -> onnx.ValueInfoProto:
         """A float tensor's declaration, for the graph's inputs and outputs (a name for a size that varies)."""
@@ -106,16 +113,14 @@ class _Graph:
         return model
 
 
-
-
-def dense_graph(net) -> onnx.ModelProto:
-    """The ONNX graph of a :class:`models.detector.HandleNet` folded for inference: image (1×4×H×W) →
-    its heads stacked (1×(classes+4)×H/4×W/4: class logits, log sizes, offsets)."""
+def dense_graph(net: HandleNet) -> onnx.ModelProto:
+    """The ONNX graph of a :class:`models.detector.HandleNet` folded for inference: image (1×H×W×4,
+    channels-last) → its heads stacked (1×(classes+4)×H/4×W/4: class logits, log sizes, offsets)."""
     if not net.folded:
         raise ValueError("fold the network's batch normalisation first (HandleNet.fold_batch_norm)")
     g = _Graph()
-    # the image comes channels-last (how frame_input lays it out): transposed here, where ONNX Runtime
-    # folds the transpose into its own reordering for the first convolution
+    # the image comes channels-last, as frame_input lays it out: transposed inside the graph, not copied
+    # into another layout before the call
     image = g.node("Transpose", ["image"], perm=[0, 3, 1, 2])
     s4 = g.layers(net.down1, g.layers(net.stem, image))
     s8 = g.layers(net.down2, s4)
@@ -130,7 +135,7 @@ def dense_graph(net) -> onnx.ModelProto:
                    [g.value("heads", [1, net.classes + 4, "rows", "columns"])], "handle_net")
 
 
-def refiner_graph(refiner) -> onnx.ModelProto:
+def refiner_graph(refiner: HandleRefiner) -> onnx.ModelProto:
     """The ONNX graph of a :class:`models.refiner.HandleRefiner`: square and stretched crops (N×C×32×32) and
     features (N×F) → class logits (N×classes) and edge corrections (N×4)."""
     g = _Graph()
@@ -176,7 +181,7 @@ class CompiledHandleNet:
     """A folded :class:`models.detector.HandleNet` on ONNX Runtime: called like the network (image 1×4×H×W
     → class logits, log sizes, offsets, as torch tensors). What :func:`models.detector.load_detector` gives."""
 
-    def __init__(self, net):
+    def __init__(self, net: HandleNet):
         self.classes, self.width = net.classes, net.width
         self._session = session(dense_graph(net))
 
@@ -189,7 +194,7 @@ class CompiledRefiner:
     """A :class:`models.refiner.HandleRefiner` on ONNX Runtime: called like it (square crops, stretched
     crops, features → class logits, edge corrections, as torch tensors)."""
 
-    def __init__(self, refiner):
+    def __init__(self, refiner: HandleRefiner):
         self.classes, self.width = refiner.classes, refiner.width
         self._session = session(refiner_graph(refiner))
 
