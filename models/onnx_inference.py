@@ -66,10 +66,15 @@ class _Graph:
         self.nodes.append(self.helper.make_node("Identity", [value], [name]))
 
     def layers(self, block: nn.Module, x: str) -> str:
-        """``x`` through a sequence of convolutions and ReLUs (or one of them)."""
+        """``x`` through a sequence of convolutions, linear layers and ReLUs (or one of them)."""
         for layer in (block if isinstance(block, nn.Sequential) else [block]):
             if isinstance(layer, nn.Conv2d):
                 x = self.conv(layer, x)
+            elif isinstance(layer, nn.Linear):
+                inputs = [x, self.weight("w", layer.weight.detach().numpy())]
+                if layer.bias is not None:
+                    inputs.append(self.weight("b", layer.bias.detach().numpy()))
+                x = self.node("Gemm", inputs, "gemm", transB=1)
             elif isinstance(layer, nn.ReLU):
                 x = self.node("Relu", [x])
             else:
@@ -142,14 +147,7 @@ def refiner_graph(refiner: HandleRefiner) -> onnx.ModelProto:
 
     def branch(module: nn.ModuleDict, crops: str) -> str:
         flat = g.node("Flatten", [g.layers(module["convolutions"], crops)], axis=1)
-        x = g.node("Concat", [flat, "features"], axis=1)
-        for layer in module["head"]:
-            if isinstance(layer, nn.Linear):
-                x = g.node("Gemm", [x, g.weight("w", layer.weight.detach().numpy()),
-                                    g.weight("b", layer.bias.detach().numpy())], "gemm", transB=1)
-            else:
-                x = g.layers(layer, x)
-        return x
+        return g.layers(module["head"], g.node("Concat", [flat, "features"], axis=1))
 
     g.output(branch(refiner.kind, "square"), "logits")
     g.output(branch(refiner.edges, "stretched"), "edges")
