@@ -42,18 +42,18 @@ CANDIDATES = 20  # at most this many of them a frame
 
 
 def frame_input(rgb: np.ndarray, depth: np.ndarray) -> np.ndarray:
-    """The network's input for one frame, 4×H×W float32: colour in 0–1 and the depth relief in −1–1.
-
-    Laid out channels-last in memory (a 4×H×W view of an H×W×4 array): the layout the convolutions run
-    in, so that inference copies nothing."""
+    """The network's input for one frame, 4×H×W float32 (contiguous, planar): colour in 0–1 and the depth
+    relief in −1–1. Planar because ONNX Runtime's convolutions take it so: the compiled network copies
+    nothing before it runs."""
     depth = np.asarray(depth, dtype=np.float32)
-    out = cv2.cvtColor(np.ascontiguousarray(rgb, dtype=np.uint8), cv2.COLOR_RGB2RGBA).astype(np.float32)
-    out *= np.float32(1 / 255.0)
+    out = np.empty((CHANNELS, *depth.shape), np.float32)
+    for channel, plane in enumerate(cv2.split(np.ascontiguousarray(rgb, dtype=np.uint8))):
+        np.multiply(plane, np.float32(1 / 255.0), out=out[channel], dtype=np.float32)
     relief = cv2.blur(depth, (RELIEF_WINDOW, RELIEF_WINDOW), borderType=cv2.BORDER_REPLICATE)
     relief -= depth
     relief *= np.float32(1 / RELIEF_SCALE)
-    np.clip(relief, -1.0, 1.0, out=out[..., 3])
-    return np.moveaxis(out, 2, 0)
+    np.clip(relief, -1.0, 1.0, out=out[3])
+    return out
 
 
 def _strided(cin: int, cout: int) -> list[nn.Module]:
@@ -249,7 +249,7 @@ def detect(net: DenseNetwork, rgb: np.ndarray, depth: np.ndarray, threshold: flo
     its candidates and it classes and boxes them. To act on them, take :func:`one_per_handle` of these."""
     if isinstance(net, nn.Module) and net.training:
         net.eval()
-    inputs = torch.from_numpy(frame_input(rgb, depth))  # channels-last, as the network runs
+    inputs = torch.from_numpy(frame_input(rgb, depth))
     if refiner is not None:
         found = candidates(net, inputs.unsqueeze(0), CANDIDATE_THRESHOLD, CANDIDATES)
         return refine(refiner, inputs, found, REFINED_THRESHOLD if threshold is None else threshold, top)

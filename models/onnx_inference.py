@@ -119,15 +119,13 @@ class _Graph:
 
 
 def dense_graph(net: HandleNet) -> onnx.ModelProto:
-    """The ONNX graph of a :class:`models.detector.HandleNet` folded for inference: image (1×H×W×4,
-    channels-last) → its heads stacked (1×(classes+4)×H/4×W/4: class logits, log sizes, offsets)."""
+    """The ONNX graph of a :class:`models.detector.HandleNet` folded for inference: image (1×4×H×W, as
+    :func:`models.detector.frame_input` lays it out) → its heads stacked (1×(classes+4)×H/4×W/4: class
+    logits, log sizes, offsets)."""
     if not net.folded:
         raise ValueError("fold the network's batch normalisation first (HandleNet.fold_batch_norm)")
     g = _Graph()
-    # the image comes channels-last, as frame_input lays it out: transposed inside the graph, not copied
-    # into another layout before the call
-    image = g.node("Transpose", ["image"], perm=[0, 3, 1, 2])
-    s4 = g.layers(net.down1, g.layers(net.stem, image))
+    s4 = g.layers(net.down1, g.layers(net.stem, "image"))
     s8 = g.layers(net.down2, s4)
     s16 = g.layers(net.down3, s8)
 
@@ -136,7 +134,7 @@ def dense_graph(net: HandleNet) -> onnx.ModelProto:
         return g.layers(block.rest, merged)
 
     g.output(g.conv(net.heads, decoder(net.up1, decoder(net.up2, s16, s8), s4)), "heads")
-    return g.model([g.value("image", [1, "height", "width", 4])],
+    return g.model([g.value("image", [1, net.stem[0].in_channels, "height", "width"])],
                    [g.value("heads", [1, net.classes + 4, "rows", "columns"])], "handle_net")
 
 
@@ -184,7 +182,7 @@ class CompiledHandleNet:
         self._session = session(dense_graph(net))
 
     def __call__(self, image: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        (heads,) = self._session.run(None, {"image": _array(image.permute(0, 2, 3, 1))})
+        (heads,) = self._session.run(None, {"image": _array(image)})
         return torch.from_numpy(heads).split([self.classes, 2, 2], 1)
 
 

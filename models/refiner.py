@@ -111,10 +111,10 @@ def crops(inputs: torch.Tensor, boxes: np.ndarray) -> tuple[torch.Tensor, torch.
     grid = np.empty((2 * count, CROP, CROP, 2), np.float32)
     grid[..., 0] = ((centres[:, 0:1] + sides[:, 0:1] * steps) * (2 / width) - 1)[:, None, :]
     grid[..., 1] = ((centres[:, 1:2] + sides[:, 1:2] * steps) * (2 / height) - 1)[:, :, None]
-    sampled = F.grid_sample(inputs.unsqueeze(0), torch.from_numpy(grid.reshape(1, 2 * count * CROP, CROP, 2)),
-                            mode="bilinear", padding_mode="zeros", align_corners=False)
-    # each crop's pixels made adjacent: the convolutions run a third faster on them than on the sampled layout
-    both = sampled.reshape(inputs.shape[0], 2 * count, CROP, CROP).transpose(0, 1).contiguous()
+    # the frame repeated as a batch (a view: nothing copied), one crop each, so that each crop comes out
+    # with its pixels adjacent, the layout the convolutions run fastest on
+    both = F.grid_sample(inputs.unsqueeze(0).expand(2 * count, -1, -1, -1), torch.from_numpy(grid),
+                         mode="bilinear", padding_mode="zeros", align_corners=False)
     return both[:count], both[count:]
 
 

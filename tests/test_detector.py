@@ -112,7 +112,7 @@ def test_the_network_folded_for_inference_gives_what_it_gave_in_training():
             module.running_var.uniform_(0.5, 2.0)
     frame = next(render_frames(seed=9, count=1))
     image = torch.from_numpy(detector.frame_input(frame.rgb, frame.depth)).unsqueeze(0)
-    assert image.is_contiguous(memory_format=torch.channels_last)  # the layout the network runs in
+    assert image.is_contiguous()  # planar, the layout ONNX Runtime's convolutions take
     with torch.no_grad():
         before = net.eval()(image)
         after = net.fold_batch_norm()(image)
