@@ -14,6 +14,7 @@ networks use, and refuses any other.
 
 from __future__ import annotations
 
+import functools
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -31,6 +32,7 @@ if TYPE_CHECKING:
 
 OPSET = 17  # ONNX operator set: Conv, Relu, Resize, Gemm as these graphs use them
 IR_VERSION = 8  # read by every onnxruntime since 1.10
+SIZES_KEPT = 4  # image sizes a CompiledHandleNet keeps a session for (the least recently used goes)
 
 
 class _Graph:
@@ -169,20 +171,37 @@ def session(model: onnx.ModelProto) -> onnxruntime.InferenceSession:
     return onnxruntime.InferenceSession(model.SerializeToString(), options, providers=["CPUExecutionProvider"])
 
 
+def with_image_size(model: onnx.ModelProto, height: int, width: int) -> onnx.ModelProto:
+    """A :func:`dense_graph` for images of one size only: ONNX Runtime then folds the decoder's shape
+    computations away and keeps its upsampling in the blocked layout, ~8 % of the network's time. The same
+    outputs."""
+    sized = type(model)()
+    sized.CopyFrom(model)
+    dims = sized.graph.input[0].type.tensor_type.shape.dim
+    dims[2].dim_value, dims[3].dim_value = height, width
+    return sized
+
+
 def _array(tensor: torch.Tensor) -> np.ndarray:
     return np.ascontiguousarray(tensor.detach().numpy(), dtype=np.float32)
 
 
 class CompiledHandleNet:
     """A folded :class:`models.detector.HandleNet` on ONNX Runtime: called like the network (image 1×4×H×W
-    → class logits, log sizes, offsets, as torch tensors). What :func:`models.detector.load_detector` gives."""
+    → class logits, log sizes, offsets, as torch tensors). What :func:`models.detector.load_detector` gives.
+    Each image size gets its own session (:func:`with_image_size`), made when first seen: a camera gives one."""
 
     def __init__(self, net: HandleNet):
         self.classes, self.width = net.classes, net.width
-        self._session = session(dense_graph(net))
+        self._graph = dense_graph(net)
+        self._session_for = functools.lru_cache(maxsize=SIZES_KEPT)(self._new_session)
+
+    def _new_session(self, height: int, width: int) -> onnxruntime.InferenceSession:
+        return session(with_image_size(self._graph, height, width))
 
     def __call__(self, image: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        (heads,) = self._session.run(None, {"image": _array(image)})
+        height, width = image.shape[-2:]
+        (heads,) = self._session_for(height, width).run(None, {"image": _array(image)})
         return torch.from_numpy(heads).split([self.classes, 2, 2], 1)
 
 
