@@ -26,6 +26,7 @@ from executive.core.behaviour import FailureReason
 from executive.core.context import EpisodeContext
 from executive.core.params import Param
 from executive.core.registry import node
+from models import quaternions
 from models.articulation import ArticulationModel, fit_path
 from models.task import OPENED_KEY, ArticulationKind, PullMeasurement, format_opening
 
@@ -107,7 +108,7 @@ class Pull(MotionBehaviour):
         hand = self.robot.ee_pose()[0]
         self.path.append(hand)
         load = abs(float(self.robot.wrist_wrench()[2]))  # along the hand's approach axis: what a pull or push loads
-        starting = np.linalg.norm(hand - self.start_hand) < STARTING  # a latched handle will not get going
+        starting = quaternions.length(hand - self.start_hand) < STARTING  # a latched handle will not get going
         strained = starting and load > self.param("max_force")
         self.strained_for = self.strained_for + self.robot.control_dt if strained else 0.0
         if self.strained_for >= STRAINED_FOR:

@@ -91,7 +91,7 @@ class PathMove(Motion):
 
     def _step(self) -> MotionState:
         hand, _ = self.robot.ee_pose()
-        if np.linalg.norm(hand - self.pose_at(self.progress)[0]) < TRACKING_LAG:
+        if quaternions.length(hand - self.pose_at(self.progress)[0]) < TRACKING_LAG:
             self.progress = min(1.0, self.progress + self.robot.control_dt / self.duration)
         waypoint, orientation = self.pose_at(self.progress)
         solution = self.robot.solve_ik(waypoint, orientation)
@@ -274,12 +274,13 @@ class FollowWithBase(Motion):
         self.target: np.ndarray | None = None
 
     def _step(self) -> MotionState:
-        if self.target is None or np.linalg.norm(self.robot.base_pose[:2] - self.target[:2]) < TRACKING_LAG:
+        current = self.robot.base_pose
+        if self.target is None or quaternions.length(current[:2] - self.target[:2]) < TRACKING_LAG:
             self.s = min(self.length, self.s + self.speed * self.robot.control_dt)  # else wait for the base
         position, rotation = self.path(self.s)
         base = _pose(position, rotation) @ self.base_in_hand
         yaw = float(np.arctan2(base[1, 0], base[0, 0]))
-        current_yaw = self.robot.base_pose[2]
+        current_yaw = current[2]
         yaw = current_yaw + (yaw - current_yaw + np.pi) % (2 * np.pi) - np.pi
         self.target = np.array([base[0, 3], base[1, 3], yaw])
         self.robot.command_base(self.target, max_velocity=1.0)

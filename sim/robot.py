@@ -137,8 +137,8 @@ class MobileManipulator:
     def finger_readings(self) -> tuple[float, float]:
         """:meth:`finger_gap` (m) and :meth:`grip_force_measured` (N) from one query of the finger joints: for
         what samples both at every tick (a recording)."""
-        states = self.joint_feedback(self.fingers)
-        return float(np.sum([s[0] for s in states])), float(sum(abs(s[3]) for s in states))
+        left, right = self.joint_feedback(self.fingers)  # plain floats: np.sum was most of this call's ~25 µs
+        return float(left[0] + right[0]), float(abs(left[3]) + abs(right[3]))
 
     def contacts_with(self, body: int, link: int | None = None) -> list[list[tuple]]:
         """Contact points of each finger with ``body`` (or one of its links)."""
