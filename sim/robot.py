@@ -205,6 +205,9 @@ class MobileManipulator:
         self._ik.close()
 
 
+IK_DAMPING = 0.03**2 * np.eye(6)  # damped least squares with damping 0.03 (made once, not per solve)
+IK_DAMPING.setflags(write=False)
+
 _kinematic_models: dict[int, tuple[int, int]] = {}
 
 
@@ -250,7 +253,6 @@ class _IKSolver:
         target = np.asarray(orientation, dtype=float) / np.linalg.norm(orientation)
         q = np.clip(start.copy(), self.robot.lower, self.robot.upper)
         fingers = [FINGER_OPEN, FINGER_OPEN]
-        damped = 0.03**2 * np.eye(6)  # damping 0.03
         pos_err = rot_err = np.inf
         for _ in range(iterations):
             self._set(base, q)
@@ -268,7 +270,7 @@ class _IKSolver:
                                            physicsClientId=self.client)
             jac = np.vstack([np.array(lin)[:, self.arm_columns], np.array(ang)[:, self.arm_columns]])
             error = np.concatenate([e_pos, e_rot])
-            dq = jac.T @ np.linalg.solve(jac @ jac.T + damped, error)
+            dq = jac.T @ np.linalg.solve(jac @ jac.T + IK_DAMPING, error)
             norm = quaternions.length(dq)
             if norm > 0.3:
                 dq *= 0.3 / norm
