@@ -283,6 +283,17 @@ def test_training_works_for_any_number_of_steps(tmp_path, capsys, steps):
 
 
 @pytest.mark.slow
+def test_a_user_trains_a_narrower_network_to_look_faster_and_evaluates_it(tmp_path, capsys):
+    weights = tmp_path / "narrow.pt"
+    assert main(["detector", "train", "--width", "6", "--frames", "1", "--robot-views", "0", "--steps", "1",
+                 "--weights", str(weights)]) == 0
+    assert "a network of width 6" in capsys.readouterr().out
+    assert detector.load_weights(weights).width == 6  # the file knows its width: eval needs no --width
+    assert main(["detector", "eval", "--scenes", "1", "--weights", str(weights), "--no-refiner", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["scenes"] == 1
+
+
+@pytest.mark.slow
 def test_retraining_the_dense_network_where_the_robot_loads_it_says_its_refiner_must_follow(tmp_path, capsys,
                                                                                              monkeypatch):
     monkeypatch.setattr(detector, "WEIGHTS", tmp_path / "handle_detector.pt")
@@ -334,6 +345,9 @@ def test_refiner_options_that_do_not_fit_are_told(tmp_path, capsys):
     assert "--weights: no dense network at" in capsys.readouterr().err
     assert main(["detector", "train", "--robot-views", "2500"]) == 2
     assert "--robot-views: must be in [0, 2000] for the dense network" in capsys.readouterr().err
+    for wrong in (["eval", "--width", "8"], ["train", "--stage", "refiner", "--width", "8"]):
+        assert main(["detector", *wrong]) == 2
+        assert "--width: sets the width of the dense network that train writes" in capsys.readouterr().err
     assert main(["detector", "eval", "--refiner", str(tmp_path / "none.pt")]) == 2
     assert "--refiner: no refiner at" in capsys.readouterr().err
     garbage = tmp_path / "garbage.pt"

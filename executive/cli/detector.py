@@ -20,6 +20,7 @@ from executive.learning.detector_recipe import (
     ROBOT_VIEWS,
     STEPS,
     TRAIN_SEED,
+    WIDTH,
 )
 from models.detection_metrics import FALSE_KINDS, MISS_KINDS
 
@@ -42,6 +43,10 @@ def register(sub: Any) -> None:
     detector.add_argument("--steps", type=count, default=None,
                           help=f"train: batches (default {STEPS} of 32 random crops for the dense network, as the "
                                f"shipped weights; {REFINER_STEPS} of 256 candidates for the refiner)")
+    detector.add_argument("--width", type=whole_number_in(2, 64), default=None,
+                          help=f"train: the dense network's width, its first layer's channels (default {WIDTH}, as the "
+                               "shipped weights; its deeper layers have 2, 4 and 6 times as many): narrower looks "
+                               "faster and sees less")
     detector.add_argument("--scenes", type=count, default=200, help="eval: held-out scenes (default 200)")
     detector.add_argument("--seed", type=seed, action="append", default=None,
                           help=f"seed of the scenes (default: {TRAIN_SEED} to train, {EVAL_SEED} to evaluate: "
@@ -63,6 +68,9 @@ def detector_command(args: argparse.Namespace) -> int:
     from models.refiner import OtherDenseWeightsError, RefinerFileError
 
     weights = Path(args.weights) if args.weights else WEIGHTS
+    if args.width is not None and (args.action != "train" or args.stage != "dense"):
+        raise option_error("--width", "sets the width of the dense network that train writes (a weights file "
+                                      "knows its own width, and the refiner's is fixed)")
     if args.action == "train":
         if args.seed is not None and len(args.seed) > 1:
             raise option_error("--seed", f"train renders its frames from one seed, got {len(args.seed)}")
@@ -79,10 +87,11 @@ def detector_command(args: argparse.Namespace) -> int:
                                                 f"got {args.robot_views}")
         robot_views = ROBOT_VIEWS if args.robot_views is None else args.robot_views
         report = train_detector(args.frames or FRAMES, args.steps or STEPS,
-                                TRAIN_SEED if args.seed is None else args.seed[0], weights, robot_views)
-        print(f"trained on {report['frames']} gallery frames and {report['robot_views']} robot views for "
-              f"{report['steps']} steps in {report['seconds']} s; final loss {report['loss'][-1]}; "
-              f"wrote {report['weights']}")
+                                TRAIN_SEED if args.seed is None else args.seed[0], weights, robot_views,
+                                width=args.width or WIDTH)
+        print(f"trained a network of width {report['width']} on {report['frames']} gallery frames and "
+              f"{report['robot_views']} robot views for {report['steps']} steps in {report['seconds']} s; final "
+              f"loss {report['loss'][-1]}; wrote {report['weights']}")
         _warn_if_refiner_orphaned(weights)
         return EXIT_OK
     if not weights.is_file():

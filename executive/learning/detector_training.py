@@ -30,6 +30,7 @@ from executive.learning.detector_recipe import (
     ROBOT_VIEWS,
     STEPS,
     TRAIN_SEED,
+    WIDTH,
 )
 from executive.learning.splits import Split, seeds
 from models import detector, refiner
@@ -37,9 +38,9 @@ from models.detection_metrics import false_detections, iou, mean_average_precisi
 
 
 def train_detector(frames: int = FRAMES, steps: int = STEPS, seed: int = TRAIN_SEED, out: Path = detector.WEIGHTS,
-                   robot_views: int = ROBOT_VIEWS, progress: bool = True) -> dict[str, Any]:
+                   robot_views: int = ROBOT_VIEWS, progress: bool = True, width: int = WIDTH) -> dict[str, Any]:
     """Render ``frames`` gallery frames from ``seed`` and ``robot_views`` frames of the robot's own scenes
-    (training-split seeds), fit a fresh network in ``steps`` batches, write it."""
+    (training-split seeds), fit a fresh network of ``width`` in ``steps`` batches, write it."""
     import sys
 
     from sim.handle_gallery import render_frames
@@ -59,7 +60,7 @@ def train_detector(frames: int = FRAMES, steps: int = STEPS, seed: int = TRAIN_S
             print(f"detector: rendered {i + 1}/{total} frames ({frames} gallery, {robot_views} robot views), "
                   f"{time.perf_counter() - start:.0f} s", file=sys.stderr, flush=True)
     torch.manual_seed(seed)  # the initial weights too: the same command writes the same file
-    net = detector.HandleNet()
+    net = detector.HandleNet(width=width)
 
     def report(step: int, value: float) -> None:
         if progress:
@@ -70,7 +71,7 @@ def train_detector(frames: int = FRAMES, steps: int = STEPS, seed: int = TRAIN_S
                              report_every=max(1, min(100, steps // 10)))
     detector.save_weights(net, out, {"frames": frames, "robot_views": robot_views, "steps": steps, "seed": seed,
                                      "loss": history})
-    return {"weights": str(out), "frames": frames, "robot_views": robot_views, "steps": steps,
+    return {"weights": str(out), "width": width, "frames": frames, "robot_views": robot_views, "steps": steps,
             "loss": [round(v, 4) for v in history], "seconds": round(time.perf_counter() - start, 1)}
 
 
