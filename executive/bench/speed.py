@@ -3,8 +3,8 @@
 On the same randomised drawer scenes and seeds: the median wall time of an ``open_drawer`` episode
 (world set-up, perception and the learned grasp model included), of a scripted grasp-and-pull of the
 same handle (no tree, no perception: it grasps the true handle), their ratio, the world's set-up time,
-and the share of the tree episodes' time spent stepping physics. Use it before and after work on
-speed, on the same machine.
+and the share of the tree episodes' time spent stepping physics, all after one untimed episode and
+rollout (the process's one-off loading). Use it before and after work on speed, on the same machine.
 """
 
 from __future__ import annotations
@@ -44,9 +44,21 @@ class _TimedWorlds:
         return world
 
 
+def _warm_up(tree: Any, seed: int) -> None:
+    """One untimed episode and rollout first: a process's first episode also loads the detector's networks
+    and the grasp model and lays the stage (seconds, once), which would swamp the physics share."""
+    run_episode(tree, seed, build_world)
+    world = build_world(tree.scene, seed)
+    try:
+        scripted_open(world)
+    finally:
+        world.close()
+
+
 def bench_speed(episodes: int = 10, seed: int = 0) -> dict[str, Any]:
     """Run both on ``episodes`` seeds; the figures ``handlebt bench speed --json`` prints."""
     tree = load_tree(TREE)
+    _warm_up(tree, seed)
     worlds = _TimedWorlds()
     tree_s, scripted_s = [], []
     for episode_seed in range(seed, seed + episodes):
