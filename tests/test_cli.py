@@ -111,6 +111,10 @@ def test_bench_speed_prints_its_figures_as_json(capsys):
     assert main(["bench", "speed", "--episodes", "1", "--json"]) == 0
     figures = json.loads(capsys.readouterr().out)
     assert set(figures) == {"episodes", "tree_episode_s", "scripted_episode_s", "ratio", "world_build_s",
-                            "physics_share"}
+                            "physics_share", "tree_physics_s", "tree_render_s", "scripted_physics_s"}
     assert figures["ratio"] == pytest.approx(figures["tree_episode_s"] / figures["scripted_episode_s"], rel=0.02)
     assert 0 < figures["physics_share"] < 1 and figures["world_build_s"] > 0
+    # the parts lie inside the wholes: the tree's look renders once at least, a scripted rollout never
+    assert figures["tree_render_s"] > 0
+    assert figures["tree_physics_s"] + figures["tree_render_s"] < figures["tree_episode_s"]
+    assert 0 < figures["scripted_physics_s"] < figures["scripted_episode_s"]

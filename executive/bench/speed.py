@@ -3,14 +3,16 @@
 On the same randomised drawer scenes and seeds: the median wall time of an ``open_drawer`` episode
 (world set-up, perception and the learned grasp model included), of a scripted grasp-and-pull of the
 same handle (no tree, no perception: it grasps the true handle), their ratio, the world's set-up time,
-and the share of the tree episodes' time spent stepping physics, all after one untimed episode and
-rollout (the process's one-off loading). Use it before and after work on speed, on the same machine.
+the share of the tree episodes' time spent stepping physics, and where the difference goes (the median
+episode's physics for both, and the tree's camera renders), all after one untimed episode and rollout (the
+process's one-off loading). Use it before and after work on speed, on the same machine.
 """
 
 from __future__ import annotations
 
 import statistics
 import time
+from dataclasses import dataclass
 from typing import Any
 
 from executive.bench.scripted import scripted_open
@@ -22,25 +24,47 @@ from sim.world import SimWorld, build_world
 TREE = SHIPPED_TREES / "open_drawer.yaml"
 
 
+@dataclass
+class _EpisodeTimes:
+    """Where one episode's wall time went (s)."""
+
+    wall: float = 0.0
+    physics: float = 0.0  # stepping the simulation
+    render: float = 0.0  # the head camera's renders (the tree's looks; a scripted rollout has none)
+
+
 class _TimedWorlds:
-    """A world factory that times building each world and stepping its physics."""
+    """A world factory that times building each world, stepping its physics and rendering its camera, per
+    episode: call :meth:`episode` before each."""
 
     def __init__(self) -> None:
         self.build_s: list[float] = []
-        self.physics_s = 0.0
+        self.episodes: list[_EpisodeTimes] = []
+
+    def episode(self) -> _EpisodeTimes:
+        self.episodes.append(_EpisodeTimes())
+        return self.episodes[-1]
 
     def __call__(self, scene: dict[str, Any], seed: int) -> SimWorld:
         start = time.perf_counter()
         world = build_world(scene, seed)
         self.build_s.append(time.perf_counter() - start)
-        step = world.step
+        times = self.episodes[-1]
+        step, capture = world.step, world.capture
 
         def timed_step() -> None:
             begun = time.perf_counter()
             step()
-            self.physics_s += time.perf_counter() - begun
+            times.physics += time.perf_counter() - begun
 
-        world.step = timed_step  # the runner calls world.step(): time it, change nothing else
+        def timed_capture() -> Any:
+            begun = time.perf_counter()
+            try:
+                return capture()
+            finally:
+                times.render += time.perf_counter() - begun
+
+        world.step, world.capture = timed_step, timed_capture  # time them, change nothing else
         return world
 
 
@@ -59,21 +83,30 @@ def bench_speed(episodes: int = 10, seed: int = 0) -> dict[str, Any]:
     """Run both on ``episodes`` seeds; the figures ``handlebt bench speed --json`` prints."""
     tree = load_tree(TREE)
     _warm_up(tree, seed)
-    worlds = _TimedWorlds()
-    tree_s, scripted_s = [], []
+    tree_worlds, scripted_worlds = _TimedWorlds(), _TimedWorlds()
     for episode_seed in range(seed, seed + episodes):
+        times = tree_worlds.episode()
         start = time.perf_counter()
-        run_episode(tree, episode_seed, worlds)
-        tree_s.append(time.perf_counter() - start)
+        run_episode(tree, episode_seed, tree_worlds)
+        times.wall = time.perf_counter() - start
+        times = scripted_worlds.episode()
         start = time.perf_counter()
-        world = build_world(tree.scene, episode_seed)
+        world = scripted_worlds(tree.scene, episode_seed)
         try:
             scripted_open(world)
         finally:
             world.close()
-        scripted_s.append(time.perf_counter() - start)
-    tree_median, scripted_median = statistics.median(tree_s), statistics.median(scripted_s)
-    return {"episodes": episodes, "tree_episode_s": round(tree_median, 3),
-            "scripted_episode_s": round(scripted_median, 3), "ratio": round(tree_median / scripted_median, 3),
-            "world_build_s": round(statistics.median(worlds.build_s), 3),
-            "physics_share": round(worlds.physics_s / sum(tree_s), 3)}
+        times.wall = time.perf_counter() - start
+
+    def median(worlds: _TimedWorlds, part: str) -> float:
+        return statistics.median(getattr(times, part) for times in worlds.episodes)
+
+    tree_s, scripted_s = median(tree_worlds, "wall"), median(scripted_worlds, "wall")
+    physics_share = (sum(times.physics for times in tree_worlds.episodes)
+                     / sum(times.wall for times in tree_worlds.episodes))
+    return {"episodes": episodes, "tree_episode_s": round(tree_s, 3), "scripted_episode_s": round(scripted_s, 3),
+            "ratio": round(tree_s / scripted_s, 3), "world_build_s": round(statistics.median(tree_worlds.build_s), 3),
+            "physics_share": round(physics_share, 3),
+            "tree_physics_s": round(median(tree_worlds, "physics"), 3),
+            "tree_render_s": round(median(tree_worlds, "render"), 3),
+            "scripted_physics_s": round(median(scripted_worlds, "physics"), 3)}

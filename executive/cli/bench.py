@@ -84,7 +84,9 @@ def _speed(args: argparse.Namespace) -> int:
     return _print(args, figures, (
         f"{figures['episodes']} drawer episodes: a tree episode {figures['tree_episode_s']} s, a scripted rollout "
         f"{figures['scripted_episode_s']} s (ratio {figures['ratio']}); building the world {figures['world_build_s']} "
-        f"s; physics {figures['physics_share']:.0%} of the tree episodes' time"))
+        f"s; physics {figures['physics_share']:.0%} of the tree episodes' time; a median tree episode's physics "
+        f"{figures['tree_physics_s']} s and renders {figures['tree_render_s']} s, a scripted rollout's physics "
+        f"{figures['scripted_physics_s']} s"))
 
 
 def _print(args: argparse.Namespace, figures: dict[str, Any], text: str) -> int:
