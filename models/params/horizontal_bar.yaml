@@ -12,17 +12,17 @@ samples: 25
 outcomes: {grasp+pull: 24, grasp: 0, fail: 1}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-18T01:03:39+00:00'
+fitted_at: '2026-12-18T13:32:29+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 1200b8081bcc3d4b96baae21aa7bfca161cf0c6e
+  commit: 6bed5cc71143a5670e17e059cc5bcc3b89bcf6ae-dirty
   command: handlebt bench paper --split test --ship --json
   replicate: 0
   training_seeds: [0, 99]
   store: runs/bench-paper/experience-test-0.sqlite
   batches: [drawer-uniform-test-0, drawer-success-only-round2-test-0, drawer-success-only-round3-test-0]
   detector: cnn
-  detector_files: {handle_detector.pt: 5167dd1466d3c0ea, handle_refiner.pt: 1dfd8a2d3ecb65f7}
+  detector_files: {handle_detector.pt: 4f5508685fc3564b, handle_refiner.pt: 346729622f781657}
   rollouts: 100
   rounds: 3
   weighting: success_only
