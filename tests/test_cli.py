@@ -114,7 +114,7 @@ def test_bench_speed_prints_its_figures_as_json(capsys):
                             "physics_share", "tree_physics_s", "tree_render_s", "scripted_physics_s"}
     assert figures["ratio"] == pytest.approx(figures["tree_episode_s"] / figures["scripted_episode_s"], rel=0.02)
     assert 0 < figures["physics_share"] < 1 and figures["world_build_s"] > 0
-    # the parts lie inside the wholes: the tree's look renders once at least, a scripted rollout never
+    # the parts lie inside the wholes, and the tree's look renders at least once
     assert figures["tree_render_s"] > 0
     assert figures["tree_physics_s"] + figures["tree_render_s"] < figures["tree_episode_s"]
     assert 0 < figures["scripted_physics_s"] < figures["scripted_episode_s"]

@@ -68,15 +68,19 @@ class _TimedWorlds:
         return world
 
 
-def _warm_up(tree: Any, seed: int) -> None:
-    """One untimed episode and rollout first: a process's first episode also loads the detector's networks
-    and the grasp model and lays the stage (seconds, once), which would swamp the physics share."""
-    run_episode(tree, seed, build_world)
-    world = build_world(tree.scene, seed)
+def _scripted_rollout(world_factory: Any, scene: dict[str, Any], seed: int) -> None:
+    world = world_factory(scene, seed)
     try:
         scripted_open(world)
     finally:
         world.close()
+
+
+def _warm_up(tree: Any, seed: int) -> None:
+    """One untimed episode and rollout first: a process's first episode also loads the detector's networks
+    and the grasp model and lays the stage (seconds, once), which would swamp the physics share."""
+    run_episode(tree, seed, build_world)
+    _scripted_rollout(build_world, tree.scene, seed)
 
 
 def bench_speed(episodes: int = 10, seed: int = 0) -> dict[str, Any]:
@@ -91,19 +95,15 @@ def bench_speed(episodes: int = 10, seed: int = 0) -> dict[str, Any]:
         times.wall = time.perf_counter() - start
         times = scripted_worlds.episode()
         start = time.perf_counter()
-        world = scripted_worlds(tree.scene, episode_seed)
-        try:
-            scripted_open(world)
-        finally:
-            world.close()
+        _scripted_rollout(scripted_worlds, tree.scene, episode_seed)
         times.wall = time.perf_counter() - start
 
     def median(worlds: _TimedWorlds, part: str) -> float:
-        return statistics.median(getattr(times, part) for times in worlds.episodes)
+        return statistics.median(getattr(episode, part) for episode in worlds.episodes)
 
     tree_s, scripted_s = median(tree_worlds, "wall"), median(scripted_worlds, "wall")
-    physics_share = (sum(times.physics for times in tree_worlds.episodes)
-                     / sum(times.wall for times in tree_worlds.episodes))
+    physics_share = (sum(episode.physics for episode in tree_worlds.episodes)
+                     / sum(episode.wall for episode in tree_worlds.episodes))
     return {"episodes": episodes, "tree_episode_s": round(tree_s, 3), "scripted_episode_s": round(scripted_s, 3),
             "ratio": round(tree_s / scripted_s, 3), "world_build_s": round(statistics.median(tree_worlds.build_s), 3),
             "physics_share": round(physics_share, 3),
