@@ -189,6 +189,22 @@ def _refused_look_with_the_cnn(write_tree, monkeypatch, capsys) -> str:
     return capsys.readouterr().err
 
 
+def test_the_shipped_weights_are_what_a_plain_detector_train_writes():
+    """The README says `handlebt detector train`, then `--stage refiner`, wrote the shipped files: their
+    recorded settings are the recipe's defaults, and the refiner names the shipped dense network."""
+    from executive.learning import detector_recipe as recipe
+
+    dense = torch.load(detector.WEIGHTS, weights_only=False)
+    assert dense["width"] == recipe.WIDTH
+    assert {key: dense["meta"][key] for key in ("frames", "robot_views", "steps", "seed")} == {
+        "frames": recipe.FRAMES, "robot_views": recipe.ROBOT_VIEWS, "steps": recipe.STEPS, "seed": recipe.TRAIN_SEED}
+    refiner = torch.load(detector.REFINER_WEIGHTS, weights_only=False)
+    assert {key: refiner["meta"][key] for key in ("frames", "robot_views", "steps", "seed")} == {
+        "frames": recipe.REFINER_FRAMES, "robot_views": recipe.REFINER_ROBOT_VIEWS, "steps": recipe.REFINER_STEPS,
+        "seed": recipe.REFINER_SEED}
+    assert refiner["dense_sha256"] == detector.file_digest(detector.WEIGHTS)
+
+
 def test_a_tree_asking_for_the_cnn_without_trained_weights_is_told_how_to_get_them(write_tree, monkeypatch,
                                                                                    tmp_path, capsys):
     monkeypatch.setattr(detector, "WEIGHTS", tmp_path / "handle_detector.pt")
