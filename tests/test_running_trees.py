@@ -265,3 +265,41 @@ print(*counts)
     before, first, second, third = map(int, done.stdout.split())
     assert before == 0 and first > 1000  # the modules and all that outlived the first episode
     assert third <= second <= first  # frozen once (some frozen objects are freed): later ones stay collectable
+
+
+def test_the_executives_leaves_and_decorators_tick_exactly_as_py_trees_own_do():
+    """executive/core/ticking.py drops py_trees' per-tick bookkeeping, not its behaviour: the same calls
+    in the same order, the same nodes yielded, and a leaf returning a non-status ends INVALID."""
+    import py_trees
+    from py_trees.common import Status
+
+    from executive.core.control_nodes import Retry
+    from executive.core.ticking import LeafTick
+
+    script = [Status.RUNNING, Status.FAILURE, Status.RUNNING, "done", Status.RUNNING, Status.SUCCESS]
+
+    def episode(leaf_base: tuple, retry: type) -> list:
+        log, statuses = [], iter(script)
+
+        class Scripted(*leaf_base):
+            def initialise(self):
+                log.append("initialise")
+
+            def update(self):
+                log.append("update")
+                return next(statuses)
+
+            def terminate(self, new_status):
+                log.append(f"terminate {new_status}")
+
+        root = py_trees.composites.Sequence("root", memory=True, children=[
+            retry("retry", Scripted("leaf"), num_failures=3)])
+        for _ in range(len(script)):
+            log.append([node.name for node in root.tick()])
+            log.append(str(root.status))
+        return log
+
+    theirs = episode((py_trees.behaviour.Behaviour,), py_trees.decorators.Retry)
+    ours = episode((LeafTick, py_trees.behaviour.Behaviour), Retry)
+    assert ours == theirs
+    assert "terminate Status.INVALID" in ours and ours[-1] == str(Status.SUCCESS)

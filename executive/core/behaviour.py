@@ -18,6 +18,7 @@ from py_trees.common import Status
 from executive.core.context import EpisodeContext
 from executive.core.diagnostics import InputError
 from executive.core.params import BlackboardRef, Param
+from executive.core.ticking import LeafTick
 
 
 class FailureReason(StrEnum):
@@ -41,7 +42,7 @@ class ParameterError(Exception):
     """A parameter read from the blackboard is missing or of the wrong kind."""
 
 
-class Action(py_trees.behaviour.Behaviour):
+class Action(LeafTick, py_trees.behaviour.Behaviour):
     """A leaf node built from validated parameters and an :class:`EpisodeContext`."""
 
     declared_params: ClassVar[dict[str, Param]] = {}

@@ -15,6 +15,7 @@ from executive.core.behaviour import FailureReason
 from executive.core.context import EpisodeContext
 from executive.core.params import BlackboardRef, Param
 from executive.core.registry import node
+from executive.core.ticking import DecoratorTick
 
 MEMORY = Param("memory", "bool", "Resume from the running child on the next tick (true) instead of "
                                  "re-evaluating earlier children every tick.", True, blackboard=False)
@@ -46,13 +47,21 @@ def parallel(ctx: EpisodeContext, name: str, params: dict[str, Any], children: l
     return py_trees.composites.Parallel(name, policy=policy, children=children)
 
 
+class Retry(DecoratorTick, py_trees.decorators.Retry):
+    """py_trees' Retry, ticked leanly (see :mod:`executive.core.ticking`)."""
+
+
+class Repeat(DecoratorTick, py_trees.decorators.Repeat):
+    """py_trees' Repeat, ticked leanly."""
+
+
 @node("retry", kind="decorator", category="decorators", params=(
     Param("attempts", "int", "How many times the child may run before the failure stands.", 3,
           minimum=1, maximum=1000, blackboard=False),
 ))
 def retry(ctx: EpisodeContext, name: str, params: dict[str, Any], children: list) -> Any:
     """Run the child again after it fails, up to `attempts` times in all."""
-    return py_trees.decorators.Retry(name, children[0], num_failures=params["attempts"])
+    return Retry(name, children[0], num_failures=params["attempts"])
 
 
 @node("repeat", kind="decorator", category="decorators", params=(
@@ -61,10 +70,10 @@ def retry(ctx: EpisodeContext, name: str, params: dict[str, Any], children: list
 ))
 def repeat(ctx: EpisodeContext, name: str, params: dict[str, Any], children: list) -> Any:
     """Run the child again after it succeeds; fail as soon as it fails."""
-    return py_trees.decorators.Repeat(name, children[0], num_success=params["times"])
+    return Repeat(name, children[0], num_success=params["times"])
 
 
-class SimTimeout(py_trees.decorators.Decorator):
+class SimTimeout(DecoratorTick, py_trees.decorators.Decorator):
     """Fail the child if it is still RUNNING after ``duration`` seconds of simulation time."""
 
     def __init__(self, name: str, child: Any, duration: float, ctx: EpisodeContext):
@@ -188,8 +197,10 @@ def for_each(ctx: EpisodeContext, name: str, params: dict[str, Any], children: l
 
 
 def _status_decorator(type_name: str, cls: type, summary: str) -> None:
+    lean = type(cls.__name__, (DecoratorTick, cls), {"__doc__": cls.__doc__, "__module__": __name__})
+
     def build(ctx: EpisodeContext, name: str, params: dict[str, Any], children: list) -> Any:
-        return cls(name=name, child=children[0])
+        return lean(name=name, child=children[0])
 
     node(type_name, kind="decorator", category="decorators", summary=summary)(build)
 
