@@ -93,13 +93,12 @@ def locate(frame: Any, detection: dict[str, Any], handles_mask: np.ndarray, rng:
     height, width = frame.depth.shape
     top, bottom = max(0, v0 - ROI_PAD), min(height, v1 + ROI_PAD)
     left, right = max(0, u0 - ROI_PAD), min(width, u1 + ROI_PAD)
-    roi = np.zeros(frame.depth.shape, dtype=bool)
-    roi[top:bottom, left:right] = True
     valid = frame.valid_depth()
     camera = frame.camera_to_world[:3, 3]
     if detection.get("mask") is None:
+        seen = valid[top:bottom, left:right]
         grid = np.full((bottom - top, right - left, 3), np.nan)
-        grid[valid[top:bottom, left:right]] = frame.back_project(roi & valid)
+        grid[seen] = frame.back_project(seen, origin=(top, left))
         inside = np.zeros(grid.shape[:2], dtype=bool)
         inside[max(0, v0) - top:max(0, v1) - top, max(0, u0) - left:max(0, u1) - left] = True
         split = split_roi(grid, inside, camera, rng)
@@ -108,6 +107,8 @@ def locate(frame: Any, detection: dict[str, Any], handles_mask: np.ndarray, rng:
         handle, panel = split
         handle = subsample(handle, rng)
     else:
+        roi = np.zeros(frame.depth.shape, dtype=bool)
+        roi[top:bottom, left:right] = True
         handle = subsample(frame.back_project(detection["mask"] & valid), rng)
         panel = subsample(frame.back_project(roi & ~handles_mask & valid), rng)
     return handle_box_from_points(handle, panel, camera, rng, pixel_angle=1 / frame.intrinsics[0, 0])
@@ -115,10 +116,8 @@ def locate(frame: Any, detection: dict[str, Any], handles_mask: np.ndarray, rng:
 
 def panel_points(frame: Any, box2d: list[int], rows: int = 20) -> np.ndarray:
     """The points seen in the image rows around a 2D box, across the whole width (for the panel's extent)."""
-    height = frame.depth.shape[0]
-    band = np.zeros(frame.depth.shape, dtype=bool)
-    band[max(0, box2d[1] - rows):min(height, box2d[3] + rows), :] = True
-    return frame.back_project(band & frame.valid_depth())
+    top, bottom = max(0, box2d[1] - rows), min(frame.depth.shape[0], box2d[3] + rows)
+    return frame.back_project(frame.valid_depth()[top:bottom], origin=(top, 0))
 
 
 def false_detections(frame: Any, count: int, rng: np.random.Generator) -> list[tuple[dict[str, Any], Any]]:

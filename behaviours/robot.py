@@ -28,8 +28,9 @@ class CameraFrame(Protocol):
     def valid_depth(self) -> np.ndarray:
         """Pixels with a depth reading."""
 
-    def back_project(self, mask: np.ndarray) -> np.ndarray:
-        """Points (N×3, odometry frame) of the pixels where ``mask`` is true."""
+    def back_project(self, mask: np.ndarray, origin: tuple[int, int] = (0, 0)) -> np.ndarray:
+        """Points (N×3, odometry frame) of the pixels where ``mask`` is true; ``mask`` may cover a window of
+        the image whose top-left pixel is ``origin`` (row, column)."""
 
 
 class IKSolution(Protocol):

@@ -13,6 +13,7 @@ from scipy.spatial.transform import Rotation
 from sim.bullet import p
 
 NEAR, FAR = 0.05, 6.0
+_CORNERS = np.array(np.meshgrid([False, True], [False, True], [False, True], indexing="ij")).reshape(3, -1).T
 
 
 @dataclass
@@ -30,9 +31,11 @@ class Frame:
         """Pixels with a depth reading (nearer than the far clip)."""
         return self.depth < self.far * 0.99
 
-    def back_project(self, mask: np.ndarray) -> np.ndarray:
-        """World points (N×3) of the pixels where ``mask`` is true."""
+    def back_project(self, mask: np.ndarray, origin: tuple[int, int] = (0, 0)) -> np.ndarray:
+        """World points (N×3) of the pixels where ``mask`` is true, row by row. ``mask`` may cover a window
+        of the image whose top-left pixel is ``origin`` (row, column): cheaper than a whole-image mask."""
         v, u = np.nonzero(mask)
+        v, u = v + origin[0], u + origin[1]
         z = self.depth[v, u]
         fx, fy, cx, cy = self.intrinsics[0, 0], self.intrinsics[1, 1], self.intrinsics[0, 2], self.intrinsics[1, 2]
         cam = np.stack([(u - cx) * z / fx, (v - cy) * z / fy, z, np.ones_like(z)], axis=1)
@@ -55,17 +58,21 @@ class HeadCamera:
         self.intrinsics = np.array([[fy, 0, width / 2], [0, fy, height / 2 - 1], [0, 0, 1.0]])
         self.projection = p.computeProjectionMatrixFOV(vertical_fov_deg, width / height, NEAR, FAR)
 
-    def may_see(self, position: np.ndarray, orientation: np.ndarray, low, high) -> bool:
-        """Whether any part of the world-aligned box ``low``–``high`` may lie in the view from this pose (a
-        box wholly beyond one side of the view's pyramid, or nearer than the near clip, may not)."""
+    def may_see(self, position: np.ndarray, orientation: np.ndarray, lows: np.ndarray,
+                highs: np.ndarray) -> np.ndarray:
+        """For each world-aligned box (rows of ``lows`` and ``highs``, N×3), whether any part of it may lie
+        in the view from this pose (a box wholly beyond one side of the view's pyramid, or nearer than the
+        near clip, may not)."""
         rotation = Rotation.from_quat(orientation).as_matrix()
-        corners = np.array(np.meshgrid(*zip(low, high, strict=True), indexing="ij")).reshape(3, -1).T
-        forward, left, up = ((corners - position) @ rotation).T  # the camera link's axes: x ahead
+        lows, highs = np.atleast_2d(lows), np.atleast_2d(highs)
+        corners = np.where(_CORNERS[None, :, :], highs[:, None, :], lows[:, None, :])  # N×8×3
+        forward, left, up = np.moveaxis((corners - position) @ rotation, -1, 0)  # the camera link's axes: x ahead
         half_v = np.tan(np.radians(self.fov) / 2)
         half_h = half_v * self.width / self.height
-        outside = (np.all(forward < NEAR) or np.all(left > half_h * forward) or np.all(-left > half_h * forward)
-                   or np.all(up > half_v * forward) or np.all(-up > half_v * forward))
-        return not outside
+        outside = ((forward < NEAR).all(axis=1) | (left > half_h * forward).all(axis=1)
+                   | (-left > half_h * forward).all(axis=1) | (up > half_v * forward).all(axis=1)
+                   | (-up > half_v * forward).all(axis=1))
+        return ~outside
 
     def capture(self, client: int, position: np.ndarray, orientation: np.ndarray,
                 light_direction: list[float] | None = None, light_ambient: float | None = None,

@@ -234,13 +234,10 @@ class SimWorld:
     def _robot_meshes_out_of_view(self, position: np.ndarray, orientation: np.ndarray) -> list[tuple[int, tuple]]:
         """The robot's mesh links that lie wholly out of the camera's view (their collision box, grown by
         :data:`VIEW_MARGIN`, to cover the visual mesh)."""
-        unseen = []
-        for link, colour in self.robot.meshes:
-            low, high = p.getAABB(self.robot.body, link, physicsClientId=self.client)
-            if not self.camera.may_see(position, orientation, np.subtract(low, VIEW_MARGIN),
-                                       np.add(high, VIEW_MARGIN)):
-                unseen.append((link, colour))
-        return unseen
+        boxes = np.array([p.getAABB(self.robot.body, link, physicsClientId=self.client)
+                          for link, _ in self.robot.meshes])
+        seen = self.camera.may_see(position, orientation, boxes[:, 0] - VIEW_MARGIN, boxes[:, 1] + VIEW_MARGIN)
+        return [mesh for mesh, may_be_seen in zip(self.robot.meshes, seen, strict=True) if not may_be_seen]
 
     def capture(self) -> Frame:
         """Render the head camera for the robot; keep the segmentation for the oracle (ground truth)."""

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from executive.bench.scripted import scripted_open
 from sim.scene_config import scene_from_dict
@@ -88,6 +89,30 @@ def test_back_projected_handle_pixels_lie_on_the_true_handle(world_of):
     radial = np.hypot(local[:, 0], local[:, 2])
     assert np.median(np.abs(radial - world.target.handle_half[0])) < 0.003
     assert np.all(np.abs(local[:, 1]) < box.half_extents[1] + 0.004)
+
+
+def test_a_window_of_the_image_back_projects_to_the_points_a_whole_image_mask_gives(world_of):
+    frame = world_of("drawer").camera_frame()
+    valid = frame.valid_depth()
+    window = (slice(60, 150), slice(40, 230))
+    whole = np.zeros_like(valid)
+    whole[window] = valid[window]
+    assert whole.sum() > 1000
+    assert np.array_equal(frame.back_project(valid[window], origin=(60, 40)), frame.back_project(whole))
+
+
+def test_the_camera_leaves_out_only_robot_parts_that_colour_no_pixel(world_of):
+    world = world_of("drawer")
+    position, orientation = world.robot.link_pose(world.robot.camera_link)
+    left_out = world._robot_meshes_out_of_view(position, orientation)
+    assert 0 < len(left_out) < len(world.robot.meshes)  # the lower arm is out of view, the wrist in it
+    culled, drawn = world.camera_frame(), world.camera.capture(world.client, position, orientation)
+    for image in ("rgb", "depth", "segmentation"):
+        assert np.array_equal(getattr(culled, image), getattr(drawn, image))
+    ahead = position + Rotation.from_quat(orientation).apply([1.0, 0.0, 0.0])
+    behind = position - Rotation.from_quat(orientation).apply([1.0, 0.0, 0.0])
+    assert world.camera.may_see(position, orientation, np.array([ahead, behind]) - 0.05,
+                                np.array([ahead, behind]) + 0.05).tolist() == [True, False]
 
 
 def test_out_of_reach_targets_fail_ik_clearly(world_of):
