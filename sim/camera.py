@@ -13,7 +13,6 @@ from scipy.spatial.transform import Rotation
 from sim.bullet import p
 
 NEAR, FAR = 0.05, 6.0
-_CORNERS = np.array(np.meshgrid([False, True], [False, True], [False, True], indexing="ij")).reshape(3, -1).T
 
 
 @dataclass
@@ -58,21 +57,18 @@ class HeadCamera:
         self.intrinsics = np.array([[fy, 0, width / 2], [0, fy, height / 2 - 1], [0, 0, 1.0]])
         self.projection = p.computeProjectionMatrixFOV(vertical_fov_deg, width / height, NEAR, FAR)
 
-    def may_see(self, position: np.ndarray, orientation: np.ndarray, lows: np.ndarray,
-                highs: np.ndarray) -> np.ndarray:
-        """For each world-aligned box (rows of ``lows`` and ``highs``, N×3), whether any part of it may lie
-        in the view from this pose (a box wholly beyond one side of the view's pyramid, or nearer than the
-        near clip, may not)."""
+    def may_see(self, position: np.ndarray, orientation: np.ndarray, points: np.ndarray) -> bool:
+        """Whether anything inside the convex hull of ``points`` (N×3, world) may lie in the view from this
+        pose: not when every point lies beyond one side of the view's pyramid (by a margin of two pixels),
+        or nearer than the near clip."""
         rotation = Rotation.from_quat(orientation).as_matrix()
-        lows, highs = np.atleast_2d(lows), np.atleast_2d(highs)
-        corners = np.where(_CORNERS[None, :, :], highs[:, None, :], lows[:, None, :])  # N×8×3
-        forward, left, up = np.moveaxis((corners - position) @ rotation, -1, 0)  # the camera link's axes: x ahead
-        half_v = np.tan(np.radians(self.fov) / 2)
-        half_h = half_v * self.width / self.height
-        outside = ((forward < NEAR).all(axis=1) | (left > half_h * forward).all(axis=1)
-                   | (-left > half_h * forward).all(axis=1) | (up > half_v * forward).all(axis=1)
-                   | (-up > half_v * forward).all(axis=1))
-        return ~outside
+        forward, left, up = ((np.asarray(points) - position) @ rotation).T  # the camera link's axes: x ahead
+        margin = 2 / self.intrinsics[1, 1]  # two pixels, as a tangent
+        half_v = np.tan(np.radians(self.fov) / 2) + margin
+        half_h = np.tan(np.radians(self.fov) / 2) * self.width / self.height + margin
+        outside = (np.all(forward < NEAR) or np.all(left > half_h * forward) or np.all(-left > half_h * forward)
+                   or np.all(up > half_v * forward) or np.all(-up > half_v * forward))
+        return not outside
 
     def capture(self, client: int, position: np.ndarray, orientation: np.ndarray,
                 light_direction: list[float] | None = None, light_ambient: float | None = None,

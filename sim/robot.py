@@ -15,6 +15,7 @@ import numpy as np
 from models import quaternions
 from sim.bullet import connect, p
 from sim.robot_model import robot_urdf_path
+from sim.visual_meshes import visual_meshes
 
 ARM_JOINTS = tuple(f"panda_joint{i}" for i in range(1, 8))
 FINGER_JOINTS = ("panda_finger_joint1", "panda_finger_joint2")
@@ -74,8 +75,7 @@ class MobileManipulator:
         for link in self.finger_links:
             p.changeDynamics(self.body, link, lateralFriction=1.0, spinningFriction=0.001,
                              frictionAnchor=True, physicsClientId=client)
-        self.meshes = [(data[1], data[7]) for data in p.getVisualShapeData(body, physicsClientId=client)
-                       if data[2] == p.GEOM_MESH and data[1] >= 0]  # (link, colour): the costly shapes to draw
+        self.meshes = visual_meshes(body, client)  # the costly shapes to draw, and their outlines
         self.reset(base_pose, STOW_POSE)
         self._ik = _IKSolver(self)
 

@@ -25,10 +25,10 @@ from sim.robot_interface import Odometry, SensorFaults, robot_interface
 from sim.scene_config import scene_from_dict
 from sim.scenes import Articulation, build_scene
 from sim.stage import PHYSICS_HZ, acquire_stage, release_stage
+from sim.visual_meshes import VisualMesh
 
 SUBSTEPS = 4  # one control step = 1/60 s
 FINGERS_STILL = 0.02  # m/s: fingers slower than this have stopped closing (or opening)
-VIEW_MARGIN = 0.05  # m: how far a link's visual mesh may reach past its collision box
 
 
 @dataclass(frozen=True)
@@ -223,21 +223,22 @@ class SimWorld:
         """Render the head camera (20-45 ms at 320×240), posed truly, with its segmentation (ground truth)."""
         position, orientation = self.robot.link_pose(self.robot.camera_link)
         unseen = self._robot_meshes_out_of_view(position, orientation)
-        for link, _ in unseen:  # TinyRenderer draws every triangle it is given; these would colour no pixel
-            p.changeVisualShape(self.robot.body, link, rgbaColor=(0, 0, 0, 0), physicsClientId=self.client)
+        for mesh in unseen:  # TinyRenderer draws every triangle it is given; these would colour no pixel
+            p.changeVisualShape(self.robot.body, mesh.link, rgbaColor=(0, 0, 0, 0), physicsClientId=self.client)
         try:
             return self.camera.capture(self.client, position, orientation)
         finally:
-            for link, colour in unseen:
-                p.changeVisualShape(self.robot.body, link, rgbaColor=colour, physicsClientId=self.client)
+            for mesh in unseen:
+                p.changeVisualShape(self.robot.body, mesh.link, rgbaColor=mesh.colour, physicsClientId=self.client)
 
-    def _robot_meshes_out_of_view(self, position: np.ndarray, orientation: np.ndarray) -> list[tuple[int, tuple]]:
-        """The robot's mesh links that lie wholly out of the camera's view (their collision box, grown by
-        :data:`VIEW_MARGIN`, to cover the visual mesh)."""
-        boxes = np.array([p.getAABB(self.robot.body, link, physicsClientId=self.client)
-                          for link, _ in self.robot.meshes])
-        seen = self.camera.may_see(position, orientation, boxes[:, 0] - VIEW_MARGIN, boxes[:, 1] + VIEW_MARGIN)
-        return [mesh for mesh, may_be_seen in zip(self.robot.meshes, seen, strict=True) if not may_be_seen]
+    def _robot_meshes_out_of_view(self, position: np.ndarray, orientation: np.ndarray) -> list[VisualMesh]:
+        """The robot's mesh links that lie wholly out of the camera's view (their outlines, placed by the
+        links' poses now)."""
+        meshes = self.robot.meshes
+        poses = self.link_poses([(self.robot.body, mesh.link) for mesh in meshes])
+        return [mesh for mesh, link_position, link_orientation in zip(meshes, *poses, strict=True)
+                if not self.camera.may_see(position, orientation,
+                                           link_position + Rotation.from_quat(link_orientation).apply(mesh.outline))]
 
     def capture(self) -> Frame:
         """Render the head camera for the robot; keep the segmentation for the oracle (ground truth)."""

@@ -103,16 +103,25 @@ def test_a_window_of_the_image_back_projects_to_the_points_a_whole_image_mask_gi
 
 def test_the_camera_leaves_out_only_robot_parts_that_colour_no_pixel(world_of):
     world = world_of("drawer")
-    position, orientation = world.robot.link_pose(world.robot.camera_link)
-    left_out = world._robot_meshes_out_of_view(position, orientation)
-    assert 0 < len(left_out) < len(world.robot.meshes)  # the lower arm is out of view, the wrist in it
-    culled, drawn = world.camera_frame(), world.camera.capture(world.client, position, orientation)
-    for image in ("rgb", "depth", "segmentation"):
-        assert np.array_equal(getattr(culled, image), getattr(drawn, image))
+    robot, rng = world.robot, np.random.default_rng(3)
+    postures = [robot.posture("stow"), robot.posture("ready"),
+                *(rng.uniform(robot.lower, robot.upper) for _ in range(10))]
+    left_out = []
+    for arm in postures:
+        robot.reset(tuple(robot.base_pose), tuple(arm))
+        position, orientation = robot.link_pose(robot.camera_link)
+        left_out.append(len(world._robot_meshes_out_of_view(position, orientation)))
+        culled = world.camera_frame()
+        world.camera.capture(world.client, position, orientation)  # TinyRenderer's renders alternate between
+        drawn = world.camera.capture(world.client, position, orientation)  # two images an odd pixel apart
+        for image in ("rgb", "depth", "segmentation"):
+            assert np.array_equal(getattr(culled, image), getattr(drawn, image))
+    assert min(left_out) < max(left_out)  # postures that hide more or less of the arm
     ahead = position + Rotation.from_quat(orientation).apply([1.0, 0.0, 0.0])
     behind = position - Rotation.from_quat(orientation).apply([1.0, 0.0, 0.0])
-    assert world.camera.may_see(position, orientation, np.array([ahead, behind]) - 0.05,
-                                np.array([ahead, behind]) + 0.05).tolist() == [True, False]
+    corners = np.array([[dx, dy, dz] for dx in (-0.05, 0.05) for dy in (-0.05, 0.05) for dz in (-0.05, 0.05)])
+    assert world.camera.may_see(position, orientation, ahead + corners)
+    assert not world.camera.may_see(position, orientation, behind + corners)
 
 
 def test_out_of_reach_targets_fail_ik_clearly(world_of):

@@ -1,0 +1,56 @@
+"""The robot's visual meshes as the camera's renderer sees them, for leaving out those it cannot see.
+
+PyBullet's TinyRenderer transforms and rasterises every triangle of every visible shape, in view or not
+(~0.2 µs a triangle; the Panda's links have 7 000-22 000 each). Use :func:`visual_meshes` once per robot
+body to get each mesh link's outline: the vertices of its mesh's convex hull, in the link's frame. Every
+triangle lies inside that hull, so a link whose outline lies wholly beyond one side of the camera's
+view can colour no pixel, and hiding it changes no pixel of the render.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial import ConvexHull
+from scipy.spatial.transform import Rotation
+
+from sim.bullet import p
+
+
+@dataclass(frozen=True)
+class VisualMesh:
+    """One link's mesh: its colour (to restore after hiding it) and its outline in the link's frame."""
+
+    link: int
+    colour: tuple[float, float, float, float]
+    outline: np.ndarray  # (N, 3): the hull's vertices, metres, in the link's (URDF) frame
+
+
+@cache
+def _hull_vertices(path: str, scale: tuple[float, float, float]) -> np.ndarray:
+    """The convex hull's vertices of a Wavefront OBJ mesh's vertices, scaled (read once per process)."""
+    with Path(path).open() as mesh:
+        vertices = np.array([line.split()[1:4] for line in mesh if line.startswith("v ")], dtype=float)
+    vertices *= np.asarray(scale, dtype=float)
+    return vertices[ConvexHull(vertices).vertices]
+
+
+def visual_meshes(body: int, client: int) -> list[VisualMesh]:
+    """The links of ``body`` (not its base) drawn as one mesh each, each with its outline placed as PyBullet
+    places the visual (its local visual frame, relative to the link's URDF frame). A link with other shapes,
+    or several, is left out: hiding it would hide them too, and one colour could not restore them."""
+    shapes: dict[int, list] = {}
+    for data in p.getVisualShapeData(body, physicsClientId=client):
+        shapes.setdefault(data[1], []).append(data)
+    meshes = []
+    for link, (data, *others) in shapes.items():
+        geometry, scale, path, position, orientation, colour = data[2], data[3], data[4], data[5], data[6], data[7]
+        if others or geometry != p.GEOM_MESH or link < 0:
+            continue
+        hull = _hull_vertices(path.decode(), tuple(scale))
+        outline = np.asarray(position) + Rotation.from_quat(orientation).apply(hull)
+        meshes.append(VisualMesh(link, tuple(colour), outline))
+    return meshes
