@@ -23,7 +23,8 @@ BASE_JOINTS = ("base_x", "base_y", "base_yaw")
 ARM_FORCES = (87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0)
 # A forward posture with the hand level, pointing ahead: the IK seed for horizontal approaches.
 READY_POSE = (0.0, -0.8, 0.0, -2.9, 0.0, 3.6, 2.356)
-# The arm folded low and back, out of the head camera's view: the posture to perceive from.
+# The arm folded back over the base: the posture to perceive from. Its wrist still shows at the bottom of
+# the head camera's view (~2 700 pixels of 76 800; README, "Speed").
 STOW_POSE = (0.0, -1.2, 0.0, -2.9, 0.0, 1.8, 0.785)
 FINGER_OPEN = 0.04
 # Seeds tried in turn when IK from the current posture gets stuck (ready, hand turned either way, stowed).
@@ -45,7 +46,8 @@ class MobileManipulator:
     """The robot's joints and commands on one PyBullet client, plus an IK copy on another."""
 
     POSTURES: ClassVar[dict[str, tuple[float, ...]]] = {"stow": STOW_POSE, "ready": READY_POSE}
-    """Named arm postures: stow folds the arm out of the camera's view, ready holds the hand level, forward."""
+    """Named arm postures: stow folds the arm back, out of most of the camera's view, ready holds the hand
+    level, forward."""
     finger_open = FINGER_OPEN  # m: each finger's travel when the hand is fully open
 
     def __init__(self, client: int, body: int, base_pose: tuple[float, float, float]):

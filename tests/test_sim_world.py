@@ -80,7 +80,7 @@ def test_randomised_start_poses_stay_in_the_documented_range():
 
 def test_back_projected_handle_pixels_lie_on_the_true_handle(world_of):
     world = world_of("drawer")
-    world.robot.reset(tuple(world.robot.base_pose), (0.0, -1.2, 0.0, -2.9, 0.0, 1.8, 0.785))  # arm out of view
+    world.robot.reset(tuple(world.robot.base_pose), (0.0, -1.2, 0.0, -2.9, 0.0, 1.8, 0.785))  # stowed
     frame = world.camera_frame()
     mask = frame.link_mask(world.target.body, world.target.handle_link)
     assert mask.sum() > 50
@@ -136,7 +136,7 @@ def test_a_cabinet_has_several_handles_and_visual_only_knobs_and_levers(world_of
     world = world_of("cabinet", drawers=3, decoys=2)
     assert len(world.articulations) == 3
     assert [d.handle_class for d in world.scene.decoys] == ["knob", "lever"]
-    world.robot.reset(tuple(world.robot.base_pose), (0.0, -1.2, 0.0, -2.9, 0.0, 1.8, 0.785))  # arm out of view
+    world.robot.reset(tuple(world.robot.base_pose), (0.0, -1.2, 0.0, -2.9, 0.0, 1.8, 0.785))  # stowed
     frame = world.camera_frame()
     for decoy in world.scene.decoys:
         assert frame.link_mask(world.scene.body, decoy.link).sum() > 10
