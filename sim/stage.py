@@ -14,6 +14,11 @@ holds of its past must not reach the next episode:
 - The bodies are removed last first, so that the next world's bodies get the ids they get on a new
   stage (robot, ground, then the scene).
 
+One thing is not reset: PyBullet's TinyRenderer alternates, render by render on a client, between two
+images that can differ in an odd pixel by one level (measured on arm links in some postures; none in
+twenty stowed looks, four of each preset; renders two apart are equal), so a look's image could depend on
+how many renders the stage made before it.
+
 A reused stage then runs an episode bit for bit as a new one does: tests/test_sim_world.py compares,
 joint by joint at every step, a scripted fridge episode after a lever door and a drawer, and a lever-door
 tree episode after eight episodes of other trees and faults, with the same episodes on a new stage.
