@@ -30,27 +30,29 @@ class VisualMesh:
 
 
 @cache
-def _hull_vertices(path: str, scale: tuple[float, float, float]) -> np.ndarray:
-    """The convex hull's vertices of a Wavefront OBJ mesh's vertices, scaled (read once per process)."""
+def _outline(path: str, scale: tuple[float, ...], position: tuple[float, ...],
+             orientation: tuple[float, ...]) -> np.ndarray:
+    """The convex hull's vertices of a Wavefront OBJ mesh, scaled and placed by its visual frame (read once
+    per process: every world's robot has the same)."""
     with Path(path).open() as mesh:
         vertices = np.array([line.split()[1:4] for line in mesh if line.startswith("v ")], dtype=float)
-    vertices *= np.asarray(scale, dtype=float)
-    return vertices[ConvexHull(vertices).vertices]
+    hull = vertices[ConvexHull(vertices).vertices] * np.asarray(scale, dtype=float)
+    return np.asarray(position) + Rotation.from_quat(orientation).apply(hull)
 
 
 def visual_meshes(body: int, client: int) -> list[VisualMesh]:
-    """The links of ``body`` (not its base) drawn as one mesh each, each with its outline placed as PyBullet
-    places the visual (its local visual frame, relative to the link's URDF frame). A link with other shapes,
-    or several, is left out: hiding it would hide them too, and one colour could not restore them."""
+    """The links of ``body`` (not its base) drawn as one OBJ mesh each, each with its outline placed as
+    PyBullet places the visual (its local visual frame, relative to the link's URDF frame). A link with
+    other shapes, or several, is left out (so always drawn): hiding it would hide them too, and one colour
+    could not restore them; so is a mesh in another format."""
     shapes: dict[int, list] = {}
     for data in p.getVisualShapeData(body, physicsClientId=client):
         shapes.setdefault(data[1], []).append(data)
     meshes = []
     for link, (data, *others) in shapes.items():
         geometry, scale, path, position, orientation, colour = data[2], data[3], data[4], data[5], data[6], data[7]
-        if others or geometry != p.GEOM_MESH or link < 0:
+        if others or geometry != p.GEOM_MESH or link < 0 or not path.decode().lower().endswith(".obj"):
             continue
-        hull = _hull_vertices(path.decode(), tuple(scale))
-        outline = np.asarray(position) + Rotation.from_quat(orientation).apply(hull)
-        meshes.append(VisualMesh(link, tuple(colour), outline))
+        meshes.append(VisualMesh(link, tuple(colour), _outline(path.decode(), tuple(scale), tuple(position),
+                                                               tuple(orientation))))
     return meshes
