@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
@@ -122,6 +124,36 @@ def test_the_camera_leaves_out_only_robot_parts_that_colour_no_pixel(world_of):
     corners = np.array([[dx, dy, dz] for dx in (-0.05, 0.05) for dy in (-0.05, 0.05) for dz in (-0.05, 0.05)])
     assert world.camera.may_see(position, orientation, ahead + corners)
     assert not world.camera.may_see(position, orientation, behind + corners)
+
+
+def test_only_links_drawn_as_one_obj_mesh_get_an_outline_to_be_left_out_by():
+    import pybullet_data
+
+    from sim.bullet import connect, p
+    from sim.visual_meshes import visual_meshes
+
+    data, client = Path(pybullet_data.getDataPath()), connect()
+    try:
+        shapes = [p.createVisualShape(p.GEOM_MESH, fileName=str(data / "cube.obj"), meshScale=[0.1, 0.2, 0.3],
+                                      physicsClientId=client),
+                  p.createVisualShape(p.GEOM_MESH, fileName=str(data / "kiva_shelf/meshes/pod_lowres.stl"),
+                                      physicsClientId=client),
+                  p.createVisualShape(p.GEOM_BOX, halfExtents=[0.1, 0.1, 0.1], physicsClientId=client)]
+        links = len(shapes)
+        body = p.createMultiBody(0, -1, -1, linkMasses=[0] * links, linkCollisionShapeIndices=[-1] * links,
+                                 linkVisualShapeIndices=shapes, linkPositions=[[0, 0, 1], [0, 1, 0], [1, 0, 0]],
+                                 linkOrientations=[[0, 0, 0, 1]] * links,
+                                 linkInertialFramePositions=[[0, 0, 0]] * links,
+                                 linkInertialFrameOrientations=[[0, 0, 0, 1]] * links, linkParentIndices=[0] * links,
+                                 linkJointTypes=[p.JOINT_FIXED] * links, linkJointAxis=[[0, 0, 1]] * links,
+                                 physicsClientId=client)
+        (cube,) = visual_meshes(body, client)  # the STL mesh and the box are always drawn
+        assert cube.link == 0
+        assert len(cube.outline) == 8  # the scaled cube's corners
+        assert np.allclose(cube.outline.min(axis=0), [-0.05, -0.1, -0.15])
+        assert np.allclose(cube.outline.max(axis=0), [0.05, 0.1, 0.15])
+    finally:
+        p.disconnect(client)
 
 
 def test_out_of_reach_targets_fail_ik_clearly(world_of):
