@@ -1,7 +1,7 @@
 """Moving the robot's body: driving the base and putting the arm in a named posture.
 
 Use ``move_base`` for explicit repositioning (backing off, stepping aside) and ``move_arm`` to stow
-the arm back, out of most of the camera's view, or hold it ready; ``approach`` repositions the base by itself.
+the arm back, out of the camera's view, or hold it ready; ``approach`` repositions the base by itself.
 """
 
 from __future__ import annotations
@@ -43,7 +43,7 @@ class MoveBase(MotionBehaviour):
 
 
 @node("move_arm", category="base", params=(
-    Param("posture", "str", "stow: folded back, out of most of the camera's view; ready: forward, hand level.",
+    Param("posture", "str", "stow: raised back, out of the camera's view; ready: forward, hand level.",
           choices=POSTURES),
 ))
 class MoveArm(MotionBehaviour):

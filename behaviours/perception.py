@@ -150,7 +150,7 @@ def false_detections(frame: Any, count: int, rng: np.random.Generator) -> list[t
                              "simulator's segmentation mask (exact 2D boxes and pixels, for tests and "
                              "ablations). 3D boxes come from depth either way.",
           "cnn", choices=tuple(DETECTORS), blackboard=False),
-    Param("stow_arm", "bool", "Fold the arm back, out of most of the camera's view, before looking.", True),
+    Param("stow_arm", "bool", "Raise the arm back, out of the camera's view, before looking.", True),
     Param("output", "str", "Blackboard key the list of detections is written to.", "detections",
           blackboard=False, direction="out", value_type="detections"),
 ))

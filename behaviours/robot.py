@@ -84,7 +84,7 @@ class Robot(Protocol):
 
     # -- its kinematic model -----------------------------------------------------------------
     def posture(self, name: str) -> np.ndarray:
-        """The arm's joints in a named posture: ``stow`` (folded back, out of most of the camera's view) or
+        """The arm's joints in a named posture: ``stow`` (raised back, out of the camera's view) or
         ``ready``."""
 
     def solve_ik(self, position: Any, orientation: Any, base_pose: Any = None, seed: Any = None) -> IKSolution:

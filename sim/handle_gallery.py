@@ -185,7 +185,7 @@ def _scene(client: int, rng: np.random.Generator) -> tuple[dict[int, int], tuple
 
 
 def _foreground(client: int, eye: np.ndarray, rotation: np.ndarray, rng: np.random.Generator) -> None:
-    """Things close below the camera, as the robot's own stowed arm and hand are: not handles."""
+    """Things close below the camera, as the robot's own arm and hand held ready are: not handles."""
     forward, left, up = rotation.T
     for _ in range(rng.integers(1, 3)):
         at = eye + rng.uniform(0.25, 0.6) * forward + rng.uniform(-0.15, 0.15) * left - rng.uniform(0.12, 0.3) * up

@@ -23,13 +23,17 @@ BASE_JOINTS = ("base_x", "base_y", "base_yaw")
 ARM_FORCES = (87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0)
 # A forward posture with the hand level, pointing ahead: the IK seed for horizontal approaches.
 READY_POSE = (0.0, -0.8, 0.0, -2.9, 0.0, 3.6, 2.356)
-# The arm folded back over the base: the posture to perceive from. Its wrist still shows at the bottom of
-# the head camera's view (~2 700 pixels of 76 800; README, "Speed").
-STOW_POSE = (0.0, -1.2, 0.0, -2.9, 0.0, 1.8, 0.785)
+# The arm raised back over the base: the posture to perceive from, out of the head camera's view (no pixel
+# of it with every joint up to 0.025 rad off; tests/test_sim_world.py).
+STOW_POSE = (0.0, -1.7, 0.0, -2.0, 0.0, 1.8, 0.785)
+# The arm folded low in front of the base, its wrist at the bottom of the head camera's view (~2 700 pixels
+# of 76 800): the stow posture until 2026-12-18, now an IK seed and the arm the detector's training views
+# show (sim/robot_views.py), so that it learns to look past the robot's own arm.
+FOLDED_POSE = (0.0, -1.2, 0.0, -2.9, 0.0, 1.8, 0.785)
 FINGER_OPEN = 0.04
-# Seeds tried in turn when IK from the current posture gets stuck (ready, hand turned either way, stowed).
+# Seeds tried in turn when IK from the current posture gets stuck (ready, hand turned either way, folded low).
 IK_RESTARTS = (READY_POSE, (0.0, -0.8, 0.0, -2.9, 0.0, 3.6, 0.785), (0.0, -0.5, 0.0, -2.4, 0.0, 3.0, 0.785),
-               STOW_POSE)
+               FOLDED_POSE)
 
 
 @dataclass
@@ -46,7 +50,7 @@ class MobileManipulator:
     """The robot's joints and commands on one PyBullet client, plus an IK copy on another."""
 
     POSTURES: ClassVar[dict[str, tuple[float, ...]]] = {"stow": STOW_POSE, "ready": READY_POSE}
-    """Named arm postures: stow folds the arm back, out of most of the camera's view, ready holds the hand
+    """Named arm postures: stow raises the arm back, out of the camera's view, ready holds the hand
     level, forward."""
     finger_open = FINGER_OPEN  # m: each finger's travel when the hand is fully open
 

@@ -3,7 +3,8 @@
 Use :func:`render_robot_views` with seeds from the training split: each frame is one of the robot's
 scenes (every preset in turn, randomised as episodes randomise them, often with decoy knobs and
 levers), seen from a base pose drawn around where the trees look from (the start pose, and the steps
-back between looks), the arm mostly stowed, sometimes held ready in view, the door or drawer sometimes
+back between looks), the arm mostly folded low (its wrist at the bottom of the view, as a look with
+``stow_arm: false`` may see it), sometimes held ready in view, the door or drawer sometimes
 ajar (as a second look after a failed pull sees it). The gallery (:mod:`sim.handle_gallery`) teaches
 what handles look like in general; these frames show the detector the views it will be asked about.
 Labels come from the segmentation (ground truth), as the gallery's do.
@@ -18,6 +19,7 @@ import numpy as np
 from models.detector import CLASSES
 from sim.bullet import p
 from sim.handle_gallery import LabelledFrame, mask_box
+from sim.robot import FOLDED_POSE
 from sim.scene_config import PRESETS, scene_fields
 from sim.world import SimWorld, build_world
 
@@ -46,7 +48,7 @@ def _view(world: SimWorld, rng: np.random.Generator, seed: int) -> LabelledFrame
     robot, client = world.robot, world.client
     base = world.nominal_base + np.array([rng.uniform(*BACK), rng.uniform(-SIDEWAYS, SIDEWAYS),
                                           np.radians(rng.uniform(-YAW, YAW))])
-    arm = robot.posture("ready" if rng.random() < READY_SHARE else "stow")
+    arm = robot.posture("ready") if rng.random() < READY_SHARE else np.array(FOLDED_POSE)
     robot.reset(tuple(base), tuple(arm))
     if rng.random() < AJAR_SHARE:
         target = world.target

@@ -309,8 +309,8 @@ def test_an_interrupted_approach_holds_the_arm_where_it_is(write_tree):
     """)
     result, seen = run_watching(path)
     assert result.status == "SUCCESS"
-    hand_during_wait = np.array(seen["hand_path"][-50:])
-    assert np.ptp(hand_during_wait, axis=0).max() < 0.005  # stopped, not still reaching
+    hand_late_in_wait = np.array(seen["hand_path"][-30:])  # the wait's last half second: stopped at a
+    assert np.ptp(hand_late_in_wait, axis=0).max() < 0.005  # full reach's speed, it settles within 0.4 s
     assert np.linalg.norm(seen["hand"] - np.array(seen["blackboard"]["grasp"]["world"])) > 0.1
 
 

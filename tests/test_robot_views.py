@@ -32,3 +32,19 @@ def test_each_preset_is_seen_from_where_the_robot_looks_and_labelled_from_the_ma
 def test_the_recipe_takes_robot_views_from_training_scenes_only():
     chosen = seeds(Split.TRAINING, MAX_ROBOT_VIEWS, offset=ROBOT_VIEW_OFFSET)
     assert {split_of(s) for s in chosen} == {Split.TRAINING}
+
+
+def test_the_views_show_the_robots_own_arm_folded_low_so_the_detector_learns_to_look_past_it():
+    from sim.robot import FOLDED_POSE
+    from sim.world import build_world
+
+    world = build_world({"preset": "drawer", "randomize": False}, 0)
+    try:
+        robot = world.robot
+        for arm, shown in ((FOLDED_POSE, True), (tuple(robot.posture("stow")), False)):
+            robot.reset(tuple(robot.base_pose), arm)
+            segmentation = world.camera_frame().segmentation
+            robot_pixels = int(np.sum((segmentation >= 0) & ((segmentation & 0xFFFFFF) == robot.body)))
+            assert (robot_pixels > 1000) is shown, (arm, robot_pixels)  # the trees look with it stowed, unseen
+    finally:
+        world.close()

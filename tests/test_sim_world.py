@@ -126,6 +126,20 @@ def test_the_camera_leaves_out_only_robot_parts_that_colour_no_pixel(world_of):
     assert not world.camera.may_see(position, orientation, behind + corners)
 
 
+@pytest.mark.parametrize("preset", ["drawer", "fridge", "knob_cabinet"])
+def test_the_stowed_arm_is_out_of_the_head_cameras_view(world_of, preset):
+    """Perception looks with the arm stowed: no pixel of the robot shows, and the camera draws none of its
+    meshes, with the joints anywhere within the tolerance a look accepts as stowed (0.02 rad)."""
+    world = world_of(preset)
+    robot, rng = world.robot, np.random.default_rng(5)
+    for _ in range(8):
+        robot.reset(tuple(robot.base_pose), tuple(robot.posture("stow") + rng.uniform(-0.025, 0.025, 7)))
+        position, orientation = robot.link_pose(robot.camera_link)
+        assert len(world._robot_meshes_out_of_view(position, orientation)) == len(robot.meshes)
+        segmentation = world.camera_frame().segmentation
+        assert not np.any((segmentation >= 0) & ((segmentation & 0xFFFFFF) == robot.body))
+
+
 def test_only_links_drawn_as_one_obj_mesh_get_an_outline_to_be_left_out_by():
     import pybullet_data
 
