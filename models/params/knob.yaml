@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: knob
 frame: handle
-mean: [-0.007401, -0.002506, 0.002557]
+mean: [-0.00599, -0.001378, 0.002559]
 covariance:
-- [7.5168e-05, 2.9913e-05, 2.095e-06]
-- [2.9913e-05, 0.000122565, 1.2707e-05]
-- [2.095e-06, 1.2707e-05, 2.4242e-05]
+- [7.8305e-05, 1.5751e-05, -8.246e-06]
+- [1.5751e-05, 0.000100998, 4.013e-06]
+- [-8.246e-06, 4.013e-06, 2.2438e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 23, grasp: 0, fail: 2}
+outcomes: {grasp+pull: 22, grasp: 1, fail: 2}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-18T13:38:04+00:00'
+fitted_at: '2026-12-18T18:05:44+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 6bed5cc71143a5670e17e059cc5bcc3b89bcf6ae-dirty
+  commit: 6a7d3b97a88f329ac7cc26fa9e1d811e90052f5f-dirty
   command: handlebt bench paper --split test --ship --json
   replicate: 0
   training_seeds: [0, 99]

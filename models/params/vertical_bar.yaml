@@ -12,10 +12,10 @@ samples: 25
 outcomes: {grasp+pull: 21, grasp: 0, fail: 4}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-18T13:35:35+00:00'
+fitted_at: '2026-12-18T18:03:10+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 6bed5cc71143a5670e17e059cc5bcc3b89bcf6ae-dirty
+  commit: 6a7d3b97a88f329ac7cc26fa9e1d811e90052f5f-dirty
   command: handlebt bench paper --split test --ship --json
   replicate: 0
   training_seeds: [0, 99]
