@@ -309,8 +309,8 @@ def test_an_interrupted_approach_holds_the_arm_where_it_is(write_tree):
     """)
     result, seen = run_watching(path)
     assert result.status == "SUCCESS"
-    hand_late_in_wait = np.array(seen["hand_path"][-30:])  # the wait's last half second: stopped at a
-    assert np.ptp(hand_late_in_wait, axis=0).max() < 0.005  # full reach's speed, it settles within 0.4 s
+    hand_late_in_wait = np.array(seen["hand_path"][-30:])  # stopped mid-reach, the hand settles within
+    assert np.ptp(hand_late_in_wait, axis=0).max() < 0.005  # 0.4 s: still through the wait's last 0.5 s
     assert np.linalg.norm(seen["hand"] - np.array(seen["blackboard"]["grasp"]["world"])) > 0.1
 
 
