@@ -244,42 +244,42 @@ class _IKSolver:
         self.movable = [j for j in range(p.getNumJoints(self.body, physicsClientId=self.client))
                         if p.getJointInfo(self.body, j, physicsClientId=self.client)[2] != p.JOINT_FIXED]
         self.arm_columns = [self.movable.index(j) for j in robot.arm]
-        self.joints = [*robot.base, *robot.arm]  # what _set resets, in one call
+        self.joints = [*robot.base, *robot.arm]  # what a solve sets on the kinematic model, in one call
 
     def close(self) -> None:
         """Nothing to release: the kinematic model stays loaded for the process's next world."""
 
-    def _set(self, base: np.ndarray, arm: np.ndarray) -> None:
-        """Put the kinematic model's base and arm joints where they are asked to be (one PyBullet call: a
-        solve sets them a few hundred times an episode)."""
-        p.resetJointStatesMultiDof(self.body, self.joints, [[float(v)] for v in (*base, *arm)],
-                                   physicsClientId=self.client)
-
     def solve(self, position, orientation, base, start, iterations: int = 150) -> IKResult:
         target = np.asarray(orientation, dtype=float) / np.linalg.norm(orientation)
-        q = np.clip(start.copy(), self.robot.lower, self.robot.upper)
+        lower, upper = self.robot.lower, self.robot.upper
+        q = np.clip(start.copy(), lower, upper)
+        # an iteration is ~50 µs, most of it PyBullet's and numpy's handling of their arguments: pass them
+        # plain floats, made once per solve where they do not change
+        body, link, client, columns = self.body, self.robot.ee_link, self.client, self.arm_columns
+        base_values = [float(v) for v in base]
         fingers = [FINGER_OPEN, FINGER_OPEN]
+        zeros = [0.0] * (len(base_values) + len(q) + len(fingers))
         pos_err = rot_err = np.inf
         for _ in range(iterations):
-            self._set(base, q)
-            state = p.getLinkState(self.body, self.robot.ee_link, computeForwardKinematics=True,
-                                   physicsClientId=self.client)
+            arm_values = q.tolist()
+            # the kinematic model's base and arm where they are asked to be, in one call
+            p.resetJointStatesMultiDof(body, self.joints, [[v] for v in base_values + arm_values],
+                                       physicsClientId=client)
+            state = p.getLinkState(body, link, computeForwardKinematics=True, physicsClientId=client)
             ee_pos, ee_orn = np.array(state[4]), np.array(state[5])
             e_pos = position - ee_pos
             e_rot = quaternions.to_rotvec(quaternions.multiply(target, quaternions.inverse(ee_orn)))
             pos_err, rot_err = quaternions.length(e_pos), quaternions.length(e_rot)
             if pos_err < 5e-4 and rot_err < 5e-3:
                 break
-            all_q = [*base, *q, *fingers]
-            zeros = [0.0] * len(all_q)
-            lin, ang = p.calculateJacobian(self.body, self.robot.ee_link, list(state[2]), all_q, zeros, zeros,
-                                           physicsClientId=self.client)
-            jac = np.vstack([np.array(lin)[:, self.arm_columns], np.array(ang)[:, self.arm_columns]])
+            lin, ang = p.calculateJacobian(body, link, state[2], base_values + arm_values + fingers, zeros, zeros,
+                                           physicsClientId=client)
+            jac = np.array((*lin, *ang))[:, columns]
             error = np.concatenate([e_pos, e_rot])
             dq = jac.T @ np.linalg.solve(jac @ jac.T + IK_DAMPING, error)
             norm = quaternions.length(dq)
             if norm > 0.3:
                 dq *= 0.3 / norm
-            q = np.clip(q + dq, self.robot.lower, self.robot.upper)
+            q = np.minimum(np.maximum(q + dq, lower), upper)  # np.clip's result, without its dispatch
         ok = pos_err < 3e-3 and rot_err < 0.03
         return IKResult(q, pos_err, rot_err, ok)
