@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: knob
 frame: handle
-mean: [-0.00599, -0.001378, 0.002559]
+mean: [-0.005035, -0.003187, 0.00116]
 covariance:
-- [7.8305e-05, 1.5751e-05, -8.246e-06]
-- [1.5751e-05, 0.000100998, 4.013e-06]
-- [-8.246e-06, 4.013e-06, 2.2438e-05]
+- [6.5387e-05, 3.4791e-05, -1.8812e-05]
+- [3.4791e-05, 0.000132059, 5.046e-06]
+- [-1.8812e-05, 5.046e-06, 3.2874e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 22, grasp: 1, fail: 2}
+outcomes: {grasp+pull: 22, grasp: 0, fail: 3}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-18T18:05:44+00:00'
+fitted_at: '2026-12-18T20:18:53+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 6a7d3b97a88f329ac7cc26fa9e1d811e90052f5f-dirty
+  commit: 2a4bd3c740dc6174591e771b0f1deee634d7a5c5
   command: handlebt bench paper --split test --ship --json
   replicate: 0
   training_seeds: [0, 99]

@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: lever
 frame: handle
-mean: [-0.012333, 0.005054, -0.002908]
+mean: [-0.012066, 0.003548, -0.002435]
 covariance:
-- [2.6047e-05, -5.2932e-05, -2.656e-06]
-- [-5.2932e-05, 0.00074785, 1.9165e-05]
-- [-2.656e-06, 1.9165e-05, 2.3374e-05]
+- [2.4504e-05, -5.2072e-05, -1.413e-06]
+- [-5.2072e-05, 0.000702567, 1.0139e-05]
+- [-1.413e-06, 1.0139e-05, 2.4102e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 20, grasp: 2, fail: 3}
+outcomes: {grasp+pull: 22, grasp: 0, fail: 3}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-18T18:09:12+00:00'
+fitted_at: '2026-12-18T20:21:29+00:00'
 provenance:
   handlebt: 0.1.0
-  commit: 6a7d3b97a88f329ac7cc26fa9e1d811e90052f5f-dirty
+  commit: 2a4bd3c740dc6174591e771b0f1deee634d7a5c5
   command: handlebt bench paper --split test --ship --json
   replicate: 0
   training_seeds: [0, 99]
