@@ -43,6 +43,10 @@ class Frame:
     def link_mask(self, body: int, link: int) -> np.ndarray:
         return self.segmentation == (body + ((link + 1) << 24))
 
+    def body_mask(self, body: int) -> np.ndarray:
+        """Pixels of any of ``body``'s links (its base's too): the robot's own, or a scene's."""
+        return (self.segmentation >= 0) & ((self.segmentation & 0xFFFFFF) == body)
+
 
 class HeadCamera:
     """A pinhole camera on the robot's mast; optical axis along the camera link's x axis."""

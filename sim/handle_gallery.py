@@ -224,7 +224,7 @@ def render_frames(seed: int, count: int, camera: HeadCamera | None = None) -> It
                                    light_diffuse=float(rng.uniform(0.3, 0.7)))
             boxes, classes, centres = [], [], []
             for body, kind in handles.items():
-                box = mask_box((frame.segmentation >= 0) & (frame.segmentation & 0xFFFFFF == body))
+                box = mask_box(frame.body_mask(body))
                 if box is not None:
                     boxes.append(box)
                     classes.append(kind)

@@ -50,9 +50,10 @@ def visual_meshes(body: int, client: int) -> list[VisualMesh]:
         shapes.setdefault(data[1], []).append(data)
     meshes = []
     for link, (data, *others) in shapes.items():
-        geometry, scale, path, position, orientation, colour = data[2], data[3], data[4], data[5], data[6], data[7]
-        if others or geometry != p.GEOM_MESH or link < 0 or not path.decode().lower().endswith(".obj"):
+        geometry, scale, position, orientation, colour = data[2], data[3], data[5], data[6], data[7]
+        path = data[4].decode()
+        if others or geometry != p.GEOM_MESH or link < 0 or not path.lower().endswith(".obj"):
             continue
-        meshes.append(VisualMesh(link, tuple(colour), _outline(path.decode(), tuple(scale), tuple(position),
+        meshes.append(VisualMesh(link, tuple(colour), _outline(path, tuple(scale), tuple(position),
                                                                tuple(orientation))))
     return meshes

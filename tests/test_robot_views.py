@@ -43,8 +43,7 @@ def test_the_views_show_the_robots_own_arm_folded_low_so_the_detector_learns_to_
         robot = world.robot
         for arm, shown in ((FOLDED_POSE, True), (tuple(robot.posture("stow")), False)):
             robot.reset(tuple(robot.base_pose), arm)
-            segmentation = world.camera_frame().segmentation
-            robot_pixels = int(np.sum((segmentation >= 0) & ((segmentation & 0xFFFFFF) == robot.body)))
+            robot_pixels = int(world.camera_frame().body_mask(robot.body).sum())
             assert (robot_pixels > 1000) is shown, (arm, robot_pixels)  # the trees look with it stowed, unseen
     finally:
         world.close()

@@ -136,8 +136,7 @@ def test_the_stowed_arm_is_out_of_the_head_cameras_view(world_of, preset):
         robot.reset(tuple(robot.base_pose), tuple(robot.posture("stow") + rng.uniform(-0.025, 0.025, 7)))
         position, orientation = robot.link_pose(robot.camera_link)
         assert len(world._robot_meshes_out_of_view(position, orientation)) == len(robot.meshes)
-        segmentation = world.camera_frame().segmentation
-        assert not np.any((segmentation >= 0) & ((segmentation & 0xFFFFFF) == robot.body))
+        assert not world.camera_frame().body_mask(robot.body).any()
 
 
 def test_only_links_drawn_as_one_obj_mesh_get_an_outline_to_be_left_out_by():
