@@ -7,3 +7,6 @@ states; :mod:`.handles` and :mod:`.model_files` read what the skills pass each o
 trees name. They register with the engine through the ``handlebt.nodes`` entry point and never import
 the simulator.
 """
+
+if __name__ != "handlebt.behaviours":  # one name per module: a second name would load a second registry
+    raise ImportError(f"import handlebt.behaviours, not {__name__}: handlebt's layers install under handlebt only")

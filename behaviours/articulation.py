@@ -18,17 +18,17 @@ import numpy as np
 from py_trees.common import Status
 from scipy.spatial.transform import Rotation
 
-from behaviours.handles import bar_thickness, handle_of, is_knob, lever_frame, lever_shaft
-from behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
-from behaviours.motions import ArcMove, FollowWithBase, door_path, drawer_path
-from behaviours.sensing import SlipWatch, grip
-from executive.core.behaviour import FailureReason
-from executive.core.context import EpisodeContext
-from executive.core.params import Param
-from executive.core.registry import node
-from models import quaternions
-from models.articulation import ArticulationModel, fit_path
-from models.task import OPENED_KEY, ArticulationKind, PullMeasurement, format_opening
+from handlebt.behaviours.handles import bar_thickness, handle_of, is_knob, lever_frame, lever_shaft
+from handlebt.behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
+from handlebt.behaviours.motions import ArcMove, FollowWithBase, door_path, drawer_path
+from handlebt.behaviours.sensing import SlipWatch, grip
+from handlebt.executive.core.behaviour import FailureReason
+from handlebt.executive.core.context import EpisodeContext
+from handlebt.executive.core.params import Param
+from handlebt.executive.core.registry import node
+from handlebt.models import quaternions
+from handlebt.models.articulation import ArticulationModel, fit_path
+from handlebt.models.task import OPENED_KEY, ArticulationKind, PullMeasurement, format_opening
 
 STRAINED_FOR = 0.1  # s the wrist's load must stay above the pull's max_force to stop it (not a passing spike)
 STARTING = 0.03  # m: until the hand has moved this far, a pull is getting its handle going (the force guard's span)

@@ -1,7 +1,7 @@
 """Grasping skills: where to grasp, reaching it, closing the hand, checking, letting go, backing off.
 
 A grasp attempt is ``sample_grasp`` → ``approach`` → ``grasp`` → ``verify: {check: grasp}``. Each
-sample starts a new :class:`~models.task.GraspAttempt` in the episode's record; the world's referee
+sample starts a new :class:`~handlebt.models.task.GraspAttempt` in the episode's record; the world's referee
 scores its outcome (``fail``, ``grasp``, ``grasp+pull``) from ground truth when it is over, never from
 what the tree believed.
 """
@@ -15,10 +15,10 @@ import numpy as np
 from py_trees.common import Status
 from scipy.spatial.transform import Rotation
 
-from behaviours.handles import bar_thickness, grasp_target, handle_of, is_knob
-from behaviours.model_files import load_grasp_model
-from behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
-from behaviours.motions import (
+from handlebt.behaviours.handles import bar_thickness, grasp_target, handle_of, is_knob
+from handlebt.behaviours.model_files import load_grasp_model
+from handlebt.behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
+from handlebt.behaviours.motions import (
     BaseMove,
     CartesianMove,
     GripperMove,
@@ -27,12 +27,12 @@ from behaviours.motions import (
     grasp_orientation,
     standing_pose,
 )
-from behaviours.sensing import grip
-from executive.core.behaviour import Action, FailureReason, ParameterError
-from executive.core.params import Param
-from executive.core.registry import node
-from models.grasp_model import MIN_SAMPLES, GraspModel
-from models.task import OPEN_ENOUGH, ArticulationKind, GraspAttempt, Outcome, PullMeasurement, format_opening
+from handlebt.behaviours.sensing import grip
+from handlebt.executive.core.behaviour import Action, FailureReason, ParameterError
+from handlebt.executive.core.params import Param
+from handlebt.executive.core.registry import node
+from handlebt.models.grasp_model import MIN_SAMPLES, GraspModel
+from handlebt.models.task import OPEN_ENOUGH, ArticulationKind, GraspAttempt, Outcome, PullMeasurement, format_opening
 
 
 @node("sample_grasp", category="grasping", params=(

@@ -12,10 +12,10 @@ from typing import Any
 
 import numpy as np
 
-from executive.core.behaviour import Action, ParameterError
-from models.articulation import ArticulationModel
-from models.geometry import OrientedBox
-from models.task import ArticulationKind
+from handlebt.executive.core.behaviour import Action, ParameterError
+from handlebt.models.articulation import ArticulationModel
+from handlebt.models.geometry import OrientedBox
+from handlebt.models.task import ArticulationKind
 
 
 def _box(value: Any, what: str) -> OrientedBox:

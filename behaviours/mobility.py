@@ -8,10 +8,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from behaviours.motion_behaviour import MotionBehaviour, Phase
-from behaviours.motions import BaseMove, JointMove
-from executive.core.params import Param
-from executive.core.registry import node
+from handlebt.behaviours.motion_behaviour import MotionBehaviour, Phase
+from handlebt.behaviours.motions import BaseMove, JointMove
+from handlebt.executive.core.params import Param
+from handlebt.executive.core.registry import node
 
 POSTURES = ("stow", "ready")
 """The named arm postures every robot offers (``robot.posture(name)``)."""

@@ -1,8 +1,8 @@
 """Reading the model files a tree names, checked field by field against what the model declares.
 
 Use :func:`load_grasp_model` for a W-MLE grasp model file: every field is checked against the
-declaration beside :class:`models.grasp_model.GraspModel`, and a problem is an
-:class:`~executive.core.diagnostics.InputError` at the field's ``file:line:col``.
+declaration beside :class:`handlebt.models.grasp_model.GraspModel`, and a problem is an
+:class:`~handlebt.executive.core.diagnostics.InputError` at the field's ``file:line:col``.
 """
 
 from __future__ import annotations
@@ -12,10 +12,10 @@ import hashlib
 from functools import cache
 from pathlib import Path
 
-from executive.core.diagnostics import InputError
-from executive.core.params import Param, check_block, params_of
-from executive.core.yaml_source import load_yaml_file
-from models.grasp_model import GraspModel, ModelFileError
+from handlebt.executive.core.diagnostics import InputError
+from handlebt.executive.core.params import Param, check_block, params_of
+from handlebt.executive.core.yaml_source import load_yaml_file
+from handlebt.models.grasp_model import GraspModel, ModelFileError
 
 
 @cache

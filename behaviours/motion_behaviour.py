@@ -1,7 +1,7 @@
 """The base of every leaf that moves the robot: motions run in phases, one control tick at a time.
 
 Subclass :class:`MotionBehaviour` and return the phases from :meth:`MotionBehaviour.phases`: each is a
-name and a function that starts a :class:`behaviours.motions.Motion` (or returns ``None`` to skip the phase,
+name and a function that starts a :class:`handlebt.behaviours.motions.Motion` (or returns ``None`` to skip the phase,
 or raises :class:`PhaseFailure`). The behaviour is RUNNING while a motion runs, fails with a typed
 reason when one fails, and holds the robot still when the tree interrupts it.
 """
@@ -13,9 +13,9 @@ from typing import Any
 
 from py_trees.common import Status
 
-from behaviours.motions import Motion, MotionState
-from executive.core.behaviour import Action, FailureReason
-from executive.core.context import EpisodeContext
+from handlebt.behaviours.motions import Motion, MotionState
+from handlebt.executive.core.behaviour import Action, FailureReason
+from handlebt.executive.core.context import EpisodeContext
 
 Phase = tuple[str, Callable[[], Motion | None]]
 

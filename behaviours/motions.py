@@ -14,9 +14,9 @@ from enum import StrEnum
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from behaviours.robot import Robot
-from executive.core.behaviour import FailureReason
-from models import quaternions
+from handlebt.behaviours.robot import Robot
+from handlebt.executive.core.behaviour import FailureReason
+from handlebt.models import quaternions
 
 
 class MotionState(StrEnum):

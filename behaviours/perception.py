@@ -11,16 +11,16 @@ from typing import Any
 import numpy as np
 from py_trees.common import Status
 
-from behaviours.handles import lever_frame
-from behaviours.motions import JointMove, MotionState
-from executive.core.behaviour import Action, FailureReason, ParameterError
-from executive.core.context import EpisodeContext
-from executive.core.diagnostics import InputError
-from executive.core.params import Param
-from executive.core.registry import node
-from models.articulation import from_panel
-from models.geometry import OrientedBox, handle_box_from_points, split_roi, subsample
-from models.task import OPENED_KEY
+from handlebt.behaviours.handles import lever_frame
+from handlebt.behaviours.motions import JointMove, MotionState
+from handlebt.executive.core.behaviour import Action, FailureReason, ParameterError
+from handlebt.executive.core.context import EpisodeContext
+from handlebt.executive.core.diagnostics import InputError
+from handlebt.executive.core.params import Param
+from handlebt.executive.core.registry import node
+from handlebt.models.articulation import from_panel
+from handlebt.models.geometry import OrientedBox, handle_box_from_points, split_roi, subsample
+from handlebt.models.task import OPENED_KEY
 
 MIN_PIXELS = 30  # fewer handle pixels than this is too little to place a box from
 CNN_MIN_SCORE = 0.25  # weaker CNN peaks are mostly doors' edges (measured on the robot's scenes)
@@ -29,7 +29,7 @@ ROI_PAD = 12  # pixels around a 2D box searched for the panel behind the handle
 
 def oracle_detector(frame: Any, truth: Any) -> list[dict[str, Any]]:
     """2D detections from the simulator's segmentation (ground truth): the perfect detector, for tests and
-    ablations. ``truth`` is the world's :class:`~behaviours.robot.Oracle`."""
+    ablations. ``truth`` is the world's :class:`~handlebt.behaviours.robot.Oracle`."""
     if truth is None:
         raise InputError.at("detector: oracle", "this world has no ground truth to read; use detector: cnn",
                             line=0)
@@ -54,8 +54,8 @@ def cnn_detector(frame: Any, truth: Any) -> list[dict[str, Any]]:
 
     Sees the RGB-D image only (``truth`` is not used).
     """
-    from models import detector
-    from models.refiner import OtherDenseWeightsError
+    from handlebt.models import detector
+    from handlebt.models.refiner import OtherDenseWeightsError
 
     if "cnn" not in _networks:
         try:

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from behaviours.robot import Robot
+from handlebt.behaviours.robot import Robot
 
 MIN_GAP = 0.004  # m: fingers this close together hold nothing graspable
 PINCHED = 0.4  # fingers closer than this fraction of the handle's thickness pinch its edge: they hold nothing

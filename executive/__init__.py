@@ -6,3 +6,6 @@ rollouts, fitting grasp models, training the detector), ``bench`` (the benchmark
 figures), ``observers`` (the rerun recorder, progress) and ``simulation`` (the PyBullet world as the
 programs build and validate it).
 """
+
+if __name__ != "handlebt.executive":  # one name per module: a second name would load a second registry
+    raise ImportError(f"import handlebt.executive, not {__name__}: handlebt's layers install under handlebt only")

@@ -10,7 +10,7 @@ from pathlib import Path
 
 
 def _trees_folder() -> Path:
-    spec = importlib.util.find_spec("trees")
+    spec = importlib.util.find_spec("handlebt.trees")
     if spec is not None and spec.submodule_search_locations:
         return Path(next(iter(spec.submodule_search_locations)))
     return Path(__file__).resolve().parents[1] / "trees"
@@ -21,6 +21,8 @@ SHIPPED_TREES = _trees_folder()
 
 
 def shipped_names() -> list[str]:
+    """The names of the shipped trees (``open_drawer``, ...): what ``handlebt run NAME`` and ``handlebt.run(NAME)``
+    take."""
     return sorted(path.stem for path in SHIPPED_TREES.glob("*.yaml"))
 
 

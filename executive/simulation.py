@@ -9,16 +9,16 @@ from __future__ import annotations
 
 from functools import cache
 
-from executive.core.diagnostics import Diagnostic, InputError, suggestion
-from executive.core.params import Param, check_block, params_of
-from executive.core.world import World
-from executive.core.yaml_source import YNode
-from sim.scene_config import DEFAULT_PRESET, PRESETS
+from handlebt.executive.core.diagnostics import Diagnostic, InputError, suggestion
+from handlebt.executive.core.params import Param, check_block, params_of
+from handlebt.executive.core.world import World
+from handlebt.executive.core.yaml_source import YNode
+from handlebt.sim.scene_config import DEFAULT_PRESET, PRESETS
 
 
 def simulated_world(scene: dict, seed: int, gui: bool = False) -> World:
     """Build the PyBullet world a tree's (validated) ``scene:`` block describes, for one episode."""
-    from sim.world import build_world
+    from handlebt.sim.world import build_world
 
     return build_world(scene, seed, gui=gui)
 

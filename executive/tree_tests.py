@@ -35,14 +35,14 @@ from typing import Any
 import yaml
 from py_trees.common import Status
 
-from executive.core.behaviour import Action
-from executive.core.diagnostics import Diagnostic, InputError
-from executive.core.observer import Observer, TickInfo
-from executive.core.params import Param, check_block
-from executive.core.registry import NodeType, Registry, default_registry
-from executive.core.runner import run_episode
-from executive.core.tree_loader import NodeSpec, TreeSpec, load_tree
-from executive.core.yaml_source import YNode, load_yaml_file
+from handlebt.executive.core.behaviour import Action
+from handlebt.executive.core.diagnostics import Diagnostic, InputError
+from handlebt.executive.core.observer import Observer, TickInfo
+from handlebt.executive.core.params import Param, check_block
+from handlebt.executive.core.registry import NodeType, Registry, default_registry
+from handlebt.executive.core.runner import run_episode
+from handlebt.executive.core.tree_loader import NodeSpec, TreeSpec, load_tree
+from handlebt.executive.core.yaml_source import YNode, load_yaml_file
 
 STATUSES = ("SUCCESS", "FAILURE", "RUNNING")
 MAX_SIM_TIME = 60.0
@@ -218,6 +218,13 @@ def run_test(file: TreeTestFile, test: TreeTest) -> TreeTestResult:
 # -- reading test files ----------------------------------------------------------------------------
 
 FILE_KEYS = ("tree", "with", "blackboard", "tests")
+
+
+def run_tree_tests(path: str | Path) -> list[TreeTestResult]:
+    """Every test of a tree test file, run without physics (``handlebt test FILE`` prints them); InputError,
+    with every located problem, when the file or the tree it names is invalid."""
+    file = load_test_file(path)
+    return [run_test(file, test) for test in file.tests]
 
 
 def load_test_file(path: str | Path) -> TreeTestFile:

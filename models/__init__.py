@@ -5,3 +5,6 @@ W-MLE Gaussian), :mod:`.experience` (the store of rollouts), :mod:`.detector`, :
 :mod:`.detection_metrics` (the CNN handle detector, trained in torch; :mod:`.onnx_inference` runs it on
 ONNX Runtime), :mod:`.geometry` (handle boxes from depth).
 """
+
+if __name__ != "handlebt.models":  # one name per module: a second name would load a second registry
+    raise ImportError(f"import handlebt.models, not {__name__}: handlebt's layers install under handlebt only")

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from models.task import ArticulationKind
+from handlebt.models.task import ArticulationKind
 
 UP = np.array([0.0, 0.0, 1.0])
 PLANE_TOLERANCE = 0.012  # m: panel points lie this close to the panel's plane

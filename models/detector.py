@@ -1,7 +1,7 @@
 """A small CenterNet-style handle detector (torch): class heat-maps, box sizes and offsets at stride 4.
 
 Use :func:`detect` on an RGB-D frame with a :class:`HandleNet`; :func:`train` fits one to labelled
-frames (``sim.handle_gallery`` renders them). The network sees the colour image and the depth
+frames (``handlebt.sim.handle_gallery`` renders them). The network sees the colour image and the depth
 image's relief (how far each pixel stands in front of its surroundings): a handle stands off its
 door, whatever its colour. Small enough to run on one CPU core in milliseconds. No PyBullet here,
 and nothing downloaded: the weights come from our own training only.
@@ -20,12 +20,12 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
-from models.detection_metrics import iou
-from models.refiner import Candidates, Refiner, refine
+from handlebt.models.detection_metrics import iou
+from handlebt.models.refiner import Candidates, Refiner, refine
 
 if TYPE_CHECKING:
-    from models.onnx_inference import CompiledHandleNet, CompiledRefiner
-from models.training_steps import run_steps
+    from handlebt.models.onnx_inference import CompiledHandleNet, CompiledRefiner
+from handlebt.models.training_steps import run_steps
 
 STRIDE = 4
 CLASSES = ("horizontal_bar", "vertical_bar", "lever", "knob")  # the paper's handle classes, in label order
@@ -124,7 +124,7 @@ class HandleNet(nn.Module):
 
 class DenseNetwork(Protocol):
     """What :func:`detect` looks with: a :class:`HandleNet`, or one compiled for ONNX Runtime
-    (:class:`models.onnx_inference.CompiledHandleNet`, what :func:`load_detector` gives)."""
+    (:class:`handlebt.models.onnx_inference.CompiledHandleNet`, what :func:`load_detector` gives)."""
 
     classes: int
 
@@ -245,7 +245,7 @@ def detect(net: DenseNetwork, rgb: np.ndarray, depth: np.ndarray, threshold: flo
     """Detections in one RGB-D frame, per class (as mAP scores them): class index, score and box (x0, y0,
     x1, y1 in pixels), the ``top`` best above ``threshold`` (by default :data:`DENSE_THRESHOLD`, or
     :data:`REFINED_THRESHOLD` with a refiner: the two stages' scores are not on one scale). With a
-    ``refiner`` (:mod:`models.refiner`), the dense network's peaks above :data:`CANDIDATE_THRESHOLD` are
+    ``refiner`` (:mod:`handlebt.models.refiner`), the dense network's peaks above :data:`CANDIDATE_THRESHOLD` are
     its candidates and it classes and boxes them. To act on them, take :func:`one_per_handle` of these."""
     if isinstance(net, nn.Module) and net.training:
         net.eval()
@@ -412,10 +412,10 @@ def load_detector(weights=None, refiner_path=None,
                   dense_only: bool = False) -> tuple[CompiledHandleNet, CompiledRefiner | None]:
     """The dense network in ``weights`` (by default :data:`WEIGHTS`) and the refiner in ``refiner_path`` (by
     default the shipped one, :data:`REFINER_WEIGHTS`, where there is one; none if ``dense_only``), compiled
-    for ONNX Runtime (:mod:`models.onnx_inference`): what evaluation and perception detect with. ValueError
+    for ONNX Runtime (:mod:`handlebt.models.onnx_inference`): what evaluation and perception detect with. ValueError
     when a file is not one, or the refiner was trained over other dense weights."""
-    from models.onnx_inference import CompiledHandleNet, CompiledRefiner
-    from models.refiner import load_refiner
+    from handlebt.models.onnx_inference import CompiledHandleNet, CompiledRefiner
+    from handlebt.models.refiner import load_refiner
 
     weights = weights if weights is not None else WEIGHTS
     net = CompiledHandleNet(load_weights(weights))

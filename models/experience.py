@@ -17,7 +17,7 @@ from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from typing import Any
 
-from models.task import EpisodeReport, GraspAttempt
+from handlebt.models.task import EpisodeReport, GraspAttempt
 
 COLUMNS = {
     "id": "INTEGER PRIMARY KEY",

@@ -1,7 +1,7 @@
 """Where to grasp a handle: a 3D Gaussian over grasp positions in the handle's frame, fitted by W-MLE.
 
-Use :func:`fit` on past :class:`~models.task.GraspAttempt` s (the experience store has them) and
-:func:`save` the result; ``sample_grasp: {model: PATH}`` then reads it (``behaviours.model_files``,
+Use :func:`fit` on past :class:`~handlebt.models.task.GraspAttempt` s (the experience store has them) and
+:func:`save` the result; ``sample_grasp: {model: PATH}`` then reads it (``handlebt.behaviours.model_files``,
 which checks the file against the fields declared here) and draws from it with :meth:`GraspModel.sample`.
 The fit is the paper's Algorithm 1: each attempt counts with a weight by its outcome (``grasp+pull``
 5, ``grasp`` 3, ``fail`` 1 by default), and the Gaussian is the exact weighted maximum-likelihood
@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from models.task import GraspAttempt, Outcome
+from handlebt.models.task import GraspAttempt, Outcome
 
 OUTCOMES = tuple(o.value for o in sorted(Outcome, key=lambda o: -o.level))
 """The outcome levels best first: the order weights are written in (``5,3,1``, the paper's)."""

@@ -1,12 +1,12 @@
 """The detector's trained networks as ONNX Runtime runs them: how the robot looks.
 
-Training stays in torch (:mod:`models.detector`, :mod:`models.refiner`); a trained network is translated
-here, layer by layer, into an ONNX graph and run by ONNX Runtime on one CPU thread, which fuses each
+Training stays in torch (:mod:`handlebt.models.detector`, :mod:`handlebt.models.refiner`); a trained network is
+translated here, layer by layer, into an ONNX graph and run by ONNX Runtime on one CPU thread, which fuses each
 convolution with its activation and runs them in a blocked layout: about half torch's time for these
 small networks on one core. The same outputs to float rounding (``tests/test_detector.py`` checks it).
 Wrap networks loaded for inference in :class:`CompiledHandleNet` and :class:`CompiledRefiner` (what
-:func:`models.detector.load_detector` does); both are called as the torch modules are and give torch
-tensors, so :func:`models.detector.detect` takes either.
+:func:`handlebt.models.detector.load_detector` does); both are called as the torch modules are and give torch
+tensors, so :func:`handlebt.models.detector.detect` takes either.
 
 The graphs are built from the modules' own weights (no exporter): this knows the layers the two
 networks use, and refuses any other.
@@ -22,13 +22,13 @@ import onnxruntime
 import torch
 from torch import nn
 
-from models.refiner import CROP, FEATURES
+from handlebt.models.refiner import CROP, FEATURES
 
 if TYPE_CHECKING:
     import onnx
 
-    from models.detector import HandleNet
-    from models.refiner import HandleRefiner
+    from handlebt.models.detector import HandleNet
+    from handlebt.models.refiner import HandleRefiner
 
 OPSET = 17  # ONNX operator set: Conv, Relu, Resize, Gemm as these graphs use them
 IR_VERSION = 8  # read by every onnxruntime since 1.10
@@ -121,8 +121,8 @@ class _Graph:
 
 
 def dense_graph(net: HandleNet) -> onnx.ModelProto:
-    """The ONNX graph of a :class:`models.detector.HandleNet` folded for inference: image (1×4×H×W, as
-    :func:`models.detector.frame_input` lays it out) → its heads stacked (1×(classes+4)×H/4×W/4: class
+    """The ONNX graph of a :class:`handlebt.models.detector.HandleNet` folded for inference: image (1×4×H×W, as
+    :func:`handlebt.models.detector.frame_input` lays it out) → its heads stacked (1×(classes+4)×H/4×W/4: class
     logits, log sizes, offsets)."""
     if not net.folded:
         raise ValueError("fold the network's batch normalisation first (HandleNet.fold_batch_norm)")
@@ -131,7 +131,7 @@ def dense_graph(net: HandleNet) -> onnx.ModelProto:
     s8 = g.layers(net.down2, s4)
     s16 = g.layers(net.down3, s8)
 
-    def decoder(block, coarse: str, skip: str) -> str:  # a models.detector._FoldedUp
+    def decoder(block, coarse: str, skip: str) -> str:  # a handlebt.models.detector._FoldedUp
         merged = g.node("Add", [g.conv(block.skip, skip), g.upsampled_to(g.conv(block.coarse, coarse), skip)])
         return g.layers(block.rest, merged)
 
@@ -141,7 +141,7 @@ def dense_graph(net: HandleNet) -> onnx.ModelProto:
 
 
 def refiner_graph(refiner: HandleRefiner) -> onnx.ModelProto:
-    """The ONNX graph of a :class:`models.refiner.HandleRefiner`: square and stretched crops (N×C×32×32) and
+    """The ONNX graph of a :class:`handlebt.models.refiner.HandleRefiner`: square and stretched crops (N×C×32×32) and
     features (N×F) → class logits (N×classes) and edge corrections (N×4)."""
     g = _Graph()
 
@@ -187,8 +187,8 @@ def _array(tensor: torch.Tensor) -> np.ndarray:
 
 
 class CompiledHandleNet:
-    """A folded :class:`models.detector.HandleNet` on ONNX Runtime: called like the network (image 1×4×H×W
-    → class logits, log sizes, offsets, as torch tensors). What :func:`models.detector.load_detector` gives.
+    """A folded :class:`handlebt.models.detector.HandleNet` on ONNX Runtime: called like the network (image 1×4×H×W
+    → class logits, log sizes, offsets, as torch tensors). What :func:`handlebt.models.detector.load_detector` gives.
     Each image size gets its own session (:func:`with_image_size`), made when first seen: a camera gives one."""
 
     def __init__(self, net: HandleNet):
@@ -206,7 +206,7 @@ class CompiledHandleNet:
 
 
 class CompiledRefiner:
-    """A :class:`models.refiner.HandleRefiner` on ONNX Runtime: called like it (square crops, stretched
+    """A :class:`handlebt.models.refiner.HandleRefiner` on ONNX Runtime: called like it (square crops, stretched
     crops, features → class logits, edge corrections, as torch tensors)."""
 
     def __init__(self, refiner: HandleRefiner):

@@ -1,6 +1,6 @@
 """The detector's optional second stage: a second look at each candidate the dense network finds.
 
-The dense network (:class:`models.detector.HandleNet`) finds nearly every handle, but at stride 4 it
+The dense network (:class:`handlebt.models.detector.HandleNet`) finds nearly every handle, but at stride 4 it
 loses what tells a short bar from a lever (most of its false detections are a handle called two
 things) and a pixel of a thin bar's width. :class:`HandleRefiner` looks again at each of its candidates
 in the network's own input at full resolution: a square crop centred on the box (its longer side at
@@ -24,8 +24,8 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
-from models.detection_metrics import iou, pairwise_iou
-from models.training_steps import run_steps
+from handlebt.models.detection_metrics import iou, pairwise_iou
+from handlebt.models.training_steps import run_steps
 
 CROP = 32  # pixels of a crop's side
 BOX_SPAN = 24  # a box's longer side is at most this many of the square crop's pixels
@@ -79,7 +79,7 @@ class HandleRefiner(nn.Module):
 
 class Refiner(Protocol):
     """What :func:`refine` runs: a :class:`HandleRefiner`, or one compiled for ONNX Runtime
-    (:class:`models.onnx_inference.CompiledRefiner`)."""
+    (:class:`handlebt.models.onnx_inference.CompiledRefiner`)."""
 
     classes: int
 
@@ -136,7 +136,7 @@ def refine(refiner: Refiner, inputs: torch.Tensor, candidates: Candidates, thres
     """Detections (class, score, box2d) from one frame's candidates: each candidate is offered as every
     class, scored by the geometric mean of the refiner's probability and the dense peak's score, with its
     corrected box; per class, boxes overlapping by :data:`NMS_IOU` keep the best. ``threshold`` and
-    ``top`` as :func:`models.detector.detect`'s."""
+    ``top`` as :func:`handlebt.models.detector.detect`'s."""
     if len(candidates.boxes) == 0:
         return []
     square, stretched = crops(inputs, candidates.boxes)

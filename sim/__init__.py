@@ -2,3 +2,6 @@
 
 Nothing here knows about behaviour trees.
 """
+
+if __name__ != "handlebt.sim":  # one name per module: a second name would load a second registry
+    raise ImportError(f"import handlebt.sim, not {__name__}: handlebt's layers install under handlebt only")

@@ -1,6 +1,6 @@
 """Import PyBullet without its banner (``--json`` output must stay parseable, ``validate`` quiet).
 
-Use ``from sim.bullet import p`` everywhere in ``sim`` instead of ``import pybullet``.
+Use ``from handlebt.sim.bullet import p`` everywhere in ``sim`` instead of ``import pybullet``.
 """
 
 from __future__ import annotations

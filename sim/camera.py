@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from sim.bullet import p
+from handlebt.sim.bullet import p
 
 NEAR, FAR = 0.05, 6.0
 

@@ -1,6 +1,6 @@
 """Doors with working hardware: a cabinet door with a round knob, and a latched door with a lever.
 
-Use :func:`knob_cabinet_urdf` and :func:`lever_door_urdf` through :func:`sim.scenes.build_scene`. The
+Use :func:`knob_cabinet_urdf` and :func:`lever_door_urdf` through :func:`handlebt.sim.scenes.build_scene`. The
 lever door's latch is physics: the lever and a bolt are one rigid part on the lever's shaft, the bolt
 reaches past the door's free edge into the frame, where a keeper (a fixed box, its own body, so that it
 collides with the bolt) stands in its way, and the door swings only once the lever has turned the bolt
@@ -17,9 +17,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim.bullet import p
-from sim.scene_config import KnobCabinetScene, LeverDoorScene
-from sim.urdf_parts import PANEL, box, inertial, materials
+from handlebt.sim.bullet import p
+from handlebt.sim.scene_config import KnobCabinetScene, LeverDoorScene
+from handlebt.sim.urdf_parts import PANEL, box, inertial, materials
 
 KNOB_DOOR_BOTTOM, KNOB_CABINET_TOP = 0.45, 1.05  # m: the wall cabinet's door spans these heights
 STEM_RADIUS = 0.006  # m

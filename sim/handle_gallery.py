@@ -21,9 +21,9 @@ import numpy as np
 import pybullet_data
 from scipy.spatial.transform import Rotation
 
-from models.detector import CLASSES  # the label order the detector is trained on
-from sim.bullet import connect, p
-from sim.camera import Frame, HeadCamera
+from handlebt.models.detector import CLASSES  # the label order the detector is trained on
+from handlebt.sim.bullet import connect, p
+from handlebt.sim.camera import Frame, HeadCamera
 
 MIN_PIXELS = 20  # a handle showing fewer pixels than this is not labelled (and not expected to be found)
 

@@ -13,11 +13,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from models.task import OPEN_ENOUGH, EpisodeReport, GraspAttempt, Outcome
+from handlebt.models.task import OPEN_ENOUGH, EpisodeReport, GraspAttempt, Outcome
 
 if TYPE_CHECKING:
-    from sim.scenes import Articulation
-    from sim.world import SimWorld
+    from handlebt.sim.scenes import Articulation
+    from handlebt.sim.world import SimWorld
 
 HELD_FOR = 0.1  # s: both fingers on the handle this long, the fingers still, is a grasp (the world counts
 # only ticks when the fingers have stopped moving: a touch while they close, then lost, is not a grasp)

@@ -1,6 +1,6 @@
 """The mobile manipulator in a running simulation: base, arm, gripper, IK and probes.
 
-Use :class:`MobileManipulator` through :class:`sim.world.SimWorld`. Commands (base, arm, gripper
+Use :class:`MobileManipulator` through :class:`handlebt.sim.world.SimWorld`. Commands (base, arm, gripper
 targets) are set once and tracked by PyBullet's motors while the world steps; nothing here blocks.
 """
 
@@ -12,10 +12,10 @@ from typing import ClassVar
 
 import numpy as np
 
-from models import quaternions
-from sim.bullet import connect, p
-from sim.robot_model import robot_urdf_path
-from sim.visual_meshes import visual_meshes
+from handlebt.models import quaternions
+from handlebt.sim.bullet import connect, p
+from handlebt.sim.robot_model import robot_urdf_path
+from handlebt.sim.visual_meshes import visual_meshes
 
 ARM_JOINTS = tuple(f"panda_joint{i}" for i in range(1, 8))
 FINGER_JOINTS = ("panda_finger_joint1", "panda_finger_joint2")
@@ -55,7 +55,7 @@ class MobileManipulator:
     finger_open = FINGER_OPEN  # m: each finger's travel when the hand is fully open
 
     def __init__(self, client: int, body: int, base_pose: tuple[float, float, float]):
-        """Take charge of the robot ``body`` already loaded on ``client`` (a :class:`sim.stage.Stage`'s),
+        """Take charge of the robot ``body`` already loaded on ``client`` (a :class:`handlebt.sim.stage.Stage`'s),
         in whatever state the last world left it, and reset it to ``base_pose``, stowed, hand open."""
         self.client = client
         self.body = body

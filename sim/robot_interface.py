@@ -15,11 +15,11 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from sim.camera import Frame
-from sim.robot import FINGER_OPEN
+from handlebt.sim.camera import Frame
+from handlebt.sim.robot import FINGER_OPEN
 
 if TYPE_CHECKING:
-    from sim.world import SimWorld
+    from handlebt.sim.world import SimWorld
 
 
 def planar(pose: Any) -> np.ndarray:
@@ -63,7 +63,7 @@ class Odometry:
 
 
 def robot_interface(world: SimWorld) -> Any:
-    """The robot interface (``behaviours.robot.Robot``) of a simulated world."""
+    """The robot interface (``handlebt.behaviours.robot.Robot``) of a simulated world."""
     arm = world.robot
     faults = world.sensor_faults
     odometry = world.odometry
@@ -84,7 +84,7 @@ def robot_interface(world: SimWorld) -> Any:
         return out[:3, 3], Rotation.from_matrix(out[:3, :3]).as_quat()
 
     class SimRobot:
-        """The simulated mobile manipulator's senses, kinematic model and commands (see ``behaviours.robot``)."""
+        """The simulated mobile manipulator's senses, kinematic model and commands (``handlebt.behaviours.robot``)."""
 
         __slots__ = ()
         control_dt = world.control_dt

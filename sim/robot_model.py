@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pybullet_data
 
-from sim.urdf_cache import cached_urdf
+from handlebt.sim.urdf_cache import cached_urdf
 
 ARM_MOUNT = (0.12, 0.0, 0.25)  # Panda base on the platform, in the base frame
 CAMERA_MOUNT = (-0.05, 0.0, 1.30)  # head camera on the mast, in the base frame

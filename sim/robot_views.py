@@ -5,7 +5,7 @@ scenes (every preset in turn, randomised as episodes randomise them, often with 
 levers), seen from a base pose drawn around where the trees look from (the start pose, and the steps
 back between looks), the arm mostly folded low (its wrist at the bottom of the view, as a look with
 ``stow_arm: false`` may see it), sometimes held ready in view, the door or drawer sometimes
-ajar (as a second look after a failed pull sees it). The gallery (:mod:`sim.handle_gallery`) teaches
+ajar (as a second look after a failed pull sees it). The gallery (:mod:`handlebt.sim.handle_gallery`) teaches
 what handles look like in general; these frames show the detector the views it will be asked about.
 Labels come from the segmentation (ground truth), as the gallery's do.
 """
@@ -16,12 +16,12 @@ from collections.abc import Iterator, Sequence
 
 import numpy as np
 
-from models.detector import CLASSES
-from sim.bullet import p
-from sim.handle_gallery import LabelledFrame, mask_box
-from sim.robot import FOLDED_POSE
-from sim.scene_config import PRESETS, scene_fields
-from sim.world import SimWorld, build_world
+from handlebt.models.detector import CLASSES
+from handlebt.sim.bullet import p
+from handlebt.sim.handle_gallery import LabelledFrame, mask_box
+from handlebt.sim.robot import FOLDED_POSE
+from handlebt.sim.scene_config import PRESETS, scene_fields
+from handlebt.sim.world import SimWorld, build_world
 
 BACK = (-0.45, 0.1)  # m: the base's offset along the approach axis from the nominal pose (negative: back)
 SIDEWAYS, YAW = 0.2, 15.0  # m and degrees either way

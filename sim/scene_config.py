@@ -3,7 +3,7 @@
 Use :func:`scene_from_dict` to turn a tree's ``scene:`` block into a config. Each field is declared
 once, here: its metadata gives its description (``doc``), unit, allowed range (``min``, ``max``) and
 the range a seed randomises it in (``rand``), the keys the executive reads into its declared
-parameters (``executive.core.params.params_of``) to validate, list and describe scene blocks. Values
+parameters (``handlebt.executive.core.params.params_of``) to validate, list and describe scene blocks. Values
 written in the block are kept as written, the others are drawn from their randomisation range when
 ``randomize`` is true. Importing this module does not import PyBullet.
 """

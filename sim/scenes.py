@@ -1,7 +1,7 @@
 """Scene builders: a drawer cabinet, a fridge, a multi-drawer cabinet, a knob cabinet and a lever door, each
-generated as a URDF (the doors' hardware in :mod:`sim.doors`).
+generated as a URDF (the doors' hardware in :mod:`handlebt.sim.doors`).
 
-Use :func:`build_scene` with a config from :mod:`sim.scene_config`. Every handle is its own link
+Use :func:`build_scene` with a config from :mod:`handlebt.sim.scene_config`. Every handle is its own link
 (so segmentation gives the bar alone) whose frame is the *handle frame*: x points out of the panel
 toward the robot, y runs along the bar, z completes a right-handed frame. Grasp positions are
 expressed in that frame so they transfer wherever the robot stands.
@@ -14,11 +14,11 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from sim import doors
-from sim.bullet import p
-from sim.scene_config import CabinetScene, FridgeScene, KnobCabinetScene, LeverDoorScene
-from sim.urdf_cache import cached_urdf
-from sim.urdf_parts import PANEL, bar_link, box, inertial, materials, standoffs
+from handlebt.sim import doors
+from handlebt.sim.bullet import p
+from handlebt.sim.scene_config import CabinetScene, FridgeScene, KnobCabinetScene, LeverDoorScene
+from handlebt.sim.urdf_cache import cached_urdf
+from handlebt.sim.urdf_parts import PANEL, bar_link, box, inertial, materials, standoffs
 
 DRAWER_FACE_HEIGHT = 0.16
 # handle frame axes in the parent (panel) frame

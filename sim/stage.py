@@ -29,8 +29,8 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 
-from sim.bullet import connect, p
-from sim.robot_model import robot_urdf_path
+from handlebt.sim.bullet import connect, p
+from handlebt.sim.robot_model import robot_urdf_path
 
 PHYSICS_HZ = 240
 SOLVER_ITERATIONS = 40

@@ -1,7 +1,7 @@
 """URDF text for the scenes' parts: boxes, inertias, bar handles on posts, materials.
 
-Use these when writing a scene's URDF (:mod:`sim.scenes`, :mod:`sim.doors`): each returns a fragment of
-URDF XML in metres, so every scene writes its geometry the same way.
+Use these when writing a scene's URDF (:mod:`handlebt.sim.scenes`, :mod:`handlebt.sim.doors`): each returns a
+fragment of URDF XML in metres, so every scene writes its geometry the same way.
 """
 
 from __future__ import annotations

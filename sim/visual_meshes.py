@@ -17,7 +17,7 @@ import numpy as np
 from scipy.spatial import ConvexHull
 from scipy.spatial.transform import Rotation
 
-from sim.bullet import p
+from handlebt.sim.bullet import p
 
 
 @dataclass(frozen=True)

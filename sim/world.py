@@ -1,9 +1,9 @@
 """The simulated world an episode runs in: physics client, scene, robot, camera and probes.
 
 Use :func:`build_world` with a ``scene:`` block and a seed; the same block and seed always build
-the same world (on a :class:`~sim.stage.Stage` the process's last world left, the robot already loaded,
+the same world (on a :class:`~handlebt.sim.stage.Stage` the process's last world left, the robot already loaded,
 or on a new one: the same either way). The probes (contacts, finger gap, opening, handle box) are ground truth: the
-:class:`~sim.referee.Referee` scores from them; whether a grasp holds is decided by PyBullet's
+:class:`~handlebt.sim.referee.Referee` scores from them; whether a grasp holds is decided by PyBullet's
 contacts and friction alone.
 """
 
@@ -15,17 +15,17 @@ from typing import Any
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from models.geometry import OrientedBox
-from models.task import EpisodeReport, GraspAttempt
-from sim.bullet import p
-from sim.camera import Frame, HeadCamera
-from sim.referee import Referee
-from sim.robot import MobileManipulator
-from sim.robot_interface import Odometry, SensorFaults, robot_interface
-from sim.scene_config import scene_from_dict
-from sim.scenes import Articulation, build_scene
-from sim.stage import PHYSICS_HZ, acquire_stage, release_stage
-from sim.visual_meshes import VisualMesh
+from handlebt.models.geometry import OrientedBox
+from handlebt.models.task import EpisodeReport, GraspAttempt
+from handlebt.sim.bullet import p
+from handlebt.sim.camera import Frame, HeadCamera
+from handlebt.sim.referee import Referee
+from handlebt.sim.robot import MobileManipulator
+from handlebt.sim.robot_interface import Odometry, SensorFaults, robot_interface
+from handlebt.sim.scene_config import scene_from_dict
+from handlebt.sim.scenes import Articulation, build_scene
+from handlebt.sim.stage import PHYSICS_HZ, acquire_stage, release_stage
+from handlebt.sim.visual_meshes import VisualMesh
 
 SUBSTEPS = 4  # one control step = 1/60 s
 FINGERS_STILL = 0.02  # m/s: fingers slower than this have stopped closing (or opening)

@@ -7,12 +7,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from executive.core.observer import Observer, TickInfo
-from executive.core.runner import run_episode
-from executive.core.tree_loader import load_tree
-from executive.simulation import simulated_world
-from sim.robot import STOW_POSE
-from sim.world import build_world
+from handlebt.executive.core.observer import Observer, TickInfo
+from handlebt.executive.core.runner import run_episode
+from handlebt.executive.core.tree_loader import load_tree
+from handlebt.executive.simulation import simulated_world
+from handlebt.sim.robot import STOW_POSE
+from handlebt.sim.world import build_world
 
 FIXED_DRAWER = "{preset: drawer, randomize: false}"
 

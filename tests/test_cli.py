@@ -9,11 +9,11 @@ from pathlib import Path
 
 import pytest
 
-from executive.cli import main
+from handlebt.executive.cli import main
 
 
 def handlebt(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "executive.cli", *args], capture_output=True, text=True,
+    return subprocess.run([sys.executable, "-m", "handlebt", *args], capture_output=True, text=True,
                           timeout=120)
 
 
@@ -102,9 +102,9 @@ def test_the_shipped_schema_matches_the_registry(capsys):
     from pathlib import Path
 
     assert main(["schema"]) == 0
-    shipped = Path(__file__).parent.parent / "handlebt.schema.json"
+    shipped = Path(__file__).parent.parent / "trees" / "handlebt.schema.json"
     assert json.loads(shipped.read_text()) == json.loads(capsys.readouterr().out), \
-        "regenerate it: handlebt schema > handlebt.schema.json"
+        "regenerate it: handlebt schema > trees/handlebt.schema.json"
 
 
 def test_bench_speed_prints_its_figures_as_json(capsys):

@@ -13,9 +13,9 @@ import jsonschema
 import pytest
 import yaml
 
-from executive.cli import main
-from executive.cli.schema import project_schema
-from executive.simulation import scene_params
+from handlebt.executive.cli import main
+from handlebt.executive.cli.schema import project_schema
+from handlebt.executive.simulation import scene_params
 
 
 def scene_validator() -> jsonschema.Draft202012Validator:
@@ -51,7 +51,7 @@ def test_the_schema_and_the_loader_agree_on_scene_blocks(write_tree, block, vali
 
 
 def test_every_declared_scene_parameter_is_what_the_simulator_builds_from():
-    from sim.scene_config import PRESETS, scene_from_dict
+    from handlebt.sim.scene_config import PRESETS, scene_from_dict
 
     for preset in PRESETS:
         defaults = {name: p.default for name, p in scene_params(preset).items()}
@@ -60,8 +60,8 @@ def test_every_declared_scene_parameter_is_what_the_simulator_builds_from():
 
 
 def test_a_grasp_model_file_validates_against_its_schema_and_a_mangled_one_does_not(tmp_path, capsys):
-    from models import grasp_model
-    from models.task import GraspAttempt, Outcome
+    from handlebt.models import grasp_model
+    from handlebt.models.task import GraspAttempt, Outcome
 
     attempts = [GraspAttempt([0.001 * i, 0.0, 0.0], [0.6, 0.0, 0.9], "uniform", "horizontal_bar",
                              outcome=Outcome.GRASP_PULL) for i in range(12)]
@@ -80,7 +80,7 @@ def test_every_shipped_tree_validates_in_an_editor_and_a_typo_does_not():
     from pathlib import Path
 
     root = Path(__file__).resolve().parent.parent
-    validator = jsonschema.Draft202012Validator(json.loads((root / "handlebt.schema.json").read_text()))
+    validator = jsonschema.Draft202012Validator(json.loads((root / "trees" / "handlebt.schema.json").read_text()))
     files = sorted((root / "trees").rglob("*.yaml"))
     assert len(files) >= 8
     for path in files:

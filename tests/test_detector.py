@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 import torch
 
-from executive.cli import main
-from models import detector
-from models.detection_metrics import iou, mean_average_precision
-from sim.handle_gallery import render_frames
+from handlebt.executive.cli import main
+from handlebt.models import detector
+from handlebt.models.detection_metrics import iou, mean_average_precision
+from handlebt.sim.handle_gallery import render_frames
 
 
 def test_mean_average_precision_scores_perfect_missed_and_wrong_detections():
@@ -28,7 +28,7 @@ def test_mean_average_precision_scores_perfect_missed_and_wrong_detections():
 
 
 def test_pairwise_overlaps_among_a_frames_boxes_equal_iou_box_by_box():
-    from models.detection_metrics import pairwise_iou
+    from handlebt.models.detection_metrics import pairwise_iou
 
     boxes = np.array([[0, 0, 10, 10], [5, 0, 15, 10], [40, 40, 44, 80], [41, 40, 45, 80]], np.float32)
     overlaps = pairwise_iou(boxes)
@@ -37,7 +37,7 @@ def test_pairwise_overlaps_among_a_frames_boxes_equal_iou_box_by_box():
 
 
 def test_what_a_detector_missed_is_told_apart_from_how_much():
-    from models.detection_metrics import misses
+    from handlebt.models.detection_metrics import misses
 
     truth = [(np.array([[10, 10, 50, 14], [100, 100, 110, 160], [200, 20, 230, 50], [0, 200, 20, 220]], float),
               np.array([0, 0, 2, 3]))]
@@ -55,7 +55,7 @@ def test_what_a_detector_missed_is_told_apart_from_how_much():
 
 
 def test_false_detections_are_told_by_what_they_lie_on():
-    from models.detection_metrics import false_detections
+    from handlebt.models.detection_metrics import false_detections
 
     truth = [(np.array([[10, 10, 50, 14], [200, 20, 230, 50]], float), np.array([0, 2]))]
     found = [[{"class": 0, "score": 0.9, "box2d": [10, 10, 50, 14]},  # true
@@ -121,9 +121,9 @@ def test_the_network_folded_for_inference_gives_what_it_gave_in_training():
 
 
 def test_the_robot_runs_the_trained_networks_on_onnx_runtime_and_sees_what_torch_sees():
-    from executive.learning.detector_recipe import EVAL_SEED
-    from models.onnx_inference import CompiledHandleNet, CompiledRefiner
-    from models.refiner import crops, features, load_refiner
+    from handlebt.executive.learning.detector_recipe import EVAL_SEED
+    from handlebt.models.onnx_inference import CompiledHandleNet, CompiledRefiner
+    from handlebt.models.refiner import crops, features, load_refiner
 
 
     net = detector.load_weights(detector.WEIGHTS)
@@ -152,7 +152,7 @@ def test_the_robot_runs_the_trained_networks_on_onnx_runtime_and_sees_what_torch
 
 
 def test_only_the_layers_the_networks_use_are_translated():
-    from models.onnx_inference import CompiledHandleNet
+    from handlebt.models.onnx_inference import CompiledHandleNet
 
     net = detector.HandleNet().fold_batch_norm()
     net.stem.append(torch.nn.Sigmoid())
@@ -163,7 +163,7 @@ def test_only_the_layers_the_networks_use_are_translated():
 
 
 def test_the_shipped_weights_find_handles_in_scenes_never_trained_on():
-    from executive.learning.detector_recipe import EVAL_SEED
+    from handlebt.executive.learning.detector_recipe import EVAL_SEED
 
     net = detector.load_weights(detector.WEIGHTS)
     found = total = 0
@@ -178,9 +178,9 @@ def test_the_shipped_weights_find_handles_in_scenes_never_trained_on():
 
 def _refused_look_with_the_cnn(write_tree, monkeypatch, capsys) -> str:
     """What a user running a tree that looks with the CNN is told when its files cannot be used (exit 2)."""
-    import behaviours.perception
+    import handlebt.behaviours.perception
 
-    monkeypatch.setattr(behaviours.perception, "_networks", {})
+    monkeypatch.setattr(handlebt.behaviours.perception, "_networks", {})
     path = write_tree("""
         scene: {preset: drawer}
         root: {detect_handle: {detector: cnn}}
@@ -192,7 +192,7 @@ def _refused_look_with_the_cnn(write_tree, monkeypatch, capsys) -> str:
 def test_the_shipped_weights_are_what_a_plain_detector_train_writes():
     """The README says `handlebt detector train`, then `--stage refiner`, wrote the shipped files: their
     recorded settings are the recipe's defaults, and the refiner names the shipped dense network."""
-    from executive.learning import detector_recipe as recipe
+    from handlebt.executive.learning import detector_recipe as recipe
 
     dense = torch.load(detector.WEIGHTS, weights_only=False)
     assert dense["width"] == recipe.WIDTH
@@ -223,18 +223,18 @@ def test_a_tree_whose_refiner_refines_other_dense_weights_is_told_to_retrain_it(
 
 
 def test_cnn_detections_are_named_and_clipped_to_the_image(monkeypatch, tmp_path):
-    import behaviours.perception
+    import handlebt.behaviours.perception
 
     weights = tmp_path / "handle_detector.pt"
     detector.save_weights(detector.HandleNet(), weights)
     monkeypatch.setattr(detector, "WEIGHTS", weights)
     monkeypatch.setattr(detector, "REFINER_WEIGHTS", tmp_path / "no_refiner.pt")  # the shipped one refines others
-    monkeypatch.setattr(behaviours.perception, "_networks", {})
+    monkeypatch.setattr(handlebt.behaviours.perception, "_networks", {})
     raw = [{"class": 1, "score": 0.7, "box2d": [-5.5, 100.2, 12.4, 180.9]},
            {"class": 3, "score": 0.4, "box2d": [330.0, 10.0, 340.0, 20.0]}]  # wholly outside: dropped
     monkeypatch.setattr(detector, "detect", lambda net, rgb, depth, threshold, refiner: raw)
     frame = next(render_frames(seed=9, count=1)).frame
-    (found,) = behaviours.perception.cnn_detector(frame, [])
+    (found,) = handlebt.behaviours.perception.cnn_detector(frame, [])
     assert found["class"] == "vertical_bar" and found["score"] == 0.7 and found["mask"] is None
     assert found["box2d"] == [0, 100, 13, 181]
 
@@ -323,7 +323,7 @@ def test_retraining_the_dense_network_where_the_robot_loads_it_says_its_refiner_
 
 
 def test_the_refiner_looks_at_a_candidate_square_for_its_class_and_stretched_for_its_edges():
-    from models import refiner
+    from handlebt.models import refiner
 
     inputs = torch.zeros(4, 240, 320)
     inputs[:, 100:180, 150:154] = 1.0  # a vertical bar 4 pixels wide, 80 tall

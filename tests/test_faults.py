@@ -8,9 +8,9 @@ from pathlib import Path
 
 import pytest
 
-from executive.cli import main
-from executive.core.diagnostics import InputError
-from executive.core.tree_loader import load_tree
+from handlebt.executive.cli import main
+from handlebt.executive.core.diagnostics import InputError
+from handlebt.executive.core.tree_loader import load_tree
 
 TREES = Path(__file__).resolve().parent.parent / "trees"
 OPEN_DRAWER = str(TREES / "open_drawer.yaml")

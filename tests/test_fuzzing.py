@@ -13,14 +13,14 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from behaviours.model_files import load_grasp_model
-from executive.cli import main
-from executive.core.diagnostics import InputError
-from executive.core.registry import default_registry
-from executive.core.tree_loader import load_tree
-from executive.simulation import validate_scene
-from models import grasp_model
-from models.task import GraspAttempt, Outcome
+from handlebt.behaviours.model_files import load_grasp_model
+from handlebt.executive.cli import main
+from handlebt.executive.core.diagnostics import InputError
+from handlebt.executive.core.registry import default_registry
+from handlebt.executive.core.tree_loader import load_tree
+from handlebt.executive.simulation import validate_scene
+from handlebt.models import grasp_model
+from handlebt.models.task import GraspAttempt, Outcome
 
 TREES = Path(__file__).resolve().parent.parent / "trees"
 SHIPPED = sorted(p for p in TREES.rglob("*.yaml"))
@@ -108,7 +108,7 @@ def test_random_scene_blocks_validate_or_fail_cleanly(tmp_path, scene):
     path.write_text(yaml.safe_dump({"scene": scene, "root": {"success": None}}), encoding="utf-8")
     tree = load_or_error(path)
     if tree is not None:  # a valid block builds a scene configuration
-        from sim.scene_config import scene_from_dict
+        from handlebt.sim.scene_config import scene_from_dict
 
         scene_from_dict(tree.scene, 0)
 
@@ -171,7 +171,7 @@ def test_bad_command_lines_exit_2_with_a_message(argv, message, capsys):
 
 @functools.cache
 def _exported(name: str) -> str:
-    from executive.btcpp.export import export_tree
+    from handlebt.executive.btcpp.export import export_tree
 
     return export_tree(TREES / name)
 
@@ -203,7 +203,7 @@ def _mutated_xml(data: st.DataObject) -> str:
 @FUZZ
 @given(data=st.data())
 def test_mangled_btcpp_xml_imports_or_fails_cleanly(tmp_path, data):
-    from executive.btcpp.importer import import_tree
+    from handlebt.executive.btcpp.importer import import_tree
 
     path = tmp_path / "mangled.xml"
     path.write_text(_mutated_xml(data), encoding="utf-8")

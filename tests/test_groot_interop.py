@@ -20,23 +20,23 @@ import msgpack
 import pytest
 import zmq
 
-from executive.btcpp.btlog import MAGIC, BtLogWriter, read_btlog
-from executive.btcpp.export import export_tree
-from executive.btcpp.importer import import_tree
-from executive.btcpp.instance import TreeInstance
-from executive.btcpp.vocabulary import BtStatus
-from executive.cli import main
-from executive.core.display import render_text
-from executive.core.runner import run_episode
-from executive.core.tree_loader import load_tree
-from executive.shipped import SHIPPED_TREES
-from executive.simulation import validate_scene
+from handlebt.executive.btcpp.btlog import MAGIC, BtLogWriter, read_btlog
+from handlebt.executive.btcpp.export import export_tree
+from handlebt.executive.btcpp.importer import import_tree
+from handlebt.executive.btcpp.instance import TreeInstance
+from handlebt.executive.btcpp.vocabulary import BtStatus
+from handlebt.executive.cli import main
+from handlebt.executive.core.display import render_text
+from handlebt.executive.core.runner import run_episode
+from handlebt.executive.core.tree_loader import load_tree
+from handlebt.executive.shipped import SHIPPED_TREES
+from handlebt.executive.simulation import validate_scene
 
 SHIPPED = sorted(SHIPPED_TREES.glob("*.yaml"))
 
 
 def handlebt(*args: str, timeout: float = 120) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "executive.cli", *args], capture_output=True, text=True,
+    return subprocess.run([sys.executable, "-m", "handlebt", *args], capture_output=True, text=True,
                           timeout=timeout)
 
 
@@ -130,7 +130,7 @@ def test_groot2_sees_the_same_tree_from_handlebt_as_from_behaviortree_cpp_itself
 
 
 def _publisher(tree_path: Path, port: int):
-    from executive.btcpp.groot import GrootPublisher
+    from handlebt.executive.btcpp.groot import GrootPublisher
 
     return GrootPublisher(load_tree(tree_path, scene_validator=validate_scene), port)
 
@@ -336,7 +336,7 @@ def test_btview_watching_a_live_run_sees_each_node_and_its_status(tmp_path, writ
               - wait: {name: waiting, duration: 30}
         """)
     port = free_port_pair()
-    run = subprocess.Popen([sys.executable, "-m", "executive.cli", "run", str(path), "--groot", str(port),
+    run = subprocess.Popen([sys.executable, "-m", "handlebt", "run", str(path), "--groot", str(port),
                             "--no-record", "--max-sim-time", "60"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                            text=True)
     try:

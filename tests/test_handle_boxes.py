@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from behaviours.perception import locate, oracle_detector
-from sim.robot import STOW_POSE
-from sim.world import build_world
+from handlebt.behaviours.perception import locate, oracle_detector
+from handlebt.sim.robot import STOW_POSE
+from handlebt.sim.world import build_world
 
 
 @pytest.mark.parametrize("preset", ["drawer", "fridge", "cabinet"])
@@ -40,7 +40,7 @@ def test_a_box_alone_gives_a_3d_box_on_the_true_handle(preset):
 
 
 def test_exact_2d_boxes_of_rendered_handles_give_their_true_centres():
-    from sim.handle_gallery import CLASSES, render_frames
+    from handlebt.sim.handle_gallery import CLASSES, render_frames
 
     rng = np.random.default_rng(0)
     errors = {name: [] for name in CLASSES}
@@ -55,7 +55,7 @@ def test_exact_2d_boxes_of_rendered_handles_give_their_true_centres():
 
 
 def test_a_bar_seen_obliquely_is_centred_by_its_surface_not_its_pixel_count():
-    from models.geometry import handle_box_from_points
+    from handlebt.models.geometry import handle_box_from_points
 
     # a 30 cm bar along y, 1 cm radius, 4 cm in front of a wall at x = 0, seen from far off to one side:
     # its near end fills more pixels per centimetre than its far end

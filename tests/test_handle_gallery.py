@@ -6,7 +6,7 @@ import collections
 
 import numpy as np
 
-from sim.handle_gallery import CLASSES, render_frames
+from handlebt.sim.handle_gallery import CLASSES, render_frames
 
 
 def test_frames_are_labelled_from_the_mask_and_reproduce_by_seed():

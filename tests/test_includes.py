@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import pytest
 
-from executive.core.diagnostics import InputError
-from executive.core.runner import run_episode
-from executive.core.tree_loader import load_tree
+from handlebt.executive.core.diagnostics import InputError
+from handlebt.executive.core.runner import run_episode
+from handlebt.executive.core.tree_loader import load_tree
 
 
 def test_an_included_subtree_takes_parameters_and_defaults(write_tree, fake_world):

@@ -15,13 +15,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from behaviours.model_files import load_grasp_model
-from executive.cli import main
-from executive.core.diagnostics import InputError
-from executive.core.runner import EpisodeResult
-from models import grasp_model
-from models.experience import ExperienceStore
-from models.task import EpisodeReport, GraspAttempt, Outcome
+from handlebt.behaviours.model_files import load_grasp_model
+from handlebt.executive.cli import main
+from handlebt.executive.core.diagnostics import InputError
+from handlebt.executive.core.runner import EpisodeResult
+from handlebt.models import grasp_model
+from handlebt.models.experience import ExperienceStore
+from handlebt.models.task import EpisodeReport, GraspAttempt, Outcome
 
 TREES = Path(__file__).resolve().parent.parent / "trees"
 GRASP_ONCE = str(TREES / "grasp_and_pull.yaml")
@@ -144,9 +144,9 @@ def sample_sources(write_tree, model: str) -> list[dict]:
             - select_handle: {{}}
             - repeat: {{times: 30, child: {{sample_grasp: {{model: {model}, margin: 0.02}}}}}}
     """)
-    from executive.core.runner import run_episode
-    from executive.core.tree_loader import load_tree
-    from executive.simulation import simulated_world
+    from handlebt.executive.core.runner import run_episode
+    from handlebt.executive.core.tree_loader import load_tree
+    from handlebt.executive.simulation import simulated_world
 
     return run_episode(load_tree(path), 0, simulated_world).report.grasps
 
@@ -224,7 +224,7 @@ def test_a_file_that_is_not_a_store_is_a_clear_error(tmp_path, capsys):
 @pytest.mark.parametrize("how", [signal.SIGINT, signal.SIGTERM, signal.SIGKILL])
 def test_an_interrupted_collect_keeps_every_finished_episode(tmp_path, how):
     store = tmp_path / "experience.sqlite"
-    process = subprocess.Popen([sys.executable, "-m", "executive.cli", "collect", GRASP_ONCE, "--episodes", "200",
+    process = subprocess.Popen([sys.executable, "-m", "handlebt", "collect", GRASP_ONCE, "--episodes", "200",
                                 "--store", str(store), "--workers", "2"], stderr=subprocess.PIPE, text=True,
                                cwd=Path(__file__).resolve().parent.parent, start_new_session=True)
     deadline = time.monotonic() + 90
@@ -255,7 +255,7 @@ def test_an_interrupted_collect_keeps_every_finished_episode(tmp_path, how):
 
 @pytest.mark.slow
 def test_one_worker_or_two_give_the_same_rows(tmp_path):
-    from executive.bench.workers import bench_workers
+    from handlebt.executive.bench.workers import bench_workers
 
     figures = bench_workers(episodes=4, workers=2, seed=30)
     assert figures["same_rows"]
@@ -263,8 +263,8 @@ def test_one_worker_or_two_give_the_same_rows(tmp_path):
 
 @pytest.mark.slow
 def test_batches_run_together_are_stored_as_if_run_apart(tmp_path):
-    from executive.core.tree_loader import load_tree
-    from executive.learning.collect import Batch, collect, collect_batches
+    from handlebt.executive.core.tree_loader import load_tree
+    from handlebt.executive.learning.collect import Batch, collect, collect_batches
 
     shipped = Path(__file__).resolve().parent.parent / "models" / "params" / "horizontal_bar.yaml"
     uniform, learned = load_tree(GRASP_ONCE), load_tree(GRASP_ONCE, overrides={"model": str(shipped)})
@@ -342,7 +342,7 @@ def test_bench_paper_gives_the_same_rows_with_two_workers_and_the_lifelong_robot
 
 @pytest.mark.slow
 def test_bench_paper_trains_on_training_scenes_and_scores_on_the_split_asked_for(tmp_path, capsys):
-    from executive.learning.splits import Split, split_of
+    from handlebt.executive.learning.splits import Split, split_of
 
     out = tmp_path / "bench"
     assert main(["bench", "paper", "--episodes", "2", "--workers", "1", "--json", "--out", str(out),
@@ -376,7 +376,7 @@ def test_bench_paper_trains_on_training_scenes_and_scores_on_the_split_asked_for
         capsys.readouterr().err
 
 def test_training_validation_and_test_scenes_never_meet():
-    from executive.learning.splits import BLOCK, RANGES, REPLICATES, Split, seeds, split_of
+    from handlebt.executive.learning.splits import BLOCK, RANGES, REPLICATES, Split, seeds, split_of
 
     spans = list(RANGES.values())
     for a, b in ((0, 1), (0, 2), (1, 2)):
@@ -389,7 +389,7 @@ def test_training_validation_and_test_scenes_never_meet():
 
 
 def test_training_rounds_refuse_to_run_on_validation_or_test_scenes(tmp_path, capsys):
-    from executive.learning.training import round_seeds
+    from handlebt.executive.learning.training import round_seeds
 
     assert round_seeds(100, 25, 2) == list(range(100, 125)) and round_seeds(100, 25, 3)[0] == 125
     with pytest.raises(InputError, match="outside the training seeds"):
@@ -397,8 +397,8 @@ def test_training_rounds_refuse_to_run_on_validation_or_test_scenes(tmp_path, ca
 
 
 def test_the_shipped_models_are_what_refitting_their_rollouts_gives():
-    from executive.bench.paper import refit_shipped
-    from models.detector import loaded_files
+    from handlebt.executive.bench.paper import refit_shipped
+    from handlebt.models.detector import loaded_files
 
     for name in ("horizontal_bar", "vertical_bar", "knob", "lever"):
         shipped = load_grasp_model(TREES.parent / "models" / "params" / f"{name}.yaml")

@@ -9,17 +9,17 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from behaviours.handles import LEVER_SHAFT_INSET, lever_frame, lever_shaft
-from behaviours.sensing import grip
-from executive.cli.main import main
-from executive.core.observer import Observer, TickInfo
-from executive.core.runner import run_episode
-from executive.core.tree_loader import load_tree
-from executive.simulation import simulated_world
-from models.articulation import ArticulationModel
-from models.geometry import OrientedBox
-from sim.bullet import p
-from sim.world import build_world
+from handlebt.behaviours.handles import LEVER_SHAFT_INSET, lever_frame, lever_shaft
+from handlebt.behaviours.sensing import grip
+from handlebt.executive.cli.main import main
+from handlebt.executive.core.observer import Observer, TickInfo
+from handlebt.executive.core.runner import run_episode
+from handlebt.executive.core.tree_loader import load_tree
+from handlebt.executive.simulation import simulated_world
+from handlebt.models.articulation import ArticulationModel
+from handlebt.models.geometry import OrientedBox
+from handlebt.sim.bullet import p
+from handlebt.sim.world import build_world
 
 
 def _pull_door_with_lever_at(seed: int, lever_degrees: float) -> float:
@@ -144,7 +144,7 @@ def test_a_tree_opens_a_lever_door_and_a_knob_cabinet_from_the_command_line(caps
 
 
 def test_a_tree_moved_to_another_scene_keeps_only_what_that_scene_declares():
-    from executive.simulation import moved_scene
+    from handlebt.executive.simulation import moved_scene
 
     cabinet = {"preset": "cabinet", "drawers": 3, "decoys": 2, "handle_friction": 0.5, "start_dx": 0.05}
     assert moved_scene(cabinet, "lever_door") == {"preset": "lever_door", "handle_friction": 0.5, "start_dx": 0.05}

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.transform import Rotation, Slerp
 
-from models import quaternions
+from handlebt.models import quaternions
 
 
 def _same_rotation(a: np.ndarray, b: np.ndarray) -> bool:

@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 from rerun.chunk import RrdReader
 
-from executive.cli import main
+from handlebt.executive.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent
 OPEN_DRAWER = str(ROOT / "trees" / "open_drawer.yaml")
@@ -107,7 +107,7 @@ def test_a_live_viewer_that_cannot_start_falls_back_to_the_file(tmp_path, monkey
 @pytest.mark.parametrize("how", [signal.SIGINT, signal.SIGTERM, signal.SIGKILL])
 def test_an_interrupted_run_leaves_a_readable_recording(tmp_path, how):
     path = tmp_path / "interrupted.rrd"
-    process = subprocess.Popen([sys.executable, "-m", "executive.cli", "run", OPEN_DRAWER, "--episodes", "50",
+    process = subprocess.Popen([sys.executable, "-m", "handlebt", "run", OPEN_DRAWER, "--episodes", "50",
                                 "--record", str(path)], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                text=True)
     deadline = time.monotonic() + 60
@@ -133,7 +133,7 @@ def _views(container) -> list:
 
 
 def test_the_default_layout_gives_each_thing_a_view_the_viewer_can_show():
-    from executive.observers.recorder import WATCHED_KEYS, default_blueprint
+    from handlebt.executive.observers.recorder import WATCHED_KEYS, default_blueprint
 
     views = _views(default_blueprint().root_container)
     kinds = [type(v).__name__ for v in views]
@@ -152,10 +152,10 @@ def test_the_default_layout_gives_each_thing_a_view_the_viewer_can_show():
 def test_the_tree_is_drawn_top_down_with_a_label_each_and_a_legend():
     import numpy as np
 
-    from executive.cli.arguments import load
-    from executive.core.builder import build_tree
-    from executive.core.context import BlackboardView, EpisodeContext, SimClock
-    from executive.observers.recorder import LEGEND, tree_labels, tree_layout
+    from handlebt.executive.cli.arguments import load
+    from handlebt.executive.core.builder import build_tree
+    from handlebt.executive.core.context import BlackboardView, EpisodeContext, SimClock
+    from handlebt.executive.observers.recorder import LEGEND, tree_labels, tree_layout
 
     tree = load(str(ROOT / "trees" / "open_drawer.yaml"))
     root = build_tree(tree.root, EpisodeContext(None, SimClock(1 / 60), np.random.default_rng(0), BlackboardView(),
@@ -172,7 +172,7 @@ def test_the_tree_is_drawn_top_down_with_a_label_each_and_a_legend():
 
 
 def test_stills_come_at_the_key_moments_of_the_run(tmp_path):
-    from executive.observers.stills import key_moments
+    from handlebt.executive.observers.stills import key_moments
 
     path = tmp_path / "run.rrd"
     assert main(["run", str(ROOT / "trees" / "open_drawer.yaml"), "--record", str(path), "--set", "model=null"]) == 0
@@ -217,7 +217,7 @@ def test_link_poses_go_out_as_reruns_own_transform_columns():
     import numpy as np
     import rerun as rr
 
-    from executive.observers.recorder import _pose_columns
+    from handlebt.executive.observers.recorder import _pose_columns
 
     rng = np.random.default_rng(0)
     positions, quaternions = rng.normal(size=(7, 3)), rng.normal(size=(7, 4))

@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from executive.learning.detector_recipe import MAX_ROBOT_VIEWS, ROBOT_VIEW_OFFSET
-from executive.learning.splits import Split, seeds, split_of
-from models.detector import CLASSES
-from sim.robot_views import render_robot_views
-from sim.scene_config import PRESETS
+from handlebt.executive.learning.detector_recipe import MAX_ROBOT_VIEWS, ROBOT_VIEW_OFFSET
+from handlebt.executive.learning.splits import Split, seeds, split_of
+from handlebt.models.detector import CLASSES
+from handlebt.sim.robot_views import render_robot_views
+from handlebt.sim.scene_config import PRESETS
 
 EXPECTED = {"drawer": {"horizontal_bar"}, "fridge": {"vertical_bar"}, "cabinet": {"horizontal_bar"},
             "knob_cabinet": {"knob"}, "lever_door": {"lever"}}  # the handle each preset opens (decoys aside)
@@ -35,8 +35,8 @@ def test_the_recipe_takes_robot_views_from_training_scenes_only():
 
 
 def test_the_views_show_the_robots_own_arm_folded_low_so_the_detector_learns_to_look_past_it():
-    from sim.robot import FOLDED_POSE
-    from sim.world import build_world
+    from handlebt.sim.robot import FOLDED_POSE
+    from handlebt.sim.world import build_world
 
     world = build_world({"preset": "drawer", "randomize": False}, 0)
     try:

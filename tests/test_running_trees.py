@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from executive.core.runner import run_episode
-from executive.core.tree_loader import load_tree
+from handlebt.executive.core.runner import run_episode
+from handlebt.executive.core.tree_loader import load_tree
 
 
 def run(path, fake_world, **kwargs):
@@ -250,8 +250,8 @@ def test_a_process_freezes_what_outlives_its_first_episode_out_of_the_garbage_co
     """)
     script = f"""
 import gc
-from executive.core.runner import run_episode
-from executive.core.tree_loader import load_tree
+from handlebt.executive.core.runner import run_episode
+from handlebt.executive.core.tree_loader import load_tree
 from tests.conftest import FakeWorld
 tree = load_tree({str(path)!r})
 counts = [gc.get_freeze_count()]
@@ -273,8 +273,8 @@ def test_the_executives_leaves_and_decorators_tick_exactly_as_py_trees_own_do():
     import py_trees
     from py_trees.common import Status
 
-    from executive.core.control_nodes import Retry
-    from executive.core.ticking import LeafTick
+    from handlebt.executive.core.control_nodes import Retry
+    from handlebt.executive.core.ticking import LeafTick
 
     script = [Status.RUNNING, Status.FAILURE, Status.RUNNING, "done", Status.RUNNING, Status.SUCCESS]
 

@@ -8,13 +8,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from executive.cli import main
-from executive.core.observer import Observer, TickInfo
-from executive.core.runner import run_episode
-from executive.core.tree_loader import load_tree
-from executive.simulation import simulated_world
-from sim.scene_config import scene_from_dict
-from sim.world import SimWorld, build_world
+from handlebt.executive.cli import main
+from handlebt.executive.core.observer import Observer, TickInfo
+from handlebt.executive.core.runner import run_episode
+from handlebt.executive.core.tree_loader import load_tree
+from handlebt.executive.simulation import simulated_world
+from handlebt.sim.scene_config import scene_from_dict
+from handlebt.sim.world import SimWorld, build_world
 
 GRASP_ONCE = str(Path(__file__).resolve().parent.parent / "trees" / "grasp_and_pull.yaml")
 
@@ -51,8 +51,8 @@ def test_the_robot_the_skills_get_leads_nowhere_near_the_simulator():
     try:
         robot = world.robot_interface()
         reached = reachable_objects(robot)
-        assert not any(isinstance(value, SimWorld) or type(value).__module__ in ("sim.world", "sim.scenes",
-                                                                                 "sim.referee", "sim.robot")
+        assert not any(isinstance(value, SimWorld) or type(value).__module__ in (
+            "handlebt.sim.world", "handlebt.sim.scenes", "handlebt.sim.referee", "handlebt.sim.robot")
                        for value in reached)
         frame = robot.camera_frame()
         assert getattr(frame, "segmentation", None) is None  # the robot's camera sees colour and depth only
@@ -131,7 +131,7 @@ def test_sensor_faults_reach_the_senses_and_nothing_else():
 
 
 def test_a_hands_path_tells_a_slide_from_a_swing():
-    from models.articulation import fit_path
+    from handlebt.models.articulation import fit_path
 
     s = np.linspace(0.0, 0.3, 40)
     line = np.column_stack([0.6 - s, 0.1 + 0.02 * s, np.full_like(s, 0.9)])

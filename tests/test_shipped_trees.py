@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from executive.cli import main
+from handlebt.executive.cli import main
 
 TREES = Path(__file__).resolve().parent.parent / "trees"
 

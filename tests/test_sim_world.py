@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from executive.bench.scripted import scripted_open
-from sim.scene_config import scene_from_dict
-from sim.world import build_world
+from handlebt.executive.bench.scripted import scripted_open
+from handlebt.sim.scene_config import scene_from_dict
+from handlebt.sim.world import build_world
 
 
 @pytest.fixture
@@ -142,8 +142,8 @@ def test_the_stowed_arm_is_out_of_the_head_cameras_view(world_of, preset):
 def test_only_links_drawn_as_one_obj_mesh_get_an_outline_to_be_left_out_by():
     import pybullet_data
 
-    from sim.bullet import connect, p
-    from sim.visual_meshes import visual_meshes
+    from handlebt.sim.bullet import connect, p
+    from handlebt.sim.visual_meshes import visual_meshes
 
     data, client = Path(pybullet_data.getDataPath()), connect()
     try:
@@ -200,7 +200,7 @@ def test_a_world_built_after_others_in_the_same_process_runs_as_a_fresh_one():
     import sys
 
     def episodes(*args: str) -> list[dict]:
-        done = subprocess.run([sys.executable, "-m", "executive.cli", "run", "open_fridge", "--json", "--no-record",
+        done = subprocess.run([sys.executable, "-m", "handlebt", "run", "open_fridge", "--json", "--no-record",
                                "--set", "model=null", *args], capture_output=True, text=True, timeout=300)
         found = json.loads(done.stdout)["episodes"]
         for episode in found:
@@ -214,10 +214,10 @@ def test_a_world_built_after_others_in_the_same_process_runs_as_a_fresh_one():
 
 _STEP_TRACE = """
 import hashlib
-import sim.world
-from sim.bullet import p
+import handlebt.sim.world
+from handlebt.sim.bullet import p
 
-trace, _step = hashlib.sha1(), sim.world.SimWorld.step
+trace, _step = hashlib.sha1(), handlebt.sim.world.SimWorld.step
 
 def _traced(world):
     _step(world)
@@ -226,13 +226,13 @@ def _traced(world):
                                       physicsClientId=world.client):
             trace.update(repr(state).encode())
 
-sim.world.SimWorld.step = _traced
+handlebt.sim.world.SimWorld.step = _traced
 """  # a subprocess script's prelude: `trace` hashes every joint of the robot and the scene at every step
 
 _TRACE = _STEP_TRACE + """
 import sys
-from executive.bench.scripted import scripted_open
-from sim.world import build_world
+from handlebt.executive.bench.scripted import scripted_open
+from handlebt.sim.world import build_world
 
 for preset, seed in (arg.split(":") for arg in sys.argv[1:]):
     world, trace = build_world({"preset": preset}, int(seed)), hashlib.sha1()
@@ -273,10 +273,10 @@ rounds: 1
 
 _HISTORY_THEN_LEVER = _STEP_TRACE + """
 import random, sys, torch
-from executive.bench import faults, paper
-from executive.core.tree_loader import load_tree
-from executive.core.runner import run_episode
-from executive.simulation import simulated_world
+from handlebt.executive.bench import faults, paper
+from handlebt.executive.core.tree_loader import load_tree
+from handlebt.executive.core.runner import run_episode
+from handlebt.executive.simulation import simulated_world
 
 torch.set_num_threads(1)
 model, history = sys.argv[1], int(sys.argv[2])
@@ -328,7 +328,7 @@ def test_a_world_on_a_reused_stage_numbers_its_bodies_as_a_new_stage_does(world_
 def test_a_reused_stage_hands_its_next_world_no_contact_and_no_effort_of_the_last(world_of):
     """Bullet warm-starts each contact from the impulses it kept for the pair: a world on a reused stage must
     begin, as on a new one, with no contact and no measured effort left by the episode before it."""
-    from sim.bullet import p
+    from handlebt.sim.bullet import p
 
     last = world_of("drawer", seed=3)
     for _ in range(30):  # the chassis settles on the ground, the motors hold the arm

@@ -7,7 +7,7 @@ from xml.etree import ElementTree
 
 import pytest
 
-from executive.cli import main
+from handlebt.executive.cli import main
 
 SHIPPED = sorted((Path(__file__).resolve().parent / "tree_tests").glob("*.yaml"))
 

@@ -6,9 +6,9 @@ import time
 
 import pytest
 
-from executive.core.diagnostics import InputError
-from executive.core.tree_loader import load_tree
-from executive.simulation import validate_scene
+from handlebt.executive.core.diagnostics import InputError
+from handlebt.executive.core.tree_loader import load_tree
+from handlebt.executive.simulation import validate_scene
 
 
 def problems(path) -> list[str]:

@@ -1,4 +1,4 @@
-# yaml-language-server: $schema=../handlebt.schema.json
+# yaml-language-server: $schema=handlebt.schema.json
 # One rollout of the paper's protocol: look, choose the nearest handle, sample one grasp (from the
 # W-MLE model when `model` names a usable file, else uniformly in the handle's box inflated by
 # `margin`), reach, close, check, pull, and check it opened. No retries: each episode is one grasp

@@ -1,4 +1,4 @@
-# yaml-language-server: $schema=../handlebt.schema.json
+# yaml-language-server: $schema=handlebt.schema.json
 # Open every drawer of the cabinet: look once, then for each handle seen that is a horizontal bar,
 # grasp it (up to three attempts), pull it open, let go and back off. Knobs and levers are passed over,
 # and so is a "handle" the arm cannot reach (the detector's weak finds low on the carcass are such).

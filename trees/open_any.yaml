@@ -1,4 +1,4 @@
-# yaml-language-server: $schema=../handlebt.schema.json
+# yaml-language-server: $schema=handlebt.schema.json
 # Open whatever is in front of the robot: look, choose a handle by the policy, then open it the way its
 # detected class needs. A fixed bar or a knob is grasped and pulled (a drawer straight out, a door along
 # its hinge arc: the pull follows what the robot estimated it is on); a lever is grasped, pressed down

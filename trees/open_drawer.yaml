@@ -1,4 +1,4 @@
-# yaml-language-server: $schema=../handlebt.schema.json
+# yaml-language-server: $schema=handlebt.schema.json
 # Open the drawer in front of the robot. Look with the head camera, choose the nearest handle, then
 # try up to three grasps, each sampled from the learned grasp model (with a recovery that opens the
 # hand and backs off), pull the drawer 30 cm and check it is open at least 25 cm. A failed pull backs

@@ -1,4 +1,4 @@
-# yaml-language-server: $schema=../handlebt.schema.json
+# yaml-language-server: $schema=handlebt.schema.json
 # Open the fridge door in front of the robot. Look, choose the nearest handle (the vertical bar near
 # the door's free edge), try up to three grasps sampled from the learned grasp model, then swing the door 75
 # degrees along its hinge arc, the base following, and check it is open at least 60 degrees. A failed

@@ -1,4 +1,4 @@
-# yaml-language-server: $schema=../handlebt.schema.json
+# yaml-language-server: $schema=handlebt.schema.json
 # Open a cabinet door by its round knob. Look, choose the nearest knob, try up to three grasps sampled
 # from the learned knob model (the grasp check asks both fingers to stop on the knob: one finger past
 # the sphere's curve only hooks it), then swing the door 75 degrees along its hinge arc, the base

@@ -1,4 +1,4 @@
-# yaml-language-server: $schema=../handlebt.schema.json
+# yaml-language-server: $schema=handlebt.schema.json
 # Open a door held shut by a latch, by its lever. Look, choose the nearest lever (the nearest handle when
 # the detector called none a lever: the door has one, and pressing is how it opens), try up to three grasps
 # sampled from the learned lever model, press the lever down 45 degrees about its shaft (the latch

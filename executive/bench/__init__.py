@@ -5,5 +5,5 @@ One module per benchmark: the paper's experiment (:mod:`.paper`), success under 
 tree episode's time goes (:mod:`.speed`), what ``detect_handle`` sees on the robot's own scenes
 (:mod:`.perception`), and the simulator alone, without a tree (:mod:`.physics`,
 driving :mod:`.scripted` episodes). Each runs the project's shipped trees
-(:data:`executive.shipped.SHIPPED_TREES`).
+(:data:`handlebt.executive.shipped.SHIPPED_TREES`).
 """

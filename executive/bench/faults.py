@@ -11,11 +11,11 @@ import collections
 from pathlib import Path
 from typing import Any
 
-from executive.core.faults import no_faults
-from executive.core.tree_loader import load_tree
-from executive.learning.collect import run_many
-from executive.shipped import SHIPPED_TREES
-from models.task import agreement
+from handlebt.executive.core.faults import no_faults
+from handlebt.executive.core.tree_loader import load_tree
+from handlebt.executive.learning.collect import run_many
+from handlebt.executive.shipped import SHIPPED_TREES
+from handlebt.models.task import agreement
 
 TREE = SHIPPED_TREES / "open_drawer.yaml"
 LEVELS: tuple[tuple[str, dict[str, Any]], ...] = (

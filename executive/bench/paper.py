@@ -15,11 +15,11 @@ looking with the CNN detector as the trees do:
 - **cross-entropy method**: a quarter uniform, then rounds of a quarter sampling the last Gaussian,
   refitted on each round's elite fraction with smoothing;
 - **lifelong**: the rollouts one after the other, refitted after each from the robot's own verdicts
-  (:mod:`~executive.learning.lifelong`), sampled at half spread as the shipped trees do;
+  (:mod:`~handlebt.executive.learning.lifelong`), sampled at half spread as the shipped trees do;
 - an ablation: the shipped model with the oracle detector.
 
 Training seeds come from the training split, evaluation seeds from the chosen split, each
-replicate from its own block (:mod:`executive.learning.splits`): no scene is shared. Every model file
+replicate from its own block (:mod:`handlebt.executive.learning.splits`): no scene is shared. Every model file
 written says where it came from (``provenance``).
 """
 
@@ -32,18 +32,18 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from executive.core.runner import run_episode
-from executive.core.tree_loader import TreeSpec, load_tree
-from executive.learning.collect import Batch, collect_batches, start_worker
-from executive.learning.lifelong import LifelongLearner
-from executive.learning.provenance import provenance
-from executive.learning.splits import Split, seeds
-from executive.shipped import SHIPPED_TREES
-from executive.simulation import simulated_world
-from models import grasp_model
-from models.experience import ExperienceStore
-from models.grasp_model import WEIGHTINGS, GraspModel
-from models.task import GraspAttempt, Outcome
+from handlebt.executive.core.runner import run_episode
+from handlebt.executive.core.tree_loader import TreeSpec, load_tree
+from handlebt.executive.learning.collect import Batch, collect_batches, start_worker
+from handlebt.executive.learning.lifelong import LifelongLearner
+from handlebt.executive.learning.provenance import provenance
+from handlebt.executive.learning.splits import Split, seeds
+from handlebt.executive.shipped import SHIPPED_TREES
+from handlebt.executive.simulation import simulated_world
+from handlebt.models import grasp_model
+from handlebt.models.experience import ExperienceStore
+from handlebt.models.grasp_model import WEIGHTINGS, GraspModel
+from handlebt.models.task import GraspAttempt, Outcome
 
 TREE = SHIPPED_TREES / "grasp_and_pull.yaml"
 HANDLES = {"drawer": "horizontal_bar", "fridge": "vertical_bar", "knob_cabinet": "knob", "lever_door": "lever"}
@@ -129,7 +129,7 @@ class _HandleBench:
         self.rows: list[Row] = []
         self.curves: list[Curve] = []
         self.shipped: dict[str, Any] = {}
-        from models.detector import loaded_files  # torch: only once a bench runs
+        from handlebt.models.detector import loaded_files  # torch: only once a bench runs
 
         # the files the training rollouts looked with, hashed once for every model this handle's methods save
         self.detector_files = loaded_files() if DETECTOR == "cnn" else None
@@ -392,7 +392,7 @@ def bench_paper(episodes: int = 50, replicate: int = 0, split: Split = Split.TES
 
 def ship_model(model_path: Path, attempts: list[GraspAttempt], folder: Path) -> list[str]:
     """Copy a fitted model to ``folder`` under its class's name, with the rollouts it was fitted on."""
-    from behaviours.model_files import load_grasp_model
+    from handlebt.behaviours.model_files import load_grasp_model
 
     model = load_grasp_model(model_path)
     folder.mkdir(parents=True, exist_ok=True)

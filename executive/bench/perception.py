@@ -14,11 +14,11 @@ from typing import Any
 
 import numpy as np
 
-from executive.core.observer import Observer, TickInfo
-from executive.core.runner import run_episode
-from executive.core.tree_loader import load_tree
-from executive.shipped import SHIPPED_TREES
-from executive.simulation import simulated_world
+from handlebt.executive.core.observer import Observer, TickInfo
+from handlebt.executive.core.runner import run_episode
+from handlebt.executive.core.tree_loader import load_tree
+from handlebt.executive.shipped import SHIPPED_TREES
+from handlebt.executive.simulation import simulated_world
 
 LOOK = SHIPPED_TREES / "subtrees" / "look.yaml"
 PRESETS = ("drawer", "fridge", "cabinet", "knob_cabinet", "lever_door")

@@ -11,8 +11,8 @@ import time
 
 import numpy as np
 
-from executive.bench.scripted import scripted_open
-from sim.world import build_world
+from handlebt.executive.bench.scripted import scripted_open
+from handlebt.sim.world import build_world
 
 
 def speed(episodes: int) -> None:

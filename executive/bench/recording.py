@@ -13,12 +13,12 @@ import time
 from pathlib import Path
 from typing import Any
 
-from executive.core.observer import Observer, TickInfo
-from executive.core.runner import EpisodeResult, run_episodes
-from executive.core.tree_loader import load_tree
-from executive.observers.recorder import Recorder
-from executive.shipped import SHIPPED_TREES
-from executive.simulation import simulated_world
+from handlebt.executive.core.observer import Observer, TickInfo
+from handlebt.executive.core.runner import EpisodeResult, run_episodes
+from handlebt.executive.core.tree_loader import load_tree
+from handlebt.executive.observers.recorder import Recorder
+from handlebt.executive.shipped import SHIPPED_TREES
+from handlebt.executive.simulation import simulated_world
 
 TREE = SHIPPED_TREES / "open_drawer.yaml"
 

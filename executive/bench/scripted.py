@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from behaviours.motions import (
+from handlebt.behaviours.motions import (
     CartesianMove,
     FollowWithBase,
     GripperMove,
@@ -23,7 +23,7 @@ from behaviours.motions import (
     drawer_path,
     grasp_orientation,
 )
-from models.task import ArticulationKind
+from handlebt.models.task import ArticulationKind
 
 PRE_GRASP = 0.10  # m out from the grasp point along the handle's x axis
 

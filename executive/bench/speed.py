@@ -15,11 +15,11 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
-from executive.bench.scripted import scripted_open
-from executive.core.runner import run_episode
-from executive.core.tree_loader import load_tree
-from executive.shipped import SHIPPED_TREES
-from sim.world import SimWorld, build_world
+from handlebt.executive.bench.scripted import scripted_open
+from handlebt.executive.core.runner import run_episode
+from handlebt.executive.core.tree_loader import load_tree
+from handlebt.executive.shipped import SHIPPED_TREES
+from handlebt.sim.world import SimWorld, build_world
 
 TREE = SHIPPED_TREES / "open_drawer.yaml"
 

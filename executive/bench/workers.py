@@ -11,10 +11,10 @@ import time
 from pathlib import Path
 from typing import Any
 
-from executive.core.tree_loader import load_tree
-from executive.learning.collect import collect
-from executive.shipped import SHIPPED_TREES
-from models.experience import ExperienceStore
+from handlebt.executive.core.tree_loader import load_tree
+from handlebt.executive.learning.collect import collect
+from handlebt.executive.shipped import SHIPPED_TREES
+from handlebt.models.experience import ExperienceStore
 
 TREE = SHIPPED_TREES / "grasp_and_pull.yaml"
 COMPARED = ("seed", "outcome", "gx", "gy", "gz", "opened", "attempts", "ticks")

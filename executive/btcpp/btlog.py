@@ -15,11 +15,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import BinaryIO
 
-from executive.btcpp.instance import StatusTracker, TreeInstance
-from executive.btcpp.vocabulary import BtStatus
-from executive.core.observer import Observer, TickInfo
-from executive.core.registry import Registry
-from executive.core.tree_loader import TreeSpec
+from handlebt.executive.btcpp.instance import StatusTracker, TreeInstance
+from handlebt.executive.btcpp.vocabulary import BtStatus
+from handlebt.executive.core.observer import Observer, TickInfo
+from handlebt.executive.core.registry import Registry
+from handlebt.executive.core.tree_loader import TreeSpec
 
 MAGIC = b"BTCPP4-FileLogger2"
 PROTOCOL = 1

@@ -6,7 +6,7 @@ whose ``with:`` values are its port remappings (``_autoremap``: handlebt subtree
 blackboard), a subtree's ``${parameter}`` the blackboard port ``{parameter}``, and a
 ``<TreeNodesModel>`` declares every handlebt node the tree uses with its ports, from the registry.
 The tree's scene, blackboard and faults, which BT.CPP has no place for, travel in a ``<handlebt>``
-element that BT.CPP ignores and :mod:`~executive.btcpp.importer` reads back.
+element that BT.CPP ignores and :mod:`~handlebt.executive.btcpp.importer` reads back.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from executive.btcpp.vocabulary import (
+from handlebt.executive.btcpp.vocabulary import (
     BTCPP_FORMAT,
     TreeInterface,
     btcpp_attributes,
@@ -25,11 +25,11 @@ from executive.btcpp.vocabulary import (
     port_text,
     port_type,
 )
-from executive.core.diagnostics import Diagnostic, InputError
-from executive.core.params import BLACKBOARD_REF, REQUIRED, SUBSTITUTION, Param
-from executive.core.registry import NodeType, Registry, default_registry
-from executive.core.tree_loader import SceneValidator, load_tree
-from executive.core.yaml_source import YNode, load_yaml_file
+from handlebt.executive.core.diagnostics import Diagnostic, InputError
+from handlebt.executive.core.params import BLACKBOARD_REF, REQUIRED, SUBSTITUTION, Param
+from handlebt.executive.core.registry import NodeType, Registry, default_registry
+from handlebt.executive.core.tree_loader import SceneValidator, load_tree
+from handlebt.executive.core.yaml_source import YNode, load_yaml_file
 
 MODEL_TAGS = {"leaf": "Action", "composite": "Control", "decorator": "Decorator"}
 METADATA_TAG = "handlebt"

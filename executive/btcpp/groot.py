@@ -19,11 +19,11 @@ from typing import Any
 import msgpack
 import zmq
 
-from executive.btcpp.instance import StatusTracker, TreeInstance
-from executive.core.diagnostics import InputError
-from executive.core.observer import Observer, TickInfo
-from executive.core.registry import Registry
-from executive.core.tree_loader import TreeSpec
+from handlebt.executive.btcpp.instance import StatusTracker, TreeInstance
+from handlebt.executive.core.diagnostics import InputError
+from handlebt.executive.core.observer import Observer, TickInfo
+from handlebt.executive.core.registry import Registry
+from handlebt.executive.core.tree_loader import TreeSpec
 
 DEFAULT_PORT = 1667
 PROTOCOL_ID = 2

@@ -2,7 +2,7 @@
 
 Use :func:`import_tree` on an XML file: the main ``<BehaviorTree>`` becomes the tree file, every
 other one it reaches through ``<SubTree>`` a subtree file under ``subtrees/`` beside it. BT.CPP's
-built-ins become handlebt's (:mod:`~executive.btcpp.vocabulary`), any other ID must be a handlebt
+built-ins become handlebt's (:mod:`~handlebt.executive.btcpp.vocabulary`), any other ID must be a handlebt
 node; every problem is reported as ``file:line:col`` like a bad YAML tree, all at once.
 """
 
@@ -16,8 +16,8 @@ from typing import Any
 
 import yaml
 
-from executive.btcpp.export import METADATA_TAG, TREE_SETTINGS
-from executive.btcpp.vocabulary import (
+from handlebt.executive.btcpp.export import METADATA_TAG, TREE_SETTINGS
+from handlebt.executive.btcpp.vocabulary import (
     BTCPP_FORMAT,
     BTCPP_TIME_NODES,
     BUILTINS,
@@ -27,11 +27,11 @@ from executive.btcpp.vocabulary import (
     handlebt_node_for,
     port_value,
 )
-from executive.core.diagnostics import Diagnostic, InputError, Location, suggestion
-from executive.core.params import BLACKBOARD_REF
-from executive.core.registry import NodeType, Registry, default_registry
-from executive.core.tree_loader import SceneValidator, file_safe
-from executive.core.yaml_source import YNode
+from handlebt.executive.core.diagnostics import Diagnostic, InputError, Location, suggestion
+from handlebt.executive.core.params import BLACKBOARD_REF
+from handlebt.executive.core.registry import NodeType, Registry, default_registry
+from handlebt.executive.core.tree_loader import SceneValidator, file_safe
+from handlebt.executive.core.yaml_source import YNode
 
 MAX_XML_BYTES = 2 * 1024 * 1024
 GENERIC_TAGS = ("Action", "Condition", "Control", "Decorator")

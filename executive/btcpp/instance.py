@@ -12,10 +12,17 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from typing import Any
 
-from executive.btcpp.export import MODEL_TAGS, port_model
-from executive.btcpp.vocabulary import IDLE_AFTER, BtStatus, bt_status, btcpp_attributes, btcpp_node_for, port_text
-from executive.core.registry import NodeType, Registry, default_registry
-from executive.core.tree_loader import NodeSpec, TreeSpec
+from handlebt.executive.btcpp.export import MODEL_TAGS, port_model
+from handlebt.executive.btcpp.vocabulary import (
+    IDLE_AFTER,
+    BtStatus,
+    bt_status,
+    btcpp_attributes,
+    btcpp_node_for,
+    port_text,
+)
+from handlebt.executive.core.registry import NodeType, Registry, default_registry
+from handlebt.executive.core.tree_loader import NodeSpec, TreeSpec
 
 
 @dataclass(frozen=True)

@@ -18,7 +18,7 @@ from typing import Any
 import yaml
 from py_trees.common import Status
 
-from executive.core.params import BLACKBOARD_REF, BlackboardRef, Param
+from handlebt.executive.core.params import BLACKBOARD_REF, BlackboardRef, Param
 
 BTCPP_FORMAT = "4"
 

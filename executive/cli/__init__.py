@@ -1,10 +1,10 @@
 """The programs' front door: the ``handlebt`` command line, one module per command.
 
 Each command module has ``register(subparsers)``, which adds its options and its handler; the
-handler does the command's work through the engine (``executive.core``) and the other programs, and
-prints. :mod:`executive.cli.arguments` holds what the commands share.
+handler does the command's work through the engine (``handlebt.executive.core``) and the other programs, and
+prints. :mod:`handlebt.executive.cli.arguments` holds what the commands share.
 """
 
-from executive.cli.main import main
+from handlebt.executive.cli.main import main
 
 __all__ = ["main"]

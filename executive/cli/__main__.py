@@ -1,7 +1,7 @@
-"""``python -m executive.cli``: the same as the ``handlebt`` command."""
+"""``python -m handlebt.executive.cli``: the same as the ``handlebt`` command."""
 
 import sys
 
-from executive.cli.main import main
+from handlebt.executive.cli.main import main
 
 sys.exit(main())

@@ -7,10 +7,16 @@ message``, exit 2).
 from __future__ import annotations
 
 import argparse
-from collections.abc import Callable
-from typing import Any
+from collections.abc import Callable, Iterator, Mapping
+from contextlib import contextmanager
+from pathlib import Path
+from types import MappingProxyType
+from typing import TYPE_CHECKING, Any
 
-from executive.core.diagnostics import InputError
+from handlebt.executive.core.diagnostics import Diagnostic, InputError, Location
+
+if TYPE_CHECKING:
+    from handlebt.executive.core.tree_loader import TreeSpec
 
 EXIT_OK, EXIT_FAILED, EXIT_INPUT = 0, 1, 2
 
@@ -93,50 +99,57 @@ def episode_options(command: argparse.ArgumentParser) -> None:
                          help="sim-time limit per episode in seconds (default 120)")
 
 
-def scene_override(args: argparse.Namespace, written: dict[str, Any] | None = None) -> dict[str, Any] | None:
-    """``--scene PRESET`` and ``--scene-set NAME=VALUE`` as a scene override (None without either), keeping
-    what of the tree's ``written`` scene block the preset also declares; an unknown preset, parameter or a
-    bad value is an input error."""
+def scene_of(args: argparse.Namespace) -> dict[str, str] | None:
+    """``--scene PRESET`` and ``--scene-set NAME=VALUE`` as :func:`handlebt.run`'s ``scene=`` (None without
+    either; without ``--scene`` the parameters are the tree's own preset's)."""
     assignments = getattr(args, "scene_set", None) or []
-    if not args.scene and not assignments:
-        return None
-    from executive.core.params import check_assignments
-    from executive.simulation import DEFAULT_PRESET, check_preset, moved_scene, scene_params
-
-    written = written or {}
-    if args.scene:
-        check_preset(args.scene, "--scene")
-        scene = moved_scene(written, args.scene)
-    else:
-        scene = {"preset": written.get("preset", DEFAULT_PRESET), **written}
     if any(name == "preset" for name, _ in assignments):
         raise option_error("--scene-set", "the preset is chosen with --scene PRESET")
-    return {**scene, **check_assignments(assignments, scene_params(scene["preset"]), "--scene-set",
-                                         f"{scene['preset']} scene parameter")}
+    if not args.scene and not assignments:
+        return None
+    return {**({"preset": args.scene} if args.scene else {}), **dict(assignments)}
 
 
-def tree_path(written: str) -> Any:
+def scene_override(args: argparse.Namespace, written: dict[str, Any] | None = None) -> dict[str, Any] | None:
+    """``--scene PRESET`` and ``--scene-set NAME=VALUE`` as a scene override of the tree's ``written`` block
+    (None without either); an unknown preset, parameter or a bad value is an input error."""
+    from handlebt.executive.running import scene_override as override
+
+    scene_of(args)  # the preset is not a parameter
+    return override(written or {}, args.scene, list(getattr(args, "scene_set", None) or []), "--scene", "--scene-set")
+
+
+def tree_path(written: str) -> Path:
     """The tree file a user named: a path, or a shipped tree's name (``open_drawer``); InputError if neither."""
-    from pathlib import Path
+    from handlebt.executive.loading import tree_path as path_of
 
-    from executive.shipped import shipped_names, shipped_tree
-
-    if Path(written).exists():
-        return Path(written)
-    shipped = shipped_tree(written)
-    if shipped is None:
-        raise InputError.at(written, f"no such file, and no shipped tree of that name; expected a tree file "
-                                     f"or one of: {', '.join(shipped_names())}", line=0)
-    return shipped
+    return path_of(written)
 
 
-def load(path: str, overrides: dict[str, str] | None = None) -> Any:
+def load(path: str, overrides: dict[str, str] | None = None) -> TreeSpec:
     """A tree file, or a shipped tree by name (``open_drawer``), validated against the registry and the
     simulator's scenes (InputError if not)."""
-    from executive.core.tree_loader import load_tree
-    from executive.simulation import validate_scene
+    from handlebt.executive.loading import load_tree
 
-    return load_tree(tree_path(path), scene_validator=validate_scene, overrides=overrides)
+    with cli_options({}, {"set": "--set"}):
+        return load_tree(path, overrides)
+
+
+@contextmanager
+def cli_options(options: Mapping[str, str], named: Mapping[str, str] = MappingProxyType({})) -> Iterator[None]:
+    """Inside: an InputError that names a keyword of the Python API (``record``, ``faults detector_miss``) names
+    the command-line option instead (``--record``, ``--inject detector_miss``), for a person at a shell."""
+    try:
+        yield
+    except InputError as exc:
+        def renamed(diagnostic: Diagnostic) -> Diagnostic:
+            where = diagnostic.location
+            keyword, _, name = where.file.partition(" ")
+            option = named.get(keyword) if name else options.get(keyword) if where.line == 0 else None
+            return diagnostic if option is None else Diagnostic(
+                Location(f"{option} {name}" if name else option, where.line, where.column), diagnostic.message)
+
+        raise InputError([renamed(d) for d in exc.diagnostics]) from None
 
 
 def option_error(option: str, message: str) -> InputError:
@@ -146,7 +159,7 @@ def option_error(option: str, message: str) -> InputError:
 
 def open_store(path: str) -> Any:
     """The experience store at ``path`` (created if new); a path that cannot be one is a ``--store`` error."""
-    from models.experience import ExperienceStore, StoreError
+    from handlebt.models.experience import ExperienceStore, StoreError
 
     try:
         return ExperienceStore(path)

@@ -7,11 +7,11 @@ import json
 from pathlib import Path
 from typing import Any
 
-from executive.cli.arguments import EXIT_OK, count, load, option_error, tree_path
+from handlebt.executive.cli.arguments import EXIT_OK, count, load, option_error, tree_path
 
 
 def replicate(text: str) -> int:
-    from executive.learning.splits import REPLICATES
+    from handlebt.executive.learning.splits import REPLICATES
 
     try:
         value = int(text)
@@ -24,7 +24,7 @@ def replicate(text: str) -> int:
 
 def _first_seed(args: argparse.Namespace, episodes: int) -> int:
     """The first of the split's seeds for this replicate (the benches run consecutive seeds from it)."""
-    from executive.learning.splits import seeds
+    from handlebt.executive.learning.splits import seeds
 
     return seeds(args.split, episodes, args.replicate)[0]
 
@@ -70,7 +70,7 @@ def bench_command(args: argparse.Namespace) -> int:
 
 
 def _perception(args: argparse.Namespace) -> int:
-    from executive.bench.perception import bench_perception, format_table
+    from handlebt.executive.bench.perception import bench_perception, format_table
 
     episodes = args.episodes or 20
     rows = bench_perception(episodes, _first_seed(args, episodes))
@@ -78,7 +78,7 @@ def _perception(args: argparse.Namespace) -> int:
 
 
 def _speed(args: argparse.Namespace) -> int:
-    from executive.bench.speed import bench_speed
+    from handlebt.executive.bench.speed import bench_speed
 
     figures = bench_speed(args.episodes or 10, _first_seed(args, args.episodes or 10))
     return _print(args, figures, (
@@ -95,7 +95,7 @@ def _print(args: argparse.Namespace, figures: dict[str, Any], text: str) -> int:
 
 
 def _faults(args: argparse.Namespace) -> int:
-    from executive.bench.faults import TREE, bench_faults, format_table
+    from handlebt.executive.bench.faults import TREE, bench_faults, format_table
 
     tree = tree_path(args.tree) if args.tree else TREE
     load(str(tree))
@@ -104,7 +104,7 @@ def _faults(args: argparse.Namespace) -> int:
 
 
 def _recording(args: argparse.Namespace) -> int:
-    from executive.bench.recording import bench_recording
+    from handlebt.executive.bench.recording import bench_recording
 
     figures = bench_recording(args.episodes or 3, _first_seed(args, args.episodes or 3))
     return _print(args, figures, (
@@ -115,7 +115,7 @@ def _recording(args: argparse.Namespace) -> int:
 
 
 def _workers(args: argparse.Namespace) -> int:
-    from executive.bench.workers import bench_workers
+    from handlebt.executive.bench.workers import bench_workers
 
     figures = bench_workers(args.episodes or 24, max(2, args.workers), _first_seed(args, args.episodes or 24))
     n = figures["workers"]
@@ -125,22 +125,22 @@ def _workers(args: argparse.Namespace) -> int:
 
 
 def _physics(args: argparse.Namespace) -> int:
-    from executive.bench.physics import speed
+    from handlebt.executive.bench.physics import speed
 
     speed(args.episodes or 5)
     return EXIT_OK
 
 
 def _sweep(args: argparse.Namespace) -> int:
-    from executive.bench.physics import sweep
+    from handlebt.executive.bench.physics import sweep
 
     sweep()
     return EXIT_OK
 
 
 def _paper(args: argparse.Namespace) -> int:
-    from executive.bench.paper import HANDLES, bench_paper, format_table
-    from executive.learning.splits import Split
+    from handlebt.executive.bench.paper import HANDLES, bench_paper, format_table
+    from handlebt.executive.learning.splits import Split
 
     out = Path(args.out)
     if out.exists() and not out.is_dir():

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from executive.cli.arguments import EXIT_OK, count, episode_options, load, open_store, scene_override
+from handlebt.executive.cli.arguments import EXIT_OK, count, episode_options, load, open_store, scene_override
 
 
 def register(sub: Any) -> None:
@@ -21,9 +21,9 @@ def register(sub: Any) -> None:
 
 
 def collect_command(args: argparse.Namespace) -> int:
-    from executive.core.faults import parse_injections
-    from executive.core.runner import DEFAULT_MAX_SIM_TIME, episode_seeds
-    from executive.learning.collect import collect
+    from handlebt.executive.core.faults import parse_injections
+    from handlebt.executive.core.runner import DEFAULT_MAX_SIM_TIME, episode_seeds
+    from handlebt.executive.learning.collect import collect
 
     tree = load(args.tree, dict(args.set))
     faults = parse_injections(args.inject, tree.faults)

@@ -7,8 +7,8 @@ import json
 from pathlib import Path
 from typing import Any
 
-from executive.cli.arguments import EXIT_OK, count, option_error, seed, whole_number_in
-from executive.learning.detector_recipe import (
+from handlebt.executive.cli.arguments import EXIT_OK, count, option_error, seed, whole_number_in
+from handlebt.executive.learning.detector_recipe import (
     EVAL_SEED,
     FRAMES,
     MAX_REFINER_ROBOT_VIEWS,
@@ -22,7 +22,7 @@ from executive.learning.detector_recipe import (
     TRAIN_SEED,
     WIDTH,
 )
-from models.detection_metrics import FALSE_KINDS, MISS_KINDS
+from handlebt.models.detection_metrics import FALSE_KINDS, MISS_KINDS
 
 
 def register(sub: Any) -> None:
@@ -63,9 +63,9 @@ def register(sub: Any) -> None:
 
 
 def detector_command(args: argparse.Namespace) -> int:
-    from executive.learning.detector_training import evaluate_seeds, train_detector
-    from models.detector import REFINER_WEIGHTS, WEIGHTS
-    from models.refiner import OtherDenseWeightsError, RefinerFileError
+    from handlebt.executive.learning.detector_training import evaluate_seeds, train_detector
+    from handlebt.models.detector import REFINER_WEIGHTS, WEIGHTS
+    from handlebt.models.refiner import OtherDenseWeightsError, RefinerFileError
 
     weights = Path(args.weights) if args.weights else WEIGHTS
     if args.width is not None and (args.action != "train" or args.stage != "dense"):
@@ -130,8 +130,8 @@ def detector_command(args: argparse.Namespace) -> int:
 
 
 def _train_refiner(args: argparse.Namespace, weights: Path) -> int:
-    from executive.learning.detector_training import train_refiner
-    from models.detector import REFINER_WEIGHTS
+    from handlebt.executive.learning.detector_training import train_refiner
+    from handlebt.models.detector import REFINER_WEIGHTS
 
     out = Path(args.refiner) if args.refiner else REFINER_WEIGHTS
     if out.is_dir() or not out.parent.exists():
@@ -159,8 +159,8 @@ def _warn_if_refiner_orphaned(weights: Path) -> None:
     trained over other weights (perception refuses the pair until it is retrained)."""
     import sys
 
-    from models.detector import REFINER_WEIGHTS, WEIGHTS, file_digest
-    from models.refiner import RefinerFileError, load_refiner
+    from handlebt.models.detector import REFINER_WEIGHTS, WEIGHTS, file_digest
+    from handlebt.models.refiner import RefinerFileError, load_refiner
 
     if weights.resolve() != WEIGHTS.resolve() or not REFINER_WEIGHTS.is_file():
         return

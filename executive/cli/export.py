@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from executive.cli.arguments import EXIT_OK, option_error, tree_path
+from handlebt.executive.cli.arguments import EXIT_OK, option_error, tree_path
 
 
 def register(sub: Any) -> None:
@@ -18,8 +18,8 @@ def register(sub: Any) -> None:
 
 
 def export_command(args: argparse.Namespace) -> int:
-    from executive.btcpp.export import export_tree
-    from executive.simulation import validate_scene
+    from handlebt.executive.btcpp.export import export_tree
+    from handlebt.executive.simulation import validate_scene
 
     xml = export_tree(tree_path(args.tree), scene_validator=validate_scene)
     if args.output is None:

@@ -9,7 +9,7 @@ import argparse
 import json
 from typing import Any
 
-from executive.cli.arguments import EXIT_OK
+from handlebt.executive.cli.arguments import EXIT_OK
 
 
 def register(sub: Any) -> None:
@@ -23,21 +23,21 @@ def register(sub: Any) -> None:
 def declared(what: str) -> dict[str, tuple[Any, ...]]:
     """The declared parameters of ``what``, in groups (one per scene preset)."""
     if what == "scenes":
-        from executive.simulation import scene_params
-        from sim.scene_config import PRESETS
+        from handlebt.executive.simulation import scene_params
+        from handlebt.sim.scene_config import PRESETS
 
         return {f"scene: {{preset: {preset}}}": tuple(scene_params(preset).values()) for preset in PRESETS}
     if what == "faults":
-        from executive.core.faults import FAULTS
+        from handlebt.executive.core.faults import FAULTS
 
         return {"faults:": FAULTS}
-    from behaviours.model_files import grasp_model_fields
+    from handlebt.behaviours.model_files import grasp_model_fields
 
     return {"grasp model file (handlebt train)": tuple(grasp_model_fields().values())}
 
 
 def fields_command(args: argparse.Namespace) -> int:
-    from executive.core.node_docs import describe_params, params_as_json
+    from handlebt.executive.core.node_docs import describe_params, params_as_json
 
     groups = declared(args.what)
     if args.json:

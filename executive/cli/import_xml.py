@@ -8,8 +8,8 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from executive.cli.arguments import EXIT_OK, option_error
-from executive.core.diagnostics import Diagnostic, InputError, Location
+from handlebt.executive.cli.arguments import EXIT_OK, option_error
+from handlebt.executive.core.diagnostics import Diagnostic, InputError, Location
 
 
 def register(sub: Any) -> None:
@@ -25,9 +25,9 @@ def register(sub: Any) -> None:
 
 
 def import_command(args: argparse.Namespace) -> int:
-    from executive.btcpp.importer import import_tree
-    from executive.core.tree_loader import load_tree
-    from executive.simulation import validate_scene
+    from handlebt.executive.btcpp.importer import import_tree
+    from handlebt.executive.core.tree_loader import load_tree
+    from handlebt.executive.simulation import validate_scene
 
     imported = import_tree(args.xml, args.output, main=args.main, scene_validator=validate_scene)
     existing = [str(path) for path in imported.files if path.exists()]

@@ -12,7 +12,7 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
-from executive.cli import (
+from handlebt.executive.cli import (
     bench,
     collect,
     detector,
@@ -28,8 +28,8 @@ from executive.cli import (
     train,
     validate,
 )
-from executive.cli.arguments import EXIT_INPUT, EXIT_OK
-from executive.core.diagnostics import InputError
+from handlebt.executive.cli.arguments import EXIT_INPUT, EXIT_OK
+from handlebt.executive.core.diagnostics import InputError
 
 COMMANDS = (run, collect, train, bench, detector, validate, test, show, export, import_xml, recording, schema, nodes,
             fields)
@@ -53,7 +53,7 @@ def _on_sigterm(signum: int, frame: Any) -> None:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``handlebt`` console script."""
     args = parser().parse_args(argv)
-    from executive.learning.provenance import record_command
+    from handlebt.executive.learning.provenance import record_command
 
     record_command(list(sys.argv[1:] if argv is None else argv))
     signal.signal(signal.SIGTERM, _on_sigterm)

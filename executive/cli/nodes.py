@@ -6,7 +6,7 @@ import argparse
 import json
 from typing import Any
 
-from executive.cli.arguments import EXIT_OK
+from handlebt.executive.cli.arguments import EXIT_OK
 
 
 def register(sub: Any) -> None:
@@ -16,7 +16,7 @@ def register(sub: Any) -> None:
 
 
 def nodes_command(args: argparse.Namespace) -> int:
-    from executive.core.node_docs import describe_nodes, nodes_as_json
+    from handlebt.executive.core.node_docs import describe_nodes, nodes_as_json
 
     print(json.dumps(nodes_as_json(), indent=2) if args.json else describe_nodes())
     return EXIT_OK

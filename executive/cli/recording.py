@@ -7,7 +7,7 @@ import re
 from pathlib import Path
 from typing import Any
 
-from executive.cli.arguments import EXIT_OK, option_error
+from handlebt.executive.cli.arguments import EXIT_OK, option_error
 
 
 def register(sub: Any) -> None:
@@ -24,8 +24,8 @@ def register(sub: Any) -> None:
 
 
 def stills_command(args: argparse.Namespace) -> int:
-    from executive.observers.stills import Moment, key_moments, render_stills
-    from sim.world import SimWorld
+    from handlebt.executive.observers.stills import Moment, key_moments, render_stills
+    from handlebt.sim.world import SimWorld
 
     recording = Path(args.recording)
     if not recording.is_file():

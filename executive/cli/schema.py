@@ -6,7 +6,7 @@ import argparse
 import json
 from typing import Any
 
-from executive.cli.arguments import EXIT_OK
+from handlebt.executive.cli.arguments import EXIT_OK
 
 
 def register(sub: Any) -> None:
@@ -18,8 +18,8 @@ def register(sub: Any) -> None:
 
 def schema_command(args: argparse.Namespace) -> int:
     if args.of == "grasp-model":
-        from behaviours.model_files import grasp_model_fields
-        from executive.core.schema import fields_schema
+        from handlebt.behaviours.model_files import grasp_model_fields
+        from handlebt.executive.core.schema import fields_schema
 
         print(json.dumps(fields_schema(tuple(grasp_model_fields().values()), "handlebt grasp model"), indent=2))
     else:
@@ -29,8 +29,8 @@ def schema_command(args: argparse.Namespace) -> int:
 
 def project_schema() -> dict[str, Any]:
     """The schema of this installation's trees: every registered node, the simulator's scenes, the faults."""
-    from executive.core.schema import tree_schema
-    from executive.simulation import scene_params
-    from sim.scene_config import PRESETS
+    from handlebt.executive.core.schema import tree_schema
+    from handlebt.executive.simulation import scene_params
+    from handlebt.sim.scene_config import PRESETS
 
     return tree_schema(scenes={preset: tuple(scene_params(preset).values()) for preset in PRESETS})

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from executive.cli.arguments import EXIT_OK, load
+from handlebt.executive.cli.arguments import EXIT_OK, load
 
 
 def register(sub: Any) -> None:
@@ -21,11 +21,11 @@ def register(sub: Any) -> None:
 def show_command(args: argparse.Namespace) -> int:
     tree = load(args.tree)
     if args.ports:
-        from executive.core.data_flow import describe_flow
-        from executive.core.registry import default_registry
+        from handlebt.executive.core.data_flow import describe_flow
+        from handlebt.executive.core.registry import default_registry
 
         print("\n".join(describe_flow(tree.root, default_registry())))
         return EXIT_OK
-    from executive.core.display import render
+    from handlebt.executive.core.display import render
 
     return render(tree, args.format, args.output)

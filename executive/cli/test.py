@@ -7,8 +7,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from executive.cli.arguments import EXIT_FAILED, EXIT_INPUT, EXIT_OK, option_error
-from executive.core.diagnostics import InputError
+from handlebt.executive.cli.arguments import EXIT_FAILED, EXIT_INPUT, EXIT_OK, option_error
+from handlebt.executive.core.diagnostics import InputError
 
 
 def register(sub: Any) -> None:
@@ -19,20 +19,20 @@ def register(sub: Any) -> None:
 
 
 def test_command(args: argparse.Namespace) -> int:
-    from executive.tree_tests import junit_xml, load_test_file, run_test
+    from handlebt.executive.tree_tests import TreeTestResult, junit_xml, run_tree_tests
 
-    results, invalid = [], 0
+    results: list[TreeTestResult] = []
+    invalid = 0
     for path in args.files:
         try:
-            file = load_test_file(path)
+            file_results = run_tree_tests(path)
         except InputError as exc:
             invalid += 1
             print(exc, file=sys.stderr)
             continue
-        for test in file.tests:
-            result = run_test(file, test)
+        for result in file_results:
             results.append(result)
-            print(f"{'PASS' if result.passed else 'FAIL'}  {path}: {test.name}")
+            print(f"{'PASS' if result.passed else 'FAIL'}  {path}: {result.name}")
             for problem in result.problems:
                 print(f"      {problem}")
     if args.junit:

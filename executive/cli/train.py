@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from executive.cli.arguments import EXIT_OK, count, load, open_store, option_error, scene_override, seed
+from handlebt.executive.cli.arguments import EXIT_OK, count, load, open_store, option_error, scene_override, seed
 
 
 def register(sub: Any) -> None:
@@ -31,8 +31,8 @@ def register(sub: Any) -> None:
 
 
 def train_command(args: argparse.Namespace) -> int:
-    from executive.learning.training import next_training_seed, train
-    from models.grasp_model import parse_weights
+    from handlebt.executive.learning.training import next_training_seed, train
+    from handlebt.models.grasp_model import parse_weights
 
     try:
         weights = parse_weights(args.weights)

@@ -6,8 +6,8 @@ import argparse
 import sys
 from typing import Any
 
-from executive.cli.arguments import EXIT_INPUT, EXIT_OK, load
-from executive.core.diagnostics import InputError
+from handlebt.executive.cli.arguments import EXIT_INPUT, EXIT_OK, load
+from handlebt.executive.core.diagnostics import InputError
 
 
 def register(sub: Any) -> None:

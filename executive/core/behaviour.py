@@ -15,10 +15,10 @@ from typing import Any, ClassVar
 import py_trees
 from py_trees.common import Status
 
-from executive.core.context import EpisodeContext
-from executive.core.diagnostics import InputError
-from executive.core.params import BlackboardRef, Param
-from executive.core.ticking import LeafTick
+from handlebt.executive.core.context import EpisodeContext
+from handlebt.executive.core.diagnostics import InputError
+from handlebt.executive.core.params import BlackboardRef, Param
+from handlebt.executive.core.ticking import LeafTick
 
 
 class FailureReason(StrEnum):
@@ -55,7 +55,7 @@ class Action(LeafTick, py_trees.behaviour.Behaviour):
 
     @property
     def robot(self) -> Any:
-        """The robot interface the skill senses and acts through (see ``behaviours.robot``)."""
+        """The robot interface the skill senses and acts through (see ``handlebt.behaviours.robot``)."""
         return self.ctx.robot
 
     def param(self, key: str) -> Any:

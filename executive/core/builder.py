@@ -1,4 +1,4 @@
-"""Turn a validated :class:`~executive.core.tree_loader.TreeSpec` into a py_trees tree.
+"""Turn a validated :class:`~handlebt.executive.core.tree_loader.TreeSpec` into a py_trees tree.
 
 Use :func:`build_tree` once per episode, with that episode's context; construction never touches
 the world, so a tree can also be built for display with ``ctx.robot = None``.
@@ -8,9 +8,9 @@ from __future__ import annotations
 
 from typing import Any
 
-from executive.core.context import EpisodeContext
-from executive.core.registry import Registry, default_registry
-from executive.core.tree_loader import NodeSpec
+from handlebt.executive.core.context import EpisodeContext
+from handlebt.executive.core.registry import Registry, default_registry
+from handlebt.executive.core.tree_loader import NodeSpec
 
 
 def build_tree(spec: NodeSpec, ctx: EpisodeContext, registry: Registry | None = None) -> Any:

@@ -119,7 +119,7 @@ class EpisodeContext:
     sensors: dict[str, Any] = field(default_factory=dict)
     """The latest data each sensor gave a behaviour (e.g. ``head_camera`` → frame), for recorders."""
     faults: dict[str, Any] = field(default_factory=dict)
-    """Injected faults (see :mod:`executive.core.faults`) with their own random stream, ``fault_rng``."""
+    """Injected faults (see :mod:`handlebt.executive.core.faults`) with their own random stream, ``fault_rng``."""
     fault_rng: np.random.Generator | None = None
     ground_truth: Any = None
 

@@ -11,11 +11,11 @@ from typing import Any
 import py_trees
 from py_trees.common import ParallelPolicy, Status
 
-from executive.core.behaviour import FailureReason
-from executive.core.context import EpisodeContext
-from executive.core.params import BlackboardRef, Param
-from executive.core.registry import node
-from executive.core.ticking import DecoratorTick
+from handlebt.executive.core.behaviour import FailureReason
+from handlebt.executive.core.context import EpisodeContext
+from handlebt.executive.core.params import BlackboardRef, Param
+from handlebt.executive.core.registry import node
+from handlebt.executive.core.ticking import DecoratorTick
 
 MEMORY = Param("memory", "bool", "Resume from the running child on the next tick (true) instead of "
                                  "re-evaluating earlier children every tick.", True, blackboard=False)
@@ -48,7 +48,7 @@ def parallel(ctx: EpisodeContext, name: str, params: dict[str, Any], children: l
 
 
 class Retry(DecoratorTick, py_trees.decorators.Retry):
-    """py_trees' Retry, ticked leanly (see :mod:`executive.core.ticking`)."""
+    """py_trees' Retry, ticked leanly (see :mod:`handlebt.executive.core.ticking`)."""
 
 
 class Repeat(DecoratorTick, py_trees.decorators.Repeat):

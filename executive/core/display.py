@@ -8,10 +8,10 @@ from pathlib import Path
 import numpy as np
 import py_trees
 
-from executive.core.builder import build_tree
-from executive.core.context import BlackboardView, EpisodeContext, SimClock
-from executive.core.diagnostics import InputError
-from executive.core.tree_loader import TreeSpec
+from handlebt.executive.core.builder import build_tree
+from handlebt.executive.core.context import BlackboardView, EpisodeContext, SimClock
+from handlebt.executive.core.diagnostics import InputError
+from handlebt.executive.core.tree_loader import TreeSpec
 
 
 def _root(tree: TreeSpec) -> py_trees.behaviour.Behaviour:

@@ -11,9 +11,9 @@ from typing import Any
 
 import numpy as np
 
-from executive.core.diagnostics import Diagnostic
-from executive.core.params import Param, check_assignments, check_block
-from executive.core.yaml_source import YNode
+from handlebt.executive.core.diagnostics import Diagnostic
+from handlebt.executive.core.params import Param, check_assignments, check_block
+from handlebt.executive.core.yaml_source import YNode
 
 FAULTS = (
     Param("detector_miss", "float", "Fraction of camera frames in which the detector finds nothing.", 0.0,

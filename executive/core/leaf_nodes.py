@@ -11,10 +11,10 @@ from typing import Any
 
 from py_trees.common import Status
 
-from executive.core.behaviour import Action, FailureReason
-from executive.core.context import EpisodeContext
-from executive.core.params import Param
-from executive.core.registry import node
+from handlebt.executive.core.behaviour import Action, FailureReason
+from handlebt.executive.core.context import EpisodeContext
+from handlebt.executive.core.params import Param
+from handlebt.executive.core.registry import node
 
 
 @node("wait", category="generic", params=(

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from executive.core.params import REQUIRED, Param
-from executive.core.registry import Registry, default_registry
+from handlebt.executive.core.params import REQUIRED, Param
+from handlebt.executive.core.registry import Registry, default_registry
 
 
 def _default(value: Any) -> str:

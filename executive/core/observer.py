@@ -2,7 +2,7 @@
 
 Subclass :class:`Observer` to watch episodes without changing them (the rerun recorder, a progress
 line, a Groot2 logger), as BehaviorTree.CPP's ``StatusChangeLogger`` or py_trees' visitors do. Pass
-observers to :func:`executive.core.runner.run_episode`.
+observers to :func:`handlebt.executive.core.runner.run_episode`.
 """
 
 from __future__ import annotations
@@ -12,10 +12,10 @@ from typing import TYPE_CHECKING, Any
 
 import py_trees
 
-from executive.core.context import EpisodeContext
+from handlebt.executive.core.context import EpisodeContext
 
 if TYPE_CHECKING:
-    from executive.core.runner import EpisodeResult
+    from handlebt.executive.core.runner import EpisodeResult
 
 
 @dataclass

@@ -19,8 +19,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from executive.core.diagnostics import Diagnostic, InputError, Location, suggestion
-from executive.core.yaml_source import YNode, load_yaml_text
+from handlebt.executive.core.diagnostics import Diagnostic, InputError, Location, suggestion
+from handlebt.executive.core.yaml_source import YNode, load_yaml_text
 
 REQUIRED = object()
 """Marks a parameter that has no default and must be written in the tree."""

@@ -16,11 +16,11 @@ from functools import cache
 from importlib.metadata import entry_points
 from typing import Any, Literal
 
-from executive.core.params import Param
+from handlebt.executive.core.params import Param
 
 ENTRY_POINT_GROUP = "handlebt.nodes"
 
-BUILTIN_MODULES = ("executive.core.control_nodes", "executive.core.leaf_nodes")
+BUILTIN_MODULES = ("handlebt.executive.core.control_nodes", "handlebt.executive.core.leaf_nodes")
 
 Kind = Literal["leaf", "composite", "decorator"]
 
@@ -33,7 +33,7 @@ class NodeType:
     """A node type: its name, kind, parameters and how to build it.
 
     ``build(ctx, name, params, children)`` returns a py_trees behaviour; ``params`` are already
-    validated and defaulted (values may be :class:`~executive.core.params.BlackboardRef`).
+    validated and defaulted (values may be :class:`~handlebt.executive.core.params.BlackboardRef`).
     """
 
     name: str

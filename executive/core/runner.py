@@ -19,14 +19,14 @@ import numpy as np
 import py_trees
 from py_trees.common import Status
 
-from executive.core.behaviour import FailureReason
-from executive.core.builder import build_tree
-from executive.core.context import BlackboardView, EpisodeContext, EpisodeRecord, SimClock
-from executive.core.faults import fault_rng
-from executive.core.observer import Observer, TickInfo
-from executive.core.registry import Registry
-from executive.core.tree_loader import TreeSpec
-from executive.core.world import Embodied, FaultInjectable, HasGroundTruth, Refereed, Report, WorldFactory
+from handlebt.executive.core.behaviour import FailureReason
+from handlebt.executive.core.builder import build_tree
+from handlebt.executive.core.context import BlackboardView, EpisodeContext, EpisodeRecord, SimClock
+from handlebt.executive.core.faults import fault_rng
+from handlebt.executive.core.observer import Observer, TickInfo
+from handlebt.executive.core.registry import Registry
+from handlebt.executive.core.tree_loader import TreeSpec
+from handlebt.executive.core.world import Embodied, FaultInjectable, HasGroundTruth, Refereed, Report, WorldFactory
 
 DEFAULT_MAX_SIM_TIME = 120.0
 
@@ -104,7 +104,7 @@ def run_episode(
 ) -> EpisodeResult:
     """Build a world and the tree, tick to the end, return the episode's result.
 
-    ``faults`` (see :mod:`executive.core.faults`) replace the tree's own ``faults:`` when given;
+    ``faults`` (see :mod:`handlebt.executive.core.faults`) replace the tree's own ``faults:`` when given;
     ``registry`` (default: every registered node type) builds the tree.
     """
     wall_start = time.perf_counter()

@@ -8,9 +8,9 @@ from __future__ import annotations
 
 from typing import Any
 
-from executive.core.faults import FAULTS
-from executive.core.params import Param
-from executive.core.registry import NodeType, Registry, default_registry
+from handlebt.executive.core.faults import FAULTS
+from handlebt.executive.core.params import Param
+from handlebt.executive.core.registry import NodeType, Registry, default_registry
 
 SCHEMA_ID = "https://handlebt.dev/schema/tree.json"
 

@@ -2,7 +2,7 @@
 
 Use :func:`load_tree` before building or running anything: it resolves ``include:``s, substitutes
 subtree parameters (``${name}``), checks every node against the registry and raises one
-:class:`~executive.core.diagnostics.InputError` listing every problem as ``file:line:col: message``.
+:class:`~handlebt.executive.core.diagnostics.InputError` listing every problem as ``file:line:col: message``.
 """
 
 from __future__ import annotations
@@ -13,12 +13,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from executive.core.data_flow import check_data_flow
-from executive.core.diagnostics import Diagnostic, InputError, Location, suggestion
-from executive.core.faults import no_faults, validate_faults
-from executive.core.params import SUBSTITUTION, as_blackboard_ref
-from executive.core.registry import Registry, default_registry
-from executive.core.yaml_source import YNode, load_yaml_file, load_yaml_text
+from handlebt.executive.core.data_flow import check_data_flow
+from handlebt.executive.core.diagnostics import Diagnostic, InputError, Location, suggestion
+from handlebt.executive.core.faults import no_faults, validate_faults
+from handlebt.executive.core.params import SUBSTITUTION, as_blackboard_ref
+from handlebt.executive.core.registry import Registry, default_registry
+from handlebt.executive.core.yaml_source import YNode, load_yaml_file, load_yaml_text
 
 TREE_KEYS = ("name", "description", "scene", "blackboard", "faults", "parameters", "inputs", "root")
 SUBTREE_KEYS = ("name", "description", "parameters", "inputs", "root")
@@ -66,6 +66,8 @@ class TreeSpec:
     blackboard: dict[str, Any] = field(default_factory=dict)
     description: str = ""
     faults: dict[str, Any] = field(default_factory=no_faults)
+    overrides: dict[str, str] = field(default_factory=dict)
+    """The tree's parameters as they were set when it was loaded (``--set name=value``), as written."""
 
 
 @dataclass
@@ -400,9 +402,10 @@ def file_safe(name: str) -> str:
 
 
 def parameter_override(name: str, text: str) -> YNode:
-    """A tree parameter given on the command line (``--set name=value``), its value read as YAML."""
-    where = Location(f"--set {name}", 0)
-    node = load_yaml_text(text, f"--set {name}") if text.strip() else None
+    """A tree parameter set from outside the file (``handlebt.load_tree(set=...)``, ``--set name=value``), its value
+    read as YAML; its problems are located at ``set NAME``."""
+    where = Location(f"set {name}", 0)
+    node = load_yaml_text(text, f"set {name}") if text.strip() else None
     if node is None:
         return YNode(None, where)
     if node.is_map or node.is_list:
@@ -426,4 +429,5 @@ def load_tree(
     spec = loader.load(path, str(path), given)
     if loader.errors or spec is None:
         raise InputError(loader.errors or [Diagnostic(Location(str(path)), "invalid tree")])
+    spec.overrides = dict(overrides or {})
     return spec

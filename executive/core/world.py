@@ -49,7 +49,7 @@ class Refereed(Protocol):
 
 @runtime_checkable
 class FaultInjectable(Protocol):
-    """A world that can make its own parts fail on purpose (see :mod:`executive.core.faults`): it takes the
+    """A world that can make its own parts fail on purpose (see :mod:`handlebt.executive.core.faults`): it takes the
     episode's faults (all of them, by name; it acts on those it knows) and their random stream."""
 
     def inject_faults(self, faults: dict[str, Any], rng: Any) -> None: ...
@@ -57,7 +57,7 @@ class FaultInjectable(Protocol):
 
 @runtime_checkable
 class Embodied(Protocol):
-    """A world with a robot in it: the skills act through ``robot_interface()`` (see ``behaviours.robot``)."""
+    """A world with a robot in it: the skills act through ``robot_interface()`` (see ``handlebt.behaviours.robot``)."""
 
     def robot_interface(self) -> Any: ...
 

@@ -2,7 +2,7 @@
 
 Use :func:`load_yaml_file` for every user-written YAML file (trees, scenes, model parameters):
 it only ever builds plain data (no Python object tags), bounds alias expansion, nesting and
-size, and turns every failure into an :class:`~executive.core.diagnostics.InputError` with
+size, and turns every failure into an :class:`~handlebt.executive.core.diagnostics.InputError` with
 ``file:line:col``.
 """
 
@@ -14,7 +14,7 @@ from typing import Any
 
 import yaml
 
-from executive.core.diagnostics import Diagnostic, InputError, Location
+from handlebt.executive.core.diagnostics import Diagnostic, InputError, Location
 
 MAX_FILE_BYTES = 2 * 1024 * 1024
 MAX_NODES = 100_000

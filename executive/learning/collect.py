@@ -18,11 +18,11 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
-from executive.core.diagnostics import InputError
-from executive.core.runner import DEFAULT_MAX_SIM_TIME, EpisodeResult, run_episode
-from executive.core.tree_loader import TreeSpec
-from executive.observers.progress import Progress
-from executive.simulation import simulated_world
+from handlebt.executive.core.diagnostics import InputError
+from handlebt.executive.core.runner import DEFAULT_MAX_SIM_TIME, EpisodeResult, run_episode
+from handlebt.executive.core.tree_loader import TreeSpec
+from handlebt.executive.observers.progress import Progress
+from handlebt.executive.simulation import simulated_world
 
 Job = tuple[TreeSpec, int, "dict[str, Any] | None", float, "dict[str, Any] | None"]
 

@@ -3,7 +3,7 @@
 Kept apart from the training code so that the CLI can state its defaults without importing torch.
 """
 
-from executive.learning.splits import BLOCK
+from handlebt.executive.learning.splits import BLOCK
 
 TRAIN_SEED, EVAL_SEED = 1, 100_000  # gallery scenes: training and evaluation never share a seed
 FRAMES, STEPS = 8000, 24000  # rendered gallery frames; batches of 32 random crops

@@ -1,7 +1,7 @@
 """``handlebt detector train|eval``: train the CNN handle detector on rendered frames, and measure it.
 
-Training renders labelled frames (``sim.handle_gallery``) from one seed and fits
-:class:`models.detector.HandleNet` reproducibly; evaluation renders held-out scenes from another seed
+Training renders labelled frames (``handlebt.sim.handle_gallery``) from one seed and fits
+:class:`handlebt.models.detector.HandleNet` reproducibly; evaluation renders held-out scenes from another seed
 and reports mAP@0.5 (overall and per class), the 3D centre error of the boxes placed from depth, and
 the inference latency on one thread.
 """
@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 import torch
 
-from executive.learning.detector_recipe import (
+from handlebt.executive.learning.detector_recipe import (
     FRAMES,
     MAX_REFINER_ROBOT_VIEWS,
     MAX_ROBOT_VIEWS,
@@ -32,9 +32,9 @@ from executive.learning.detector_recipe import (
     TRAIN_SEED,
     WIDTH,
 )
-from executive.learning.splits import Split, seeds
-from models import detector, refiner
-from models.detection_metrics import false_detections, iou, mean_average_precision, misses
+from handlebt.executive.learning.splits import Split, seeds
+from handlebt.models import detector, refiner
+from handlebt.models.detection_metrics import false_detections, iou, mean_average_precision, misses
 
 
 def train_detector(frames: int = FRAMES, steps: int = STEPS, seed: int = TRAIN_SEED, out: Path = detector.WEIGHTS,
@@ -43,8 +43,8 @@ def train_detector(frames: int = FRAMES, steps: int = STEPS, seed: int = TRAIN_S
     (training-split seeds), fit a fresh network of ``width`` in ``steps`` batches, write it."""
     import sys
 
-    from sim.handle_gallery import render_frames
-    from sim.robot_views import render_robot_views
+    from handlebt.sim.handle_gallery import render_frames
+    from handlebt.sim.robot_views import render_robot_views
 
     if robot_views > MAX_ROBOT_VIEWS:
         raise ValueError(f"at most {MAX_ROBOT_VIEWS} robot views (the training block's seeds left), got {robot_views}")
@@ -83,8 +83,8 @@ def train_refiner(weights: Path = detector.WEIGHTS, out: Path = detector.REFINER
     candidates in them (as inference finds them), fit a fresh refiner in ``steps`` batches, write it."""
     import sys
 
-    from sim.handle_gallery import render_frames
-    from sim.robot_views import render_robot_views
+    from handlebt.sim.handle_gallery import render_frames
+    from handlebt.sim.robot_views import render_robot_views
 
     if robot_views > MAX_REFINER_ROBOT_VIEWS:
         raise ValueError(f"at most {MAX_REFINER_ROBOT_VIEWS} robot views for the refiner, got {robot_views}")
@@ -132,8 +132,8 @@ def _truncated(box: np.ndarray, shape: tuple[int, int]) -> bool:
 
 def _evaluate(net: detector.DenseNetwork, second: refiner.Refiner | None, scenes: int,
               seed: int) -> dict[str, Any]:
-    from behaviours.perception import locate
-    from sim.handle_gallery import render_frames
+    from handlebt.behaviours.perception import locate
+    from handlebt.sim.handle_gallery import render_frames
 
     torch.set_num_threads(1)
     truth, found, latencies, errors = [], [], [], []
@@ -171,12 +171,12 @@ def _evaluate(net: detector.DenseNetwork, second: refiner.Refiner | None, scenes
 
 def evaluate_seeds(scenes: int, seeds: list[int], weights: Path = detector.WEIGHTS,
                    refiner_path: Path | None = None, dense_only: bool = False) -> dict[str, Any]:
-    """A detector (the dense network in ``weights``, and the refiner :func:`models.detector.load_detector`
+    """A detector (the dense network in ``weights``, and the refiner :func:`handlebt.models.detector.load_detector`
     finds unless ``dense_only``) on held-out scenes of each seed: mAP@0.5 (overall, per class), what each
-    class missed and what its false detections lie on (:func:`models.detection_metrics.misses` and
-    :func:`~models.detection_metrics.false_detections`, over every detection :func:`models.detector.detect`
-    gives), the 3D centre error and the latency; and what holds over all the seeds: the mean and minimum
-    mAP@0.5 and each class's lowest AP (a detector that must hold on any seed is judged by its worst).
+    class missed and what its false detections lie on (:func:`handlebt.models.detection_metrics.misses` and
+    :func:`~handlebt.models.detection_metrics.false_detections`, over every detection
+    :func:`handlebt.models.detector.detect` gives), the 3D centre error and the latency; and what holds over
+    all the seeds: the mean and minimum mAP@0.5 and each class's lowest AP (a detector that must hold on any seed is judged by its worst).
 
     The centre error is over the handles found (IoU ≥ 0.5, right class) that lie wholly in view: the
     centre of a handle the image cuts is not seen.

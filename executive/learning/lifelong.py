@@ -17,10 +17,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from executive.learning.provenance import provenance
-from models import grasp_model
-from models.grasp_model import MIN_SAMPLES, MIN_WEIGHTED, WEIGHTINGS
-from models.task import Outcome
+from handlebt.executive.learning.provenance import provenance
+from handlebt.models import grasp_model
+from handlebt.models.grasp_model import MIN_SAMPLES, MIN_WEIGHTED, WEIGHTINGS
+from handlebt.models.task import Outcome
 
 WIDEN = 4.0
 """How much wider than the fit the written Gaussian is with few successes: std × (1 + WIDEN / successes)."""
@@ -67,7 +67,7 @@ class LifelongLearner:
     def _detectors(self, attempts: list[Any]) -> dict[str, Any]:
         """Which detectors looked for these attempts, and with the CNN the files this process loaded (hashed
         once, not at every refit)."""
-        from models.detector import loaded_files
+        from handlebt.models.detector import loaded_files
 
         used = sorted({a.detector for a in attempts if a.detector})
         if "cnn" in used and self._cnn_files is None:

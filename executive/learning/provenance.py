@@ -14,7 +14,7 @@ from functools import cache
 from pathlib import Path
 from typing import Any
 
-from models.experience import project_version
+from handlebt.models.experience import project_version
 
 
 @cache

@@ -12,13 +12,13 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from executive.core.diagnostics import InputError
-from executive.core.tree_loader import TreeSpec
-from executive.learning.collect import collect
-from executive.learning.provenance import describe, provenance
-from executive.learning.splits import RANGES, Split, split_of
-from models import grasp_model
-from models.grasp_model import GraspModel
+from handlebt.executive.core.diagnostics import InputError
+from handlebt.executive.core.tree_loader import TreeSpec
+from handlebt.executive.learning.collect import collect
+from handlebt.executive.learning.provenance import describe, provenance
+from handlebt.executive.learning.splits import RANGES, Split, split_of
+from handlebt.models import grasp_model
+from handlebt.models.grasp_model import GraspModel
 
 TreeLoader = Callable[[dict[str, str]], TreeSpec]
 

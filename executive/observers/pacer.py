@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import time
 
-from executive.core.observer import Observer, TickInfo
+from handlebt.executive.core.observer import Observer, TickInfo
 
 
 class Pacer(Observer):

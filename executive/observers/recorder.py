@@ -1,6 +1,6 @@
 """Stream whole episodes to a rerun recording: the tree's statuses next to the robot's world.
 
-Use :class:`Recorder` as an observer of :func:`executive.core.runner.run_episode` (``handlebt run``
+Use :class:`Recorder` as an observer of :func:`handlebt.executive.core.runner.run_episode` (``handlebt run``
 records by default). Per tick it logs the tree's node statuses (a graph, coloured) and transitions (a
 text log), the robot and the scene (link transforms), the opening, gripper force and finger gap; when
 behaviours perceive or sample it logs the camera's RGB and depth, the 2D and 3D detections, the grasp
@@ -28,8 +28,8 @@ import rerun as rr
 import rerun.blueprint as rrb
 from py_trees.common import Status
 
-from executive.core.observer import Observer, TickInfo
-from models.task import Outcome, format_opening
+from handlebt.executive.core.observer import Observer, TickInfo
+from handlebt.models.task import Outcome, format_opening
 
 WORLD_EVERY = 4  # the world's state (link transforms, plots) every 4th tick (15 Hz) and whenever a status changes
 SEND_EVERY = 0.5  # s of wall time between sends of the buffered world state (and flushes to the file)

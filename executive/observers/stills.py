@@ -20,9 +20,9 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
 
-from executive.btcpp.btlog import read_btlog
-from executive.btcpp.vocabulary import BtStatus
-from executive.core.diagnostics import InputError
+from handlebt.executive.btcpp.btlog import read_btlog
+from handlebt.executive.btcpp.vocabulary import BtStatus
+from handlebt.executive.core.diagnostics import InputError
 
 MOMENTS = {"detect_handle": "look", "approach": "approach done", "grasp": "grasp closed", "pull": "pull done"}
 """The nodes whose success is a key moment of an attempt, and what a still of it is called."""
@@ -93,7 +93,7 @@ def render_stills(recording: Path, out: Path, moments: list[Moment], size: str =
     """Screenshot the recording at each moment; the PNGs written."""
     import rerun.blueprint as rrb
 
-    from executive.observers.recorder import default_blueprint
+    from handlebt.executive.observers.recorder import default_blueprint
 
     viewer = viewer_command()
     application = application_of(recording)

@@ -1,4 +1,4 @@
-# yaml-language-server: $schema=../../handlebt.schema.json
+# yaml-language-server: $schema=../handlebt.schema.json
 # One grasp attempt on the selected handle (blackboard `handle`): sample a grasp position in the
 # handle's frame (from `model` when it names a usable W-MLE model, else uniformly), reach it, close the hand and check that both fingers hold. When any step fails the
 # recovery opens the hand and backs off, so the next attempt starts clear, and the attempt still

@@ -1,4 +1,4 @@
-# yaml-language-server: $schema=../../handlebt.schema.json
+# yaml-language-server: $schema=../handlebt.schema.json
 # Look for handles, up to `attempts` times; after a look that finds none, move the base `forward`
 # (negative: back) so the next look sees the scene from elsewhere (a learned detector that misses a handle
 # from one viewpoint misses it again from the same one). Fails with no_detection when every look did.

@@ -1,4 +1,4 @@
-# yaml-language-server: $schema=../../handlebt.schema.json
+# yaml-language-server: $schema=../handlebt.schema.json
 # Open a latched door by its held lever: press the lever down about its shaft (drawing the latch),
 # swing the door `angle` along its hinge arc with the lever still down (the base follows), and check it
 # opened at least `min_angle`. The robot cannot see which way a door opens: it pulls first, and when

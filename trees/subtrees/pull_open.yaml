@@ -1,4 +1,4 @@
-# yaml-language-server: $schema=../../handlebt.schema.json
+# yaml-language-server: $schema=../handlebt.schema.json
 # Open what the held handle belongs to and check it opened: a drawer is pulled `distance` straight
 # out, a door swung `angle` along its hinge arc (the base follows). When the pull slips or falls
 # short, open the hand and back off, and fail with the pull's reason so the caller can look again.
