@@ -77,6 +77,7 @@ class Pull(MotionBehaviour):
         self.model = model or ArticulationModel(ArticulationKind.DRAWER, axis=box.rotation[:, 0].copy(),
                                                 evidence="not estimated: a drawer along the handle's normal")
         if self.model.kind == ArticulationKind.DOOR and self.param("swing") == "away":
+            assert self.model.hinge_axis is not None  # a door's model has its hinge
             self.model = dataclasses.replace(self.model, hinge_axis=-self.model.hinge_axis,
                                              evidence=f"{self.model.evidence}; pushed away about it")
         self.strained_for = 0.0
@@ -105,6 +106,7 @@ class Pull(MotionBehaviour):
         return [("pull", follow)]
 
     def monitor(self) -> Status | None:
+        assert self.model is not None and self.slip is not None  # both set as the pull's phases begin
         hand = self.robot.ee_pose()[0]
         self.path.append(hand)
         load = abs(float(self.robot.wrist_wrench()[2]))  # along the hand's approach axis: what a pull or push loads
@@ -112,20 +114,21 @@ class Pull(MotionBehaviour):
         strained = starting and load > self.param("max_force")
         self.strained_for = self.strained_for + self.robot.control_dt if strained else 0.0
         if self.strained_for >= STRAINED_FOR:
-            self._motion.stop()
+            self.motion.stop()
             opened = self._measure()
             return self.fail(FailureReason.TIMEOUT, f"the handle resists with {load:.0f} N at "
                                                     f"{format_opening(opened, self.model.kind)} open (latched, or "
                                                     "it opens the other way): stopped before the grasp gives")
         lost = self.slip.slipped()
         if lost is not None:
-            self._motion.stop()
+            self.motion.stop()
             opened = self._measure()
             return self.fail(FailureReason.SLIPPED, f"the handle slipped out of the fingers at "
                                                     f"{format_opening(opened, self.model.kind)} open: {lost.why}")
         return None
 
     def finished(self) -> Status:
+        assert self.model is not None
         opened = self._measure(final=True)
         fitted = fit_path(np.array(self.path)) if self.path else None
         account = f"; {fitted.model.evidence}" if fitted else ""
@@ -137,6 +140,7 @@ class Pull(MotionBehaviour):
         """How far the hand has opened it (its own travel, along the estimated axis or about the hinge),
         written as the pull's output; a pull that ends having opened it enough joins the robot's record."""
         hand = self.robot.ee_pose()[0]
+        assert self.model is not None
         measured = PullMeasurement(self.model.kind, self.model.opening_of(self.start_hand, hand),
                                    self.handle_centre.round(4).tolist(), hand.round(4).tolist())
         self.ctx.blackboard.set(self.params["output"], measured.to_json())
@@ -190,10 +194,11 @@ class PressLever(MotionBehaviour):
         return [("press", turn)]
 
     def monitor(self) -> Status | None:
+        assert self.slip is not None  # set as the press begins
         lost = self.slip.slipped()
         if lost is None:
             return None
-        self._motion.stop()
+        self.motion.stop()
         return self.fail(FailureReason.SLIPPED, f"the lever slipped out of the fingers: {lost.why}")
 
     def finished(self) -> Status:

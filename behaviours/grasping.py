@@ -28,7 +28,9 @@ from handlebt.behaviours.motions import (
     standing_pose,
 )
 from handlebt.behaviours.sensing import grip
-from handlebt.executive.core.behaviour import Action, FailureReason, ParameterError
+from handlebt.behaviours.skill import Skill
+from handlebt.executive.core.behaviour import FailureReason, ParameterError
+from handlebt.executive.core.context import EpisodeContext
 from handlebt.executive.core.params import Param
 from handlebt.executive.core.registry import node
 from handlebt.models.grasp_model import MIN_SAMPLES, GraspModel
@@ -50,14 +52,14 @@ from handlebt.models.task import OPEN_ENOUGH, ArticulationKind, GraspAttempt, Ou
     Param("output", "str", "Blackboard key the grasp sample is written to.", "grasp", blackboard=False,
           direction="out", value_type="grasp"),
 ))
-class SampleGrasp(Action):
+class SampleGrasp(Skill):
     """Draw a grasp position in the handle's frame: from the W-MLE Gaussian, or uniformly in the inflated box.
 
     Writes ``position`` (handle frame), ``world``, ``source`` (gaussian or uniform, and why uniform) and
     the handle box to the blackboard, and starts a new grasp attempt in the episode's record.
     """
 
-    def __init__(self, name: str, params: dict[str, Any], ctx: Any):
+    def __init__(self, name: str, params: dict[str, Any], ctx: EpisodeContext):
         super().__init__(name, params, ctx)
         self._models: dict[str, GraspModel | None] = {}
         if isinstance(params["model"], str):
@@ -213,7 +215,7 @@ CHECKS = ("grasp", "opened")
     Param("min_angle", "float", "How far a door must be open for 'opened'.",
           round(float(np.degrees(OPEN_ENOUGH[ArticulationKind.DOOR])), 6), unit="deg", minimum=0.0, maximum=180.0),
 ))
-class Verify(Action):
+class Verify(Skill):
     """Check a condition from the robot's senses now: the grasp holds (``missed`` if not) or the pull opened
     the handle far enough (``not_opened``). The verdict is recorded as the attempt's ``judged`` outcome."""
 
@@ -243,7 +245,7 @@ class Verify(Action):
                                                    f"{format_opening(needed, measured.kind)}")
 
 
-def judge(ctx: Any, outcome: Outcome) -> None:
+def judge(ctx: EpisodeContext, outcome: Outcome) -> None:
     """Record the robot's own verdict on the attempt in progress (it only ever rises)."""
     if ctx.record.attempts:
         attempt = ctx.record.attempts[-1]

@@ -14,7 +14,8 @@ from typing import Any
 from py_trees.common import Status
 
 from handlebt.behaviours.motions import Motion, MotionState
-from handlebt.executive.core.behaviour import Action, FailureReason
+from handlebt.behaviours.skill import Skill
+from handlebt.executive.core.behaviour import FailureReason
 from handlebt.executive.core.context import EpisodeContext
 
 Phase = tuple[str, Callable[[], Motion | None]]
@@ -28,7 +29,7 @@ class PhaseFailure(Exception):
         self.reason = reason
 
 
-class MotionBehaviour(Action):
+class MotionBehaviour(Skill):
     """A leaf that runs its motion phases in order and succeeds when the last one is done."""
 
     def __init__(self, name: str, params: dict[str, Any], ctx: EpisodeContext):
@@ -40,6 +41,13 @@ class MotionBehaviour(Action):
 
     def phases(self) -> list[Phase]:
         raise NotImplementedError
+
+    @property
+    def motion(self) -> Motion:
+        """The motion running now (in :meth:`monitor`, which is called only while one runs)."""
+        if self._motion is None:
+            raise RuntimeError(f"{self.name}: no motion is running")
+        return self._motion
 
     def monitor(self) -> Status | None:
         """Checked every tick while a motion runs; return a status to end the behaviour early."""
@@ -53,7 +61,7 @@ class MotionBehaviour(Action):
         self._pending = iter(self.phases())
         self._motion = None
         self._phase = ""
-        self._failed: Status | None = None
+        self._failed = None
         self._next_phase()
 
     def _next_phase(self) -> None:
@@ -74,7 +82,8 @@ class MotionBehaviour(Action):
             state = self._motion.step()
             if state == MotionState.FAILED:
                 motion = self._motion
-                return self.fail(motion.reason, f"{self._phase}: {motion.reason}: {motion.detail}")
+                reason = motion.reason or FailureReason.INTERNAL_ERROR
+                return self.fail(reason, f"{self._phase}: {reason}: {motion.detail}")
             if state != MotionState.DONE:
                 self.feedback_message = f"{self._phase} ({self._motion.elapsed:.1f} s)"
                 return self.monitor() or Status.RUNNING

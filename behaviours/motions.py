@@ -84,6 +84,11 @@ class PathMove(Motion):
     """
 
     path_name = "the path"
+    start: np.ndarray
+    goal: np.ndarray
+    duration: float
+    tolerance: float
+    progress: float
 
     def pose_at(self, fraction: float) -> tuple[np.ndarray, np.ndarray]:
         """The hand's position and quaternion after ``fraction`` (0 to 1) of the path."""

@@ -6,6 +6,8 @@ handle frame from depth; ``select_handle`` picks the detection a tree acts on, b
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -13,7 +15,9 @@ from py_trees.common import Status
 
 from handlebt.behaviours.handles import lever_frame
 from handlebt.behaviours.motions import JointMove, MotionState
-from handlebt.executive.core.behaviour import Action, FailureReason, ParameterError
+from handlebt.behaviours.robot import CameraFrame, Oracle
+from handlebt.behaviours.skill import Skill
+from handlebt.executive.core.behaviour import FailureReason, ParameterError
 from handlebt.executive.core.context import EpisodeContext
 from handlebt.executive.core.diagnostics import InputError
 from handlebt.executive.core.params import Param
@@ -27,9 +31,15 @@ CNN_MIN_SCORE = 0.25  # weaker CNN peaks are mostly doors' edges (measured on th
 ROI_PAD = 12  # pixels around a 2D box searched for the panel behind the handle
 
 
-def oracle_detector(frame: Any, truth: Any) -> list[dict[str, Any]]:
+Detector = Callable[[CameraFrame], list[dict[str, Any]]]
+"""A 2D handle detector: a camera frame in, the handles it shows out (class, score, ``box2d``, ``pixels``,
+``mask`` where it knows each pixel)."""
+
+
+def oracle_detector(frame: CameraFrame, truth: Oracle | None) -> list[dict[str, Any]]:
     """2D detections from the simulator's segmentation (ground truth): the perfect detector, for tests and
-    ablations. ``truth`` is the world's :class:`~handlebt.behaviours.robot.Oracle`."""
+    ablations, and the only reader of the world's truth (``truth``, its :class:`~handlebt.behaviours.robot.Oracle`)
+    among the skills."""
     if truth is None:
         raise InputError.at("detector: oracle", "this world has no ground truth to read; use detector: cnn",
                             line=0)
@@ -47,12 +57,10 @@ def oracle_detector(frame: Any, truth: Any) -> list[dict[str, Any]]:
 _networks: dict[str, Any] = {}
 
 
-def cnn_detector(frame: Any, truth: Any) -> list[dict[str, Any]]:
+def cnn_detector(frame: CameraFrame) -> list[dict[str, Any]]:
     """2D detections from the trained CNN (``models/params/handle_detector.pt``, and its second stage
     ``handle_refiner.pt`` where one is trained): boxes, classes, scores,
-    one class per handle (the best-scoring where the network gives one handle two).
-
-    Sees the RGB-D image only (``truth`` is not used).
+    one class per handle (the best-scoring where the network gives one handle two). Sees the RGB-D image only.
     """
     from handlebt.models import detector
     from handlebt.models.refiner import OtherDenseWeightsError
@@ -79,7 +87,15 @@ def cnn_detector(frame: Any, truth: Any) -> list[dict[str, Any]]:
     return found
 
 
-DETECTORS = {"cnn": cnn_detector, "oracle": oracle_detector}
+DETECTORS = ("cnn", "oracle")
+
+
+def detector_for(name: str, ctx: EpisodeContext) -> Detector:
+    """The detector a tree names (``detector: cnn``): the learned one sees the frame alone; only the oracle, an
+    ablation, is handed the world's ground truth."""
+    if name == "oracle":
+        return functools.partial(oracle_detector, truth=ctx.ground_truth)
+    return cnn_detector
 
 
 def locate(frame: Any, detection: dict[str, Any], handles_mask: np.ndarray, rng: np.random.Generator) -> Any:
@@ -149,12 +165,12 @@ def false_detections(frame: Any, count: int, rng: np.random.Generator) -> list[t
                              "RGB-D image alone); oracle reads the "
                              "simulator's segmentation mask (exact 2D boxes and pixels, for tests and "
                              "ablations). 3D boxes come from depth either way.",
-          "cnn", choices=tuple(DETECTORS), blackboard=False),
+          "cnn", choices=DETECTORS, blackboard=False),
     Param("stow_arm", "bool", "Raise the arm back, out of the camera's view, before looking.", True),
     Param("output", "str", "Blackboard key the list of detections is written to.", "detections",
           blackboard=False, direction="out", value_type="detections"),
 ))
-class DetectHandle(Action):
+class DetectHandle(Skill):
     """Look with the head camera and write every handle found (class, score, 2D box, 3D box) to the blackboard.
 
     Fails with ``no_detection`` when nothing is found. Detections are ordered top to bottom, then left
@@ -184,8 +200,8 @@ class DetectHandle(Action):
         frame = self.robot.camera_frame()
         self.ctx.sensors["head_camera"] = frame
         faults, fault_rng = self.ctx.faults, self.ctx.fault_rng
-        found = DETECTORS[self.params["detector"]](frame, self.ctx.ground_truth)
-        if faults.get("detector_miss", 0.0) > 0 and fault_rng.random() < faults["detector_miss"]:
+        found = detector_for(self.params["detector"], self.ctx)(frame)
+        if faults.get("detector_miss", 0.0) > 0 and fault_rng.random() < faults["detector_miss"]:  # type: ignore[union-attr]
             found = []  # an injected fault: the detector misses this frame
         handles_mask = np.zeros(frame.depth.shape, dtype=bool)
         for detection in found:
@@ -194,13 +210,13 @@ class DetectHandle(Action):
         camera = frame.camera_to_world[:3, 3]
         boxes = [(detection, locate(frame, detection, handles_mask, self.ctx.rng)) for detection in found]
         if faults.get("false_positives", 0.0) > 0:
-            boxes += false_detections(frame, fault_rng.poisson(faults["false_positives"]), fault_rng)
+            boxes += false_detections(frame, fault_rng.poisson(faults["false_positives"]), fault_rng)  # type: ignore[arg-type,union-attr]
         detections = []
         for detection, box in boxes:
             if box is None:
                 continue
             if faults.get("box_noise", 0.0) > 0:
-                box.centre = box.centre + fault_rng.normal(0.0, faults["box_noise"], 3)
+                box.centre = box.centre + fault_rng.normal(0.0, faults["box_noise"], 3)  # type: ignore[union-attr]
             opens = from_panel(box.centre, box.rotation[:, 0], panel_points(frame, detection["box2d"]))
             if detection["class"] == "lever":
                 box = lever_frame(box, opens)
@@ -245,7 +261,7 @@ def _check_select(params: dict[str, Any]) -> str | None:
     Param("output", "str", "Blackboard key the chosen detection is written to.", "handle", blackboard=False,
           direction="out", value_type="handle"),
 ))
-class SelectHandle(Action):
+class SelectHandle(Skill):
     """Choose one detection by a stated policy and write it to the blackboard (``handle`` by default)."""
 
     def step(self) -> Status:

@@ -234,7 +234,7 @@ def test_cnn_detections_are_named_and_clipped_to_the_image(monkeypatch, tmp_path
            {"class": 3, "score": 0.4, "box2d": [330.0, 10.0, 340.0, 20.0]}]  # wholly outside: dropped
     monkeypatch.setattr(detector, "detect", lambda net, rgb, depth, threshold, refiner: raw)
     frame = next(render_frames(seed=9, count=1)).frame
-    (found,) = handlebt.behaviours.perception.cnn_detector(frame, [])
+    (found,) = handlebt.behaviours.perception.cnn_detector(frame)
     assert found["class"] == "vertical_bar" and found["score"] == 0.7 and found["mask"] is None
     assert found["box2d"] == [0, 100, 13, 181]
 

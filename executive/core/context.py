@@ -14,6 +14,8 @@ from typing import Any
 import numpy as np
 import py_trees
 
+from handlebt.executive.core.faults import fault_rng as fault_stream
+
 
 class SimClock:
     """Simulation time, advanced by the runner one control step per tick."""
@@ -120,7 +122,7 @@ class EpisodeContext:
     """The latest data each sensor gave a behaviour (e.g. ``head_camera`` → frame), for recorders."""
     faults: dict[str, Any] = field(default_factory=dict)
     """Injected faults (see :mod:`handlebt.executive.core.faults`) with their own random stream, ``fault_rng``."""
-    fault_rng: np.random.Generator | None = None
+    fault_rng: np.random.Generator = field(default_factory=lambda: fault_stream(0))
     ground_truth: Any = None
 
     def resolve_path(self, path: str) -> Path:
