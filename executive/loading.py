@@ -27,7 +27,7 @@ def as_written(value: object) -> str:
     if isinstance(value, str):
         return value
     if isinstance(value, os.PathLike):
-        return os.fspath(value)
+        return str(os.fspath(value))
     return json.dumps(value)  # numbers, booleans, None and lists: JSON is YAML
 
 

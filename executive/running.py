@@ -164,11 +164,11 @@ def _split_scene_and_faults(given: Mapping[str, object], scene: str | Mapping[st
                                                                           dict[str, object]]:
     """The preset, the scene parameters and the faults a call names (``scene=``, ``faults=`` and keywords: a
     keyword that is no fault is taken for a scene parameter)."""
-    block = {"preset": scene} if isinstance(scene, str) else dict(scene or {})
+    block: dict[str, object] = {"preset": scene} if isinstance(scene, str) else dict(scene or {})
     chosen = block.pop("preset", None)
     if chosen is not None and not isinstance(chosen, str):
         raise InputError.at("scene", f"expected a scene preset's name, got {chosen!r}", line=0)
-    injected = dict(faults or {})
+    injected: dict[str, object] = dict(faults or {})
     for name, value in given.items():
         if name == "preset":
             raise InputError.at(name, "the preset is chosen with scene=PRESET", line=0)

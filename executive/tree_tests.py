@@ -171,7 +171,7 @@ class _Watch(Observer):
         for node in info.tree.root.iterate():
             if node.status != Status.INVALID:
                 self.ran.add(node.name)
-                self.ran.add(node.replaces if isinstance(node, ScriptedLeaf) else node.node_type)
+                self.ran.add(node.replaces if isinstance(node, ScriptedLeaf) else node.node_type)  # type: ignore[attr-defined]
         self.blackboard = dict(info.ctx.blackboard.items())
 
 

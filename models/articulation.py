@@ -58,7 +58,7 @@ class ArticulationModel:
             return float((np.asarray(now) - np.asarray(start)) @ self.axis)
         a, b = _planar(np.asarray(start) - self.hinge_point), _planar(np.asarray(now) - self.hinge_point)
         turn = np.arctan2(a[0] * b[1] - a[1] * b[0], a @ b)
-        return float(turn * np.sign(self.hinge_axis[2]))
+        return float(turn * np.sign(self.hinge_axis[2]))  # type: ignore[index]
 
 
 def _planar(v: np.ndarray) -> np.ndarray:

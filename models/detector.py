@@ -51,7 +51,7 @@ def frame_input(rgb: np.ndarray, depth: np.ndarray) -> np.ndarray:
         np.multiply(plane, np.float32(1 / 255.0), out=out[channel], dtype=np.float32)
     relief = cv2.blur(depth, (RELIEF_WINDOW, RELIEF_WINDOW), borderType=cv2.BORDER_REPLICATE)
     relief -= depth
-    relief *= np.float32(1 / RELIEF_SCALE)
+    relief *= np.float32(1 / RELIEF_SCALE)  # type: ignore[arg-type]
     np.clip(relief, -1.0, 1.0, out=out[3])
     return out
 
@@ -89,7 +89,7 @@ class HandleNet(nn.Module):
         self.heat = nn.Conv2d(width * 2, classes, 1)
         self.size = nn.Conv2d(width * 2, 2, 1)
         self.offset = nn.Conv2d(width * 2, 2, 1)
-        nn.init.constant_(self.heat.bias, -2.19)  # start near a 10 % prior: a stable focal loss
+        nn.init.constant_(self.heat.bias, -2.19)  # type: ignore[arg-type]  # start near a 10 % prior: a stable focal loss
         self.folded = False
 
     def fold_batch_norm(self) -> HandleNet:
@@ -101,22 +101,22 @@ class HandleNet(nn.Module):
         for name, block in list(self.named_children()):
             if isinstance(block, nn.Sequential):
                 setattr(self, name, nn.Sequential(*_folded(list(block))))
-        self.up2 = _FoldedUp(self.up2, coarse_channels=_out_channels(self.down3))
-        self.up1 = _FoldedUp(self.up1, coarse_channels=_out_channels(self.up2.rest))
+        self.up2 = _FoldedUp(self.up2, coarse_channels=_out_channels(self.down3))  # type: ignore[assignment]
+        self.up1 = _FoldedUp(self.up1, coarse_channels=_out_channels(self.up2.rest))  # type: ignore[arg-type,assignment]
         self.heads = nn.Conv2d(self.heat.in_channels, self.classes + 4, 1)  # the three heads in one convolution
         with torch.no_grad():
             self.heads.weight.copy_(torch.cat([self.heat.weight, self.size.weight, self.offset.weight]))
-            self.heads.bias.copy_(torch.cat([self.heat.bias, self.size.bias, self.offset.bias]))
+            self.heads.bias.copy_(torch.cat([self.heat.bias, self.size.bias, self.offset.bias]))  # type: ignore[list-item,union-attr]
         del self.heat, self.size, self.offset
         self.folded = True
-        return self.to(memory_format=torch.channels_last).eval()
+        return self.to(memory_format=torch.channels_last).eval()  # type: ignore[call-overload]
 
     def forward(self, image: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         s4 = self.down1(self.stem(image))
         s8 = self.down2(s4)
         s16 = self.down3(s8)
         if self.folded:
-            return torch.split(self.heads(self.up1(self.up2(s16, s8), s4)), [self.classes, 2, 2], 1)
+            return torch.split(self.heads(self.up1(self.up2(s16, s8), s4)), [self.classes, 2, 2], 1)  # type: ignore[return-value]
         u8 = self.up2(torch.cat([F.interpolate(s16, size=s8.shape[-2:], mode="nearest"), s8], 1))
         u4 = self.up1(torch.cat([F.interpolate(u8, size=s4.shape[-2:], mode="nearest"), s4], 1))
         return self.heat(u4), self.size(u4), self.offset(u4)
@@ -163,13 +163,13 @@ def _folded(layers: list[nn.Module]) -> list[nn.Module]:
     for layer in layers:
         if isinstance(layer, nn.BatchNorm2d) and out and isinstance(out[-1], nn.Conv2d):
             conv = out.pop()
-            scale = layer.weight / torch.sqrt(layer.running_var + layer.eps)
-            merged = nn.Conv2d(conv.in_channels, conv.out_channels, conv.kernel_size, conv.stride, conv.padding,
-                               groups=conv.groups, bias=True)
+            scale = layer.weight / torch.sqrt(layer.running_var + layer.eps)  # type: ignore[arg-type,operator]
+            merged = nn.Conv2d(conv.in_channels, conv.out_channels, conv.kernel_size, conv.stride, conv.padding,  # type: ignore[arg-type]
+                               groups=conv.groups, bias=True)  # type: ignore[arg-type]
             with torch.no_grad():
-                merged.weight.copy_(conv.weight * scale.reshape(-1, 1, 1, 1))
+                merged.weight.copy_(conv.weight * scale.reshape(-1, 1, 1, 1))  # type: ignore[operator]
                 bias = conv.bias if conv.bias is not None else torch.zeros_like(layer.running_mean)
-                merged.bias.copy_((bias - layer.running_mean) * scale + layer.bias)
+                merged.bias.copy_((bias - layer.running_mean) * scale + layer.bias)  # type: ignore[operator,union-attr]
             out.append(merged)
         else:
             out.append(layer)
@@ -230,7 +230,7 @@ def candidates(net: DenseNetwork, inputs: torch.Tensor, threshold: float, top: i
     scores = heat[kinds, ys, xs]
     order = np.argsort(-scores, kind="stable")[:top]
     kinds, ys, xs, scores = kinds[order], ys[order], xs[order], scores[order]
-    size, offset = size[0].numpy(), offset[0].numpy()
+    size, offset = size[0].numpy(), offset[0].numpy()  # type: ignore[assignment]
     widths, heights = np.exp(np.clip(size[:, ys, xs], -1.0, 6.0))
     centres_x = (xs + offset[0, ys, xs]) * STRIDE
     centres_y = (ys + offset[1, ys, xs]) * STRIDE

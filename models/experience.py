@@ -124,7 +124,7 @@ class ExperienceStore:
         marks = ", ".join("?" for _ in row)
         with self._transaction() as db:
             cursor = db.execute(f"INSERT INTO rollouts ({names}) VALUES ({marks})", tuple(row.values()))
-        return int(cursor.lastrowid)
+        return int(cursor.lastrowid)  # type: ignore[arg-type]
 
     def rows(self, handle_class: str | None = None, batch: str | None = None) -> list[dict[str, Any]]:
         """Rows as mappings, oldest first (optionally one handle class, one batch)."""

@@ -115,7 +115,7 @@ def handle_box_from_points(handle: np.ndarray, panel: np.ndarray, camera: np.nda
     section = _fit_sphere(seen[front])
     fitted = section is not None and 0.6 * radius < section[1] < 2.0 * radius + footprint
     if fitted:
-        offset, radius = section
+        offset, radius = section  # type: ignore[misc]
         axis_point = mean + (offset[-2] * short_axis + offset[-1] * normal
                              + (0.0 if elongated else offset[0] * long_axis))
     else:

@@ -136,7 +136,7 @@ def dense_graph(net: HandleNet) -> onnx.ModelProto:
         return g.layers(block.rest, merged)
 
     g.output(g.conv(net.heads, decoder(net.up1, decoder(net.up2, s16, s8), s4)), "heads")
-    return g.model([g.value("image", [1, net.stem[0].in_channels, "height", "width"])],
+    return g.model([g.value("image", [1, net.stem[0].in_channels, "height", "width"])],  # type: ignore[list-item]
                    [g.value("heads", [1, net.classes + 4, "rows", "columns"])], "handle_net")
 
 
@@ -151,7 +151,7 @@ def refiner_graph(refiner: HandleRefiner) -> onnx.ModelProto:
 
     g.output(branch(refiner.kind, "square"), "logits")
     g.output(branch(refiner.edges, "stretched"), "edges")
-    crop = ["crops", refiner.kind["convolutions"][0].in_channels, CROP, CROP]
+    crop = ["crops", refiner.kind["convolutions"][0].in_channels, CROP, CROP]  # type: ignore[index]
     return g.model([g.value("square", crop), g.value("stretched", crop),
                     g.value("features", ["crops", FEATURES])],
                    [g.value("logits", ["crops", refiner.classes]), g.value("edges", ["crops", 4])],

@@ -85,9 +85,9 @@ class HeadCamera:
         if light_direction is not None:
             light["lightDirection"] = light_direction
         if light_ambient is not None:
-            light["lightAmbientCoeff"] = light_ambient
+            light["lightAmbientCoeff"] = light_ambient  # type: ignore[assignment]
         if light_diffuse is not None:
-            light["lightDiffuseCoeff"] = light_diffuse
+            light["lightDiffuseCoeff"] = light_diffuse  # type: ignore[assignment]
         _, _, rgba, depth_buffer, seg = p.getCameraImage(
             self.width, self.height, view, self.projection, renderer=p.ER_TINY_RENDERER,
             flags=p.ER_SEGMENTATION_MASK_OBJECT_AND_LINKINDEX, physicsClientId=client, **light)

@@ -196,7 +196,7 @@ class MobileManipulator:
         Use it to check a goal is feasible; follow a path with :meth:`solve_ik` seeded from the
         current posture so the arm moves continuously.
         """
-        if self.ik_failure_rate > 0 and self.fault_rng.random() < self.ik_failure_rate:  # an injected fault
+        if self.ik_failure_rate > 0 and self.fault_rng.random() < self.ik_failure_rate:  # type: ignore[union-attr]  # an injected fault
             return IKResult(self.arm_positions, float("inf"), float("inf"), False)
         best = self.solve_ik(position, orientation, base_pose)
         for seed in IK_RESTARTS:

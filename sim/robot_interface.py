@@ -112,7 +112,7 @@ def robot_interface(world: SimWorld) -> Any:
         def wrist_wrench(self) -> np.ndarray:
             reading = np.array(arm.joint_feedback([wrist])[0][2], dtype=float)
             if faults.ft_noise > 0:
-                reading += faults.rng.normal(0.0, faults.ft_noise, 6) * np.array([1, 1, 1, 0.1, 0.1, 0.1])
+                reading += faults.rng.normal(0.0, faults.ft_noise, 6) * np.array([1, 1, 1, 0.1, 0.1, 0.1])  # type: ignore[union-attr]
             return reading
 
         @property
@@ -125,7 +125,7 @@ def robot_interface(world: SimWorld) -> Any:
         def camera_frame(self) -> Frame:
             frame = world.capture()
             pose = to_odom(frame.camera_to_world) @ faults.camera_pose_error
-            return Frame(frame.rgb, frame.depth, None, frame.intrinsics, pose, frame.far)
+            return Frame(frame.rgb, frame.depth, None, frame.intrinsics, pose, frame.far)  # type: ignore[arg-type]
 
         def posture(self, name: str) -> np.ndarray:
             return arm.posture(name)

@@ -138,14 +138,14 @@ class SimWorld:
         self.steps += SUBSTEPS
         self.sim_time += self.control_dt
         if self.sensor_faults.odometry_noise > 0:
-            self.odometry.update(self.robot.base_pose, self.sensor_faults.odometry_noise, self.sensor_faults.rng)
+            self.odometry.update(self.robot.base_pose, self.sensor_faults.odometry_noise, self.sensor_faults.rng)  # type: ignore[arg-type]
         self.held = self._held_now()
         if self.held is not None and self._fingers_still():  # a hold, not a touch while the fingers close
             self.held_ticks[self.held.name] += 1
 
     def _maybe_stall(self) -> None:
         """While stalled, every joint holds where it is, whatever was commanded."""
-        if self.sim_time >= self.stalled_until and self.fault_rng.random() < self.stall_rate * self.control_dt:
+        if self.sim_time >= self.stalled_until and self.fault_rng.random() < self.stall_rate * self.control_dt:  # type: ignore[union-attr]
             self.stalled_until = self.sim_time + self.stall_time
             self.stalls += 1
         if self.sim_time < self.stalled_until:
@@ -156,7 +156,7 @@ class SimWorld:
         if self.client is not None and p.isConnected(self.client):
             self.robot.close()
             release_stage(self.stage)
-        self.client = None
+        self.client = None  # type: ignore[assignment]
 
     # -- geometry ----------------------------------------------------------------------------
 

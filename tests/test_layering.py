@@ -77,8 +77,9 @@ def test_the_scan_catches_a_forbidden_import(tmp_path):
     """The rule above can fail: an engine module that imports the simulator is reported, relative or not."""
     core = tmp_path / "executive" / "core"
     core.mkdir(parents=True)
-    (core / "leaky.py").write_text("import numpy\nfrom handlebt.sim.world import build_world\nfrom ...models import task\n"
-                                   "import handlebt\nfrom handlebt.executive.core import params\n")
+    (core / "leaky.py").write_text("import numpy\nfrom handlebt.sim.world import build_world\n"
+                                   "from ...models import task\nimport handlebt\n"
+                                   "from handlebt.executive.core import params\n")
     assert violations("executive/core", RULES["executive/core"], tmp_path) == [
         "executive/core/leaky.py:2: imports handlebt.sim.world", "executive/core/leaky.py:3: imports models",
         "executive/core/leaky.py:4: imports handlebt"]

@@ -46,7 +46,7 @@ def bench_faults(episodes: int = 20, seed: int = 0, workers: int = 2, tree_path:
         rows.append({"fault": label, "episodes": len(results),
                      "success_rate": round(sum(r.succeeded for r in results) / len(results), 4),
                      "mean_attempts": round(sum(r.attempts for r in results) / len(results), 2),
-                     "agreement": agreement(r.report for r in results),
+                     "agreement": agreement(r.report for r in results),  # type: ignore[misc]
                      "failures": dict(reasons), "internal_errors": reasons.get("internal_error", 0)})
     return {"tree": tree.name, "rows": rows}
 

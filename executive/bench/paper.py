@@ -325,7 +325,7 @@ class _HandleBench:
 def _advance(method: Method, results: list[list[Any]] | None) -> list[Batch] | None:
     """A method's next batches, once sent the results of its last (None: it has finished)."""
     try:
-        return method.send(results)
+        return method.send(results)  # type: ignore[arg-type]
     except StopIteration:
         return None
 
@@ -346,7 +346,7 @@ def _lifelong_training(handle: str, replicate: int, out: Path,
             result = run_episode(tree, episode_seed, simulated_world,
                                  scene_override={"preset": handle, **TRAINING_POSE})
             learner.learn(result, tree, index)
-            opened.append(result.report.outcome == Outcome.GRASP_PULL)
+            opened.append(result.report.outcome == Outcome.GRASP_PULL)  # type: ignore[union-attr]
     return opened, learner.model_path if learner.refits else None, learner.label_accuracy
 
 

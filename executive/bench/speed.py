@@ -64,7 +64,7 @@ class _TimedWorlds:
             finally:
                 times.render += time.perf_counter() - begun
 
-        world.step, world.capture = timed_step, timed_capture  # time them, change nothing else
+        world.step, world.capture = timed_step, timed_capture  # type: ignore[method-assign]  # time them, change nothing else
         return world
 
 

@@ -294,7 +294,7 @@ class _Importer:
             node_type = self.registry.get(mapping.handlebt)
             ports: dict[str, Any] = {port: param for param, port in mapping.ports}
             ports["__fixed__"] = tuple(port for port, _ in mapping.fixed)
-            implied = {name: value for name, value in mapping.when if node_type.param(name).default != value}
+            implied = {name: value for name, value in mapping.when if node_type.param(name).default != value}  # type: ignore[union-attr]
             return mapping.handlebt, ports, node_type, implied
         if tag in NOT_EXPRESSIBLE:
             self.error(element.loc, f"BehaviorTree.CPP's {tag} has no handlebt equivalent: {NOT_EXPRESSIBLE[tag]}")

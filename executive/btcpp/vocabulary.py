@@ -274,4 +274,4 @@ def _reads_back_as(text: str) -> Any:
     try:
         return yaml.safe_load(text) if text.strip() else text
     except yaml.YAMLError as exc:
-        raise ValueError(f"cannot read {text!r} as a value: {exc.problem or exc}") from None
+        raise ValueError(f"cannot read {text!r} as a value: {exc.problem or exc}") from None  # type: ignore[attr-defined]

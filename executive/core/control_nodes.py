@@ -6,9 +6,11 @@ These are the built-in structure nodes of every tree. ``sequence`` and ``selecto
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from typing import Any
 
 import py_trees
+from py_trees.behaviour import Behaviour
 from py_trees.common import ParallelPolicy, Status
 
 from handlebt.executive.core.behaviour import FailureReason
@@ -22,13 +24,13 @@ MEMORY = Param("memory", "bool", "Resume from the running child on the next tick
 
 
 @node("sequence", kind="composite", params=(MEMORY,), category="composites")
-def sequence(ctx: EpisodeContext, name: str, params: dict[str, Any], children: list) -> Any:
+def sequence(ctx: EpisodeContext, name: str, params: dict[str, Any], children: list[Behaviour]) -> Any:
     """Run children in order; fail on the first failure, succeed when all succeed."""
     return py_trees.composites.Sequence(name, memory=params["memory"], children=children)
 
 
 @node("selector", kind="composite", params=(MEMORY,), category="composites")
-def selector(ctx: EpisodeContext, name: str, params: dict[str, Any], children: list) -> Any:
+def selector(ctx: EpisodeContext, name: str, params: dict[str, Any], children: list[Behaviour]) -> Any:
     """Try children in order until one succeeds (a fallback); fail when all fail."""
     return py_trees.composites.Selector(name, memory=params["memory"], children=children)
 
@@ -38,8 +40,9 @@ def selector(ctx: EpisodeContext, name: str, params: dict[str, Any], children: l
           "success_on_all", choices=("success_on_all", "success_on_one"), blackboard=False),
     Param("synchronise", "bool", "Do not re-tick children that already succeeded.", True, blackboard=False),
 ))
-def parallel(ctx: EpisodeContext, name: str, params: dict[str, Any], children: list) -> Any:
+def parallel(ctx: EpisodeContext, name: str, params: dict[str, Any], children: list[Behaviour]) -> Any:
     """Tick all children every tick; any failure fails it, success follows `policy`."""
+    policy: ParallelPolicy.Base
     if params["policy"] == "success_on_all":
         policy = ParallelPolicy.SuccessOnAll(synchronise=params["synchronise"])
     else:
@@ -59,7 +62,7 @@ class Repeat(DecoratorTick, py_trees.decorators.Repeat):
     Param("attempts", "int", "How many times the child may run before the failure stands.", 3,
           minimum=1, maximum=1000, blackboard=False),
 ))
-def retry(ctx: EpisodeContext, name: str, params: dict[str, Any], children: list) -> Any:
+def retry(ctx: EpisodeContext, name: str, params: dict[str, Any], children: list[Behaviour]) -> Any:
     """Run the child again after it fails, up to `attempts` times in all."""
     return Retry(name, children[0], num_failures=params["attempts"])
 
@@ -68,7 +71,7 @@ def retry(ctx: EpisodeContext, name: str, params: dict[str, Any], children: list
     Param("times", "int", "How many successes to collect; -1 repeats until the child fails.", 2,
           minimum=-1, maximum=1_000_000, blackboard=False),
 ))
-def repeat(ctx: EpisodeContext, name: str, params: dict[str, Any], children: list) -> Any:
+def repeat(ctx: EpisodeContext, name: str, params: dict[str, Any], children: list[Behaviour]) -> Any:
     """Run the child again after it succeeds; fail as soon as it fails."""
     return Repeat(name, children[0], num_success=params["times"])
 
@@ -103,7 +106,7 @@ class SimTimeout(DecoratorTick, py_trees.decorators.Decorator):
     Param("duration", "float", "Simulation time the child may run.", minimum=0.0, maximum=1e6,
           unit="s", blackboard=False),
 ))
-def timeout(ctx: EpisodeContext, name: str, params: dict[str, Any], children: list) -> Any:
+def timeout(ctx: EpisodeContext, name: str, params: dict[str, Any], children: list[Behaviour]) -> Any:
     """Fail the child (with reason "timeout") when it runs longer than `duration` sim seconds."""
     return SimTimeout(name, children[0], params["duration"], ctx)
 
@@ -132,7 +135,7 @@ class ForEach(py_trees.decorators.Decorator):
         if self.items:
             self.ctx.blackboard.set(self.params["item"], self.items[0])
 
-    def tick(self):
+    def tick(self) -> Iterator[Behaviour]:
         """As a decorator ticks, except that an empty list (or no list) never runs the child."""
         if self.status != Status.RUNNING:
             self.initialise()
@@ -191,7 +194,7 @@ class ForEach(py_trees.decorators.Decorator):
     Param("succeed_if", "str", "all: every item's run succeeded; any: at least one did; always.", "all",
           choices=("all", "any", "always"), blackboard=False),
 ))
-def for_each(ctx: EpisodeContext, name: str, params: dict[str, Any], children: list) -> Any:
+def for_each(ctx: EpisodeContext, name: str, params: dict[str, Any], children: list[Behaviour]) -> Any:
     """Run the child once for each item of a blackboard list, the item written to `item` first."""
     return ForEach(name, children[0], ctx, params)
 
@@ -199,7 +202,7 @@ def for_each(ctx: EpisodeContext, name: str, params: dict[str, Any], children: l
 def _status_decorator(type_name: str, cls: type, summary: str) -> None:
     lean = type(cls.__name__, (DecoratorTick, cls), {"__doc__": cls.__doc__, "__module__": __name__})
 
-    def build(ctx: EpisodeContext, name: str, params: dict[str, Any], children: list) -> Any:
+    def build(ctx: EpisodeContext, name: str, params: dict[str, Any], children: list[Behaviour]) -> Any:
         return lean(name=name, child=children[0])
 
     node(type_name, kind="decorator", category="decorators", summary=summary)(build)

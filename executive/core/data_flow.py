@@ -11,10 +11,14 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from handlebt.executive.core.diagnostics import Diagnostic
 from handlebt.executive.core.params import BlackboardRef
 from handlebt.executive.core.registry import Registry
+
+if TYPE_CHECKING:
+    from handlebt.executive.core.tree_loader import NodeSpec
 
 ALWAYS_WRITTEN = ("failure",)  # every node writes its typed failure here when it fails
 
@@ -28,7 +32,7 @@ class Port:
     value_type: str | None
 
 
-def reads(spec, registry: Registry) -> list[Port]:
+def reads(spec: NodeSpec, registry: Registry) -> list[Port]:
     node_type = registry.get(spec.type)
     if node_type is None:
         return []
@@ -44,7 +48,7 @@ def reads(spec, registry: Registry) -> list[Port]:
     return found
 
 
-def writes(spec, registry: Registry) -> list[Port]:
+def writes(spec: NodeSpec, registry: Registry) -> list[Port]:
     node_type = registry.get(spec.type)
     if node_type is None:
         return []
@@ -72,12 +76,12 @@ def writers_of(key: str, registry: Registry) -> list[str]:
     return out
 
 
-def check_data_flow(root, registry: Registry, provided: Iterable[str]) -> list[Diagnostic]:
+def check_data_flow(root: NodeSpec, registry: Registry, provided: Iterable[str]) -> list[Diagnostic]:
     """Every read of a key that nothing before it writes, in the order the tree would run its nodes."""
     written = {_root_key(k) for k in provided} | set(ALWAYS_WRITTEN)
     problems: list[Diagnostic] = []
 
-    def visit(spec) -> None:
+    def visit(spec: NodeSpec) -> None:
         for port in reads(spec, registry):
             if _root_key(port.key) not in written:
                 who = writers_of(_root_key(port.key), registry)
@@ -95,11 +99,11 @@ def check_data_flow(root, registry: Registry, provided: Iterable[str]) -> list[D
     return problems
 
 
-def describe_flow(root, registry: Registry) -> list[str]:
+def describe_flow(root: NodeSpec, registry: Registry) -> list[str]:
     """One line per node that reads or writes the blackboard, in running order (``handlebt show --ports``)."""
     lines = []
 
-    def visit(spec, depth: int) -> None:
+    def visit(spec: NodeSpec, depth: int) -> None:
         ins = ", ".join(f"{p.key}" + (f": {p.value_type}" if p.value_type else "") for p in reads(spec, registry))
         outs = ", ".join(f"{p.key}" + (f": {p.value_type}" if p.value_type else "") for p in writes(spec, registry))
         flow = "  ".join(part for part in (f"reads {ins}" if ins else "", f"writes {outs}" if outs else "") if part)

@@ -16,7 +16,8 @@ from handlebt.executive.core.tree_loader import TreeSpec
 
 def _root(tree: TreeSpec) -> py_trees.behaviour.Behaviour:
     ctx = EpisodeContext(None, SimClock(1 / 60), np.random.default_rng(0), BlackboardView(), tree.path.parent)
-    return build_tree(tree.root, ctx)
+    root: py_trees.behaviour.Behaviour = build_tree(tree.root, ctx)
+    return root
 
 
 def render_text(tree: TreeSpec) -> str:
@@ -45,6 +46,7 @@ def render(tree: TreeSpec, fmt: str, output: str | None) -> int:
         raise InputError.at("--format", f"{fmt} output needs Graphviz's `dot` (apt-get install graphviz); "
                                         "`--format dot` works without it", line=0)
     target = Path(output or f"{tree.name}.{fmt}")
-    target.write_bytes(graph.create(format=fmt))
+    image: bytes = graph.create(format=fmt)  # type: ignore[assignment]  # pydot's annotation says str; it is bytes
+    target.write_bytes(image)
     print(f"wrote {target}")
     return 0

@@ -9,7 +9,7 @@ from __future__ import annotations
 from typing import Any
 
 from handlebt.executive.core.params import REQUIRED, Param
-from handlebt.executive.core.registry import Registry, default_registry
+from handlebt.executive.core.registry import NodeType, Registry, default_registry
 
 
 def _default(value: Any) -> str:
@@ -19,7 +19,7 @@ def _default(value: Any) -> str:
 def describe_nodes(registry: Registry | None = None) -> str:
     registry = registry or default_registry()
     lines: list[str] = []
-    by_category: dict[str, list] = {}
+    by_category: dict[str, list[NodeType]] = {}
     for node_type in registry:
         by_category.setdefault(node_type.category, []).append(node_type)
     for category in sorted(by_category):

@@ -166,7 +166,7 @@ class Param:
     def _numbers(self, value: Any) -> list[Any]:
         """The numbers that ``minimum`` and ``maximum`` bound."""
         if self.type == "vec3":
-            return value
+            return list(value)
         if self.type == "matrix3":
             return [v for row in value for v in row]
         if self.type == "mapping":

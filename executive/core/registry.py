@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import importlib
 import warnings
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from functools import cache
 from importlib.metadata import entry_points
@@ -81,7 +81,7 @@ def node(
     def register(target: Any) -> Any:
         doc = summary or " ".join((target.__doc__ or "").strip().split("\n\n")[0].split())
         if isinstance(target, type):
-            target.declared_params = {p.name: p for p in params}
+            setattr(target, "declared_params", {p.name: p for p in params})  # noqa: B010 (any class)
 
             def build(ctx: Any, label: str, values: dict[str, Any], children: list[Any]) -> Any:
                 return target(name=label, params=values, ctx=ctx)
@@ -115,7 +115,7 @@ class Registry:
     def names(self) -> list[str]:
         return sorted(self._types)
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[NodeType]:
         return iter(self._types[name] for name in self.names())
 
 

@@ -17,7 +17,7 @@ from handlebt.executive.core.data_flow import check_data_flow
 from handlebt.executive.core.diagnostics import Diagnostic, InputError, Location, suggestion
 from handlebt.executive.core.faults import no_faults, validate_faults
 from handlebt.executive.core.params import SUBSTITUTION, as_blackboard_ref
-from handlebt.executive.core.registry import Registry, default_registry
+from handlebt.executive.core.registry import NodeType, Registry, default_registry
 from handlebt.executive.core.yaml_source import YNode, load_yaml_file, load_yaml_text
 
 TREE_KEYS = ("name", "description", "scene", "blackboard", "faults", "parameters", "inputs", "root")
@@ -181,7 +181,8 @@ class _Loader:
             return {}
         if self.scene_validator is not None:
             self.errors.extend(self.scene_validator(scene))
-        return scene.plain()
+        block: dict[str, Any] = scene.plain()
+        return block
 
     def _blackboard(self, doc: YNode) -> dict[str, Any]:
         if "blackboard" not in doc.value:
@@ -194,7 +195,8 @@ class _Loader:
             if not BLACKBOARD_KEY.match(key):
                 self.error(board.key_locs[key], f"blackboard key {key!r} must be an identifier "
                                                 "(letters, digits, underscores)")
-        return board.plain()
+        values: dict[str, Any] = board.plain()
+        return values
 
     # -- nodes -------------------------------------------------------------------------------
 
@@ -241,13 +243,13 @@ class _Loader:
                                           f"expected: {', '.join(names)}")
                 ok = False
                 continue
-            value = self.substitute(value, scope)
-            if value is None:
+            substituted = self.substitute(value, scope)
+            if substituted is None:
                 ok = False
                 continue
-            checked, problem = param.check(value.plain())
+            checked, problem = param.check(substituted.plain())
             if problem:
-                self.error(value.loc, problem)
+                self.error(substituted.loc, problem)
                 ok = False
             else:
                 params[key] = checked
@@ -282,7 +284,8 @@ class _Loader:
         for child in nested:
             self.node(child, scope)
 
-    def _children(self, node_type, fields, key_locs, type_loc, scope) -> list[NodeSpec] | None:
+    def _children(self, node_type: NodeType, fields: dict[str, YNode], key_locs: dict[str, Location],
+                  type_loc: Location, scope: _FileScope) -> list[NodeSpec] | None:
         kind = node_type.kind
         wrong = {"composite": "child", "decorator": "children", "leaf": None}[kind]
         for key in ("children", "child"):
@@ -308,7 +311,8 @@ class _Loader:
                                    f"found {_kind_of(listed.value) if not listed.is_list else 'an empty list'}")
             return None
         built = [self.node(child, scope) for child in listed.value]
-        return None if any(b is None for b in built) else built
+        kept = [b for b in built if b is not None]
+        return kept if len(kept) == len(built) else None
 
     def substitute(self, value: YNode, scope: _FileScope) -> YNode | None:
         """Replace ``${name}`` with the subtree parameter's value; ``None`` on an unknown name."""

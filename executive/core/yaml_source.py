@@ -104,6 +104,7 @@ class _Converter:
             if node.tag != "tag:yaml.org,2002:seq":
                 raise InputError(Diagnostic(loc, f"unsupported tag {node.tag!r}: only plain YAML data"))
             return YNode([self.convert(child, depth + 1) for child in node.value], loc)
+        assert isinstance(node, yaml.ScalarNode)  # composer nodes are mappings, sequences or scalars
         return YNode(self._scalar(node), loc)
 
     def _scalar(self, node: yaml.ScalarNode) -> Any:

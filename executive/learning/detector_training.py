@@ -176,7 +176,8 @@ def evaluate_seeds(scenes: int, seeds: list[int], weights: Path = detector.WEIGH
     class missed and what its false detections lie on (:func:`handlebt.models.detection_metrics.misses` and
     :func:`~handlebt.models.detection_metrics.false_detections`, over every detection
     :func:`handlebt.models.detector.detect` gives), the 3D centre error and the latency; and what holds over
-    all the seeds: the mean and minimum mAP@0.5 and each class's lowest AP (a detector that must hold on any seed is judged by its worst).
+    all the seeds: the mean and minimum mAP@0.5 and each class's lowest AP (a detector that must hold on any
+    seed is judged by its worst).
 
     The centre error is over the handles found (IoU ≥ 0.5, right class) that lie wholly in view: the
     centre of a handle the image cuts is not seen.

@@ -119,7 +119,7 @@ class LifelongLearner:
         successes = sum(a.judged == Outcome.GRASP_PULL for a in attempts)
         if len(attempts) < MIN_SAMPLES or successes < MIN_WEIGHTED:
             return None
-        model = grasp_model.fit(self.handle_class, attempts, WEIGHTINGS[self.weighting], labels="judged",
+        model = grasp_model.fit(self.handle_class, attempts, WEIGHTINGS[self.weighting], labels="judged",  # type: ignore[arg-type]
                                 rounds=len(self.refits) + 1)
         scale = 1.0 + self.widen / successes
         model = dataclasses.replace(

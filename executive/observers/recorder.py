@@ -430,7 +430,7 @@ class Recorder(Observer):
                                                   rr.TimeColumn("episode", sequence=episodes)],
                                   columns=rr.TextLog.columns(text=texts, level=levels))
             self._lines = []
-        ticks = self._ticks
+        ticks = self._ticks  # type: ignore[assignment]
         if not ticks:
             return
         indexes = [rr.TimeColumn("tick", sequence=ticks), rr.TimeColumn("sim_time", duration=self._times)]
@@ -466,12 +466,12 @@ class Recorder(Observer):
         if shape.geometry == "box":
             geometry = rr.Boxes3D(half_sizes=[np.asarray(shape.size) / 2], colors=[colour], fill_mode="solid")
         elif shape.geometry == "cylinder":
-            geometry = rr.Cylinders3D(lengths=[shape.size[0]], radii=[shape.size[1]], colors=[colour],
+            geometry = rr.Cylinders3D(lengths=[shape.size[0]], radii=[shape.size[1]], colors=[colour],  # type: ignore[assignment]
                                       fill_mode="solid")
         elif shape.geometry == "sphere":
-            geometry = rr.Ellipsoids3D(half_sizes=[[shape.size[0]] * 3], colors=[colour], fill_mode="solid")
+            geometry = rr.Ellipsoids3D(half_sizes=[[shape.size[0]] * 3], colors=[colour], fill_mode="solid")  # type: ignore[assignment]
         elif shape.geometry == "mesh" and Path(shape.mesh).is_file():
-            geometry = rr.Asset3D(path=shape.mesh)
+            geometry = rr.Asset3D(path=shape.mesh)  # type: ignore[assignment]
         else:
             return
         self.rec.log(path, geometry, static=static)

@@ -44,7 +44,7 @@ class Moment:
 def key_moments(btlog: Path, dt: float) -> list[Moment]:
     """Every success of a key node in the replay log, and the log's last transition (the end)."""
     log = read_btlog(btlog)
-    tags = {int(e.get("_uid")): e.tag for e in ET.fromstring(log.xml).iter() if e.get("_uid")}
+    tags = {int(e.get("_uid")): e.tag for e in ET.fromstring(log.xml).iter() if e.get("_uid")}  # type: ignore[arg-type]
     moments = [Moment(round(t.time / dt), MOMENTS[tags[t.uid]]) for t in log.transitions
                if t.status == BtStatus.SUCCESS and tags.get(t.uid) in MOMENTS]
     if log.transitions:
