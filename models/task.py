@@ -154,7 +154,8 @@ class EpisodeReport:
 
     def to_json(self) -> dict[str, Any]:
         return {"grasped": self.grasped, "opened": self.opened, "articulation": self.articulation,
-                "kind": self.kind, "openings": dict(self.openings), "scene": dict(self.scene),
+                "kind": self.kind, "openings": dict(self.openings),
+                "scene": {k: list(v) if isinstance(v, tuple) else v for k, v in self.scene.items()},  # JSON's lists
                 "grasps": [a.to_json() for a in self.grasps], "outcome": str(self.outcome)}
 
     def summary(self) -> str:
