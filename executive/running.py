@@ -194,8 +194,8 @@ def _loaded(tree: TreeSource | TreeSpec, given: Mapping[str, object] | None, lea
     parameters: dict[str, object] = dict(tree.overrides) if isinstance(tree, TreeSpec) else {}
     parameters.update(given or {})
     if learn is not None:
-        if "model" in (given or {}):
-            raise InputError.at("learn", "the learner sets the tree's `model` parameter; leave `model` out of set",
+        if "model" in parameters:
+            raise InputError.at("learn", "the learner sets the tree's `model` parameter; do not set it too",
                                 line=0)
         if not _declares_model(path):
             raise InputError.at("learn", f"{path} has no `model` parameter for the learner to set; a tree learns "

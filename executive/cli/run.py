@@ -59,7 +59,7 @@ def run_command(args: argparse.Namespace) -> int:
             print(f"Groot2: connect to 127.0.0.1:{args.groot} (Monitor mode)", flush=True)
         written = False
         try:
-            report = run(args.tree, episodes=args.episodes, seed=args.seed, set=dict(args.set), scene=scene_of(args),
+            report = run(tree, episodes=args.episodes, seed=args.seed, scene=scene_of(args),
                          faults=dict(args.inject), record=record, learn=args.learn, groot=args.groot, pace=args.pace,
                          max_sim_time=args.max_sim_time, gui=args.gui, spawn=args.spawn,
                          on_episode=None if args.json else _print_episode)
