@@ -15,7 +15,7 @@ import numpy as np
 from py_trees.common import Status
 from scipy.spatial.transform import Rotation
 
-from handlebt.behaviours.handles import bar_thickness, grasp_target, handle_of, is_knob
+from handlebt.behaviours.handles import bar_thickness, grasp_target, handle_of, is_knob, perceived_handle
 from handlebt.behaviours.model_files import load_grasp_model
 from handlebt.behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
 from handlebt.behaviours.motions import (
@@ -34,6 +34,7 @@ from handlebt.executive.core.context import EpisodeContext
 from handlebt.executive.core.params import Param
 from handlebt.executive.core.registry import node
 from handlebt.models.grasp_model import MIN_SAMPLES, GraspModel
+from handlebt.models.handle import GraspSample
 from handlebt.models.task import OPEN_ENOUGH, ArticulationKind, GraspAttempt, Outcome, PullMeasurement, format_opening
 
 
@@ -87,25 +88,22 @@ class SampleGrasp(Skill):
         return (model, "") if usable else (None, f"{written} was {why_not}")
 
     def step(self) -> Status:
-        box, _ = handle_of(self)
+        handle = perceived_handle(self)
+        box = handle.box
         bounds = box.half_extents + self.param("margin")
-        handle = self.param("handle")
-        model, why_not = self._choose_model(handle.get("class"))
+        model, why_not = self._choose_model(handle.handle_class)
         if model is not None:
             local = model.sample(self.ctx.rng, bounds, self.param("spread"))
         else:
             local = self.ctx.rng.uniform(-bounds, bounds)
         attempt = GraspAttempt(position=local.round(5).tolist(), world=box.to_world(local).round(5).tolist(),
                                source="gaussian" if model is not None else "uniform",
-                               handle_class=handle.get("class"),
+                               handle_class=handle.handle_class,
                                model_id=model.model_id if model is not None else None,
-                               fallback=None if model is not None else why_not, detector=handle.get("detector"))
+                               fallback=None if model is not None else why_not, detector=handle.detector)
         self.ctx.record.begin_attempt(attempt)
-        written = {**attempt.to_json(), "box": box.as_dict()}
-        del written["outcome"], written["judged"]  # verdicts come later (the robot's and the referee's)
-        if model is not None:
-            written["gaussian"] = {"mean": model.mean.tolist(), "covariance": model.covariance.tolist()}
-        self.ctx.blackboard.set(self.params["output"], written)
+        gaussian = None if model is None else {"mean": model.mean.tolist(), "covariance": model.covariance.tolist()}
+        self.ctx.blackboard.set(self.params["output"], GraspSample.of(attempt, box, gaussian))
         x, y, z = (100 * local).round(1)
         self.feedback_message = f"{attempt.source} sample at ({x}, {y}, {z}) cm in the handle frame"
         return Status.SUCCESS

@@ -1,9 +1,10 @@
 """Reading the handle and grasp values that behaviours pass each other on the blackboard.
 
-``detect_handle`` writes detections, ``select_handle`` one of them as ``handle``, ``sample_grasp`` a
-``grasp``: plain mappings (lists, not arrays) so they print, compare and record well. Use
-:func:`handle_of` and :func:`grasp_target` to read them back with a clear error when a tree passes
-something else.
+``detect_handle`` writes a list of :class:`~handlebt.models.handle.Handle`, ``select_handle`` one of them
+as ``handle``, ``sample_grasp`` a :class:`~handlebt.models.handle.GraspSample` as ``grasp``. A tree (or a
+tree test) may also write their JSON form (mappings with ``class``, ``box``, ...). Use :func:`handle_of`,
+:func:`perceived_handle` and :func:`grasp_target` to read either back, with a clear error when a tree
+passes something else.
 """
 
 from __future__ import annotations
@@ -15,34 +16,53 @@ import numpy as np
 from handlebt.executive.core.behaviour import Action, ParameterError
 from handlebt.models.articulation import ArticulationModel
 from handlebt.models.geometry import OrientedBox
+from handlebt.models.handle import GraspSample, Handle
 from handlebt.models.task import ArticulationKind
 
 
-def _box(value: Any, what: str) -> OrientedBox:
+def _handle(value: Any, what: str) -> Handle:
+    if isinstance(value, Handle):
+        return value
     if not isinstance(value, dict) or not isinstance(value.get("box"), dict):
         raise ParameterError(f"{what} is not a handle detection (a mapping with a 'box'); "
                              "pass what select_handle wrote, e.g. \"{handle}\"")
     try:
-        box = OrientedBox.from_dict(value["box"])
+        handle = Handle.from_json(value)
     except (KeyError, TypeError, ValueError) as exc:
-        raise ParameterError(f"{what}: its 'box' needs centre, rotation and half_extents ({exc})") from None
+        raise ParameterError(f"{what} needs a 'class', a 'box' with centre, rotation and half_extents, and an "
+                             f"'opens' that is a kinematic model where it has one ({type(exc).__name__}: "
+                             f"{exc})") from None
+    box = handle.box
     if box.centre.shape != (3,) or box.rotation.shape != (3, 3) or box.half_extents.shape != (3,):
         raise ParameterError(f"{what}: its 'box' has the wrong shape")
-    return box
+    return handle
+
+
+def perceived_handles(value: Any, what: str) -> list[Handle]:
+    """A list of handles (what ``detect_handle`` wrote, or their JSON form); ParameterError if not one."""
+    if not isinstance(value, list):
+        raise ParameterError(f"{what} must be the list detect_handle writes")
+    return [_handle(item, f"{what}[{index}]") for index, item in enumerate(value)]
+
+
+def perceived_handle(behaviour: Action, key: str = "handle") -> Handle:
+    """The handle a parameter names (``"{handle}"``), typed."""
+    return _handle(behaviour.param(key), f"parameter {key!r}")
 
 
 def grasp_target(behaviour: Action, key: str = "grasp") -> tuple[np.ndarray, OrientedBox]:
     """The grasp's world position and the handle box it was sampled in."""
     grasp = behaviour.param(key)
-    box = _box(grasp, f"parameter {key!r}")
-    try:
-        position = np.asarray(grasp["world"], dtype=float)
-    except (KeyError, TypeError, ValueError):
-        raise ParameterError(f"parameter {key!r} is not a grasp sample (a mapping with 'world'); "
-                             "pass what sample_grasp wrote, e.g. \"{grasp}\"") from None
-    if position.shape != (3,):
-        raise ParameterError(f"parameter {key!r}: 'world' must be three numbers")
-    return position, box
+    if not isinstance(grasp, GraspSample):
+        if not isinstance(grasp, dict) or not isinstance(grasp.get("box"), dict):
+            raise ParameterError(f"parameter {key!r} is not a grasp sample (a mapping with 'world' and 'box'); "
+                                 "pass what sample_grasp wrote, e.g. \"{grasp}\"")
+        try:
+            grasp = GraspSample.from_json({"position": grasp.get("world"), **grasp})
+        except (KeyError, TypeError, ValueError):
+            raise ParameterError(f"parameter {key!r} is not a grasp sample: 'world' must be three numbers and "
+                                 "'box' a box with centre, rotation and half_extents") from None
+    return np.asarray(grasp.world, dtype=float), grasp.box
 
 
 def handle_of(behaviour: Action, key: str = "handle") -> tuple[OrientedBox, ArticulationModel | None]:
@@ -51,21 +71,15 @@ def handle_of(behaviour: Action, key: str = "handle") -> tuple[OrientedBox, Arti
     ``detect_handle`` estimates the kinematics from the panel around each handle it sees (a drawer's
     axis, a door's hinge) and writes it as the detection's ``opens``.
     """
-    handle = behaviour.param(key)
-    box = _box(handle, f"parameter {key!r}")
-    opens = handle.get("opens")
-    if not isinstance(opens, dict):
-        return box, None
-    try:
-        return box, ArticulationModel.from_json(opens)
-    except (KeyError, TypeError, ValueError) as exc:
-        raise ParameterError(f"parameter {key!r}: its 'opens' is not a kinematic model ({exc})") from None
+    handle = perceived_handle(behaviour, key)
+    return handle.box, handle.opens
 
 
 def is_knob(behaviour: Action, key: str = "handle") -> bool:
     """Whether the handle was perceived as a round knob (its grasp is checked as a sphere's)."""
-    handle = behaviour.param(key)
-    return isinstance(handle, dict) and handle.get("class") == "knob"
+    value = behaviour.param(key)
+    return (value.handle_class if isinstance(value, Handle) else value.get("class") if isinstance(value, dict)
+            else None) == "knob"
 
 
 def lever_frame(box: OrientedBox, opens: ArticulationModel) -> OrientedBox:

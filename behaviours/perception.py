@@ -13,17 +13,18 @@ from typing import Any
 import numpy as np
 from py_trees.common import Status
 
-from handlebt.behaviours.handles import lever_frame
+from handlebt.behaviours.handles import lever_frame, perceived_handles
 from handlebt.behaviours.motions import JointMove, MotionState
 from handlebt.behaviours.robot import CameraFrame, Oracle
 from handlebt.behaviours.skill import Skill
-from handlebt.executive.core.behaviour import FailureReason, ParameterError
+from handlebt.executive.core.behaviour import FailureReason
 from handlebt.executive.core.context import EpisodeContext
 from handlebt.executive.core.diagnostics import InputError
 from handlebt.executive.core.params import Param
 from handlebt.executive.core.registry import node
 from handlebt.models.articulation import from_panel
 from handlebt.models.geometry import OrientedBox, handle_box_from_points, split_roi, subsample
+from handlebt.models.handle import Handle
 from handlebt.models.task import OPENED_KEY
 
 MIN_PIXELS = 30  # fewer handle pixels than this is too little to place a box from
@@ -201,7 +202,7 @@ class DetectHandle(Skill):
         self.ctx.sensors["head_camera"] = frame
         faults, fault_rng = self.ctx.faults, self.ctx.fault_rng
         found = detector_for(self.params["detector"], self.ctx)(frame)
-        if faults.get("detector_miss", 0.0) > 0 and fault_rng.random() < faults["detector_miss"]:  # type: ignore[union-attr]
+        if faults.get("detector_miss", 0.0) > 0 and fault_rng.random() < faults["detector_miss"]:
             found = []  # an injected fault: the detector misses this frame
         handles_mask = np.zeros(frame.depth.shape, dtype=bool)
         for detection in found:
@@ -210,13 +211,13 @@ class DetectHandle(Skill):
         camera = frame.camera_to_world[:3, 3]
         boxes = [(detection, locate(frame, detection, handles_mask, self.ctx.rng)) for detection in found]
         if faults.get("false_positives", 0.0) > 0:
-            boxes += false_detections(frame, fault_rng.poisson(faults["false_positives"]), fault_rng)  # type: ignore[arg-type,union-attr]
+            boxes += false_detections(frame, fault_rng.poisson(faults["false_positives"]), fault_rng)
         detections = []
         for detection, box in boxes:
             if box is None:
                 continue
             if faults.get("box_noise", 0.0) > 0:
-                box.centre = box.centre + fault_rng.normal(0.0, faults["box_noise"], 3)  # type: ignore[union-attr]
+                box.centre = box.centre + fault_rng.normal(0.0, faults["box_noise"], 3)
             opens = from_panel(box.centre, box.rotation[:, 0], panel_points(frame, detection["box2d"]))
             if detection["class"] == "lever":
                 box = lever_frame(box, opens)
@@ -226,12 +227,11 @@ class DetectHandle(Skill):
                 "distance": float(np.linalg.norm(box.centre - camera)), "opens": opens.to_json(),
             })
         detections.sort(key=lambda d: ((d["box2d"][1] + d["box2d"][3]) / 2, (d["box2d"][0] + d["box2d"][2]) / 2))
-        for index, detection in enumerate(detections):
-            detection["index"] = index
-        self.ctx.blackboard.set(self.params["output"], detections)
-        if not detections:
+        handles = [Handle.from_json({**detection, "index": index}) for index, detection in enumerate(detections)]
+        self.ctx.blackboard.set(self.params["output"], handles)
+        if not handles:
             return self.fail(FailureReason.NO_DETECTION, f"the {self.params['detector']} detector found no handle")
-        classes = ", ".join(d["class"] for d in detections)
+        classes = ", ".join(h.handle_class for h in handles)
         self.feedback_message = f"{len(detections)} handle(s): {classes}"
         return Status.SUCCESS
 
@@ -265,9 +265,7 @@ class SelectHandle(Skill):
     """Choose one detection by a stated policy and write it to the blackboard (``handle`` by default)."""
 
     def step(self) -> Status:
-        detections = self.param("detections")
-        if not isinstance(detections, list) or not all(isinstance(d, dict) for d in detections):
-            raise ParameterError("detections must be the list detect_handle writes")
+        detections = perceived_handles(self.param("detections"), "detections")
         if not detections:
             return self.fail(FailureReason.MISSING_INPUT, "there are no detections to choose from")
         skipped = 0
@@ -280,11 +278,11 @@ class SelectHandle(Skill):
         policy = self.param("policy")
         if policy == "class":
             wanted = self.param("handle_class")
-            matching = [d for d in detections if d.get("class") == wanted]
+            matching = [d for d in detections if d.handle_class == wanted]
             if not matching:
-                seen = ", ".join(sorted({str(d.get("class")) for d in detections}))
+                seen = ", ".join(sorted({d.handle_class for d in detections}))
                 return self.fail(FailureReason.NO_DETECTION, f"no {wanted!r} handle among the detections ({seen})")
-            chosen = min(matching, key=lambda d: d.get("distance", np.inf))
+            chosen = min(matching, key=lambda d: d.distance)
         elif policy == "index":
             index = self.param("index")
             if index >= len(detections):
@@ -295,25 +293,26 @@ class SelectHandle(Skill):
             chosen = max(detections, key=self._score(policy))
         self.ctx.blackboard.set(self.params["output"], chosen)
         passed = f" ({skipped} already open passed over)" if skipped else ""
-        self.feedback_message = f"{policy}: {chosen.get('class')} #{chosen.get('index', '?')}{passed}"
+        index = "?" if chosen.index is None else chosen.index
+        self.feedback_message = f"{policy}: {chosen.handle_class} #{index}{passed}"
         return Status.SUCCESS
 
-    def _score(self, policy: str) -> Any:
+    def _score(self, policy: str) -> Callable[[Handle], float]:
         """How a policy ranks detections (the highest score is chosen)."""
         if policy in ("leftmost", "rightmost"):
             x, y, yaw = self.robot.base_pose
             side = 1.0 if policy == "leftmost" else -1.0  # the robot's left is +y in its own frame
-            return lambda d: side * (np.cos(yaw) * (d["box"]["centre"][1] - y)
-                                     - np.sin(yaw) * (d["box"]["centre"][0] - x))
-        return {
-            "nearest": lambda d: -d.get("distance", np.inf),
-            "largest": lambda d: d.get("pixels", 0),
-            "highest_score": lambda d: d.get("score", 0.0),
-            "highest": lambda d: d["box"]["centre"][2],
-            "lowest": lambda d: -d["box"]["centre"][2],
-        }[policy]
+            return lambda d: side * (np.cos(yaw) * (d.box.centre[1] - y) - np.sin(yaw) * (d.box.centre[0] - x))
+        scores: dict[str, Callable[[Handle], float]] = {
+            "nearest": lambda d: -d.distance,
+            "largest": lambda d: d.pixels,
+            "highest_score": lambda d: d.score,
+            "highest": lambda d: d.box.centre[2],
+            "lowest": lambda d: -d.box.centre[2],
+        }
+        return scores[policy]
 
-    def _already_opened(self, detection: dict[str, Any]) -> bool:
-        centre = np.asarray(detection["box"]["centre"], dtype=float)
+    def _already_opened(self, detection: Handle) -> bool:
+        centre = detection.box.centre
         return any(np.linalg.norm(centre - np.asarray(record["handle_end"])) < OPENED_RADIUS
                    for record in self.ctx.blackboard.get(OPENED_KEY, []))

@@ -11,6 +11,7 @@ from handlebt.executive.core.observer import Observer, TickInfo
 from handlebt.executive.core.runner import run_episode
 from handlebt.executive.core.tree_loader import load_tree
 from handlebt.executive.simulation import simulated_world
+from handlebt.models.handle import json_form
 from handlebt.sim.robot import STOW_POSE
 from handlebt.sim.world import build_world
 
@@ -25,7 +26,7 @@ def run_watching(path, seed=0, **kwargs):
         def tick(self, info: TickInfo) -> None:
             world = info.world
             seen["hand_path"].append(world.robot.ee_pose()[0].copy())
-            blackboard = dict(info.ctx.blackboard.items())
+            blackboard = {key: json_form(value) for key, value in info.ctx.blackboard.items().items()}  # as recorded
             seen.update(blackboard=blackboard, base=world.robot.base_pose.copy(),
                         arm=world.robot.arm_positions.copy(), hand=world.robot.ee_pose()[0].copy(),
                         truth={a.name: world.handle_box(a) for a in world.articulations},

@@ -18,6 +18,7 @@ from handlebt.executive.core.tree_loader import load_tree
 from handlebt.executive.simulation import simulated_world
 from handlebt.models.articulation import ArticulationModel
 from handlebt.models.geometry import OrientedBox
+from handlebt.models.handle import json_form
 from handlebt.sim.bullet import p
 from handlebt.sim.world import build_world
 
@@ -108,7 +109,7 @@ class SeenLever(Observer):
     def tick(self, info: TickInfo) -> None:
         handle = info.ctx.blackboard.get("handle", None)
         if handle is not None and self.seen is None:
-            self.seen = handle
+            self.seen = json_form(handle)
             art = info.world.target
             state = p.getLinkState(art.body, art.handle_link, physicsClientId=info.world.client)
             self.pivot = np.array(state[4])  # the lever link's frame is on its shaft

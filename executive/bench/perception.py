@@ -19,6 +19,7 @@ from handlebt.executive.core.runner import run_episode
 from handlebt.executive.core.tree_loader import load_tree
 from handlebt.executive.shipped import SHIPPED_TREES
 from handlebt.executive.simulation import simulated_world
+from handlebt.models.handle import json_form
 
 LOOK = SHIPPED_TREES / "subtrees" / "look.yaml"
 PRESETS = ("drawer", "fridge", "cabinet", "knob_cabinet", "lever_door")
@@ -36,7 +37,7 @@ class _Seen(Observer):
         found = info.ctx.blackboard.get("detections", None)
         if found is None or self.detections is not None:
             return
-        self.detections = found
+        self.detections = json_form(found)
         world = info.world
         self.truth = [(art.handle_class, world.handle_box(art).centre) for art in world.articulations]
 

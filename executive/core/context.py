@@ -50,6 +50,8 @@ class BlackboardView:
             return default
         value = storage[name]
         for part in rest:
+            if not isinstance(value, dict) and callable(getattr(value, "to_json", None)):
+                value = value.to_json()  # a typed value (a handle, a grasp) by its JSON form's keys: handle.class
             if isinstance(value, dict) and part in value:
                 value = value[part]
             elif not isinstance(value, dict) and hasattr(value, part):

@@ -144,6 +144,9 @@ class Param:
             if self.blackboard:
                 return ref, None
             return None, f"{self.name} cannot come from the blackboard; expected {self.expected()}"
+        if self.type == "mapping" and not isinstance(value, dict) and callable(getattr(value, "to_json", None)):
+            problem = self._type_problem(value.to_json())  # a typed value (a handle): checked in its JSON form
+            return (None, f"{self.name} {problem}; expected {self.expected()}") if problem else (value, None)
         problem = self._type_problem(value)
         if problem:
             return None, f"{self.name} {problem}; expected {self.expected()}"

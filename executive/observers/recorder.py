@@ -29,6 +29,7 @@ import rerun.blueprint as rrb
 from py_trees.common import Status
 
 from handlebt.executive.core.observer import Observer, TickInfo
+from handlebt.models.handle import json_form
 from handlebt.models.task import Outcome, format_opening
 
 WORLD_EVERY = 4  # the world's state (link transforms, plots) every 4th tick (15 Hz) and whenever a status changes
@@ -349,7 +350,7 @@ class Recorder(Observer):
             if value is None or value is self._seen.get(key):  # behaviours write new values, never mutate
                 continue
             self._seen[key] = value
-            shown = value
+            value = shown = json_form(value)
             if isinstance(value, dict):
                 shown = {k: v for k, v in value.items() if k not in ("box", "gaussian")}
             self._log(f"blackboard/{key}", rr.TextDocument(json.dumps(shown, indent=1, default=str)))
@@ -395,7 +396,7 @@ class Recorder(Observer):
                                  camera_xyz=rr.ViewCoordinates.RDF, image_plane_distance=0.3))
         self._log(f"{CAMERA}/rgb", rr.Image(frame.rgb))
         self._log(f"{CAMERA}/depth", rr.DepthImage(frame.depth, meter=1.0))
-        detections = ctx.blackboard.get("detections", None) or []
+        detections = json_form(ctx.blackboard.get("detections", None) or [])
         labels = [f"{d.get('class')} {d.get('score', 0):.2f}" for d in detections]
         self._log(f"{CAMERA}/rgb/detections", rr.Boxes2D(
             array=[d["box2d"] for d in detections] or np.zeros((0, 4)), array_format=rr.Box2DFormat.XYXY,
