@@ -81,13 +81,13 @@ class HeadCamera:
         rot = Rotation.from_quat(orientation).as_matrix()
         forward, left, up = rot[:, 0], rot[:, 1], rot[:, 2]
         view = p.computeViewMatrix(position.tolist(), (position + forward).tolist(), up.tolist())
-        light = {}
+        light: dict[str, object] = {}
         if light_direction is not None:
             light["lightDirection"] = light_direction
         if light_ambient is not None:
-            light["lightAmbientCoeff"] = light_ambient  # type: ignore[assignment]
+            light["lightAmbientCoeff"] = light_ambient
         if light_diffuse is not None:
-            light["lightDiffuseCoeff"] = light_diffuse  # type: ignore[assignment]
+            light["lightDiffuseCoeff"] = light_diffuse
         _, _, rgba, depth_buffer, seg = p.getCameraImage(
             self.width, self.height, view, self.projection, renderer=p.ER_TINY_RENDERER,
             flags=p.ER_SEGMENTATION_MASK_OBJECT_AND_LINKINDEX, physicsClientId=client, **light)

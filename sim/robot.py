@@ -77,7 +77,7 @@ class MobileManipulator:
         self.upper = np.array([self.limits[n][1] for n in ARM_JOINTS])
         self.grip_force = 0.0
         self.ik_failure_rate = 0.0  # injected faults (SimWorld.inject_faults)
-        self.fault_rng: np.random.Generator | None = None
+        self.fault_rng = np.random.default_rng(0)  # inject_faults replaces it; drawn from at a fault's rate only
         for link in self.finger_links:
             p.changeDynamics(self.body, link, lateralFriction=1.0, spinningFriction=0.001,
                              frictionAnchor=True, physicsClientId=client)
@@ -196,7 +196,7 @@ class MobileManipulator:
         Use it to check a goal is feasible; follow a path with :meth:`solve_ik` seeded from the
         current posture so the arm moves continuously.
         """
-        if self.ik_failure_rate > 0 and self.fault_rng.random() < self.ik_failure_rate:  # type: ignore[union-attr]  # an injected fault
+        if self.ik_failure_rate > 0 and self.fault_rng.random() < self.ik_failure_rate:  # an injected fault
             return IKResult(self.arm_positions, float("inf"), float("inf"), False)
         best = self.solve_ik(position, orientation, base_pose)
         for seed in IK_RESTARTS:

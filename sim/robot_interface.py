@@ -42,7 +42,7 @@ class SensorFaults:
     odometry_noise: float = 0.0  # error per metre driven (m/m in x and y, rad/m in yaw)
     ft_noise: float = 0.0  # N, standard deviation of each force reading (torques: a tenth, N·m)
     camera_pose_error: np.ndarray = field(default_factory=lambda: np.eye(4))  # fixed extrinsics error
-    rng: np.random.Generator | None = None
+    rng: np.random.Generator = field(default_factory=lambda: np.random.default_rng(0))  # the faults' own stream
 
 
 class Odometry:
@@ -112,7 +112,7 @@ def robot_interface(world: SimWorld) -> Any:
         def wrist_wrench(self) -> np.ndarray:
             reading = np.array(arm.joint_feedback([wrist])[0][2], dtype=float)
             if faults.ft_noise > 0:
-                reading += faults.rng.normal(0.0, faults.ft_noise, 6) * np.array([1, 1, 1, 0.1, 0.1, 0.1])  # type: ignore[union-attr]
+                reading += faults.rng.normal(0.0, faults.ft_noise, 6) * np.array([1, 1, 1, 0.1, 0.1, 0.1])
             return reading
 
         @property

@@ -99,7 +99,7 @@ class SimWorld:
         self.held_ticks = {art.name: 0 for art in self.articulations}
         self.held: Articulation | None = None
         self.stall_rate, self.stall_time, self.stalled_until, self.stalls = 0.0, 1.0, -1.0, 0
-        self.fault_rng: np.random.Generator | None = None
+        self.fault_rng = np.random.default_rng(0)  # inject_faults replaces it; drawn from at a fault's rate only
         self.referee = Referee(self)
 
     # -- time --------------------------------------------------------------------------------
@@ -138,14 +138,14 @@ class SimWorld:
         self.steps += SUBSTEPS
         self.sim_time += self.control_dt
         if self.sensor_faults.odometry_noise > 0:
-            self.odometry.update(self.robot.base_pose, self.sensor_faults.odometry_noise, self.sensor_faults.rng)  # type: ignore[arg-type]
+            self.odometry.update(self.robot.base_pose, self.sensor_faults.odometry_noise, self.sensor_faults.rng)
         self.held = self._held_now()
         if self.held is not None and self._fingers_still():  # a hold, not a touch while the fingers close
             self.held_ticks[self.held.name] += 1
 
     def _maybe_stall(self) -> None:
         """While stalled, every joint holds where it is, whatever was commanded."""
-        if self.sim_time >= self.stalled_until and self.fault_rng.random() < self.stall_rate * self.control_dt:  # type: ignore[union-attr]
+        if self.sim_time >= self.stalled_until and self.fault_rng.random() < self.stall_rate * self.control_dt:
             self.stalled_until = self.sim_time + self.stall_time
             self.stalls += 1
         if self.sim_time < self.stalled_until:

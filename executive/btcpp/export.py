@@ -57,14 +57,16 @@ class _Exporter:
         if path in self.files:
             return self.files[path]
         doc = load_yaml_file(path, display)
-        name = doc.value["name"].value if "name" in doc.value else path.stem  # type: ignore[union-attr]
+        if doc is None:  # the tree was validated before it is exported: an empty file is a bug here
+            raise InputError.at(display, "an empty file is not a tree")
+        name = doc.value["name"].value if "name" in doc.value else path.stem
         taken = {f.id for f in self.files.values()}
         tree_id, n = name, 2
         while tree_id in taken:
             tree_id, n = f"{name}-{n}", n + 1
-        parameters = doc.value["parameters"].plain() if "parameters" in doc.value else {}  # type: ignore[union-attr]
-        inputs = doc.value["inputs"].plain() if "inputs" in doc.value else []  # type: ignore[union-attr]
-        entry = _TreeFile(id=tree_id, parameters=parameters or {}, inputs=inputs or [], path=path, doc=doc)  # type: ignore[arg-type]
+        parameters = doc.value["parameters"].plain() if "parameters" in doc.value else {}
+        inputs = doc.value["inputs"].plain() if "inputs" in doc.value else []
+        entry = _TreeFile(id=tree_id, parameters=parameters or {}, inputs=inputs or [], path=path, doc=doc)
         self.files[path] = entry
         entry.element = self.behaviour_tree(entry, display)
         return entry
@@ -82,19 +84,19 @@ class _Exporter:
         ((type_name, body),) = ynode.value.items()
         if type_name == "include":
             return self.subtree(body, entry, display)
-        node_type = self.registry.get(type_name)
+        node_type = self.registry[type_name]
         fields = {"children": body} if body.is_list else (body.value if body.is_map else {})
         written = {k: v for k, v in fields.items() if k not in ("child", "children", "name")}
-        values = {p.name: p.default for p in node_type.params if not p.required}  # type: ignore[union-attr]
+        values = {p.name: p.default for p in node_type.params if not p.required}
         values.update({k: self.value(v, entry) for k, v in written.items()})
         mapping = btcpp_node_for(type_name, values)
         if mapping is not None:
             element = ET.Element(mapping.btcpp, btcpp_attributes(mapping, node_type, values))
         else:
-            self.used[type_name] = node_type  # type: ignore[assignment]
+            self.used[type_name] = node_type
             element = ET.Element(type_name)
             for key, value in written.items():
-                element.set(key, port_text(node_type.param(key), self.value(value, entry)))  # type: ignore[union-attr]
+                element.set(key, port_text(node_type.declared(key), self.value(value, entry)))
         if "name" in fields and fields["name"].value is not None:
             element.attrib = {"name": str(fields["name"].value), **element.attrib}
         children = [fields["child"]] if "child" in fields else fields["children"].value if "children" in fields else []
@@ -171,7 +173,8 @@ def export_tree(path: str | Path, registry: Registry | None = None,
         for key, value in settings.items():
             ET.SubElement(metadata, key).text = json.dumps(value)
     for entry in exporter.files.values():
-        root.append(entry.element)  # type: ignore[arg-type]
+        if entry.element is not None:  # each file's element is made as it is first read
+            root.append(entry.element)
     root.append(exporter.models())
     ET.indent(root, space="  ")
     header = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"

@@ -291,11 +291,11 @@ class _Importer:
                                         "failure and succeeds when all (success_count=\"-1\") or one "
                                         "(success_count=\"1\") child has; expected failure_count=\"1\"")
                 return tag, {}, None, {}
-            node_type = self.registry.get(mapping.handlebt)
+            built_in = self.registry[mapping.handlebt]
             ports: dict[str, Any] = {port: param for param, port in mapping.ports}
             ports["__fixed__"] = tuple(port for port, _ in mapping.fixed)
-            implied = {name: value for name, value in mapping.when if node_type.param(name).default != value}  # type: ignore[union-attr]
-            return mapping.handlebt, ports, node_type, implied
+            implied = {name: value for name, value in mapping.when if built_in.declared(name).default != value}
+            return mapping.handlebt, ports, built_in, implied
         if tag in NOT_EXPRESSIBLE:
             self.error(element.loc, f"BehaviorTree.CPP's {tag} has no handlebt equivalent: {NOT_EXPRESSIBLE[tag]}")
             return tag, {}, None, {}

@@ -83,12 +83,12 @@ class TreeInstance:
         self.end_order.extend(reversed(opened))
 
     def _node(self, spec: NodeSpec) -> tuple[str, dict[str, str]]:
-        node_type = self.registry.get(spec.type)
+        node_type = self.registry[spec.type]
         mapping = btcpp_node_for(spec.type, spec.params)
         if mapping is not None:
             return mapping.btcpp, btcpp_attributes(mapping, node_type, spec.params)
-        self._used[spec.type] = node_type  # type: ignore[assignment]
-        return spec.type, {k: port_text(node_type.param(k), v) for k, v in spec.params.items() if v is not None}  # type: ignore[union-attr]
+        self._used[spec.type] = node_type
+        return spec.type, {k: port_text(node_type.declared(k), v) for k, v in spec.params.items() if v is not None}
 
     def behaviours(self, root: Any) -> list[Any]:
         """Each node's py_trees behaviour, in uid order (the builder makes one behaviour per node, in order)."""
@@ -119,7 +119,8 @@ class StatusTracker:
         if root is not self._root:
             self._root, self._behaviours = root, self.instance.behaviours(root)
         now = [bt_status(b.status) for b in self._behaviours]
-        starts, ends = [], []  # type: ignore[var-annotated]
+        starts: list[tuple[int, BtStatus]] = []
+        ends: list[tuple[int, BtStatus]] = []
         for index, (was, new) in enumerate(zip(self.status, now, strict=True)):
             if was == new:
                 continue

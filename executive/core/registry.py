@@ -52,6 +52,13 @@ class NodeType:
                 return p
         return None
 
+    def declared(self, name: str) -> Param:
+        """A parameter of a tree already validated against this type: KeyError (a bug) if it is not declared."""
+        found = self.param(name)
+        if found is None:
+            raise KeyError(f"{self.name!r} declares no parameter {name!r}")
+        return found
+
     @property
     def all_params(self) -> tuple[Param, ...]:
         return COMMON_PARAMS + self.params
@@ -111,6 +118,13 @@ class Registry:
 
     def get(self, name: str) -> NodeType | None:
         return self._types.get(name)
+
+    def __getitem__(self, name: str) -> NodeType:
+        """The type of a node in a tree already validated: KeyError (a bug) if none has that name."""
+        found = self._types.get(name)
+        if found is None:
+            raise KeyError(f"no node type {name!r} is registered")
+        return found
 
     def names(self) -> list[str]:
         return sorted(self._types)
