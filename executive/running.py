@@ -1,10 +1,11 @@
 """Running a tree on the simulated robot: the one wiring of world, recorder, replay log, Groot2, learner and runner.
 
-Use :func:`run` (``handlebt.run``) to run episodes of a tree from Python: a notebook, a test, another
-program. ``handlebt run`` is a thin shell over it, so the two give the same :class:`RunReport` for the
-same arguments (``RunReport.to_json()`` is what ``handlebt run --json`` prints). Every input is checked
-before anything starts; a bad one raises :class:`~handlebt.executive.core.diagnostics.InputError`
-naming the keyword (``faults detector_miss: ...``), and whatever was opened is closed whatever happens.
+Use :func:`run` (``handlebt.run``) to run episodes of a tree from Python (a notebook, a test, another
+program), :func:`collect` (``handlebt.collect``) to run many and append each to an experience store.
+``handlebt run`` and ``handlebt collect`` are thin shells over them: ``RunReport.to_json()`` is what
+``handlebt run --json`` prints for the same arguments. Every input is checked before anything starts;
+a bad one raises :class:`~handlebt.executive.core.diagnostics.InputError` naming the keyword
+(``faults detector_miss: ...``), and whatever was opened is closed whatever happens.
 """
 
 from __future__ import annotations
@@ -207,6 +208,29 @@ def _loaded(tree: TreeSource | TreeSpec, given: Mapping[str, object] | None, lea
     return load_tree(path, parameters)
 
 
+def _episode_settings(tree: TreeSource | TreeSpec, given: Mapping[str, object] | None,
+                      scene: str | Mapping[str, object] | None, faults: Mapping[str, object] | None,
+                      keywords: Mapping[str, object], learn: Path | None
+                      ) -> tuple[TreeSpec, dict[str, Any] | None, dict[str, Any]]:
+    """The tree (loaded with its parameters and the learner's model), the scene override and the faults that
+    :func:`run` and :func:`collect` are given; InputError with every problem."""
+    preset, scene_set, injected = _split_scene_and_faults(keywords, scene, faults)
+    spec = _loaded(tree, given, learn)
+    try:
+        override = scene_override(spec.scene, preset, _pairs(scene_set))
+    except InputError as exc:  # a keyword that is neither a fault nor one of the scene's parameters: say both
+        unknown = [d for d in exc.diagnostics if d.message.startswith("unknown")
+                   and d.location.file.removeprefix("scene ") in keywords]
+        for problem in unknown:
+            name = problem.location.file.removeprefix("scene ")
+            exc.diagnostics[exc.diagnostics.index(problem)] = Diagnostic(
+                Location(name, 0), f"neither a fault{suggestion(name, FAULTS_BY_NAME)} nor a parameter of the "
+                                   f"{(preset or spec.scene.get('preset'))!r} scene; faults: "
+                                   f"{', '.join(FAULTS_BY_NAME)} (`handlebt fields` lists both)")
+        raise InputError(exc.diagnostics) from None
+    return spec, override, {**spec.faults, **check_assignments(_pairs(injected), FAULTS_BY_NAME, "faults", "fault")}
+
+
 def _recording_path(record: str | os.PathLike[str] | bool | None, tree: TreeSpec, seed: int) -> Path | None:
     if record is None or record is False:
         return None
@@ -311,26 +335,12 @@ def run(
     limit = DEFAULT_MAX_SIM_TIME if max_sim_time is None else _check_positive(max_sim_time, "max_sim_time")
     if spawn and record in (None, False):
         raise InputError.at("spawn", "a live viewer streams the recording: give record= too", line=0)
-    preset, scene_set, injected = _split_scene_and_faults(scene_and_faults, scene, faults)
     model = None
     if learn is not None:
         from handlebt.executive.learning.lifelong import model_beside
 
         model = model_beside(Path(learn))
-    spec = _loaded(tree, set, model)
-    try:
-        override = scene_override(spec.scene, preset, _pairs(scene_set))
-    except InputError as exc:  # a keyword that is neither a fault nor one of the scene's parameters: say both
-        unknown = [d for d in exc.diagnostics if d.message.startswith("unknown")
-                   and d.location.file.removeprefix("scene ") in scene_and_faults]
-        for problem in unknown:
-            name = problem.location.file.removeprefix("scene ")
-            exc.diagnostics[exc.diagnostics.index(problem)] = Diagnostic(
-                Location(name, 0), f"neither a fault{suggestion(name, FAULTS_BY_NAME)} nor a parameter of the "
-                                   f"{(preset or spec.scene.get('preset'))!r} scene; faults: "
-                                   f"{', '.join(FAULTS_BY_NAME)} (`handlebt fields` lists both)")
-        raise InputError(exc.diagnostics) from None
-    chosen_faults = {**spec.faults, **check_assignments(_pairs(injected), FAULTS_BY_NAME, "faults", "fault")}
+    spec, override, chosen_faults = _episode_settings(tree, set, scene, faults, scene_and_faults, model)
     world_factory = _world_factory(gui)
     recording = _recording_path(record, spec, seed)
     results: list[EpisodeResult] = []
@@ -347,6 +357,73 @@ def run(
                 on_episode(EpisodeDone(index, episodes, result, learner is not None, refit))
     return RunReport(spec.name, results, recording, active(chosen_faults),
                      learner.to_json() if learner is not None else None)
+
+
+@dataclass
+class CollectReport:
+    """The result of :func:`collect`: the episodes (in the order they finished), the batch they were stored
+    under, and how many rows the store holds now."""
+
+    tree: str
+    store: Path
+    batch: str
+    episodes: list[EpisodeResult]
+    rows_before: int
+    rows_after: int
+
+    @property
+    def succeeded(self) -> int:
+        return sum(r.succeeded for r in self.episodes)
+
+    @property
+    def success_rate(self) -> float:
+        return self.succeeded / len(self.episodes) if self.episodes else 0.0
+
+    def summary(self) -> str:
+        """One line for a person, as ``handlebt collect`` prints it."""
+        return (f"{self.tree}: {self.succeeded}/{len(self.episodes)} episodes succeeded; wrote "
+                f"{self.rows_after - self.rows_before} rows (batch {self.batch}) to {self.store}, which now holds "
+                f"{self.rows_after}")
+
+
+def collect(
+    tree: TreeSource | TreeSpec,
+    *,
+    episodes: int,
+    store: str | os.PathLike[str],
+    seed: int = 0,
+    workers: int = 1,
+    set: Mapping[str, object] | None = None,
+    scene: str | Mapping[str, object] | None = None,
+    faults: Mapping[str, object] | None = None,
+    max_sim_time: float | None = None,
+    ray: str | None = None,
+    progress: bool = True,
+    **scene_and_faults: object,
+) -> CollectReport:
+    """Run ``episodes`` episodes of a tree (seeds ``seed``, ...) on ``workers`` processes (or Ray tasks: ``ray``
+    is ``"local"`` or a cluster's address) and append each to the experience store at ``store`` (created if
+    new) as it finishes, for ``handlebt train``. The tree, scene and faults are given as to :func:`run`;
+    ``progress`` shows a progress line on stderr. Raises :class:`InputError` on any bad input."""
+    episodes = _check_whole(episodes, "episodes", 1)
+    seed = _check_whole(seed, "seed", 0, MAX_SEED)
+    workers = _check_whole(workers, "workers", 1)
+    limit = DEFAULT_MAX_SIM_TIME if max_sim_time is None else _check_positive(max_sim_time, "max_sim_time")
+    spec, override, chosen_faults = _episode_settings(tree, set, scene, faults, scene_and_faults, None)
+    from handlebt.executive.core.runner import episode_seeds
+    from handlebt.executive.learning.collect import collect as collect_episodes
+    from handlebt.models.experience import ExperienceStore, StoreError
+
+    try:
+        opened = ExperienceStore(Path(store))
+    except StoreError as exc:
+        raise InputError.at("store", str(exc), line=0) from None
+    with opened:
+        before = opened.count()
+        batch, results = collect_episodes(spec, episode_seeds(seed, episodes), opened, workers, override, limit,
+                                          progress=progress, faults=chosen_faults, ray_address=ray)
+        after = opened.count()
+    return CollectReport(spec.name, Path(store), batch, results, before, after)
 
 
 def _can_spawn() -> bool:

@@ -9,6 +9,7 @@ Use this module to run trees from Python, the way ``handlebt run`` does from a s
 
 :func:`load_tree` checks a tree (a file, or a shipped tree by name) and raises :class:`InputError` with
 every located problem; :func:`run` runs it on the simulated robot and returns a :class:`RunReport`;
+:func:`collect` runs many episodes into an experience store (for ``handlebt train``);
 :func:`run_tree_tests` runs a tree test file without physics. To add your own node, decorate an
 :class:`Action` with :func:`node` and declare its :class:`Param` s (register the module under the
 ``handlebt.nodes`` entry point); to drive your own robot, implement :class:`Robot`.
@@ -31,12 +32,13 @@ from handlebt.executive.core.registry import node  # noqa: E402
 from handlebt.executive.core.runner import EpisodeResult  # noqa: E402
 from handlebt.executive.core.tree_loader import TreeSpec  # noqa: E402
 from handlebt.executive.loading import load_tree  # noqa: E402
-from handlebt.executive.running import EpisodeDone, RunReport, run  # noqa: E402
+from handlebt.executive.running import CollectReport, EpisodeDone, RunReport, collect, run  # noqa: E402
 from handlebt.executive.shipped import shipped_names as shipped_trees  # noqa: E402
 from handlebt.executive.tree_tests import TreeTestResult, run_tree_tests  # noqa: E402
 
 __all__ = [
     "Action",
+    "CollectReport",
     "Diagnostic",
     "EpisodeDone",
     "EpisodeResult",
@@ -50,6 +52,7 @@ __all__ = [
     "TreeSpec",
     "TreeTestResult",
     "__version__",
+    "collect",
     "load_tree",
     "node",
     "run",

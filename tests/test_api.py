@@ -61,3 +61,16 @@ def test_run_returns_the_report_that_run_json_prints(capsys, tmp_path):
     for episode in (*printed["episodes"], *api["episodes"]):
         episode.pop("wall_time")
     assert printed == api
+
+
+def test_collect_runs_episodes_into_a_store_as_handlebt_collect_does(tmp_path, capsys):
+    store = tmp_path / "rollouts.sqlite"
+    report = handlebt.collect("smoke", episodes=2, seed=7, store=store, progress=False)
+    assert report.success_rate == 1.0 and report.rows_after - report.rows_before == 2
+    assert sorted(r.seed for r in report.episodes) == [7, 8] and report.store == store
+    assert main(["collect", "smoke", "--episodes", "1", "--seed", "9", "--store", str(store)]) == 0
+    assert "which now holds 3" in capsys.readouterr().out
+    with pytest.raises(handlebt.InputError, match="^store: "):
+        handlebt.collect("smoke", episodes=1, store=tmp_path)
+    assert main(["collect", "smoke", "--episodes", "1", "--store", str(tmp_path)]) == 2
+    assert "--store: " in capsys.readouterr().err

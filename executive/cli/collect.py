@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from handlebt.executive.cli.arguments import EXIT_OK, count, episode_options, load, open_store, scene_override
+from handlebt.executive.cli.arguments import EXIT_OK, cli_options, count, episode_options, load, scene_of
 
 
 def register(sub: Any) -> None:
@@ -21,19 +21,16 @@ def register(sub: Any) -> None:
 
 
 def collect_command(args: argparse.Namespace) -> int:
-    from handlebt.executive.core.faults import parse_injections
-    from handlebt.executive.core.runner import DEFAULT_MAX_SIM_TIME, episode_seeds
-    from handlebt.executive.learning.collect import collect
+    from handlebt.executive.running import collect
 
-    tree = load(args.tree, dict(args.set))
-    faults = parse_injections(args.inject, tree.faults)
-    override = scene_override(args, tree.scene)
-    with open_store(args.store) as store:
-        before = store.count()
-        batch, results = collect(tree, episode_seeds(args.seed, args.episodes), store, args.workers, override,
-                                 args.max_sim_time or DEFAULT_MAX_SIM_TIME, faults=faults, ray_address=args.ray)
-        total = store.count()
-    succeeded = sum(r.succeeded for r in results)
-    print(f"{tree.name}: {succeeded}/{len(results)} episodes succeeded; wrote {total - before} rows (batch "
-          f"{batch}) to {args.store}, which now holds {total}")
+    with cli_options(COLLECT_OPTIONS, {"set": "--set", "scene": "--scene-set", "faults": "--inject"}):
+        tree = load(args.tree, dict(args.set))
+        report = collect(tree, episodes=args.episodes, store=args.store, seed=args.seed, workers=args.workers,
+                         scene=scene_of(args), faults=dict(args.inject), max_sim_time=args.max_sim_time, ray=args.ray)
+    print(report.summary())
     return EXIT_OK
+
+
+COLLECT_OPTIONS = {"episodes": "--episodes", "store": "--store", "seed": "--seed", "workers": "--workers",
+                   "scene": "--scene", "max_sim_time": "--max-sim-time"}
+"""The keywords of :func:`handlebt.collect` that ``handlebt collect``'s options give, for its error messages."""
