@@ -70,7 +70,7 @@ def test_collect_runs_episodes_into_a_store_as_handlebt_collect_does(tmp_path, c
     assert sorted(r.seed for r in report.episodes) == [7, 8] and report.store == store
     assert main(["collect", "smoke", "--episodes", "1", "--seed", "9", "--store", str(store)]) == 0
     assert "which now holds 3" in capsys.readouterr().out
-    with pytest.raises(handlebt.InputError, match="^store: "):
+    with pytest.raises(handlebt.InputError, match=r"^store: "):
         handlebt.collect("smoke", episodes=1, store=tmp_path)
     assert main(["collect", "smoke", "--episodes", "1", "--store", str(tmp_path)]) == 2
     assert "--store: " in capsys.readouterr().err
