@@ -66,8 +66,23 @@ class EpisodeDone:
         return f"episode {self.index + 1}/{self.total} {self.result.summary()}{learned}"
 
 
+class _Tally:
+    """What every report of episodes says: how many succeeded, and the rate."""
+
+    episodes: list[EpisodeResult]
+
+    @property
+    def succeeded(self) -> int:
+        """How many episodes succeeded (the tree's root returned SUCCESS)."""
+        return sum(r.succeeded for r in self.episodes)
+
+    @property
+    def success_rate(self) -> float:
+        return self.succeeded / len(self.episodes) if self.episodes else 0.0
+
+
 @dataclass
-class RunReport:
+class RunReport(_Tally):
     """The result of :func:`run`: every episode, and the run's rates.
 
     ``episodes`` are in seed order; ``recording`` is the rerun file written (None: none); ``faults`` the
@@ -79,15 +94,6 @@ class RunReport:
     recording: Path | None = None
     faults: dict[str, Any] = field(default_factory=dict)
     learning: dict[str, Any] | None = None
-
-    @property
-    def succeeded(self) -> int:
-        """How many episodes succeeded (the tree's root returned SUCCESS)."""
-        return sum(r.succeeded for r in self.episodes)
-
-    @property
-    def success_rate(self) -> float:
-        return self.succeeded / len(self.episodes) if self.episodes else 0.0
 
     @property
     def first_attempt_rate(self) -> float:
@@ -360,7 +366,7 @@ def run(
 
 
 @dataclass
-class CollectReport:
+class CollectReport(_Tally):
     """The result of :func:`collect`: the episodes (in the order they finished), the batch they were stored
     under, and how many rows the store holds now."""
 
@@ -370,14 +376,6 @@ class CollectReport:
     episodes: list[EpisodeResult]
     rows_before: int
     rows_after: int
-
-    @property
-    def succeeded(self) -> int:
-        return sum(r.succeeded for r in self.episodes)
-
-    @property
-    def success_rate(self) -> float:
-        return self.succeeded / len(self.episodes) if self.episodes else 0.0
 
     def summary(self) -> str:
         """One line for a person, as ``handlebt collect`` prints it."""
