@@ -320,6 +320,7 @@ def run(
     gui: bool = False,
     spawn: bool = False,
     on_episode: Callable[[EpisodeDone], None] | None = None,
+    world: WorldFactory | None = None,
     **scene_and_faults: object,
 ) -> RunReport:
     """Run ``episodes`` episodes of a tree on the simulated robot (seeds ``seed``, ``seed + 1``, ...).
@@ -331,7 +332,10 @@ def run(
     ``record`` writes a rerun recording and its BT.CPP replay log (``True``: ``runs/TREE-SEED.rrd``);
     ``learn`` names an experience store to learn from after every episode (the model beside it);
     ``groot`` serves Groot2's live monitor on that port (paced to real time unless ``pace`` says otherwise).
-    Returns a :class:`RunReport`; raises :class:`InputError` on any bad input, before anything runs.
+    ``world`` runs the episodes on your own world instead of the PyBullet simulation (a real robot's driver,
+    another simulator): a callable ``(scene, seed) -> World`` (see :class:`~handlebt.executive.core.world.World`;
+    the skills act through its ``robot_interface()``). Returns a :class:`RunReport`; raises :class:`InputError` on
+    any bad input, before anything runs.
     """
     episodes = _check_whole(episodes, "episodes", 1)
     seed = _check_whole(seed, "seed", 0, MAX_SEED)
@@ -347,7 +351,7 @@ def run(
 
         model = model_beside(Path(learn))
     spec, override, chosen_faults = _episode_settings(tree, set, scene, faults, scene_and_faults, model)
-    world_factory = _world_factory(gui)
+    world_factory = world if world is not None else _world_factory(gui)
     recording = _recording_path(record, spec, seed)
     results: list[EpisodeResult] = []
     learner: LifelongLearner | None = None

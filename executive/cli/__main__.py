@@ -4,4 +4,5 @@ import sys
 
 from handlebt.executive.cli.main import main
 
-sys.exit(main())
+if __name__ == "__main__":  # importing it (a docs tool, say) runs nothing
+    sys.exit(main())
