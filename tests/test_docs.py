@@ -1,0 +1,129 @@
+"""A newcomer learns from the docs site: every tree in it is valid, every tutorial's commands run, the site builds.
+
+The tutorials are checked the way a reader walks them: the files they show (a code block whose first line
+is ``# file: NAME``) are written into a fresh folder beside a copy of the shipped trees, then each
+``handlebt`` command of their ``bash`` blocks runs there in order, with small episode counts. A command
+whose comment says "not in the smoke test" (a long benchmark, a live Groot2 server) is left out.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shlex
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from handlebt.executive.core.diagnostics import InputError
+from handlebt.executive.loading import load_tree
+from handlebt.executive.reference import reference_pages
+from handlebt.executive.results import TABLES, render
+
+ROOT = Path(__file__).resolve().parent.parent
+DOCS = ROOT / "docs"
+PAGES = sorted(DOCS.rglob("*.md"))
+BLOCK = re.compile(r"^```(\w+)\n(.*?)^```", re.M | re.S)
+SMALL = {"--episodes": "2", "--batch": "2", "--rounds": "1"}
+
+
+def blocks(page: Path, language: str) -> list[str]:
+    return [body for lang, body in BLOCK.findall(page.read_text(encoding="utf-8")) if lang == language]
+
+
+def trees_in_docs() -> list[tuple[str, str]]:
+    return [(str(page.relative_to(DOCS)), body) for page in PAGES for body in blocks(page, "yaml")
+            if re.search(r"^root:", body, re.M) and "--8<--" not in body]
+
+
+def workspace(where: Path) -> Path:
+    """A reader's folder: a copy of the shipped trees (``trees/``) and the models they name (``models/``)."""
+    shutil.copytree(ROOT / "trees", where / "trees")
+    (where / "models").symlink_to(ROOT / "models", target_is_directory=True)
+    return where
+
+
+@pytest.mark.parametrize(("page", "tree"), trees_in_docs(), ids=lambda value: value if "\n" not in value else "")
+def test_every_tree_in_the_docs_is_valid(page, tree, tmp_path):
+    path = workspace(tmp_path) / "trees" / "from_the_docs.yaml"  # where a shipped tree's relative paths hold
+    path.write_text(tree, encoding="utf-8")
+    try:
+        load_tree(path)
+    except InputError as exc:
+        pytest.fail(f"docs/{page}: a tree that does not validate:\n{exc}")
+
+
+def test_there_are_trees_in_the_docs_to_check():
+    assert len(trees_in_docs()) >= 3
+
+
+def test_the_reference_and_results_pages_are_written_from_the_code():
+    pages = reference_pages()
+    from handlebt.executive.core.registry import default_registry
+
+    assert all(f"### `{name}`" in pages["reference/nodes.md"] for name in default_registry().names())
+    assert "## `handlebt run`" in pages["reference/cli.md"] and "`--inject`" in pages["reference/cli.md"]
+    assert "`detector_miss`" in pages["reference/fields.md"] and "`bar_length`" in pages["reference/fields.md"]
+    assert pages["reference/handlebt.schema.json"] == (ROOT / "trees" / "handlebt.schema.json").read_text()
+    for name, table in TABLES.items():
+        assert render(table).startswith(f"# {table.title}"), name
+
+
+def tutorial_commands(page: Path) -> list[list[str]]:
+    """The ``handlebt`` commands of a page's bash blocks, in order, with small episode counts."""
+    found = []
+    for body in blocks(page, "bash"):
+        for line in body.replace("\\\n", " ").splitlines():
+            command, _, comment = line.partition("#")
+            words = shlex.split(command)
+            if not words or words[0] not in ("handlebt", "mkdir", "python") or "not in the smoke test" in comment:
+                continue
+            for index, word in enumerate(words[:-1]):
+                if word in SMALL:
+                    words[index + 1] = SMALL[word]
+            found.append(words)
+    return found
+
+
+def written_files(page: Path) -> dict[str, str]:
+    """The files a page asks its reader to write: code blocks whose first line is ``# file: NAME``."""
+    return {match.group(1): body for _, body in BLOCK.findall(page.read_text(encoding="utf-8"))
+            if (match := re.match(r"# file: (\S+)\n", body))}
+
+
+TUTORIALS = ["getting-started.md", "tutorials/first-tree.md", "tutorials/tree-tests.md", "tutorials/learning.md",
+             "tutorials/groot-and-btcpp.md", "tutorials/your-own-robot.md"]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("page", TUTORIALS)
+def test_each_tutorials_commands_run_as_written(page, tmp_path):
+    where = workspace(tmp_path)
+    for name, text in written_files(DOCS / page).items():
+        (where / name).write_text(text, encoding="utf-8")
+    shutil.copy(DOCS / "examples" / "my_robot.py", where / "my_robot.py")
+    commands = tutorial_commands(DOCS / page)
+    assert commands, f"docs/{page} has no command to run"
+    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"}
+    for words in commands:
+        if words[0] == "python":
+            words = [sys.executable, *words[1:]]
+        done = subprocess.run(words, cwd=where, env=env, capture_output=True, text=True, timeout=600)
+        assert done.returncode in (0, 1), f"docs/{page}: `{shlex.join(words)}` exited {done.returncode}:\n" \
+                                          f"{done.stdout[-2000:]}\n{done.stderr[-2000:]}"
+        assert "Traceback" not in done.stderr, f"docs/{page}: `{shlex.join(words)}`:\n{done.stderr[-3000:]}"
+
+
+@pytest.mark.slow
+def test_the_docs_site_builds_with_warnings_as_errors(tmp_path):
+    done = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(tmp_path / "site")],
+                          cwd=ROOT, capture_output=True, text=True, timeout=600,
+                          env={**os.environ, "DISABLE_MKDOCS_2_WARNING": "true", "NO_MKDOCS_2_WARNING": "1"})
+    assert done.returncode == 0, done.stderr[-5000:]
+    site = tmp_path / "site"
+    api = site / "reference" / "api" / "index.html"
+    assert (site / "reference" / "nodes" / "index.html").is_file() and api.is_file()
+    assert "handlebt.run" in api.read_text(encoding="utf-8")
