@@ -21,6 +21,7 @@ from handlebt.executive.cli import (
     import_xml,
     nodes,
     recording,
+    results,
     run,
     schema,
     show,
@@ -31,8 +32,8 @@ from handlebt.executive.cli import (
 from handlebt.executive.cli.arguments import EXIT_INPUT, EXIT_OK
 from handlebt.executive.core.diagnostics import InputError
 
-COMMANDS = (run, collect, train, bench, detector, validate, test, show, export, import_xml, recording, schema, nodes,
-            fields)
+COMMANDS = (run, collect, train, bench, results, detector, validate, test, show, export, import_xml, recording,
+            schema, nodes, fields)
 
 
 def parser() -> argparse.ArgumentParser:

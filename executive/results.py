@@ -1,0 +1,168 @@
+"""The results pages: each table declared once, with the commands that measure it, rendered from their JSON.
+
+Use ``handlebt results measure TABLE`` to run a table's commands and keep what they print, with when,
+where and from which code (``docs/results/data/TABLE.json``); the docs site renders each page from that
+file (:func:`render`), so re-measuring a figure is running its command again, never editing prose. Every
+rate is printed with its 95 % interval (Wilson's).
+"""
+
+from __future__ import annotations
+
+import datetime
+import json
+import math
+import os
+import platform
+import shlex
+import subprocess
+import sys
+from collections.abc import Callable, Iterable
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+DATA = Path("docs") / "results" / "data"
+"""Where ``handlebt results measure`` keeps each table's measurements (relative to the checkout)."""
+
+TEST_SEEDS = 200_000
+"""The first test-split seed (see :mod:`handlebt.executive.learning.splits`): figures are reported here."""
+
+
+def wilson(successes: int, trials: int, z: float = 1.959964) -> tuple[float, float]:
+    """The 95 % Wilson score interval of a rate (``successes`` of ``trials``); (0, 1) with no trials."""
+    if trials == 0:
+        return 0.0, 1.0
+    p = successes / trials
+    centre = (p + z * z / (2 * trials)) / (1 + z * z / trials)
+    half = z * math.sqrt(p * (1 - p) / trials + z * z / (4 * trials * trials)) / (1 + z * z / trials)
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def rate(successes: int, trials: int) -> str:
+    """A rate as a page prints it: ``92 % [81, 97] (46/50)``."""
+    low, high = wilson(successes, trials)
+    share = successes / trials if trials else 0.0
+    return f"{100 * share:.0f} % [{100 * low:.0f}, {100 * high:.0f}] ({successes}/{trials})"
+
+
+@dataclass(frozen=True)
+class Measurement:
+    """One command whose JSON output a table is made from, by its row's name."""
+
+    row: str
+    command: tuple[str, ...]
+    """The ``handlebt`` command line, without ``handlebt`` (it must print one JSON object)."""
+
+
+@dataclass(frozen=True)
+class ResultsTable:
+    """A results page: what it measures, the commands that measure it, and how its table is written."""
+
+    name: str
+    title: str
+    intro: str
+    measurements: tuple[Measurement, ...]
+    render_rows: Callable[[dict[str, Any]], list[str]]
+    """Markdown lines of the table, from each row's JSON by row name."""
+
+
+def _opened_within(episode: dict[str, Any], attempts: int) -> bool:
+    return any(g.get("outcome") == "grasp+pull" for g in episode.get("grasps", [])[:attempts])
+
+
+def _tree_rows(results: dict[str, Any]) -> list[str]:
+    lines = ["| tree | sampling | opened by the 1st attempt | ≤ 3 attempts | ≤ 6 (after looking again) | "
+             "tree succeeded | attempts per episode | agreement | wall time per episode |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for row, data in results.items():
+        tree, sampling = row.rsplit(" ", 1)
+        episodes = data["episodes"]
+        n = len(episodes)
+        within = {k: sum(_opened_within(e, k) for e in episodes) for k in (1, 3, 6)}
+        succeeded = sum(e["status"] == "SUCCESS" for e in episodes)
+        wall = sum(e["wall_time"] for e in episodes) / n
+        agreement = "–" if data.get("agreement") is None else f"{data['agreement']:.2f}"
+        lines.append(f"| {tree} | {sampling} | {rate(within[1], n)} | {rate(within[3], n)} | **{rate(within[6], n)}** "
+                     f"| {rate(succeeded, n)} | {data['mean_attempts']:.1f} | {agreement} | {wall:.2f} s |")
+    return lines
+
+
+def _tree_measurements(episodes: int = 50) -> tuple[Measurement, ...]:
+    trees = ("open_drawer", "open_fridge", "open_lever_door", "open_knob_cabinet")
+    return tuple(Measurement(f"{tree} {sampling}", ("run", tree, "--episodes", str(episodes), "--seed", str(TEST_SEEDS),
+                                                   "--json", "--no-record", *extra))
+                 for tree in trees for sampling, extra in (("learned", ()), ("uniform", ("--set", "model=null"))))
+
+
+TABLES = {table.name: table for table in (
+    ResultsTable(
+        "trees", "The shipped trees",
+        "Each shipped tree on the 50 test scenes 200 000–200 049 (never used to choose a setting), with the "
+        "shipped grasp models (learned) and sampling uniformly in the handle's box (`--set model=null`). "
+        "*Opened within k attempts* is the referee's verdict from ground truth; *agreement* the share of "
+        "attempts on which the robot's own verdict was the referee's; the wall time is this machine's.",
+        _tree_measurements(), _tree_rows),
+)}
+"""Every results page, by name."""
+
+
+def _machine() -> dict[str, Any]:
+    return {"system": platform.system(), "machine": platform.machine(), "processor": platform.processor() or None,
+            "cpus": os.cpu_count(), "python": platform.python_version()}
+
+
+def measure(table: ResultsTable, data: Path = DATA, workers: int = 1,
+            rows: Iterable[str] | None = None, progress: Callable[[str], None] | None = None) -> Path:
+    """Run a table's commands (``workers`` at a time) and write their JSON, each with its command, date, machine
+    and code, to ``data/NAME.json``; rows not asked for keep what they had. Returns the file."""
+    from handlebt.executive.learning.provenance import git_commit
+    from handlebt.models.experience import project_version
+
+    wanted = set(rows) if rows is not None else {m.row for m in table.measurements}
+    unknown = wanted - {m.row for m in table.measurements}
+    if unknown:
+        raise ValueError(f"{table.name} has no rows {sorted(unknown)}")
+    path = data / f"{table.name}.json"
+    kept = json.loads(path.read_text()) if path.is_file() else {"rows": {}}
+
+    def one(measurement: Measurement) -> tuple[str, dict[str, Any]]:
+        started = datetime.datetime.now(datetime.UTC)
+        done = subprocess.run([sys.executable, "-m", "handlebt", *measurement.command], capture_output=True,
+                              text=True, check=False)
+        if not done.stdout.strip().startswith("{"):
+            raise RuntimeError(f"`handlebt {shlex.join(measurement.command)}` printed no JSON: {done.stderr[-2000:]}")
+        if progress is not None:
+            progress(f"{table.name}: {measurement.row} done")
+        return measurement.row, {"command": "handlebt " + shlex.join(measurement.command),
+                                 "date": started.isoformat(timespec="seconds"), "result": json.loads(done.stdout)}
+
+    chosen = [m for m in table.measurements if m.row in wanted]
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        for row, measured in pool.map(one, chosen):
+            kept["rows"][row] = measured
+    kept.update(table=table.name, machine=_machine(), handlebt=project_version(), commit=git_commit())
+    kept["rows"] = {m.row: kept["rows"][m.row] for m in table.measurements if m.row in kept["rows"]}
+    data.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(kept, separators=(",", ":")) + "\n")  # the raw measurements: compact
+    return path
+
+
+def render(table: ResultsTable, data: Path = DATA) -> str:
+    """The table's page, from its measurements (a page that says how to measure them when there are none)."""
+    path = data / f"{table.name}.json"
+    lines = [f"# {table.title}", "", table.intro, ""]
+    if not path.is_file():
+        return "\n".join([*lines, f"_Not measured yet: run `handlebt results measure {table.name}`._", ""])
+    kept = json.loads(path.read_text())
+    measured = kept["rows"]
+    lines += table.render_rows({row: m["result"] for row, m in measured.items()})
+    machine = kept["machine"]
+    dates = sorted(m["date"][:10] for m in measured.values())
+    commit = kept.get("commit") or "not a checkout"
+    lines += ["", f"Measured {dates[0]}{'' if dates[0] == dates[-1] else ' to ' + dates[-1]} on {machine['cpus']} "
+              f"CPUs ({machine['machine']}, Python {machine['python']}), handlebt {kept['handlebt']} at {commit}; "
+              f"rates with their 95 % intervals (Wilson). Re-measure with `handlebt results measure "
+              f"{table.name}`. The commands:", ""]
+    lines += [f"- {row}: `{m['command']}`" for row, m in measured.items()]
+    return "\n".join([*lines, ""])
