@@ -2,7 +2,7 @@
 
 ``core`` is the engine and imports none of the other layers. Beside it are the programs, which may
 use everything: ``cli`` (the ``handlebt`` command, one module per verb), ``learning`` (collecting
-rollouts, fitting grasp models, training the detector), ``bench`` (the benchmarks behind the README's
+rollouts, fitting grasp models, training the detector), ``bench`` (the benchmarks behind the docs' results
 figures), ``observers`` (the rerun recorder, progress) and ``simulation`` (the PyBullet world as the
 programs build and validate it).
 """

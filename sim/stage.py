@@ -39,7 +39,7 @@ settles, as it does in free motion; steps whose contacts do not settle (fingers 
 run to the cap, and there 40 costs half of 80. Chosen on validation scenes against the first version's 80:
 reaches through free space end where they did to the micrometre, the scripted grasps and the grasp-offset
 sweep come out as before, the shipped models opened every one of 60 scenes in both, and those episodes took
-~15 % less CPU (README, "Speed")."""
+~15 % less CPU (docs: results, "Speed")."""
 WRIST_SENSOR_JOINT = "panda_hand_joint"  # the joint whose reaction force is the wrist's force-torque reading
 
 

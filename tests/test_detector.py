@@ -190,7 +190,7 @@ def _refused_look_with_the_cnn(write_tree, monkeypatch, capsys) -> str:
 
 
 def test_the_shipped_weights_are_what_a_plain_detector_train_writes():
-    """The README says `handlebt detector train`, then `--stage refiner`, wrote the shipped files: their
+    """The docs say `handlebt detector train`, then `--stage refiner`, wrote the shipped files: their
     recorded settings are the recipe's defaults, and the refiner names the shipped dense network."""
     from handlebt.executive.learning import detector_recipe as recipe
 

@@ -20,7 +20,7 @@ def run_json(capsys, *args: str) -> tuple[int, dict]:
 @pytest.mark.parametrize(("tree", "kind", "least", "model", "source", "successes"), [
     ("open_drawer.yaml", "drawer", 0.25, [], "gaussian", 2),  # the shipped W-MLE model: 100 % on test scenes
     ("open_fridge.yaml", "door", 1.047, [], "gaussian", 2),
-    # the uniform fallback: ~90 % of episodes (README), so one of two may run out of retries
+    # the uniform fallback: ~90 % of episodes (docs/results), so one of two may run out of retries
     ("open_drawer.yaml", "drawer", 0.25, ["--set", "model=null"], "uniform", 1),
     ("open_fridge.yaml", "door", 1.047, ["--set", "model=null"], "uniform", 1),
 ])

@@ -1,4 +1,4 @@
-"""Benchmarks: programs that measure and print the figures the README reports (``handlebt bench ...``).
+"""Benchmarks: programs that measure and print the figures the docs' results report (``handlebt bench ...``).
 
 One module per benchmark: the paper's experiment (:mod:`.paper`), success under faults
 (:mod:`.faults`), the process pool (:mod:`.workers`), the recorder's cost (:mod:`.recording`), where a

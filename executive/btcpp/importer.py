@@ -304,7 +304,7 @@ class _Importer:
             known = [*self.registry.names(), *(m.btcpp for m in BUILTINS)]
             self.error(element.loc, f"unknown node ID {tag!r}{suggestion(tag, known)}; expected a handlebt node "
                                     "(`handlebt nodes` lists them) or a BehaviorTree.CPP built-in handlebt reads "
-                                    "(README, Groot2)")
+                                    "(docs: Groot2 and BehaviorTree.CPP)")
         return tag, {}, node_type, {}
 
     def port(self, param: Any, text: str, scale: float | None, tree: _Tree, element: XmlElement) -> Any:

@@ -69,7 +69,7 @@ class BuiltinMapping:
 
 BUILTINS: tuple[BuiltinMapping, ...] = (
     # py_trees' memory sequence resumes a RUNNING child and restarts after a failure: BT.CPP's Sequence.
-    # (BT.CPP's SequenceWithMemory does not restart after a failure; see README, Groot2.)
+    # (BT.CPP's SequenceWithMemory does not restart after a failure; see the docs, Groot2 and BehaviorTree.CPP.)
     BuiltinMapping("sequence", "Sequence", when=(("memory", True),)),
     BuiltinMapping("sequence", "ReactiveSequence", when=(("memory", False),)),
     BuiltinMapping("selector", "Fallback", when=(("memory", True),)),

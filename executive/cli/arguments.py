@@ -94,7 +94,8 @@ def episode_options(command: argparse.ArgumentParser) -> None:
     command.add_argument("--set", type=assignment, action="append", default=[], metavar="NAME=VALUE",
                          help="set one of the tree's parameters: (repeatable), e.g. --set policy=index")
     command.add_argument("--inject", type=assignment, action="append", default=[], metavar="FAULT=LEVEL",
-                         help="inject a fault (repeatable), e.g. --inject detector_miss=0.3; see README")
+                         help="inject a fault (repeatable), e.g. --inject detector_miss=0.3; `handlebt fields faults` "
+                              "lists them")
     command.add_argument("--max-sim-time", type=seconds, default=None, metavar="S",
                          help="sim-time limit per episode in seconds (default 120)")
 

@@ -1,4 +1,4 @@
-"""``handlebt bench``: benchmarks that print measured figures (the README's tables come from these)."""
+"""``handlebt bench``: benchmarks that print measured figures (the docs' results tables come from these)."""
 
 from __future__ import annotations
 

@@ -1,7 +1,7 @@
 """The JSON Schema (draft 2020-12) of the tree format, generated from the node registry.
 
 Use ``handlebt schema > handlebt.schema.json`` and point an editor's YAML language server at it for
-completion and inline checks (see the README for the modeline).
+completion and inline checks (the docs' JSON Schema page gives the modeline).
 """
 
 from __future__ import annotations
