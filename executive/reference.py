@@ -54,8 +54,8 @@ def params_table(params: tuple[Param, ...], directions: bool = True) -> str:
 
 
 def _shape(node_type: NodeType) -> str:
-    return {"composite": "a composite: `children: [...]`", "decorator": "a decorator: `child: ...`",
-            "leaf": "a leaf"}[node_type.kind]
+    return {"composite": "A composite: it takes `children: [...]`.", "decorator": "A decorator: it takes `child: ...`.",
+            "leaf": "A leaf."}[node_type.kind]
 
 
 def nodes_page(registry: Registry | None = None) -> str:
@@ -73,7 +73,7 @@ def nodes_page(registry: Registry | None = None) -> str:
         lines += [f"## {category}", ""]
         for node_type in by_category[category]:
             writes = f" Also writes: {', '.join(f'`{k}`' for k in node_type.writes)}." if node_type.writes else ""
-            lines += [f"### `{node_type.name}`", "", f"{node_type.summary} ({_shape(node_type)}.){writes}", "",
+            lines += [f"### `{node_type.name}`", "", node_type.summary, "", f"*{_shape(node_type)}*{writes}", "",
                       params_table(node_type.params)]
     return "\n".join(lines)
 
@@ -103,7 +103,7 @@ def _options(parser: argparse.ArgumentParser) -> list[str]:
         metavar = action.metavar or (action.dest.upper() if action.option_strings and action.nargs != 0 else "")
         choices = f" One of: {', '.join(map(str, action.choices))}." if action.choices else ""
         default = (f" Default: `{action.default}`." if action.option_strings and action.default not in
-                   (None, False, [], argparse.SUPPRESS) else "")
+                   (None, False, [], argparse.SUPPRESS) and "default" not in (action.help or "") else "")
         argument = f" `{metavar}`" if action.option_strings and metavar else ""
         rows.append(f"| {names}{argument} | {_cell((action.help or '') + choices + default)} |")
     return rows
