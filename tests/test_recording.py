@@ -139,7 +139,7 @@ def test_the_default_layout_gives_each_thing_a_view_the_viewer_can_show():
     kinds = [type(v).__name__ for v in views]
     assert kinds.count("TimeSeriesView") == 3  # opening, force, gap: each its own axis and units
     text = [v for v in views if type(v).__name__ == "TextDocumentView"]
-    assert sorted(str(v.origin) for v in text) == sorted(f"blackboard/{k}" for k in WATCHED_KEYS)  # one each
+    assert sorted(str(v.origin) for v in text) == sorted(["tree/text", *(f"blackboard/{k}" for k in WATCHED_KEYS)])
     (world,) = [v for v in views if type(v).__name__ == "Spatial3DView"]
     assert "- world/robot/head_camera/camera/depth" in str(world.contents)  # no depth point cloud over the scene
     cameras = [v for v in views if type(v).__name__ == "Spatial2DView"]
@@ -147,6 +147,22 @@ def test_the_default_layout_gives_each_thing_a_view_the_viewer_can_show():
     (timeline,) = [v for v in views if type(v).__name__ == "StateTimelineView"]  # a lane per node
     (graph,) = [v for v in views if type(v).__name__ == "GraphView"]
     assert str(timeline.origin) == "tree/timeline" and "- tree/timeline/**" in str(graph.contents)
+
+
+def test_the_tree_reads_as_text_with_each_nodes_status_and_feedback():
+    """The graph's labels are small at a glance; the text view of the tree is what a person reads."""
+    import py_trees
+
+    from handlebt.executive.observers.recorder import TREE_TEXT_WIDTH, tree_text
+
+    root = py_trees.composites.Sequence("open", memory=True, children=[
+        py_trees.behaviours.Success("detect_handle"), py_trees.behaviours.Running("approach")])
+    root.tick_once()
+    root.children[1].feedback_message = "reach " + "x" * 200
+    text = tree_text(root)
+    assert text.startswith("```text\n") and "[✓] succeeded" in text
+    assert "detect_handle [✓]" in text and "approach [*] -- reach" in text
+    assert max(len(line) for line in text.splitlines()) <= TREE_TEXT_WIDTH
 
 
 def test_the_tree_is_drawn_top_down_with_a_label_each_and_a_legend():

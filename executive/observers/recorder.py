@@ -66,9 +66,12 @@ def default_blueprint() -> rrb.Blueprint:
                                       contents=["$origin/depth"]),
                 ),
                 rrb.Tabs(
-                    rrb.GraphView(origin="tree", name="tree", contents=["$origin/**", f"- {TIMELINE}/**"]),
+                    rrb.TextDocumentView(origin=TREE_TEXT, name="tree: each node's status now"),
+                    rrb.GraphView(origin="tree", name="tree (graph)", contents=["$origin/**", f"- {TIMELINE}/**",
+                                                                                f"- {TREE_TEXT}"]),
                     rrb.StateTimelineView(origin=TIMELINE, name="tree: each node's status over time"),
                 ),
+                row_shares=[2, 3],
             ),
             rrb.Vertical(
                 rrb.TextLogView(origin="log", name="log"),
@@ -76,13 +79,16 @@ def default_blueprint() -> rrb.Blueprint:
                 rrb.Tabs(*(rrb.TextDocumentView(origin=f"blackboard/{key}", name=f"blackboard: {key}")
                            for key in WATCHED_KEYS)),
             ),
-            column_shares=[3, 2, 2],
+            column_shares=[5, 4, 3],  # the tree's text needs ~70 characters across at 1600 px
         ),
         collapse_panels=True,
     )
 
 
 TIMELINE = "tree/timeline"  # a lane per node (tree order), its status over time
+TREE_TEXT = "tree/text"  # the tree as text, each node's status and feedback at the current tick
+TREE_TEXT_WIDTH = 96  # characters a line of it keeps (a long feedback message is cut)
+TREE_TEXT_KEY = "[*] running   [✓] succeeded   [✕] failed   [-] not run (yet, or any more)"
 
 LAYOUT_DX, LAYOUT_DY = 170.0, 90.0  # graph units between neighbouring leaves, and between levels
 LEGEND = (("running", Status.RUNNING), ("succeeded", Status.SUCCESS), ("failed", Status.FAILURE),
@@ -106,6 +112,14 @@ def tree_layout(root: Any) -> dict[Any, tuple[float, float]]:
 
     place(root, 0)
     return positions
+
+
+def tree_text(root: Any) -> str:
+    """The tree as py_trees' text display draws it, each node with its status and feedback, as Markdown (monospace):
+    what a person reads at a glance where the graph's labels are too small."""
+    lines = [line if len(line) <= TREE_TEXT_WIDTH else line[:TREE_TEXT_WIDTH - 1] + "…"
+             for line in py_trees.display.unicode_tree(root, show_status=True).splitlines() if line.strip()]
+    return "\n".join(["```text", *lines, "```", "", TREE_TEXT_KEY])
 
 
 def tree_labels(root: Any) -> dict[Any, str]:
@@ -340,6 +354,7 @@ class Recorder(Observer):
             level = "WARN" if now == Status.FAILURE else "DEBUG" if node.children else "INFO"
             self._say(f"{node.name}: {was.value} → {now.value}{message}", level)
         self._log_node_colours()
+        self._log(TREE_TEXT, rr.TextDocument(tree_text(tree.root), media_type=rr.MediaType.MARKDOWN))
         return True
 
     # -- the blackboard and what behaviours perceived or sampled -----------------------------
