@@ -71,7 +71,7 @@ def default_blueprint() -> rrb.Blueprint:
                                                                                 f"- {TREE_TEXT}"]),
                     rrb.StateTimelineView(origin=TIMELINE, name="tree: each node's status over time"),
                 ),
-                row_shares=[2, 3],
+                row_shares=[1, 2],  # the tree's ~30 lines in view without scrolling
             ),
             rrb.Vertical(
                 rrb.TextLogView(origin="log", name="log"),
@@ -87,7 +87,7 @@ def default_blueprint() -> rrb.Blueprint:
 
 TIMELINE = "tree/timeline"  # a lane per node (tree order), its status over time
 TREE_TEXT = "tree/text"  # the tree as text, each node's status and feedback at the current tick
-TREE_TEXT_WIDTH = 96  # characters a line of it keeps (a long feedback message is cut)
+TREE_TEXT_WIDTH = 60  # characters a line of it keeps (a long feedback message is cut): its view's width at 1600 px
 TREE_TEXT_KEY = "[*] running   [✓] succeeded   [✕] failed   [-] not run (yet, or any more)"
 
 LAYOUT_DX, LAYOUT_DY = 170.0, 90.0  # graph units between neighbouring leaves, and between levels
