@@ -162,7 +162,8 @@ def test_the_tree_reads_as_text_with_each_nodes_status_and_feedback():
     text = tree_text(root)
     assert text.startswith("```text\n") and "[✓] succeeded" in text
     assert "detect_handle [✓]" in text and "approach [*] -- reach" in text
-    assert max(len(line) for line in text.splitlines()) <= TREE_TEXT_WIDTH
+    drawn = text.split("```")[1].splitlines()[1:]  # the tree, inside its code block
+    assert max(len(line) for line in drawn) <= TREE_TEXT_WIDTH
 
 
 def test_the_tree_is_drawn_top_down_with_a_label_each_and_a_legend():
