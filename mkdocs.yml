@@ -81,8 +81,11 @@ nav:
       - results/index.md
       - The shipped trees: results/trees.md
       - The paper's table: results/paper.md
-      - Perception: results/perception.md
-      - Speed: results/speed.md
-      - "The shipped trees, 2026-12-18": results/trees-2026-12-18.md
+      - Injected faults: results/faults.md
+      - Finding handles: results/perception.md
+      - "Hand-measured: the paper's table": results/paper-by-hand.md
+      - "Hand-measured: perception": results/perception-by-hand.md
+      - "Hand-measured: speed": results/speed.md
+      - "Hand-measured: the trees, 2026-12-18": results/trees-2026-12-18.md
   - Limitations: limitations.md
   - Changelog: changelog.md

@@ -95,6 +95,40 @@ def _tree_measurements(episodes: int = 50) -> tuple[Measurement, ...]:
                  for tree in trees for sampling, extra in (("learned", ()), ("uniform", ("--set", "model=null"))))
 
 
+def _fault_rows(results: dict[str, Any]) -> list[str]:
+    lines = ["| fault injected | episodes succeeded | attempts per episode | agreement | how the failures ended |",
+             "|---|---|---|---|---|"]
+    for row in results["faults"]["rows"]:
+        n = row["episodes"]
+        succeeded = round(row["success_rate"] * n)
+        failures = ", ".join(f"`{reason}` {count}" for reason, count in sorted(row["failures"].items())) or "–"
+        agreement = "–" if row["agreement"] is None else f"{row['agreement']:.2f}"
+        lines.append(f"| `{row['fault']}` | {rate(succeeded, n)} | {row['mean_attempts']:.1f} | {agreement} "
+                     f"| {failures} |")
+    return lines
+
+
+def _perception_rows(results: dict[str, Any]) -> list[str]:
+    lines = ["| scene | handles | found | class right (of found) | centre error, median | 90th percentile | called |",
+             "|---|---|---|---|---|---|---|"]
+    for row in results["perception"]["rows"]:
+        called = ", ".join(f"{name} {count}" for name, count in sorted(row["called"].items()))
+        lines.append(f"| {row['preset']} | {row['handles']} | {rate(row['found'], row['handles'])} | "
+                     f"{rate(row['right_class'], row['found'])} | {row['center_error_mm_median']} mm | "
+                     f"{row['center_error_mm_p90']} mm | {called} |")
+    return lines
+
+
+def _paper_rows(results: dict[str, Any]) -> list[str]:
+    lines = ["| handle | method | sampling | grasped | grasped and opened | training rollouts |",
+             "|---|---|---|---|---|---|"]
+    for row in results["paper"]["rows"]:
+        n = row["episodes"]
+        lines.append(f"| {row['handle']} | {row['method']} | {row['sampling']} | {rate(row['grasps'], n)} | "
+                     f"**{rate(row['pulls'], n)}** | {row['training_rollouts']} |")
+    return lines
+
+
 TABLES = {table.name: table for table in (
     ResultsTable(
         "trees", "The shipped trees",
@@ -103,6 +137,28 @@ TABLES = {table.name: table for table in (
         "*Opened within k attempts* is the referee's verdict from ground truth; *agreement* the share of "
         "attempts on which the robot's own verdict was the referee's; the wall time is this machine's.",
         _tree_measurements(), _tree_rows),
+    ResultsTable(
+        "faults", "Recovering from injected faults",
+        "`open_drawer` under each injected fault at the level its row states, on 20 test scenes (200 000 and "
+        "up; `handlebt fields faults` says what each fault does). Every failure ends with a typed reason; "
+        "*agreement* is the share of attempts on which the robot's verdict was the referee's.",
+        (Measurement("faults", ("bench", "faults", "--split", "test", "--json")),), _fault_rows),
+    ResultsTable(
+        "perception", "Finding handles: one look on the robot's own scenes",
+        "`detect_handle` with the shipped detector, one look from where each test scene (200 000 and up, 20 per "
+        "preset) puts the robot: how many of the handles in view it found (within 5 cm of the true centre), "
+        "whether it called them by their class, and how far its 3D box's centre is from the true one.",
+        (Measurement("perception", ("bench", "perception", "--split", "test", "--json")),), _perception_rows),
+    ResultsTable(
+        "paper", "The paper's table, and the baselines",
+        "The reference paper's experiment on each handle class: every method trains on its own budget of "
+        "training-split rollouts, then is scored on 50 test scenes by one grasp attempt and one pull each "
+        "(*grasped*: the referee saw both fingers hold; *grasped and opened*: the paper's success). `uniform` "
+        "samples in the handle's inflated box; the `wmle-*` rows are W-MLE Gaussians with the paper's weights "
+        "(5, 3, 1) or success-only ones; `cem` is a cross-entropy baseline; `lifelong` learns from the robot's "
+        "own verdicts as it goes. The models, the learning curves and the grasp scatters are written under "
+        "`runs/bench-paper/`.",
+        (Measurement("paper", ("bench", "paper", "--split", "test", "--workers", "2", "--json")),), _paper_rows),
 )}
 """Every results page, by name."""
 
