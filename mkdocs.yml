@@ -28,9 +28,8 @@ plugins:
   - mkdocstrings:
       handlers:
         python:
-          # griffe reads the sources statically and cannot follow the package-dir mapping that installs the layer
-          # folders under handlebt: docs/gen_reference.py lays them out as installed (links) in build/api-sources.
-          paths: [build/api-sources]
+          # griffe reads the sources statically, from handlebt/ (whose links to the layer folders lay the package
+          # out as it installs).
           options:
             show_source: false
             show_root_heading: true
