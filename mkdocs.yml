@@ -82,9 +82,10 @@ nav:
       - The paper's table: results/paper.md
       - Injected faults: results/faults.md
       - Finding handles: results/perception.md
+      - Speed: results/speed.md
       - "Hand-measured: the paper's table": results/paper-by-hand.md
       - "Hand-measured: perception": results/perception-by-hand.md
-      - "Hand-measured: speed": results/speed.md
+      - "Hand-measured: speed": results/speed-by-hand.md
       - "Hand-measured: the trees, 2026-12-18": results/trees-2026-12-18.md
   - Limitations: limitations.md
   - Changelog: changelog.md

@@ -129,6 +129,19 @@ def _paper_rows(results: dict[str, Any]) -> list[str]:
     return lines
 
 
+def _speed_rows(results: dict[str, Any]) -> list[str]:
+    speed = results["speed"]
+    return ["| | median wall time per episode | physics | rendering the head camera |", "|---|---|---|---|",
+            f"| `open_drawer`, the tree | {speed['tree_episode_s']:.3f} s | {speed['tree_physics_s']:.3f} s | "
+            f"{speed['tree_render_s']:.3f} s |",
+            f"| the same task, scripted (no tree) | {speed['scripted_episode_s']:.3f} s | "
+            f"{speed['scripted_physics_s']:.3f} s | – |",
+            "", f"The tree's episode takes **{speed['ratio']:.2f}×** the scripted rollout's time, measured side by "
+                f"side in one run ({speed['episodes']} episodes each, after one untimed of each); building a world "
+                f"takes {1000 * speed['world_build_s']:.1f} ms; physics is {100 * speed['physics_share']:.0f} % of "
+                "the tree's episode."]
+
+
 TABLES = {table.name: table for table in (
     ResultsTable(
         "trees", "The shipped trees",
@@ -159,6 +172,13 @@ TABLES = {table.name: table for table in (
         "own verdicts as it goes. The models, the learning curves and the grasp scatters are written under "
         "`runs/bench-paper/`.",
         (Measurement("paper", ("bench", "paper", "--split", "test", "--workers", "2", "--json")),), _paper_rows),
+    ResultsTable(
+        "speed", "Speed: a tree's episode beside a scripted rollout",
+        "Where `open_drawer`'s time goes, beside a scripted rollout of the same task on the same scenes (no tree, "
+        "no perception: the grasp placed from ground truth), both in one run so that the ratio does not depend on "
+        "the machine's speed that hour. Wall times move by a third on this shared 2-core machine; the ratio is "
+        "the figure to compare.",
+        (Measurement("speed", ("bench", "speed", "--split", "test", "--json")),), _speed_rows),
 )}
 """Every results page, by name."""
 
