@@ -1,7 +1,7 @@
 """Grasping skills: where to grasp, reaching it, closing the hand, checking, letting go, backing off.
 
 A grasp attempt is ``sample_grasp`` → ``approach`` → ``grasp`` → ``verify: {check: grasp}``. Each
-sample starts a new :class:`~handlebt.models.task.GraspAttempt` in the episode's record; the world's referee
+sample starts a new ``GraspAttempt`` in the episode's record; the world's referee
 scores its outcome (``fail``, ``grasp``, ``grasp+pull``) from ground truth when it is over, never from
 what the tree believed.
 """

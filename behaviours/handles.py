@@ -1,9 +1,9 @@
 """Reading the handle and grasp values that behaviours pass each other on the blackboard.
 
-``detect_handle`` writes a list of :class:`~handlebt.models.handle.Handle`, ``select_handle`` one of them
-as ``handle``, ``sample_grasp`` a :class:`~handlebt.models.handle.GraspSample` as ``grasp``. A tree (or a
-tree test) may also write their JSON form (mappings with ``class``, ``box``, ...). Use :func:`handle_of`,
-:func:`perceived_handle` and :func:`grasp_target` to read either back, with a clear error when a tree
+``detect_handle`` writes a list of ``Handle``, ``select_handle`` one of them
+as ``handle``, ``sample_grasp`` a ``GraspSample`` as ``grasp``. A tree (or a
+tree test) may also write their JSON form (mappings with ``class``, ``box``, ...). Use ``handle_of``,
+``perceived_handle`` and ``grasp_target`` to read either back, with a clear error when a tree
 passes something else.
 """
 
@@ -99,7 +99,7 @@ LEVER_SHAFT_INSET = 0.012  # m: a lever's shaft is about this far in from its gr
 def lever_shaft(box: OrientedBox) -> tuple[np.ndarray, np.ndarray]:
     """Where a lever turns: a point on its shaft and the shaft's axis (out of the door, signed so that a
     positive turn takes the grip's tip down). ``box`` is in the lever's frame, y from the shaft to the tip
-    (:func:`lever_frame`)."""
+    (``lever_frame``)."""
     along = box.rotation[:, 1]
     pivot = box.centre - (box.half_extents[1] - LEVER_SHAFT_INSET) * along
     axis = box.rotation[:, 0].copy()

@@ -1,8 +1,8 @@
 """Reading the model files a tree names, checked field by field against what the model declares.
 
-Use :func:`load_grasp_model` for a W-MLE grasp model file: every field is checked against the
-declaration beside :class:`handlebt.models.grasp_model.GraspModel`, and a problem is an
-:class:`~handlebt.executive.core.diagnostics.InputError` at the field's ``file:line:col``.
+Use ``load_grasp_model`` for a W-MLE grasp model file: every field is checked against the
+declaration beside ``handlebt.models.grasp_model.GraspModel``, and a problem is an
+``InputError`` at the field's ``file:line:col``.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ READ_CACHE_SIZE = 64
 
 
 def load_grasp_model(path: str | Path, display: str | None = None) -> GraspModel:
-    """Read a grasp model file; raise :class:`InputError` (``file:line:col``) when it is malformed.
+    """Read a grasp model file; raise ``InputError`` (``file:line:col``) when it is malformed.
 
     A file this process read before with the same content is not parsed again (every episode of a run
     builds its tree anew); the caller gets its own copy."""

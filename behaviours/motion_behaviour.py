@@ -1,8 +1,8 @@
 """The base of every leaf that moves the robot: motions run in phases, one control tick at a time.
 
-Subclass :class:`MotionBehaviour` and return the phases from :meth:`MotionBehaviour.phases`: each is a
-name and a function that starts a :class:`handlebt.behaviours.motions.Motion` (or returns ``None`` to skip the phase,
-or raises :class:`PhaseFailure`). The behaviour is RUNNING while a motion runs, fails with a typed
+Subclass ``MotionBehaviour`` and return the phases from ``MotionBehaviour.phases``: each is a
+name and a function that starts a ``handlebt.behaviours.motions.Motion`` (or returns ``None`` to skip the phase,
+or raises ``PhaseFailure``). The behaviour is RUNNING while a motion runs, fails with a typed
 reason when one fails, and holds the robot still when the tree interrupts it.
 """
 
@@ -44,7 +44,7 @@ class MotionBehaviour(Skill):
 
     @property
     def motion(self) -> Motion:
-        """The motion running now (in :meth:`monitor`, which is called only while one runs)."""
+        """The motion running now (in ``monitor``, which is called only while one runs)."""
         if self._motion is None:
             raise RuntimeError(f"{self.name}: no motion is running")
         return self._motion

@@ -1,6 +1,6 @@
 """Non-blocking motions of the robot, advanced one control step at a time, through its commands alone.
 
-Use a motion by creating it, then calling :meth:`Motion.step` once per control tick until its
+Use a motion by creating it, then calling ``Motion.step`` once per control tick until its
 ``state`` is ``done`` or ``failed`` (with a typed ``reason``: ``unreachable``, ``timeout``, and a
 ``detail``). They command the robot only as a real one is commanded (joint and base setpoints, the
 gripper, IK on its kinematic model) and read only its joint states. Behaviours wrap these; scripted
@@ -79,7 +79,7 @@ class PathMove(Motion):
     """Base class: carry the hand along a path of poses, the arm alone, by IK at every control step.
 
     Subclasses set ``start``, ``goal`` (the path's last position), ``duration``, ``tolerance`` and
-    :meth:`pose_at`. The path waits for a hand that has fallen behind (a stalled controller, a handle
+    ``pose_at``. The path waits for a hand that has fallen behind (a stalled controller, a handle
     that will not move), and is done once the hand is within ``tolerance`` of the goal.
     """
 

@@ -39,7 +39,7 @@ Detector = Callable[[CameraFrame], list[dict[str, Any]]]
 
 def oracle_detector(frame: CameraFrame, truth: Oracle | None) -> list[dict[str, Any]]:
     """2D detections from the simulator's segmentation (ground truth): the perfect detector, for tests and
-    ablations, and the only reader of the world's truth (``truth``, its :class:`~handlebt.behaviours.robot.Oracle`)
+    ablations, and the only reader of the world's truth (``truth``, its ``Oracle``)
     among the skills."""
     if truth is None:
         raise InputError.at("detector: oracle", "this world has no ground truth to read; use detector: cnn",

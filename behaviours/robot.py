@@ -1,12 +1,12 @@
 """The robot interface: everything the skills may use, and all a real mobile manipulator offers.
 
-Implement :class:`Robot` to run the skills on a robot: the simulator does (``sim/robot_interface.py``),
+Implement ``Robot`` to run the skills on a robot: the simulator does (``sim/robot_interface.py``),
 and a real robot's driver would. It is what a robot senses of itself and of the world (joint states
 and efforts, finger positions and efforts, a wrist force-torque sensor, the base's odometry, the
 head camera's RGB-D frames posed by the robot's own kinematics), its kinematic model (IK), and its
 commands. Nothing in it is ground truth: poses are in the robot's odometry frame, which may drift.
 
-:class:`Oracle` is apart: the simulator's ground truth for the ``oracle`` detector, an ablation, and
+``Oracle`` is apart: the simulator's ground truth for the ``oracle`` detector, an ablation, and
 labelled so wherever it is used.
 """
 

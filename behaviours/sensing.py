@@ -1,6 +1,6 @@
 """What the robot can tell from its own senses: whether its hand holds a handle, and the load on its wrist.
 
-Use :func:`grip` for the grasp check and for noticing a slip: it reads only the finger positions (and
+Use ``grip`` for the grasp check and for noticing a slip: it reads only the finger positions (and
 reports the efforts; a real gripper gives both), compared with the handle's perceived thickness, never
 which link the fingers touch.
 """
@@ -36,11 +36,11 @@ class Grip:
 def grip(robot: Robot, thickness: float, round_knob: bool = False) -> Grip:
     """Whether the fingers hold something of about ``thickness`` (m) between them.
 
-    Fingers that closed on nothing are narrower than :data:`MIN_GAP`, and fingers narrower than
-    :data:`PINCHED` of the handle's thickness only pinch its edge. Fingers that both stopped short
+    Fingers that closed on nothing are narrower than ``MIN_GAP``, and fingers narrower than
+    ``PINCHED`` of the handle's thickness only pinch its edge. Fingers that both stopped short
     of their limits were both stopped by what they hold. When one finger went to its limit, the handle
     may be held off-centre against it, or the other finger alone may hook it: the gap then tells, held
-    when it fits the handle (not wider than it by more than :data:`WIDER_THAN_HANDLE`). A ``round_knob``
+    when it fits the handle (not wider than it by more than ``WIDER_THAN_HANDLE``). A ``round_knob``
     (a sphere: the perceived class says so) is never held against a finger at its limit: that finger
     passed the sphere's curve, and the other alone hooks it.
     """
@@ -75,8 +75,8 @@ def still_holding(robot: Robot, gap_at_start: float) -> Grip:
 
 class SlipWatch:
     """Notices a held handle slipping out while a motion carries it: the fingers closing from the gap they
-    held it at (:func:`still_holding`) for longer than ``slip_time`` (s). Call :meth:`hold` when the motion
-    begins and :meth:`slipped` every tick; a brief closing (a jolt) is forgiven."""
+    held it at (``still_holding``) for longer than ``slip_time`` (s). Call ``hold`` when the motion
+    begins and ``slipped`` every tick; a brief closing (a jolt) is forgiven."""
 
     def __init__(self, robot: Robot, slip_time: float):
         self.robot, self.slip_time = robot, slip_time

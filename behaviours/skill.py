@@ -1,8 +1,8 @@
-"""The base of every skill: an :class:`~handlebt.executive.core.behaviour.Action` that acts through a typed robot.
+"""The base of every skill: an ``Action`` that acts through a typed robot.
 
-Subclass :class:`Skill` (or :class:`~handlebt.behaviours.motion_behaviour.MotionBehaviour` for a skill that
+Subclass ``Skill`` (or ``MotionBehaviour`` for a skill that
 moves) rather than ``Action`` when a node senses or commands the robot: ``self.robot`` is then the
-:class:`~handlebt.behaviours.robot.Robot` interface, checked by the type checker, and a tree that runs
+``Robot`` interface, checked by the type checker, and a tree that runs
 it without a robot (``handlebt show``, a tree test) gets a clear failure instead of an attribute error.
 """
 

@@ -1,8 +1,8 @@
 """Loading a tree the way a user names it: a file, or a shipped tree by its name, with parameters set.
 
-Use :func:`load_tree` wherever a program or a notebook starts from what a person typed: it finds the
+Use ``load_tree`` wherever a program or a notebook starts from what a person typed: it finds the
 file, sets the tree's ``parameters:`` and checks everything (the tree, its includes, its ``scene:``
-block against the simulator's presets), raising one :class:`InputError` that lists every located
+block against the simulator's presets), raising one ``InputError`` that lists every located
 problem, exactly as ``handlebt validate`` prints them.
 """
 
@@ -47,7 +47,7 @@ def load_tree(tree: TreeSource, set: Mapping[str, object] | None = None) -> Tree
     """A tree file, or a shipped tree by name, validated against the node registry and the simulator's scenes.
 
     ``set`` gives the tree's own ``parameters:`` (``{"policy": "index", "index": 4}``; strings are read as
-    YAML, as after ``--set name=``). Raises :class:`InputError` with every problem, each at ``file:line:col``.
+    YAML, as after ``--set name=``). Raises ``InputError`` with every problem, each at ``file:line:col``.
     """
     from handlebt.executive.simulation import validate_scene
 

@@ -1,6 +1,6 @@
 """The reference pages of the docs site, written from the declarations themselves, so they cannot drift.
 
-Use :func:`reference_pages` to get every page (``path -> markdown``): each node type from the registry,
+Use ``reference_pages`` to get every page (``path -> markdown``): each node type from the registry,
 each command and option from the CLI's argument parser, each scene, fault and model-file field from its
 declaration, and the JSON Schema. ``docs/gen_reference.py`` writes them into the site at build time;
 ``handlebt`` itself needs none of this at run time.

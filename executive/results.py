@@ -2,7 +2,7 @@
 
 Use ``handlebt results measure TABLE`` to run a table's commands and keep what they print, with when,
 where and from which code (``docs/results/data/TABLE.json``); the docs site renders each page from that
-file (:func:`render`), so re-measuring a figure is running its command again, never editing prose. Every
+file (``render``), so re-measuring a figure is running its command again, never editing prose. Every
 rate is printed with its 95 % interval (Wilson's).
 """
 
@@ -26,7 +26,7 @@ DATA = Path("docs") / "results" / "data"
 """Where ``handlebt results measure`` keeps each table's measurements (relative to the checkout)."""
 
 TEST_SEEDS = 200_000
-"""The first test-split seed (see :mod:`handlebt.executive.learning.splits`): figures are reported here."""
+"""The first test-split seed (see ``handlebt.executive.learning.splits``): figures are reported here."""
 
 
 def wilson(successes: int, trials: int, z: float = 1.959964) -> tuple[float, float]:

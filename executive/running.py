@@ -1,10 +1,10 @@
 """Running a tree on the simulated robot: the one wiring of world, recorder, replay log, Groot2, learner and runner.
 
-Use :func:`run` (``handlebt.run``) to run episodes of a tree from Python (a notebook, a test, another
-program), :func:`collect` (``handlebt.collect``) to run many and append each to an experience store.
+Use ``run`` (``handlebt.run``) to run episodes of a tree from Python (a notebook, a test, another
+program), ``collect`` (``handlebt.collect``) to run many and append each to an experience store.
 ``handlebt run`` and ``handlebt collect`` are thin shells over them: ``RunReport.to_json()`` is what
 ``handlebt run --json`` prints for the same arguments. Every input is checked before anything starts;
-a bad one raises :class:`~handlebt.executive.core.diagnostics.InputError` naming the keyword
+a bad one raises ``InputError`` naming the keyword
 (``faults detector_miss: ...``), and whatever was opened is closed whatever happens.
 """
 
@@ -44,7 +44,7 @@ def default_recording(tree: TreeSpec, seed: int) -> Path:
 
 @dataclass(frozen=True)
 class EpisodeDone:
-    """What :func:`run` tells its ``on_episode`` callback after each episode, to show progress.
+    """What ``run`` tells its ``on_episode`` callback after each episode, to show progress.
 
     ``refit`` is the lifelong learner's refit after it (None without ``learn``, or while the store holds
     too few successes to fit; ``learning`` says which).
@@ -83,7 +83,7 @@ class _Tally:
 
 @dataclass
 class RunReport(_Tally):
-    """The result of :func:`run`: every episode, and the run's rates.
+    """The result of ``run``: every episode, and the run's rates.
 
     ``episodes`` are in seed order; ``recording`` is the rerun file written (None: none); ``faults`` the
     faults set away from their defaults; ``learning`` the lifelong learner's account (``learn=``).
@@ -219,7 +219,7 @@ def _episode_settings(tree: TreeSource | TreeSpec, given: Mapping[str, object] |
                       keywords: Mapping[str, object], learn: Path | None
                       ) -> tuple[TreeSpec, dict[str, Any] | None, dict[str, Any]]:
     """The tree (loaded with its parameters and the learner's model), the scene override and the faults that
-    :func:`run` and :func:`collect` are given; InputError with every problem."""
+    ``run`` and ``collect`` are given; InputError with every problem."""
     preset, scene_set, injected = _split_scene_and_faults(keywords, scene, faults)
     spec = _loaded(tree, given, learn)
     try:
@@ -325,7 +325,7 @@ def run(
 ) -> RunReport:
     """Run ``episodes`` episodes of a tree on the simulated robot (seeds ``seed``, ``seed + 1``, ...).
 
-    ``tree`` is a file, a shipped tree's name (``"open_drawer"``) or a tree from :func:`load_tree`; ``set``
+    ``tree`` is a file, a shipped tree's name (``"open_drawer"``) or a tree from ``load_tree``; ``set``
     its parameters. The scene is the tree's ``scene:`` block unless ``scene`` names another preset (or is a
     mapping with ``preset`` and parameters); any other keyword is a fault (``detector_miss=0.3``, see
     ``handlebt fields faults``) or one of the scene's parameters (``swing="push"``, ``handlebt fields scenes``).
@@ -333,8 +333,8 @@ def run(
     ``learn`` names an experience store to learn from after every episode (the model beside it);
     ``groot`` serves Groot2's live monitor on that port (paced to real time unless ``pace`` says otherwise).
     ``world`` runs the episodes on your own world instead of the PyBullet simulation (a real robot's driver,
-    another simulator): a callable ``(scene, seed) -> World`` (see :class:`~handlebt.executive.core.world.World`;
-    the skills act through its ``robot_interface()``). Returns a :class:`RunReport`; raises :class:`InputError` on
+    another simulator): a callable ``(scene, seed) -> World`` (see ``World``;
+    the skills act through its ``robot_interface()``). Returns a ``RunReport``; raises ``InputError`` on
     any bad input, before anything runs.
     """
     episodes = _check_whole(episodes, "episodes", 1)
@@ -371,7 +371,7 @@ def run(
 
 @dataclass
 class CollectReport(_Tally):
-    """The result of :func:`collect`: the episodes (in the order they finished), the batch they were stored
+    """The result of ``collect``: the episodes (in the order they finished), the batch they were stored
     under, and how many rows the store holds now."""
 
     tree: str
@@ -405,8 +405,8 @@ def collect(
 ) -> CollectReport:
     """Run ``episodes`` episodes of a tree (seeds ``seed``, ...) on ``workers`` processes (or Ray tasks: ``ray``
     is ``"local"`` or a cluster's address) and append each to the experience store at ``store`` (created if
-    new) as it finishes, for ``handlebt train``. The tree, scene and faults are given as to :func:`run`;
-    ``progress`` shows a progress line on stderr. Raises :class:`InputError` on any bad input."""
+    new) as it finishes, for ``handlebt train``. The tree, scene and faults are given as to ``run``;
+    ``progress`` shows a progress line on stderr. Raises ``InputError`` on any bad input."""
     episodes = _check_whole(episodes, "episodes", 1)
     seed = _check_whole(seed, "seed", 0, MAX_SEED)
     workers = _check_whole(workers, "workers", 1)

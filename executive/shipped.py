@@ -1,6 +1,6 @@
 """The trees that come with handlebt, found wherever it is installed (a checkout, an editable or a plain install).
 
-Use :func:`shipped_tree` to turn a name a user types (``open_drawer``) into the shipped file.
+Use ``shipped_tree`` to turn a name a user types (``open_drawer``) into the shipped file.
 """
 
 from __future__ import annotations

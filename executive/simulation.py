@@ -1,7 +1,7 @@
 """The PyBullet simulation as the programs use it: worlds for episodes, and the scenes' declared parameters.
 
-Use :func:`simulated_world` as the runner's world factory, :func:`validate_scene` as the tree
-loader's scene validator, and :func:`scene_params` where the scenes' parameters are listed or put in
+Use ``simulated_world`` as the runner's world factory, ``validate_scene`` as the tree
+loader's scene validator, and ``scene_params`` where the scenes' parameters are listed or put in
 the schema. The parameters are declared once, beside the scenes (``sim/scene_config.py``).
 """
 
@@ -42,7 +42,7 @@ def _unknown_preset(preset: object) -> str:
 
 
 def check_preset(preset: str, where: str) -> None:
-    """Raise :class:`InputError` when ``preset`` names no scene."""
+    """Raise ``InputError`` when ``preset`` names no scene."""
     if preset not in PRESETS:
         raise InputError.at(where, _unknown_preset(preset), line=0)
 

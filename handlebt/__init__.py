@@ -7,16 +7,16 @@ Use this module to run trees from Python, the way ``handlebt run`` does from a s
     report = handlebt.run("open_drawer", episodes=5, seed=11)
     print(report.success_rate, report.to_json()["episodes"][0]["status"])
 
-:func:`load_tree` checks a tree (a file, or a shipped tree by name) and raises :class:`InputError` with
-every located problem; :func:`run` runs it on the simulated robot and returns a :class:`RunReport`;
-:func:`collect` runs many episodes into an experience store (for ``handlebt train``);
-:func:`run_tree_tests` runs a tree test file without physics. To add your own node, decorate an
-:class:`Action` with :func:`node` and declare its :class:`Param` s (register the module under the
-``handlebt.nodes`` entry point); to drive your own robot, implement :class:`Robot`.
+``load_tree`` checks a tree (a file, or a shipped tree by name) and raises ``InputError`` with
+every located problem; ``run`` runs it on the simulated robot and returns a ``RunReport``;
+``collect`` runs many episodes into an experience store (for ``handlebt train``);
+``run_tree_tests`` runs a tree test file without physics. To add your own node, decorate an
+``Action`` with ``node`` and declare its ``Param`` s (register the module under the
+``handlebt.nodes`` entry point); to drive your own robot, implement ``Robot``.
 
-The layers live below: :mod:`handlebt.executive` (the engine in ``core`` and the programs on it),
-:mod:`handlebt.behaviours` (the skills), :mod:`handlebt.models` (learned and estimated models) and
-:mod:`handlebt.sim` (the PyBullet world); the shipped trees are package data in ``handlebt/trees``.
+The layers live below: ``handlebt.executive`` (the engine in ``core`` and the programs on it),
+``handlebt.behaviours`` (the skills), ``handlebt.models`` (learned and estimated models) and
+``handlebt.sim`` (the PyBullet world); the shipped trees are package data in ``handlebt/trees``.
 """
 
 from __future__ import annotations

@@ -1,9 +1,9 @@
 """Learned and estimated models, and the task's vocabulary: no PyBullet, no behaviour trees.
 
-:mod:`.task` (a grasp attempt, its outcome levels, what counts as opened), :mod:`.grasp_model` (the
-W-MLE Gaussian), :mod:`.experience` (the store of rollouts), :mod:`.detector`, :mod:`.refiner` and
-:mod:`.detection_metrics` (the CNN handle detector, trained in torch; :mod:`.onnx_inference` runs it on
-ONNX Runtime), :mod:`.geometry` (handle boxes from depth).
+``.task`` (a grasp attempt, its outcome levels, what counts as opened), ``.grasp_model`` (the
+W-MLE Gaussian), ``.experience`` (the store of rollouts), ``.detector``, ``.refiner`` and
+``.detection_metrics`` (the CNN handle detector, trained in torch; ``.onnx_inference`` runs it on
+ONNX Runtime), ``.geometry`` (handle boxes from depth).
 """
 
 if __name__ != "handlebt.models":  # one name per module: a second name would load a second registry

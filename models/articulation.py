@@ -1,8 +1,8 @@
 """How what a handle belongs to moves, estimated from what the robot sees and from how its hand moved.
 
-Use :func:`from_panel` when a handle is detected: the panel around it says which way a drawer slides
+Use ``from_panel`` when a handle is detected: the panel around it says which way a drawer slides
 (its normal) or where a door's hinge is (the far edge of a panel that extends to one side of the
-handle). Use :func:`fit_path` on the hand's positions while it pulled: a line (prismatic) or a
+handle). Use ``fit_path`` on the hand's positions while it pulled: a line (prismatic) or a
 circle (revolute) is fitted and the better model kept, as in Sturm, Stachniss and Burgard, "A
 probabilistic framework for learning kinematic models of articulated objects" (JAIR 2011). Nothing
 here reads a map or a URDF.
@@ -102,7 +102,7 @@ def from_panel(centre: np.ndarray, out: np.ndarray, points: np.ndarray) -> Artic
 
 
 def _run_around(values: np.ndarray) -> tuple[float, float]:
-    """The contiguous run of sorted ``values`` (no gap over :data:`GAP`) that reaches nearest to 0."""
+    """The contiguous run of sorted ``values`` (no gap over ``GAP``) that reaches nearest to 0."""
     if len(values) == 0:
         return 0.0, 0.0
     breaks = np.nonzero(np.diff(values) > GAP)[0]

@@ -1,6 +1,6 @@
 """How good a detector is: average precision at IoU 0.5, per class and overall (mAP@0.5).
 
-Use :func:`mean_average_precision` with, per frame, the true boxes and classes and the detections
+Use ``mean_average_precision`` with, per frame, the true boxes and classes and the detections
 (class, score, box). Pure NumPy.
 """
 
@@ -26,7 +26,7 @@ def iou(box: Sequence[float], boxes: np.ndarray) -> np.ndarray:
 
 
 def pairwise_iou(boxes: np.ndarray) -> np.ndarray:
-    """Intersection over union of every pair of ``boxes`` (N×4 → N×N), as :func:`iou` row by row: for
+    """Intersection over union of every pair of ``boxes`` (N×4 → N×N), as ``iou`` row by row: for
     suppressing overlaps among a frame's boxes in one computation."""
     first, second = boxes[:, None, :], boxes[None, :, :]
     inter = (np.clip(np.minimum(first[..., 2], second[..., 2]) - np.maximum(first[..., 0], second[..., 0]), 0, None)
@@ -93,9 +93,9 @@ MISS_KINDS = ("loose_box", "wrong_class", "not_found")  # why a true box was not
 def misses(truth: Sequence[tuple[np.ndarray, np.ndarray]], found: Sequence[list[dict]], classes: int,
            threshold: float = 0.5) -> list[dict[str, int]]:
     """Per class, how many true boxes no detection of their class matches (IoU ≥ ``threshold``), and why:
-    ``loose_box`` (one of their class overlaps them by :data:`LOOSE_IOU` or more: found, its box a few pixels
+    ``loose_box`` (one of their class overlaps them by ``LOOSE_IOU`` or more: found, its box a few pixels
     off), ``wrong_class`` (one of another class matches them: found, called something else), ``not_found``.
-    Use it beside :func:`mean_average_precision` to see what a detector loses, not only how much."""
+    Use it beside ``mean_average_precision`` to see what a detector loses, not only how much."""
     counts = [{"handles": 0, "found": 0, **dict.fromkeys(MISS_KINDS, 0)} for _ in range(classes)]
     for (boxes, labels), detections in zip(truth, found, strict=True):
         by_class = [np.array([d["box2d"] for d in detections if d["class"] == kind]).reshape(-1, 4)
@@ -122,10 +122,10 @@ FALSE_KINDS = ("another_handle", "duplicate", "loose_box", "background")  # what
 def false_detections(truth: Sequence[tuple[np.ndarray, np.ndarray]], found: Sequence[list[dict]], classes: int,
                      threshold: float = 0.5) -> list[dict[str, int]]:
     """Per class, its detections that mAP counts false (matched best score first, as
-    :func:`mean_average_precision` does), and what each lies on: ``another_handle`` (a true box of another
-    class, IoU ≥ :data:`LOOSE_IOU`: a handle called two things), ``duplicate`` (a true box of its class
+    ``mean_average_precision`` does), and what each lies on: ``another_handle`` (a true box of another
+    class, IoU ≥ ``LOOSE_IOU``: a handle called two things), ``duplicate`` (a true box of its class
     that a better-scoring detection already matched), ``loose_box`` (a true box of its class at IoU
-    :data:`LOOSE_IOU`–``threshold``), ``background`` (no handle). Use it beside :func:`misses`: a
+    ``LOOSE_IOU``–``threshold``), ``background`` (no handle). Use it beside ``misses``: a
     detector that finds every handle still loses AP to false detections scored above true ones."""
     counts = [{"detections": 0, **dict.fromkeys(FALSE_KINDS, 0)} for _ in range(classes)]
     for (boxes, labels), detections in zip(truth, found, strict=True):

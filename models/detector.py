@@ -1,6 +1,6 @@
 """A small CenterNet-style handle detector (torch): class heat-maps, box sizes and offsets at stride 4.
 
-Use :func:`detect` on an RGB-D frame with a :class:`HandleNet`; :func:`train` fits one to labelled
+Use ``detect`` on an RGB-D frame with a ``HandleNet``; ``train`` fits one to labelled
 frames (``handlebt.sim.handle_gallery`` renders them). The network sees the colour image and the depth
 image's relief (how far each pixel stands in front of its surroundings): a handle stands off its
 door, whatever its colour. Small enough to run on one CPU core in milliseconds. No PyBullet here,
@@ -73,7 +73,7 @@ def _separable(cin: int, cout: int) -> list[nn.Module]:
 
 
 class HandleNet(nn.Module):
-    """Input (4×H×W, see :func:`frame_input`) → class heat-maps, log box sizes (2) and centre offsets (2),
+    """Input (4×H×W, see ``frame_input``) → class heat-maps, log box sizes (2) and centre offsets (2),
     all at H/4 × W/4."""
 
     def __init__(self, classes: int = len(CLASSES), width: int = 12):
@@ -94,7 +94,7 @@ class HandleNet(nn.Module):
 
     def fold_batch_norm(self) -> HandleNet:
         """Merge each batch normalisation into the convolution before it, the three heads into one
-        convolution and each decoder block's concatenation away (:class:`_FoldedUp`), in place, and keep the
+        convolution and each decoder block's concatenation away (``_FoldedUp``), in place, and keep the
         weights channels-last (oneDNN's fast layout for depthwise convolutions on a CPU): the same outputs
         (to float rounding) in less time. Use it on a trained network before inference; it cannot train
         or be saved after."""
@@ -123,8 +123,8 @@ class HandleNet(nn.Module):
 
 
 class DenseNetwork(Protocol):
-    """What :func:`detect` looks with: a :class:`HandleNet`, or one compiled for ONNX Runtime
-    (:class:`handlebt.models.onnx_inference.CompiledHandleNet`, what :func:`load_detector` gives)."""
+    """What ``detect`` looks with: a ``HandleNet``, or one compiled for ONNX Runtime
+    (``handlebt.models.onnx_inference.CompiledHandleNet``, what ``load_detector`` gives)."""
 
     classes: int
 
@@ -210,7 +210,7 @@ def loss(outputs: tuple[torch.Tensor, ...], batch: dict[str, torch.Tensor]) -> t
 
 
 def to_tensor(inputs: np.ndarray) -> torch.Tensor:
-    """C×H×W array (from :func:`frame_input`) → tensor."""
+    """C×H×W array (from ``frame_input``) → tensor."""
     return torch.from_numpy(np.ascontiguousarray(inputs))
 
 
@@ -243,10 +243,10 @@ def candidates(net: DenseNetwork, inputs: torch.Tensor, threshold: float, top: i
 def detect(net: DenseNetwork, rgb: np.ndarray, depth: np.ndarray, threshold: float | None = None, top: int = 20,
            refiner: Refiner | None = None) -> list[dict]:
     """Detections in one RGB-D frame, per class (as mAP scores them): class index, score and box (x0, y0,
-    x1, y1 in pixels), the ``top`` best above ``threshold`` (by default :data:`DENSE_THRESHOLD`, or
-    :data:`REFINED_THRESHOLD` with a refiner: the two stages' scores are not on one scale). With a
-    ``refiner`` (:mod:`handlebt.models.refiner`), the dense network's peaks above :data:`CANDIDATE_THRESHOLD` are
-    its candidates and it classes and boxes them. To act on them, take :func:`one_per_handle` of these."""
+    x1, y1 in pixels), the ``top`` best above ``threshold`` (by default ``DENSE_THRESHOLD``, or
+    ``REFINED_THRESHOLD`` with a refiner: the two stages' scores are not on one scale). With a
+    ``refiner`` (``handlebt.models.refiner``), the dense network's peaks above ``CANDIDATE_THRESHOLD`` are
+    its candidates and it classes and boxes them. To act on them, take ``one_per_handle`` of these."""
     if isinstance(net, nn.Module) and net.training:
         net.eval()
     inputs = torch.from_numpy(frame_input(rgb, depth))
@@ -261,8 +261,8 @@ def detect(net: DenseNetwork, rgb: np.ndarray, depth: np.ndarray, threshold: flo
 
 def one_per_handle(detections: list[dict]) -> list[dict]:
     """The detections with one class per handle: where boxes of different classes overlap by
-    :data:`SAME_OBJECT_IOU` or more (a lever the network half-believes a short bar too), the best-scoring
-    class is kept. Use it before acting on what :func:`detect` found (a robot must decide what a handle is)."""
+    ``SAME_OBJECT_IOU`` or more (a lever the network half-believes a short bar too), the best-scoring
+    class is kept. Use it before acting on what ``detect`` found (a robot must decide what a handle is)."""
     kept: list[dict] = []
     for detection in sorted(detections, key=lambda d: -d["score"]):
         if not kept or iou(detection["box2d"], np.array([k["box2d"] for k in kept])).max() < SAME_OBJECT_IOU:
@@ -282,7 +282,7 @@ def pixel_box(box: list[float], shape: tuple[int, int]) -> list[int] | None:
 
 @dataclass(frozen=True)
 class TrainingFrame:
-    """One labelled frame as training keeps it: the network's input (float16, see :func:`frame_input`),
+    """One labelled frame as training keeps it: the network's input (float16, see ``frame_input``),
     boxes (N×4 pixels) and class indices (N). A tenth of a rendered frame's memory."""
 
     inputs: np.ndarray
@@ -339,7 +339,7 @@ def _one_cycle(optimiser: torch.optim.Optimizer, learning_rate: float, steps: in
 def train(net: HandleNet, frames: Sequence, steps: int, batch_size: int = 32, learning_rate: float = 4e-3,
           crop: tuple[int, int] = (128, 128), seed: int = 0,
           on_progress: Callable[[int, float], None] | None = None, report_every: int = 100) -> list[float]:
-    """Fit ``net`` to labelled frames (:class:`TrainingFrame`, or anything with rgb, depth, boxes and
+    """Fit ``net`` to labelled frames (``TrainingFrame``, or anything with rgb, depth, boxes and
     classes) in ``steps`` batches of random crops, reproducibly for a seed; the mean loss of each
     ``report_every`` steps."""
     if net.folded:
@@ -372,8 +372,8 @@ def save_weights(net: HandleNet, path, meta: dict | None = None) -> None:
 
 
 def load_weights(path) -> HandleNet:
-    """A trained network from a file written by :func:`save_weights`, folded for inference (see
-    :meth:`HandleNet.fold_batch_norm`); ValueError when the file is not one."""
+    """A trained network from a file written by ``save_weights``, folded for inference (see
+    ``HandleNet.fold_batch_norm``); ValueError when the file is not one."""
     try:
         saved = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as exc:  # torch raises many kinds for a file that is not its own
@@ -400,7 +400,7 @@ def file_digest(path) -> str:
 
 
 def loaded_files(weights=None) -> dict[str, str]:
-    """Each file :func:`load_detector` loads by default (the dense weights, :data:`WEIGHTS` unless
+    """Each file ``load_detector`` loads by default (the dense weights, ``WEIGHTS`` unless
     ``weights``, the refiner where one is trained) by name, with the first 16 hex digits of its SHA-256:
     for a model fitted on what the CNN saw, which networks looked."""
     dense = Path(weights if weights is not None else WEIGHTS)
@@ -410,9 +410,9 @@ def loaded_files(weights=None) -> dict[str, str]:
 
 def load_detector(weights=None, refiner_path=None,
                   dense_only: bool = False) -> tuple[CompiledHandleNet, CompiledRefiner | None]:
-    """The dense network in ``weights`` (by default :data:`WEIGHTS`) and the refiner in ``refiner_path`` (by
-    default the shipped one, :data:`REFINER_WEIGHTS`, where there is one; none if ``dense_only``), compiled
-    for ONNX Runtime (:mod:`handlebt.models.onnx_inference`): what evaluation and perception detect with. ValueError
+    """The dense network in ``weights`` (by default ``WEIGHTS``) and the refiner in ``refiner_path`` (by
+    default the shipped one, ``REFINER_WEIGHTS``, where there is one; none if ``dense_only``), compiled
+    for ONNX Runtime (``handlebt.models.onnx_inference``): what evaluation and perception detect with. ValueError
     when a file is not one, or the refiner was trained over other dense weights."""
     from handlebt.models.onnx_inference import CompiledHandleNet, CompiledRefiner
     from handlebt.models.refiner import load_refiner

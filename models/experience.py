@@ -1,6 +1,6 @@
 """The experience store: every finished episode, one row each, in a SQLite database that lasts.
 
-Use :class:`ExperienceStore` to append episodes (``handlebt collect`` does) and to read the grasp
+Use ``ExperienceStore`` to append episodes (``handlebt collect`` does) and to read the grasp
 attempts a fit needs (``handlebt train`` does). Each episode is written in its own transaction in
 WAL mode with full sync, so several processes may write at once and a process that is interrupted or
 killed loses at most the episode it had not finished; a row is never half-written.

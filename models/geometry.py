@@ -1,7 +1,7 @@
 """Oriented handle boxes and how to estimate one from a single depth view.
 
-Use :func:`handle_box_from_points` to turn the back-projected pixels of a detected handle (and the
-panel around it) into an :class:`OrientedBox` in the *handle frame*: x out of the panel toward the
+Use ``handle_box_from_points`` to turn the back-projected pixels of a detected handle (and the
+panel around it) into an ``OrientedBox`` in the *handle frame*: x out of the panel toward the
 viewer, y along the bar, z completing a right-handed frame (up for a horizontal bar). The same
 convention as the simulator's ground truth, so grasps expressed in it transfer between the two.
 Pure NumPy: no simulator here.

@@ -1,8 +1,8 @@
 """Where to grasp a handle: a 3D Gaussian over grasp positions in the handle's frame, fitted by W-MLE.
 
-Use :func:`fit` on past :class:`~handlebt.models.task.GraspAttempt` s (the experience store has them) and
-:func:`save` the result; ``sample_grasp: {model: PATH}`` then reads it (``handlebt.behaviours.model_files``,
-which checks the file against the fields declared here) and draws from it with :meth:`GraspModel.sample`.
+Use ``fit`` on past ``GraspAttempt`` s (the experience store has them) and
+``save`` the result; ``sample_grasp: {model: PATH}`` then reads it (``handlebt.behaviours.model_files``,
+which checks the file against the fields declared here) and draws from it with ``GraspModel.sample``.
 The fit is the paper's Algorithm 1: each attempt counts with a weight by its outcome (``grasp+pull``
 5, ``grasp`` 3, ``fail`` 1 by default), and the Gaussian is the exact weighted maximum-likelihood
 estimate (weighted mean and covariance), which equals duplicating each sample weight-many times.
@@ -53,7 +53,7 @@ class ModelFileError(ValueError):
 class GraspModel:
     """A fitted Gaussian over grasp positions (handle frame, metres) for one handle class.
 
-    Its fields are the model file's (see :func:`save`); the metadata beside each says what the file
+    Its fields are the model file's (see ``save``); the metadata beside each says what the file
     may hold there.
     """
 

@@ -1,7 +1,7 @@
 """The values the skills pass each other on the blackboard: a perceived handle and a grasp sampled on it.
 
-Use :class:`Handle` for what ``detect_handle`` saw (a list of them) and ``select_handle`` chose, and
-:class:`GraspSample` for where ``sample_grasp`` put the next grasp. Both are typed values with a JSON
+Use ``Handle`` for what ``detect_handle`` saw (a list of them) and ``select_handle`` chose, and
+``GraspSample`` for where ``sample_grasp`` put the next grasp. Both are typed values with a JSON
 form (``to_json`` / ``from_json``): the form recordings, Groot2's blackboard, ``run --json`` and tree
 tests see and write, with the keys they always had (``class``, ``box``, ``opens``; ``world``,
 ``source``, ...), so a tree's dotted keys (``handle.class``) read the same. A value equals the JSON

@@ -1,12 +1,12 @@
 """The detector's trained networks as ONNX Runtime runs them: how the robot looks.
 
-Training stays in torch (:mod:`handlebt.models.detector`, :mod:`handlebt.models.refiner`); a trained network is
+Training stays in torch (``handlebt.models.detector``, ``handlebt.models.refiner``); a trained network is
 translated here, layer by layer, into an ONNX graph and run by ONNX Runtime on one CPU thread, which fuses each
 convolution with its activation and runs them in a blocked layout: about half torch's time for these
 small networks on one core. The same outputs to float rounding (``tests/test_detector.py`` checks it).
-Wrap networks loaded for inference in :class:`CompiledHandleNet` and :class:`CompiledRefiner` (what
-:func:`handlebt.models.detector.load_detector` does); both are called as the torch modules are and give torch
-tensors, so :func:`handlebt.models.detector.detect` takes either.
+Wrap networks loaded for inference in ``CompiledHandleNet`` and ``CompiledRefiner`` (what
+``handlebt.models.detector.load_detector`` does); both are called as the torch modules are and give torch
+tensors, so ``handlebt.models.detector.detect`` takes either.
 
 The graphs are built from the modules' own weights (no exporter): this knows the layers the two
 networks use, and refuses any other.
@@ -121,8 +121,8 @@ class _Graph:
 
 
 def dense_graph(net: HandleNet) -> onnx.ModelProto:
-    """The ONNX graph of a :class:`handlebt.models.detector.HandleNet` folded for inference: image (1×4×H×W, as
-    :func:`handlebt.models.detector.frame_input` lays it out) → its heads stacked (1×(classes+4)×H/4×W/4: class
+    """The ONNX graph of a ``handlebt.models.detector.HandleNet`` folded for inference: image (1×4×H×W, as
+    ``handlebt.models.detector.frame_input`` lays it out) → its heads stacked (1×(classes+4)×H/4×W/4: class
     logits, log sizes, offsets)."""
     if not net.folded:
         raise ValueError("fold the network's batch normalisation first (HandleNet.fold_batch_norm)")
@@ -141,7 +141,7 @@ def dense_graph(net: HandleNet) -> onnx.ModelProto:
 
 
 def refiner_graph(refiner: HandleRefiner) -> onnx.ModelProto:
-    """The ONNX graph of a :class:`handlebt.models.refiner.HandleRefiner`: square and stretched crops (N×C×32×32) and
+    """The ONNX graph of a ``handlebt.models.refiner.HandleRefiner``: square and stretched crops (N×C×32×32) and
     features (N×F) → class logits (N×classes) and edge corrections (N×4)."""
     g = _Graph()
 
@@ -172,7 +172,7 @@ def session(model: onnx.ModelProto) -> onnxruntime.InferenceSession:
 
 
 def with_image_size(model: onnx.ModelProto, height: int, width: int) -> onnx.ModelProto:
-    """A :func:`dense_graph` for images of one size only: ONNX Runtime then folds the decoder's shape
+    """A ``dense_graph`` for images of one size only: ONNX Runtime then folds the decoder's shape
     computations away and keeps its upsampling in the blocked layout, ~8 % of the network's time. The same
     outputs."""
     sized = type(model)()
@@ -187,9 +187,9 @@ def _array(tensor: torch.Tensor) -> np.ndarray:
 
 
 class CompiledHandleNet:
-    """A folded :class:`handlebt.models.detector.HandleNet` on ONNX Runtime: called like the network (image 1×4×H×W
-    → class logits, log sizes, offsets, as torch tensors). What :func:`handlebt.models.detector.load_detector` gives.
-    Each image size gets its own session (:func:`with_image_size`), made when first seen: a camera gives one."""
+    """A folded ``handlebt.models.detector.HandleNet`` on ONNX Runtime: called like the network (image 1×4×H×W
+    → class logits, log sizes, offsets, as torch tensors). What ``handlebt.models.detector.load_detector`` gives.
+    Each image size gets its own session (``with_image_size``), made when first seen: a camera gives one."""
 
     def __init__(self, net: HandleNet):
         self.classes, self.width = net.classes, net.width
@@ -206,7 +206,7 @@ class CompiledHandleNet:
 
 
 class CompiledRefiner:
-    """A :class:`handlebt.models.refiner.HandleRefiner` on ONNX Runtime: called like it (square crops, stretched
+    """A ``handlebt.models.refiner.HandleRefiner`` on ONNX Runtime: called like it (square crops, stretched
     crops, features → class logits, edge corrections, as torch tensors)."""
 
     def __init__(self, refiner: HandleRefiner):

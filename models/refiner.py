@@ -1,15 +1,15 @@
 """The detector's optional second stage: a second look at each candidate the dense network finds.
 
-The dense network (:class:`handlebt.models.detector.HandleNet`) finds nearly every handle, but at stride 4 it
+The dense network (``handlebt.models.detector.HandleNet``) finds nearly every handle, but at stride 4 it
 loses what tells a short bar from a lever (most of its false detections are a handle called two
-things) and a pixel of a thin bar's width. :class:`HandleRefiner` looks again at each of its candidates
+things) and a pixel of a thin bar's width. ``HandleRefiner`` looks again at each of its candidates
 in the network's own input at full resolution: a square crop centred on the box (its longer side at
 most 24 of the crop's 32 pixels) gives each class's probability, and a crop stretched to the box (each
 side 4/3 of the box's, at least 12 pixels: a far vertical bar 4 pixels wide spans 11 of its 32, where
 the square crop gives it about one) gives its four edges corrected, on every box (applied to tall ones
 alone, as at first, the horizontal bar's AP fell to 0.923 on one of six validation seeds).
-Use :func:`refine` on the dense network's :class:`Candidates`; :func:`fit` trains it on
-:func:`examples` from frames the dense network never saw.
+Use ``refine`` on the dense network's ``Candidates``; ``fit`` trains it on
+``examples`` from frames the dense network never saw.
 """
 
 from __future__ import annotations
@@ -78,8 +78,8 @@ class HandleRefiner(nn.Module):
 
 
 class Refiner(Protocol):
-    """What :func:`refine` runs: a :class:`HandleRefiner`, or one compiled for ONNX Runtime
-    (:class:`handlebt.models.onnx_inference.CompiledRefiner`)."""
+    """What ``refine`` runs: a ``HandleRefiner``, or one compiled for ONNX Runtime
+    (``handlebt.models.onnx_inference.CompiledRefiner``)."""
 
     classes: int
 
@@ -93,8 +93,8 @@ def _sides(boxes: np.ndarray) -> np.ndarray:
 
 
 def crop_scales(boxes: np.ndarray) -> np.ndarray:
-    """Each square crop's side in image pixels: :data:`CROP` (full resolution) unless the box's longer side
-    would then exceed :data:`BOX_SPAN` of it."""
+    """Each square crop's side in image pixels: ``CROP`` (full resolution) unless the box's longer side
+    would then exceed ``BOX_SPAN`` of it."""
     return np.maximum(CROP, _sides(boxes).max(1) * (CROP / BOX_SPAN)).astype(np.float32)
 
 
@@ -119,7 +119,7 @@ def crops(inputs: torch.Tensor, boxes: np.ndarray) -> tuple[torch.Tensor, torch.
 
 
 def features(candidates: Candidates) -> torch.Tensor:
-    """What the refiner knows of each candidate besides its crops (N×:data:`FEATURES`)."""
+    """What the refiner knows of each candidate besides its crops (N×``FEATURES``)."""
     boxes = candidates.boxes
     return torch.from_numpy(np.column_stack([np.log(_sides(boxes) / CROP), np.log(crop_scales(boxes) / CROP),
                                              candidates.class_scores]).astype(np.float32))
@@ -135,8 +135,8 @@ def refine(refiner: Refiner, inputs: torch.Tensor, candidates: Candidates, thres
            top: int) -> list[dict]:
     """Detections (class, score, box2d) from one frame's candidates: each candidate is offered as every
     class, scored by the geometric mean of the refiner's probability and the dense peak's score, with its
-    corrected box; per class, boxes overlapping by :data:`NMS_IOU` keep the best. ``threshold`` and
-    ``top`` as :func:`handlebt.models.detector.detect`'s."""
+    corrected box; per class, boxes overlapping by ``NMS_IOU`` keep the best. ``threshold`` and
+    ``top`` as ``handlebt.models.detector.detect``'s."""
     if len(candidates.boxes) == 0:
         return []
     square, stretched = crops(inputs, candidates.boxes)
@@ -174,7 +174,7 @@ class Examples:
 def examples(frames: Iterable[tuple[torch.Tensor, Candidates, np.ndarray, np.ndarray]], classes: int) -> Examples:
     """Examples from frames (taken one at a time), each its network input, the dense network's candidates
     in it, and its true boxes and classes: a candidate is taught the class and edges of the true box it
-    overlaps most, at :data:`MATCH_IOU` or more, and no class otherwise."""
+    overlaps most, at ``MATCH_IOU`` or more, and no class otherwise."""
     parts: dict[str, list[torch.Tensor]] = {name: [] for name in Examples.__dataclass_fields__}
     for inputs, candidates, true_boxes, true_classes in frames:
         if len(candidates.boxes) == 0:
@@ -258,9 +258,9 @@ def save_refiner(refiner: HandleRefiner, path, dense_digest: str, meta: dict | N
 
 
 def load_refiner(path, dense_digest: str) -> HandleRefiner:
-    """A refiner from a file written by :func:`save_refiner`, for inference; ValueError when the file is not
-    one (:class:`RefinerFileError`), or when it was trained over another dense network than the one whose
-    weights digest is given (:class:`OtherDenseWeightsError`)."""
+    """A refiner from a file written by ``save_refiner``, for inference; ValueError when the file is not
+    one (``RefinerFileError``), or when it was trained over another dense network than the one whose
+    weights digest is given (``OtherDenseWeightsError``)."""
     try:
         saved = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as exc:  # torch raises many kinds for a file that is not its own

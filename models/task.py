@@ -1,8 +1,8 @@
 """What counts in the handle-opening task: a grasp attempt, its outcome levels, and how far open is opened.
 
-Use :class:`GraspAttempt` for one attempt from ``sample_grasp`` through the referee to an episode's
-result and the experience store, :class:`Outcome` for the paper's three outcome levels, and
-:func:`format_opening` whenever an opening is shown to a person (metres for drawers, degrees for doors).
+Use ``GraspAttempt`` for one attempt from ``sample_grasp`` through the referee to an episode's
+result and the experience store, ``Outcome`` for the paper's three outcome levels, and
+``format_opening`` whenever an opening is shown to a person (metres for drawers, degrees for doors).
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from typing import Any
 
 
 class Outcome(StrEnum):
-    """The paper's outcome levels of a grasp attempt, worst first: compare them with :attr:`level`."""
+    """The paper's outcome levels of a grasp attempt, worst first: compare them with ``level``."""
 
     FAIL = "fail"
     GRASP = "grasp"  # both fingers held the handle

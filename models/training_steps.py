@@ -1,4 +1,4 @@
-"""The optimisation loop the detector's two stages share: use :func:`run_steps` with a function that gives
+"""The optimisation loop the detector's two stages share: use ``run_steps`` with a function that gives
 one batch's loss."""
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """The head RGB-D camera: rendering, intrinsics, and back-projection of depth to 3D points.
 
-Rendering costs ~40 ms at 320×240: call :meth:`HeadCamera.capture` only when perceiving.
+Rendering costs ~40 ms at 320×240: call ``HeadCamera.capture`` only when perceiving.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """Doors with working hardware: a cabinet door with a round knob, and a latched door with a lever.
 
-Use :func:`knob_cabinet_urdf` and :func:`lever_door_urdf` through :func:`handlebt.sim.scenes.build_scene`. The
+Use ``knob_cabinet_urdf`` and ``lever_door_urdf`` through ``handlebt.sim.scenes.build_scene``. The
 lever door's latch is physics: the lever and a bolt are one rigid part on the lever's shaft, the bolt
 reaches past the door's free edge into the frame, where a keeper (a fixed box, its own body, so that it
 collides with the bolt) stands in its way, and the door swings only once the lever has turned the bolt

@@ -1,6 +1,6 @@
 """Labelled RGB-D frames of randomised handles, for training and evaluating a handle detector.
 
-Use :func:`render_frames` with a seed: each frame is a fresh scene — a wall or cabinet front of random
+Use ``render_frames`` with a seed: each frame is a fresh scene — a wall or cabinet front of random
 colour or a free-standing cabinet's front, one to five handles of the paper's classes (horizontal and
 vertical fixed bars on posts, levers on a shaft, often with a rose behind, round knobs, some on a stem)
 with random sizes and colours, distractor objects
@@ -30,7 +30,7 @@ MIN_PIXELS = 20  # a handle showing fewer pixels than this is not labelled (and 
 
 def mask_box(mask: np.ndarray) -> list[int] | None:
     """The label box (x0, y0, x1, y1 in pixels) of a handle's pixels; None when it shows fewer than
-    :data:`MIN_PIXELS`. Use it for every labelled frame, so that all label their boxes alike."""
+    ``MIN_PIXELS``. Use it for every labelled frame, so that all label their boxes alike."""
     rows, cols = np.nonzero(mask)
     if len(rows) < MIN_PIXELS:
         return None

@@ -1,6 +1,6 @@
 """The referee: scores every grasp attempt and the episode from the simulator's ground truth.
 
-Use :class:`Referee` only from the world that owns it (the runner reaches it through
+Use ``Referee`` only from the world that owns it (the runner reaches it through
 ``SimWorld.attempt_started`` and ``SimWorld.report``). It reads what no robot could (which link the
 fingers touch, the joints' true positions); the skills never see it, and what it scores is what
 ``run --json``, the experience store, the recording and the benchmarks report.
@@ -41,7 +41,7 @@ class Referee:
         self._open = (attempt, art, held, opening)
 
     def aimed_at(self, point: np.ndarray) -> Articulation | None:
-        """The articulation whose true handle box lies nearest ``point`` (world), within :data:`AIMED_WITHIN`."""
+        """The articulation whose true handle box lies nearest ``point`` (world), within ``AIMED_WITHIN``."""
         best, best_distance = None, AIMED_WITHIN
         for art in self.world.articulations:
             box = self.world.handle_box(art)

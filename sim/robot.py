@@ -1,6 +1,6 @@
 """The mobile manipulator in a running simulation: base, arm, gripper, IK and probes.
 
-Use :class:`MobileManipulator` through :class:`handlebt.sim.world.SimWorld`. Commands (base, arm, gripper
+Use ``MobileManipulator`` through ``handlebt.sim.world.SimWorld``. Commands (base, arm, gripper
 targets) are set once and tracked by PyBullet's motors while the world steps; nothing here blocks.
 """
 
@@ -55,7 +55,7 @@ class MobileManipulator:
     finger_open = FINGER_OPEN  # m: each finger's travel when the hand is fully open
 
     def __init__(self, client: int, body: int, base_pose: tuple[float, float, float]):
-        """Take charge of the robot ``body`` already loaded on ``client`` (a :class:`handlebt.sim.stage.Stage`'s),
+        """Take charge of the robot ``body`` already loaded on ``client`` (a ``handlebt.sim.stage.Stage``'s),
         in whatever state the last world left it, and reset it to ``base_pose``, stowed, hand open."""
         self.client = client
         self.body = body
@@ -104,13 +104,13 @@ class MobileManipulator:
         self.stepped = True
 
     def posture(self, name: str) -> np.ndarray:
-        """The arm's joint positions in a named posture (see :attr:`POSTURES`)."""
+        """The arm's joint positions in a named posture (see ``POSTURES``)."""
         return np.array(self.POSTURES[name])
 
     def joint_feedback(self, joints: list[int]) -> list[tuple]:
         """PyBullet's state of each joint (position, velocity, reaction wrench, motor effort), the efforts as the
         last physics step measured them: none (zeros) before this world's first step, as on a new stage, where
-        a reused stage still holds its last world's. Read efforts through it; :meth:`joint_positions` for poses."""
+        a reused stage still holds its last world's. Read efforts through it; ``joint_positions`` for poses."""
         states = p.getJointStates(self.body, joints, physicsClientId=self.client)
         if self.stepped:
             return states
@@ -141,7 +141,7 @@ class MobileManipulator:
         return self.finger_readings()[0]
 
     def finger_readings(self) -> tuple[float, float]:
-        """:meth:`finger_gap` (m) and :meth:`grip_force_measured` (N) from one query of the finger joints: for
+        """``finger_gap`` (m) and ``grip_force_measured`` (N) from one query of the finger joints: for
         what samples both at every tick (a recording)."""
         left, right = self.joint_feedback(self.fingers)  # plain floats: np.sum was most of this call's ~25 µs
         return float(left[0] + right[0]), float(abs(left[3]) + abs(right[3]))
@@ -193,7 +193,7 @@ class MobileManipulator:
     def reachable(self, position, orientation, base_pose=None) -> IKResult:
         """Whether any arm posture reaches the pose: IK from the current posture, then from fixed restarts.
 
-        Use it to check a goal is feasible; follow a path with :meth:`solve_ik` seeded from the
+        Use it to check a goal is feasible; follow a path with ``solve_ik`` seeded from the
         current posture so the arm moves continuously.
         """
         if self.ik_failure_rate > 0 and self.fault_rng.random() < self.ik_failure_rate:  # an injected fault

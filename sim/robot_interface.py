@@ -1,6 +1,6 @@
 """The simulated robot as the skills see it: only what a real robot senses, its kinematic model, its commands.
 
-Use :func:`robot_interface` (``SimWorld.robot_interface`` does) to get the object the skills act
+Use ``robot_interface`` (``SimWorld.robot_interface`` does) to get the object the skills act
 through. Its methods reach the simulator through closures, so no attribute of it leads to the
 PyBullet client, the scene or the ground-truth probes. Poses are in the robot's odometry frame:
 exact unless ``odometry_noise`` is injected, when the odometry drifts with the distance driven and

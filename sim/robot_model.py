@@ -1,6 +1,6 @@
 """The mobile manipulator as one generated URDF: a holonomic base (x, y, yaw), a camera mast, a Panda.
 
-Use :func:`robot_urdf_path` to get the file to load; it is written once into a cache folder. The base
+Use ``robot_urdf_path`` to get the file to load; it is written once into a cache folder. The base
 is three virtual joints on a fixed root, because a free-floating base held by a constraint sags and
 loses grasps.
 """

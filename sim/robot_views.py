@@ -1,11 +1,11 @@
 """Labelled RGB-D frames from the robot's own head camera in its own scenes, for training the detector.
 
-Use :func:`render_robot_views` with seeds from the training split: each frame is one of the robot's
+Use ``render_robot_views`` with seeds from the training split: each frame is one of the robot's
 scenes (every preset in turn, randomised as episodes randomise them, often with decoy knobs and
 levers), seen from a base pose drawn around where the trees look from (the start pose, and the steps
 back between looks), the arm mostly folded low (its wrist at the bottom of the view, as a look with
 ``stow_arm: false`` may see it), sometimes held ready in view, the door or drawer sometimes
-ajar (as a second look after a failed pull sees it). The gallery (:mod:`handlebt.sim.handle_gallery`) teaches
+ajar (as a second look after a failed pull sees it). The gallery (``handlebt.sim.handle_gallery``) teaches
 what handles look like in general; these frames show the detector the views it will be asked about.
 Labels come from the segmentation (ground truth), as the gallery's do.
 """

@@ -1,6 +1,6 @@
 """Scene parameters: every scene is built from one of these dataclasses.
 
-Use :func:`scene_from_dict` to turn a tree's ``scene:`` block into a config. Each field is declared
+Use ``scene_from_dict`` to turn a tree's ``scene:`` block into a config. Each field is declared
 once, here: its metadata gives its description (``doc``), unit, allowed range (``min``, ``max``) and
 the range a seed randomises it in (``rand``), the keys the executive reads into its declared
 parameters (``handlebt.executive.core.params.params_of``) to validate, list and describe scene blocks. Values

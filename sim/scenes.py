@@ -1,7 +1,7 @@
 """Scene builders: a drawer cabinet, a fridge, a multi-drawer cabinet, a knob cabinet and a lever door, each
-generated as a URDF (the doors' hardware in :mod:`handlebt.sim.doors`).
+generated as a URDF (the doors' hardware in ``handlebt.sim.doors``).
 
-Use :func:`build_scene` with a config from :mod:`handlebt.sim.scene_config`. Every handle is its own link
+Use ``build_scene`` with a config from ``handlebt.sim.scene_config``. Every handle is its own link
 (so segmentation gives the bar alone) whose frame is the *handle frame*: x points out of the panel
 toward the robot, y runs along the bar, z completes a right-handed frame. Grasp positions are
 expressed in that frame so they transfer wherever the robot stands.

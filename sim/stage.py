@@ -1,6 +1,6 @@
 """The part of a world that stays between episodes: a physics client with the robot loaded.
 
-Use :func:`acquire_stage` when building a world and :func:`release_stage` when closing it. Loading
+Use ``acquire_stage`` when building a world and ``release_stage`` when closing it. Loading
 the robot (its meshes for the camera's renderer) is most of what building a world costs, so a
 process keeps each stage it released and hands it to its next world with every other body removed;
 the world then loads its scene and resets the robot's joints and commands. What a reused stage still
@@ -51,7 +51,7 @@ class Stage:
     robot: int  # the robot's body
     gui: bool
     ground_shape: int  # the plane's collision shape, made once per client
-    ground: int = -1  # this world's ground body (see :meth:`clear`)
+    ground: int = -1  # this world's ground body (see ``clear``)
 
     def clear(self) -> None:
         """Remove every body but the robot (the last world's scene and ground, and with them every contact

@@ -1,6 +1,6 @@
 """URDF text for the scenes' parts: boxes, inertias, bar handles on posts, materials.
 
-Use these when writing a scene's URDF (:mod:`handlebt.sim.scenes`, :mod:`handlebt.sim.doors`): each returns a
+Use these when writing a scene's URDF (``handlebt.sim.scenes``, ``handlebt.sim.doors``): each returns a
 fragment of URDF XML in metres, so every scene writes its geometry the same way.
 """
 

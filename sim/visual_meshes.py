@@ -1,7 +1,7 @@
 """The robot's visual meshes as the camera's renderer sees them, for leaving out those it cannot see.
 
 PyBullet's TinyRenderer transforms and rasterises every triangle of every visible shape, in view or not
-(~0.2 µs a triangle; the Panda's links have 7 000-22 000 each). Use :func:`visual_meshes` once per robot
+(~0.2 µs a triangle; the Panda's links have 7 000-22 000 each). Use ``visual_meshes`` once per robot
 body to get each mesh link's outline: the vertices of its mesh's convex hull, in the link's frame. Every
 triangle lies inside that hull, so a link whose outline lies wholly beyond one side of the camera's
 view can colour no pixel, and hiding it changes no pixel of the render.

@@ -1,9 +1,9 @@
 """The simulated world an episode runs in: physics client, scene, robot, camera and probes.
 
-Use :func:`build_world` with a ``scene:`` block and a seed; the same block and seed always build
-the same world (on a :class:`~handlebt.sim.stage.Stage` the process's last world left, the robot already loaded,
+Use ``build_world`` with a ``scene:`` block and a seed; the same block and seed always build
+the same world (on a ``Stage`` the process's last world left, the robot already loaded,
 or on a new one: the same either way). The probes (contacts, finger gap, opening, handle box) are ground truth: the
-:class:`~handlebt.sim.referee.Referee` scores from them; whether a grasp holds is decided by PyBullet's
+``Referee`` scores from them; whether a grasp holds is decided by PyBullet's
 contacts and friction alone.
 """
 

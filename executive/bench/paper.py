@@ -15,11 +15,11 @@ looking with the CNN detector as the trees do:
 - **cross-entropy method**: a quarter uniform, then rounds of a quarter sampling the last Gaussian,
   refitted on each round's elite fraction with smoothing;
 - **lifelong**: the rollouts one after the other, refitted after each from the robot's own verdicts
-  (:mod:`~handlebt.executive.learning.lifelong`), sampled at half spread as the shipped trees do;
+  (``lifelong``), sampled at half spread as the shipped trees do;
 - an ablation: the shipped model with the oracle detector.
 
 Training seeds come from the training split, evaluation seeds from the chosen split, each
-replicate from its own block (:mod:`handlebt.executive.learning.splits`): no scene is shared. Every model file
+replicate from its own block (``handlebt.executive.learning.splits``): no scene is shared. Every model file
 written says where it came from (``provenance``).
 """
 
@@ -115,7 +115,7 @@ Method = Generator[list[Batch], list[list[Any]], None]
 class _HandleBench:
     """The methods on one handle: training on the training split, scoring on the evaluation split.
 
-    The methods run side by side (:meth:`side_by_side`): each pass of the workers runs every method's
+    The methods run side by side (``side_by_side``): each pass of the workers runs every method's
     next batches together, so that no worker waits at the end of one method's batch for another's."""
 
     def __init__(self, handle: str, store: ExperienceStore, out: Path, episodes: int, replicate: int,
@@ -179,7 +179,7 @@ class _HandleBench:
                              [a.position for a in attempts], [str(a.outcome) for a in attempts]))
 
     def scores(self, *methods: Method) -> Method:
-        """Several :meth:`score` steps in one pass."""
+        """Several ``score`` steps in one pass."""
         wanted = [next(m) for m in methods]
         results = yield [b for batches in wanted for b in batches]
         for m in methods:
@@ -314,7 +314,7 @@ class _HandleBench:
                               path, offset)
 
     def lifelong(self, trained: Callable[[], tuple[list[bool], Path | None, float | None]]) -> Method:
-        """The lifelong robot's training curve and its final model's test score (see :func:`_lifelong_training`)."""
+        """The lifelong robot's training curve and its final model's test score (see ``_lifelong_training``)."""
         opened, model, label_accuracy = trained()
         self.curve("lifelong", opened)
         right = f" ({label_accuracy:.0%} right)" if label_accuracy is not None else ""
@@ -353,7 +353,7 @@ def _lifelong_training(handle: str, replicate: int, out: Path,
 def bench_paper(episodes: int = 50, replicate: int = 0, split: Split = Split.TEST, workers: int = 2,
                 out: Path = Path("runs/bench-paper"), progress: bool = True,
                 ship: Path | None = None, handles: tuple[str, ...] = tuple(HANDLES)) -> dict[str, Any]:
-    """Run every method on each of ``handles`` (scenes of :data:`HANDLES`); return the rows, curves, and
+    """Run every method on each of ``handles`` (scenes of ``HANDLES``); return the rows, curves, and
     where figures and models were written.
 
     ``ship``: a folder (``models/params``) to write the shipped models to, each with the rollouts it was

@@ -3,7 +3,7 @@
 For each scene preset, on the split's seeds: the robot looks once from its randomised start pose, as
 the trees' first look does (the arm stowed, the shipped CNN), and every true handle (ground truth, read
 by this bench only) is matched to the detection whose 3D centre is nearest, within
-:data:`MATCH_WITHIN`. Reported per preset: handles found, found with the right class, and the 3D centre
+``MATCH_WITHIN``. Reported per preset: handles found, found with the right class, and the 3D centre
 error (median, 90th percentile). Use it after changing the detector or the 2D → 3D step.
 """
 

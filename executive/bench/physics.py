@@ -1,7 +1,7 @@
 """Benchmarks of the simulated world alone, without a tree: ``handlebt bench physics`` and ``bench sweep``.
 
-:func:`speed` prints physics steps per second and the CPU time of one scripted drawer and fridge
-episode; :func:`sweep` prints what a grasp offset along each handle axis achieves (grasped / opened),
+``speed`` prints physics steps per second and the CPU time of one scripted drawer and fridge
+episode; ``sweep`` prints what a grasp offset along each handle axis achieves (grasped / opened),
 which shows that where the grasp is placed decides the outcome.
 """
 

@@ -1,6 +1,6 @@
 """A scripted open-the-handle episode without a behaviour tree: for benchmarks, sweeps and tests.
 
-Use :func:`scripted_open` to measure what a grasp placed at a given point of the handle frame
+Use ``scripted_open`` to measure what a grasp placed at a given point of the handle frame
 achieves; the sequence (pre-grasp, straight approach, close, pull by moving the base) is the one the
 behaviours perform, so physics alone decides whether it holds. It aims at the true handle and reads
 the true hinge (ground truth): it measures the simulator, not a robot.

@@ -35,7 +35,7 @@ class _EpisodeTimes:
 
 class _TimedWorlds:
     """A world factory that times building each world, stepping its physics and rendering its camera, per
-    episode: call :meth:`episode` before each."""
+    episode: call ``episode`` before each."""
 
     def __init__(self) -> None:
         self.build_s: list[float] = []

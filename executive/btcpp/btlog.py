@@ -1,6 +1,6 @@
 """Replay logs in BehaviorTree.CPP's ``FileLogger2`` format (``.btlog``), which Groot2's log replay opens.
 
-Use :class:`BtLogWriter` as an observer of a run. The file is what BT.CPP's own logger writes: the
+Use ``BtLogWriter`` as an observer of a run. The file is what BT.CPP's own logger writes: the
 header ``BTCPP4-FileLogger2`` and a protocol byte, the tree's XML with ``_uid`` s (its length first, a
 little-endian int32), the start time (int64 microseconds since the epoch), then one 9-byte record
 per status change: microseconds since the start (6 bytes), the node's uid (2), its new status (1).

@@ -1,12 +1,12 @@
 """Write a handlebt tree as BehaviorTree.CPP v4 XML that Groot2 opens (``handlebt export``).
 
-Use :func:`export_tree` on a tree file: every tree file and included subtree becomes its own
+Use ``export_tree`` on a tree file: every tree file and included subtree becomes its own
 ``<BehaviorTree>`` (Groot2's free edition shows 20 nodes per tree), an ``include:`` a ``<SubTree>``
 whose ``with:`` values are its port remappings (``_autoremap``: handlebt subtrees share the
 blackboard), a subtree's ``${parameter}`` the blackboard port ``{parameter}``, and a
 ``<TreeNodesModel>`` declares every handlebt node the tree uses with its ports, from the registry.
 The tree's scene, blackboard and faults, which BT.CPP has no place for, travel in a ``<handlebt>``
-element that BT.CPP ignores and :mod:`~handlebt.executive.btcpp.importer` reads back.
+element that BT.CPP ignores and ``importer`` reads back.
 """
 
 from __future__ import annotations
@@ -157,7 +157,7 @@ def export_tree(path: str | Path, registry: Registry | None = None,
                 scene_validator: SceneValidator | None = None) -> str:
     """The tree file at ``path`` as BT.CPP v4 XML.
 
-    Raises :class:`InputError` if the tree is invalid, or says something BT.CPP's ports cannot.
+    Raises ``InputError`` if the tree is invalid, or says something BT.CPP's ports cannot.
     """
     registry = registry or default_registry()
     path = Path(path)

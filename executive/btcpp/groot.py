@@ -1,6 +1,6 @@
 """Live monitoring with Groot2: the publisher side of its protocol, served while a run goes on.
 
-Use :class:`GrootPublisher` as an observer of a run (``handlebt run --groot [PORT]``). It speaks what
+Use ``GrootPublisher`` as an observer of a run (``handlebt run --groot [PORT]``). It speaks what
 BT.CPP's ``Groot2Publisher`` speaks over ZeroMQ: a REP socket on ``port`` answering requests of a
 6-byte header (protocol 2, a request type, a request id) with the header, the tree's 16-byte UUID and
 the answer: ``T`` the tree's XML (with ``_uid`` s), ``S`` every node's status, ``B`` the blackboard

@@ -1,8 +1,8 @@
 """Read BehaviorTree.CPP v4 XML (as Groot2 saves it) into handlebt tree files (``handlebt import``).
 
-Use :func:`import_tree` on an XML file: the main ``<BehaviorTree>`` becomes the tree file, every
+Use ``import_tree`` on an XML file: the main ``<BehaviorTree>`` becomes the tree file, every
 other one it reaches through ``<SubTree>`` a subtree file under ``subtrees/`` beside it. BT.CPP's
-built-ins become handlebt's (:mod:`~handlebt.executive.btcpp.vocabulary`), any other ID must be a handlebt
+built-ins become handlebt's (``vocabulary``), any other ID must be a handlebt
 node; every problem is reported as ``file:line:col`` like a bad YAML tree, all at once.
 """
 
@@ -93,7 +93,7 @@ class _Tree(TreeInterface):
 
 @dataclass
 class ImportedTree:
-    """What :func:`import_tree` made: the YAML text of each file (the main tree's first), and notes."""
+    """What ``import_tree`` made: the YAML text of each file (the main tree's first), and notes."""
 
     files: dict[Path, str]
     notes: list[str]

@@ -1,8 +1,8 @@
 """A running tree as BehaviorTree.CPP sees one: every node numbered (``_uid``), and its status.
 
-Use :class:`TreeInstance` for what BT.CPP's ``WriteTreeToXML`` would say of a loaded tree (one
+Use ``TreeInstance`` for what BT.CPP's ``WriteTreeToXML`` would say of a loaded tree (one
 ``<BehaviorTree>`` per subtree instance, ``_uid`` and ``_fullpath`` as BT.CPP numbers them: depth
-first, a ``SubTree`` node before its subtree), and :class:`StatusTracker` to follow the py_trees
+first, a ``SubTree`` node before its subtree), and ``StatusTracker`` to follow the py_trees
 tree's statuses in BT.CPP's terms as it runs. The replay log and the Groot2 publisher share both.
 """
 
@@ -102,7 +102,7 @@ class TreeInstance:
 
 
 class StatusTracker:
-    """Follows a running tree's statuses in BT.CPP's terms; call :meth:`update` after every tick."""
+    """Follows a running tree's statuses in BT.CPP's terms; call ``update`` after every tick."""
 
     def __init__(self, instance: TreeInstance):
         self.instance = instance

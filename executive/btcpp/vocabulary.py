@@ -1,6 +1,6 @@
 """Which handlebt node is which BehaviorTree.CPP node, how a value is written as a port, what statuses are.
 
-Use :data:`BUILTINS` (through :func:`btcpp_node_for` and :func:`handlebt_node_for`) wherever a tree
+Use ``BUILTINS`` (through ``btcpp_node_for`` and ``handlebt_node_for``) wherever a tree
 crosses between the two formats: the exporter, the importer, the replay log and the live publisher
 all read this one table. A handlebt node that has no BT.CPP twin with the same semantics is written
 under its own name and declared in the XML's ``<TreeNodesModel>``.
@@ -187,7 +187,7 @@ class TreeInterface:
     """What a tree file declares to whoever includes it, as BT.CPP's ``<SubTree>`` model says it: each
     parameter is a port with a default, each of its ``inputs`` (blackboard keys it reads) a port without.
 
-    Use :meth:`model` when writing XML and :meth:`add_port` when reading it, so both directions say it alike.
+    Use ``model`` when writing XML and ``add_port`` when reading it, so both directions say it alike.
     """
 
     id: str
@@ -250,7 +250,7 @@ def port_text(param: Param | None, value: Any) -> str:
 
 
 def port_value(param: Param | None, text: str) -> Any:
-    """The value a port's text stands for (the inverse of :func:`port_text`); ValueError if it cannot be read."""
+    """The value a port's text stands for (the inverse of ``port_text``); ValueError if it cannot be read."""
     if BLACKBOARD_REF.match(text):
         return text[1:-1] if param is not None and param.direction == "out" else text
     kind = "any" if param is None else param.type

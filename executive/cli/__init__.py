@@ -2,7 +2,7 @@
 
 Each command module has ``register(subparsers)``, which adds its options and its handler; the
 handler does the command's work through the engine (``handlebt.executive.core``) and the other programs, and
-prints. :mod:`handlebt.executive.cli.arguments` holds what the commands share.
+prints. ``handlebt.executive.cli.arguments`` holds what the commands share.
 """
 
 from handlebt.executive.cli.main import main

@@ -101,7 +101,7 @@ def episode_options(command: argparse.ArgumentParser) -> None:
 
 
 def scene_of(args: argparse.Namespace) -> dict[str, str] | None:
-    """``--scene PRESET`` and ``--scene-set NAME=VALUE`` as :func:`handlebt.run`'s ``scene=`` (None without
+    """``--scene PRESET`` and ``--scene-set NAME=VALUE`` as ``handlebt.run``'s ``scene=`` (None without
     either; without ``--scene`` the parameters are the tree's own preset's)."""
     assignments = getattr(args, "scene_set", None) or []
     if any(name == "preset" for name, _ in assignments):

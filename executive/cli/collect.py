@@ -33,4 +33,4 @@ def collect_command(args: argparse.Namespace) -> int:
 
 COLLECT_OPTIONS = {"episodes": "--episodes", "store": "--store", "seed": "--seed", "workers": "--workers",
                    "scene": "--scene", "max_sim_time": "--max-sim-time"}
-"""The keywords of :func:`handlebt.collect` that ``handlebt collect``'s options give, for its error messages."""
+"""The keywords of ``handlebt.collect`` that ``handlebt collect``'s options give, for its error messages."""

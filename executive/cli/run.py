@@ -84,7 +84,7 @@ RUN_OPTIONS = {"episodes": "--episodes", "seed": "--seed", "scene": "--scene", "
                "learn": "--learn", "groot": "--groot", "pace": "--pace", "max_sim_time": "--max-sim-time",
                "gui": "--gui", "spawn": "--spawn"}
 RUN_NAMED_OPTIONS = {"set": "--set", "scene": "--scene-set", "faults": "--inject"}
-"""The keywords of :func:`handlebt.run` that ``handlebt run``'s options give (alone, and with a name after them:
+"""The keywords of ``handlebt.run`` that ``handlebt run``'s options give (alone, and with a name after them:
 ``faults detector_miss``), so that its errors name the options a person typed."""
 
 

@@ -1,6 +1,6 @@
 """The base class for leaf behaviours: parameters resolved at tick time and typed failures.
 
-Subclass :class:`Action` for any leaf node. Implement ``start()`` (once when the node begins) and
+Subclass ``Action`` for any leaf node. Implement ``start()`` (once when the node begins) and
 ``step()`` (every tick, returning a status); return ``self.fail(reason, message)`` on failure so
 recovery branches and the summary can read ``failure.reason`` from the blackboard.
 """
@@ -43,7 +43,7 @@ class ParameterError(Exception):
 
 
 class Action(LeafTick, py_trees.behaviour.Behaviour):
-    """A leaf node built from validated parameters and an :class:`EpisodeContext`."""
+    """A leaf node built from validated parameters and an ``EpisodeContext``."""
 
     declared_params: ClassVar[dict[str, Param]] = {}
 

@@ -1,6 +1,6 @@
-"""Turn a validated :class:`~handlebt.executive.core.tree_loader.TreeSpec` into a py_trees tree.
+"""Turn a validated ``TreeSpec`` into a py_trees tree.
 
-Use :func:`build_tree` once per episode, with that episode's context; construction never touches
+Use ``build_tree`` once per episode, with that episode's context; construction never touches
 the world, so a tree can also be built for display with ``ctx.robot = None``.
 """
 

@@ -1,6 +1,6 @@
 """What a behaviour gets from the executive: the robot, the sim clock, seeded randomness, the blackboard.
 
-Use :class:`EpisodeContext` inside behaviours instead of globals: the runner makes a fresh one per
+Use ``EpisodeContext`` inside behaviours instead of globals: the runner makes a fresh one per
 episode, so episodes never leak state into each other.
 """
 
@@ -123,7 +123,7 @@ class EpisodeContext:
     sensors: dict[str, Any] = field(default_factory=dict)
     """The latest data each sensor gave a behaviour (e.g. ``head_camera`` → frame), for recorders."""
     faults: dict[str, Any] = field(default_factory=dict)
-    """Injected faults (see :mod:`handlebt.executive.core.faults`) with their own random stream, ``fault_rng``."""
+    """Injected faults (see ``handlebt.executive.core.faults``) with their own random stream, ``fault_rng``."""
     fault_rng: np.random.Generator = field(default_factory=lambda: fault_stream(0))
     ground_truth: Any = None
 

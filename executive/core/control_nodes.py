@@ -51,7 +51,7 @@ def parallel(ctx: EpisodeContext, name: str, params: dict[str, Any], children: l
 
 
 class Retry(DecoratorTick, py_trees.decorators.Retry):
-    """py_trees' Retry, ticked leanly (see :mod:`handlebt.executive.core.ticking`)."""
+    """py_trees' Retry, ticked leanly (see ``handlebt.executive.core.ticking``)."""
 
 
 class Repeat(DecoratorTick, py_trees.decorators.Repeat):

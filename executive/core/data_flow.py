@@ -1,8 +1,8 @@
 """Data flow through the blackboard: what each node reads and writes, and whether every read is written first.
 
-Each parameter declares its direction (:attr:`~handlebt.executive.core.params.Param.direction`): an input whose
+Each parameter declares its direction (``direction``): an input whose
 value is ``"{key}"`` reads that key; an output's value is the key it writes. A node type may also
-write fixed keys (``writes=`` in :func:`~handlebt.executive.core.registry.node`). Use :func:`check_data_flow` on
+write fixed keys (``writes=`` in ``node``). Use ``check_data_flow`` on
 a loaded tree (the loader does): a node that reads a key nothing before it writes (no earlier node, no
 ``blackboard:`` value, no declared ``inputs:``) is an error at that node, naming who could write it.
 """

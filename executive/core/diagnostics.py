@@ -1,6 +1,6 @@
 """Problems found in user input, each pinned to ``file:line:col``.
 
-Use :class:`Diagnostic` for one problem and raise :class:`InputError` with all of them, so
+Use ``Diagnostic`` for one problem and raise ``InputError`` with all of them, so
 the CLI can print every problem at once and exit 2 without a traceback.
 """
 

@@ -1,6 +1,6 @@
 """Documentation of declared parameters: every node type's (``handlebt nodes``), and any other set of them.
 
-Use :func:`describe_params` and :func:`params_as_json` for a declared set outside the registry (the
+Use ``describe_params`` and ``params_as_json`` for a declared set outside the registry (the
 scenes', the faults', a model file's: ``handlebt fields``).
 """
 

@@ -1,8 +1,8 @@
 """Observers of a running tree: called after every tick and at the end of each episode.
 
-Subclass :class:`Observer` to watch episodes without changing them (the rerun recorder, a progress
+Subclass ``Observer`` to watch episodes without changing them (the rerun recorder, a progress
 line, a Groot2 logger), as BehaviorTree.CPP's ``StatusChangeLogger`` or py_trees' visitors do. Pass
-observers to :func:`handlebt.executive.core.runner.run_episode`.
+observers to ``handlebt.executive.core.runner.run_episode``.
 """
 
 from __future__ import annotations

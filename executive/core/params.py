@@ -1,12 +1,12 @@
 """Declared parameters: one declaration drives validation, listings (``handlebt nodes``) and the schema.
 
-Use :class:`Param` next to a node's code to say what it takes; the loader calls
-:meth:`Param.check` on what the tree wrote, and behaviours call it again at tick time for values
+Use ``Param`` next to a node's code to say what it takes; the loader calls
+``Param.check`` on what the tree wrote, and behaviours call it again at tick time for values
 that come from the blackboard (``"{key}"``).
 
 Layers that may not import the engine (the simulator's scenes, the models' files) declare their
 fields as dataclass fields whose ``metadata`` holds the same facts under plain keys (see
-:func:`params_of`); the engine reads them into :class:`Param` s, so those declarations too drive
+``params_of``); the engine reads them into ``Param`` s, so those declarations too drive
 validation, listings and the schema.
 """
 
@@ -290,7 +290,7 @@ def params_of(declared: type) -> tuple[Param, ...]:
 
     The metadata keys are ``doc`` (the description), and optionally ``unit``, ``min``, ``max``,
     ``choices``, ``keys``, ``values``, ``rand`` (the range a seed draws the value from) and ``type``
-    (one of :data:`TYPES`, where the annotation does not say: ``float``, ``int``, ``bool``, ``str``,
+    (one of ``TYPES``, where the annotation does not say: ``float``, ``int``, ``bool``, ``str``,
     ``tuple[float, float, float]``, each optionally ``| None``). A field without a default is required.
     """
     params = []

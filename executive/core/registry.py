@@ -1,9 +1,9 @@
 """The node registry: every node type a tree may name, with its declared parameters.
 
-Use :func:`node` to declare a node type next to its code. The engine registers only its built-in
+Use ``node`` to declare a node type next to its code. The engine registers only its built-in
 nodes (control flow, blackboard, fixed outcomes); every other node type, the project's own skills
 included, arrives through a module registered under the ``handlebt.nodes`` entry-point group, as
-any plugin does (nothing named in a tree file is ever imported). :func:`default_registry` has both.
+any plugin does (nothing named in a tree file is ever imported). ``default_registry`` has both.
 """
 
 from __future__ import annotations
@@ -33,7 +33,7 @@ class NodeType:
     """A node type: its name, kind, parameters and how to build it.
 
     ``build(ctx, name, params, children)`` returns a py_trees behaviour; ``params`` are already
-    validated and defaulted (values may be :class:`~handlebt.executive.core.params.BlackboardRef`).
+    validated and defaulted (values may be ``BlackboardRef``).
     """
 
     name: str

@@ -1,6 +1,6 @@
 """Run a tree for one or more episodes on simulation time.
 
-Use :func:`run_episode` (or :func:`run_episodes`) to execute a loaded tree: the runner owns the
+Use ``run_episode`` (or ``run_episodes``) to execute a loaded tree: the runner owns the
 clock, seeds every random source from the seed, gives each episode a fresh blackboard, world and
 tree, and ticks until the root finishes or the episode's sim-time limit runs out.
 """
@@ -104,7 +104,7 @@ def run_episode(
 ) -> EpisodeResult:
     """Build a world and the tree, tick to the end, return the episode's result.
 
-    ``faults`` (see :mod:`handlebt.executive.core.faults`) replace the tree's own ``faults:`` when given;
+    ``faults`` (see ``handlebt.executive.core.faults``) replace the tree's own ``faults:`` when given;
     ``registry`` (default: every registered node type) builds the tree.
     """
     wall_start = time.perf_counter()

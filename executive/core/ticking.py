@@ -3,7 +3,7 @@
 A tree ticks once per control step, and py_trees' ``Behaviour.tick`` and ``Decorator.tick`` spend more
 on bookkeeping than a typical leaf's update does: each formats a debug message whether or not debug
 logging is on, and checks the new status by building ``list(Status)`` (an enum scan, ~1.4 µs). Mix
-:class:`LeafTick` into a leaf class, or :class:`DecoratorTick` into a decorator class (before the py_trees
+``LeafTick`` into a leaf class, or ``DecoratorTick`` into a decorator class (before the py_trees
 base), to tick the same way without them: the same calls in the same order (``initialise`` when not
 RUNNING, ``update``, ``stop`` when the status is final) and the same nodes yielded.
 """

@@ -1,8 +1,8 @@
-"""Load a tree file into a validated :class:`TreeSpec`, reporting every problem at once.
+"""Load a tree file into a validated ``TreeSpec``, reporting every problem at once.
 
-Use :func:`load_tree` before building or running anything: it resolves ``include:``s, substitutes
+Use ``load_tree`` before building or running anything: it resolves ``include:``s, substitutes
 subtree parameters (``${name}``), checks every node against the registry and raises one
-:class:`~handlebt.executive.core.diagnostics.InputError` listing every problem as ``file:line:col: message``.
+``InputError`` listing every problem as ``file:line:col: message``.
 """
 
 from __future__ import annotations
@@ -423,7 +423,7 @@ def load_tree(
     scene_validator: SceneValidator | None = None,
     overrides: dict[str, str] | None = None,
 ) -> TreeSpec:
-    """Load and validate a tree file; raise :class:`InputError` listing every problem.
+    """Load and validate a tree file; raise ``InputError`` listing every problem.
 
     ``overrides`` set the tree's own ``parameters:`` (values as written after ``--set name=``).
     """

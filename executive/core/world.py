@@ -1,9 +1,9 @@
 """What the runner needs from a world, and the small Protocols for what a world may optionally do.
 
-Implement :class:`World` to run trees against something other than the PyBullet simulation (the
+Implement ``World`` to run trees against something other than the PyBullet simulation (the
 tests use a fake one, a real robot's driver would be another). The optional abilities are checked
-with ``isinstance``: a world that has a referee (:class:`Refereed`), takes injected faults
-(:class:`FaultInjectable`); the recorder has its own Protocol for worlds it can draw.
+with ``isinstance``: a world that has a referee (``Refereed``), takes injected faults
+(``FaultInjectable``); the recorder has its own Protocol for worlds it can draw.
 """
 
 from __future__ import annotations
@@ -49,7 +49,7 @@ class Refereed(Protocol):
 
 @runtime_checkable
 class FaultInjectable(Protocol):
-    """A world that can make its own parts fail on purpose (see :mod:`handlebt.executive.core.faults`): it takes the
+    """A world that can make its own parts fail on purpose (see ``handlebt.executive.core.faults``): it takes the
     episode's faults (all of them, by name; it acts on those it knows) and their random stream."""
 
     def inject_faults(self, faults: dict[str, Any], rng: Any) -> None: ...

@@ -1,8 +1,8 @@
 """Read YAML safely into a tree of values that remember where they came from.
 
-Use :func:`load_yaml_file` for every user-written YAML file (trees, scenes, model parameters):
+Use ``load_yaml_file`` for every user-written YAML file (trees, scenes, model parameters):
 it only ever builds plain data (no Python object tags), bounds alias expansion, nesting and
-size, and turns every failure into an :class:`~handlebt.executive.core.diagnostics.InputError` with
+size, and turns every failure into an ``InputError`` with
 ``file:line:col``.
 """
 

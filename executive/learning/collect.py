@@ -1,6 +1,6 @@
 """Run many episodes of a tree, in one process or a pool, and append each to the experience store.
 
-Use :func:`collect` (``handlebt collect`` does), or :func:`collect_batches` for several batches in one
+Use ``collect`` (``handlebt collect`` does), or ``collect_batches`` for several batches in one
 pass of the workers (none waits for another's last episode). Workers (processes, or Ray tasks) only run episodes;
 the calling process writes every finished episode to the store as it arrives, in its own transaction,
 so an interrupted collection keeps every episode that finished. Episodes are independent and seeded,
@@ -134,7 +134,7 @@ def _on_ray(jobs: list[Job], address: str, workers: int) -> Iterator[tuple[int, 
 
 @dataclass(frozen=True)
 class Batch:
-    """Episodes of one tree on some seeds, stored under one batch id (see :func:`collect_batches`)."""
+    """Episodes of one tree on some seeds, stored under one batch id (see ``collect_batches``)."""
 
     tree: TreeSpec
     seeds: list[int]

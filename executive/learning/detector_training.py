@@ -1,7 +1,7 @@
 """``handlebt detector train|eval``: train the CNN handle detector on rendered frames, and measure it.
 
 Training renders labelled frames (``handlebt.sim.handle_gallery``) from one seed and fits
-:class:`handlebt.models.detector.HandleNet` reproducibly; evaluation renders held-out scenes from another seed
+``handlebt.models.detector.HandleNet`` reproducibly; evaluation renders held-out scenes from another seed
 and reports mAP@0.5 (overall and per class), the 3D centre error of the boxes placed from depth, and
 the inference latency on one thread.
 """
@@ -171,11 +171,11 @@ def _evaluate(net: detector.DenseNetwork, second: refiner.Refiner | None, scenes
 
 def evaluate_seeds(scenes: int, seeds: list[int], weights: Path = detector.WEIGHTS,
                    refiner_path: Path | None = None, dense_only: bool = False) -> dict[str, Any]:
-    """A detector (the dense network in ``weights``, and the refiner :func:`handlebt.models.detector.load_detector`
+    """A detector (the dense network in ``weights``, and the refiner ``handlebt.models.detector.load_detector``
     finds unless ``dense_only``) on held-out scenes of each seed: mAP@0.5 (overall, per class), what each
-    class missed and what its false detections lie on (:func:`handlebt.models.detection_metrics.misses` and
-    :func:`~handlebt.models.detection_metrics.false_detections`, over every detection
-    :func:`handlebt.models.detector.detect` gives), the 3D centre error and the latency; and what holds over
+    class missed and what its false detections lie on (``handlebt.models.detection_metrics.misses`` and
+    ``false_detections``, over every detection
+    ``handlebt.models.detector.detect`` gives), the 3D centre error and the latency; and what holds over
     all the seeds: the mean and minimum mAP@0.5 and each class's lowest AP (a detector that must hold on any
     seed is judged by its worst).
 

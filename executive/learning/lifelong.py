@@ -1,6 +1,6 @@
 """Lifelong learning: the robot refits where to grasp after every episode, from its own verdicts.
 
-Use :class:`LifelongLearner` around a run (``handlebt run TREE --learn STORE`` does): before each
+Use ``LifelongLearner`` around a run (``handlebt run TREE --learn STORE`` does): before each
 episode the tree's ``model`` parameter names the learner's model file (absent at first, so the tree
 samples uniformly); after it, the episode goes into the store and the W-MLE Gaussian is refitted on
 every attempt the store holds for the handle class, each labelled with the **robot's own verdict**

@@ -1,8 +1,8 @@
 """Where a fitted model came from: what every model file ``train``, ``bench paper`` or ``run --learn`` writes.
 
-Use :func:`provenance` when saving a model: the handlebt version and git commit (when the code is a
+Use ``provenance`` when saving a model: the handlebt version and git commit (when the code is a
 checkout), the command line, and what the caller adds (seeds, store, batches, detector, rollouts,
-weighting, rounds). :func:`describe` says it in one line for a person.
+weighting, rounds). ``describe`` says it in one line for a person.
 """
 
 from __future__ import annotations

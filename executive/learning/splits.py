@@ -1,6 +1,6 @@
 """Seed splits: which scenes train a model, which choose its settings, which report how good it is.
 
-Use :func:`seeds` wherever episodes are drawn for learning or for a reported figure (``bench paper``,
+Use ``seeds`` wherever episodes are drawn for learning or for a reported figure (``bench paper``,
 ``train --rounds``, ``run --learn`` from ``bench paper``, the fault and speed benches): training,
 validation and test seeds come from ranges that never overlap, and each experiment takes its own
 block inside a range (``replicate`` k takes the k-th), so replications share no scene either.

@@ -1,6 +1,6 @@
 """Fitting grasp models from the experience store, once or in rounds (``handlebt train``).
 
-Use :func:`train`: the first round fits the W-MLE Gaussian to every attempt the store holds for a
+Use ``train``: the first round fits the W-MLE Gaussian to every attempt the store holds for a
 handle class; each further round collects a batch of episodes that sample the current model (the
 training tree must take the model as its ``model`` parameter) and refits on that batch alone, the
 paper's step 5 done the cross-entropy way.

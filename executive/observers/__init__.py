@@ -1,5 +1,5 @@
-"""Observers of running trees (subclasses of :class:`handlebt.executive.core.observer.Observer`), and progress lines.
+"""Observers of running trees (subclasses of ``handlebt.executive.core.observer.Observer``), and progress lines.
 
-:mod:`.recorder` streams every episode to a rerun recording; :mod:`.progress` prints progress of long
+``.recorder`` streams every episode to a rerun recording; ``.progress`` prints progress of long
 work on stderr.
 """

@@ -1,6 +1,6 @@
 """Pace a run on the wall clock, so that a person (Groot2, a live rerun viewer) can watch it.
 
-Use :class:`Pacer` as an observer: after each tick it sleeps until the wall clock has caught up with
+Use ``Pacer`` as an observer: after each tick it sleeps until the wall clock has caught up with
 simulation time divided by ``factor`` (1: real time, 2: twice as fast). Outcomes do not change; the
 simulation only waits.
 """

@@ -1,6 +1,6 @@
 """A progress line for long work (collecting rollouts, benchmarks), on stderr so stdout stays clean.
 
-Use :class:`Progress` with the number of items; call :meth:`Progress.advance` after each. On a
+Use ``Progress`` with the number of items; call ``Progress.advance`` after each. On a
 terminal it redraws one line; in a log it prints a line every tenth of the way.
 """
 

@@ -1,13 +1,13 @@
 """Stream whole episodes to a rerun recording: the tree's statuses next to the robot's world.
 
-Use :class:`Recorder` as an observer of :func:`handlebt.executive.core.runner.run_episode` (``handlebt run``
+Use ``Recorder`` as an observer of ``handlebt.executive.core.runner.run_episode`` (``handlebt run``
 records by default). Per tick it logs the tree's node statuses (a graph, coloured) and transitions (a
 text log), the robot and the scene (link transforms), the opening, gripper force and finger gap; when
 behaviours perceive or sample it logs the camera's RGB and depth, the 2D and 3D detections, the grasp
 sample, every past sample coloured by its outcome, and the W-MLE Gaussian as an ellipsoid.
 
-The world's state is sampled every :data:`WORLD_EVERY` ticks and on every tick a status changes; it
-and the text log's lines are buffered and sent as columns every :data:`SEND_EVERY` seconds of wall time,
+The world's state is sampled every ``WORLD_EVERY`` ticks and on every tick a status changes; it
+and the text log's lines are buffered and sent as columns every ``SEND_EVERY`` seconds of wall time,
 then flushed to the file; the other events (status changes, node colours, what behaviours perceived or
 sampled) are logged as they happen. What stays the same across a run's episodes
 (the robot, each lane's style, a scene shape that did not change) is logged once. Recording stays cheap,

@@ -1,6 +1,6 @@
 """Stills of a recording, rendered by rerun's own viewer: what a person opening the recording sees.
 
-Use :func:`render_stills` (``handlebt recording stills RUN.rrd --out DIR``). For each chosen tick the
+Use ``render_stills`` (``handlebt recording stills RUN.rrd --out DIR``). For each chosen tick the
 recording is cut there (``rerun rrd split``), opened in the viewer with the recorder's layout and
 the time cursor at the cut, and screenshotted (``--screenshot-to``); without a screen the viewer
 runs under a virtual X display (``xvfb-run``). By default the ticks are the key moments the run's
