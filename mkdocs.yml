@@ -83,6 +83,7 @@ nav:
       - Injected faults: results/faults.md
       - Finding handles: results/perception.md
       - Speed: results/speed.md
+      - The handle detector: results/detector.md
       - "Hand-measured: the paper's table": results/paper-by-hand.md
       - "Hand-measured: perception": results/perception-by-hand.md
       - "Hand-measured: speed": results/speed-by-hand.md

@@ -129,6 +129,27 @@ def _paper_rows(results: dict[str, Any]) -> list[str]:
     return lines
 
 
+def _detector_rows(results: dict[str, Any]) -> list[str]:
+    lines = []
+    for name, data in results.items():
+        runs = data["seeds"]
+        classes = list(runs[0]["per_class"])
+        lines += [f"**{name}**: mAP@0.5 {data['map50_mean']:.3f} on average over the seeds, {data['map50_min']:.3f} "
+                  "at the worst seed.", "",
+                  "| seed | mAP@0.5 | " + " | ".join(f"AP {c}" for c in classes) + " | missed | false detections | "
+                  "centre error, median (p90) | latency, median |",
+                  "|---|---|" + "---|" * len(classes) + "---|---|---|---|"]
+        for run in runs:
+            aps = " | ".join("–" if run["per_class"][c] is None else f"{run['per_class'][c]:.3f}" for c in classes)
+            missed = ", ".join(f"{c} {n}" for c, n in run["misses"].items() if n) or "–"
+            false = ", ".join(f"{c} {n}" for c, n in run["false_detections"].items() if n) or "–"
+            lines.append(f"| {run['seed']} | {run['map50']:.3f} | {aps} | {missed} | {false} | "
+                         f"{run['center_error_mm_median']} mm ({run['center_error_mm_p90']} mm) | "
+                         f"{run['latency_ms_median']} ms |")
+        lines.append("")
+    return lines
+
+
 def _speed_rows(results: dict[str, Any]) -> list[str]:
     speed = results["speed"]
     return ["| | median wall time per episode | physics | rendering the head camera |", "|---|---|---|---|",
@@ -172,6 +193,15 @@ TABLES = {table.name: table for table in (
         "own verdicts as it goes. The models, the learning curves and the grasp scatters are written under "
         "`runs/bench-paper/`.",
         (Measurement("paper", ("bench", "paper", "--split", "test", "--workers", "2", "--json")),), _paper_rows),
+    ResultsTable(
+        "detector", "The handle detector on held-out frames",
+        "The shipped CNN (the dense network and its second stage, as `detect_handle` runs them) on 200 held-out "
+        "rendered scenes of each of three seeds no training frame came from: average precision at IoU 0.5, "
+        "overall and per class, what it missed and where it saw a handle that is not there, the 3D centre error "
+        "of the handles it found wholly in view, and its latency on one core. How the detector was chosen is "
+        "in [the hand-measured account](perception-by-hand.md).",
+        (Measurement("shipped detector", ("detector", "eval", "--seed", "100000", "--seed", "200000", "--seed",
+                                          "300000", "--json")),), _detector_rows),
     ResultsTable(
         "speed", "Speed: a tree's episode beside a scripted rollout",
         "Where `open_drawer`'s time goes, beside a scripted rollout of the same task on the same scenes (no tree, "
