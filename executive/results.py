@@ -67,7 +67,9 @@ class ResultsTable:
     """Markdown lines of the table, from each row's JSON by row name."""
 
 
-def _opened_within(episode: dict[str, Any], attempts: int) -> bool:
+def opened_within(episode: dict[str, Any], attempts: int) -> bool:
+    """Whether an episode (as ``run --json`` prints it) opened its handle within its first ``attempts`` grasps,
+    by the referee."""
     return any(g.get("outcome") == "grasp+pull" for g in episode.get("grasps", [])[:attempts])
 
 
@@ -79,7 +81,7 @@ def _tree_rows(results: dict[str, Any]) -> list[str]:
         tree, sampling = row.rsplit(" ", 1)
         episodes = data["episodes"]
         n = len(episodes)
-        within = {k: sum(_opened_within(e, k) for e in episodes) for k in (1, 3, 6)}
+        within = {k: sum(opened_within(e, k) for e in episodes) for k in (1, 3, 6)}
         succeeded = sum(e["status"] == "SUCCESS" for e in episodes)
         wall = sum(e["wall_time"] for e in episodes) / n
         agreement = "–" if data.get("agreement") is None else f"{data['agreement']:.2f}"

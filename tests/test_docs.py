@@ -127,3 +127,21 @@ def test_the_docs_site_builds_with_warnings_as_errors(tmp_path):
     api = site / "reference" / "api" / "index.html"
     assert (site / "reference" / "nodes" / "index.html").is_file() and api.is_file()
     assert "handlebt.run" in api.read_text(encoding="utf-8")
+
+
+def test_the_readmes_results_are_the_measured_ones():
+    """The README's short table quotes the trees' page: each figure is what the measurements give."""
+    import json
+
+    from handlebt.executive.results import opened_within, wilson
+
+    rows = json.loads((DOCS / "results" / "data" / "trees.json").read_text())["rows"]
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    for tree in ("open_drawer", "open_fridge", "open_lever_door", "open_knob_cabinet"):
+        quoted = []
+        for sampling in ("learned", "uniform"):
+            episodes = rows[f"{tree} {sampling}"]["result"]["episodes"]
+            opened = sum(opened_within(episode, 6) for episode in episodes)
+            low, high = wilson(opened, len(episodes))
+            quoted.append(f"{100 * opened / len(episodes):.0f} % [{100 * low:.0f}, {100 * high:.0f}]")
+        assert f"| {tree} | {quoted[0]} | {quoted[1]} |" in readme, (tree, quoted)
