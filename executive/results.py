@@ -227,6 +227,7 @@ def measure(table: ResultsTable, data: Path = DATA, workers: int = 1,
     from handlebt.executive.learning.provenance import git_commit
     from handlebt.models.experience import project_version
 
+    commit = git_commit()  # the code the commands run, read before they start
     wanted = set(rows) if rows is not None else {m.row for m in table.measurements}
     unknown = wanted - {m.row for m in table.measurements}
     if unknown:
@@ -249,7 +250,7 @@ def measure(table: ResultsTable, data: Path = DATA, workers: int = 1,
     with ThreadPoolExecutor(max_workers=workers) as pool:
         for row, measured in pool.map(one, chosen):
             kept["rows"][row] = measured
-    kept.update(table=table.name, machine=_machine(), handlebt=project_version(), commit=git_commit())
+    kept.update(table=table.name, machine=_machine(), handlebt=project_version(), commit=commit)
     kept["rows"] = {m.row: kept["rows"][m.row] for m in table.measurements if m.row in kept["rows"]}
     data.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(kept, separators=(",", ":")) + "\n")  # the raw measurements: compact
