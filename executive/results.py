@@ -138,16 +138,24 @@ def _detector_rows(results: dict[str, Any]) -> list[str]:
         classes = list(runs[0]["per_class"])
         lines += [f"**{name}**: mAP@0.5 {data['map50_mean']:.3f} on average over the seeds, {data['map50_min']:.3f} "
                   "at the worst seed.", "",
-                  "| seed | mAP@0.5 | " + " | ".join(f"AP {c}" for c in classes) + " | missed | false detections | "
-                  "centre error, median (p90) | latency, median |",
-                  "|---|---|" + "---|" * len(classes) + "---|---|---|---|"]
+                  "| seed | mAP@0.5 | " + " | ".join(f"AP {c}" for c in classes) + " | centre error, median (p90) | "
+                  "latency, median |", "|---|---|" + "---|" * len(classes) + "---|---|"]
         for run in runs:
             aps = " | ".join("–" if run["per_class"][c] is None else f"{run['per_class'][c]:.3f}" for c in classes)
-            missed = ", ".join(f"{c} {n}" for c, n in run["misses"].items() if n) or "–"
-            false = ", ".join(f"{c} {n}" for c, n in run["false_detections"].items() if n) or "–"
-            lines.append(f"| {run['seed']} | {run['map50']:.3f} | {aps} | {missed} | {false} | "
-                         f"{run['center_error_mm_median']} mm ({run['center_error_mm_p90']} mm) | "
-                         f"{run['latency_ms_median']} ms |")
+            lines.append(f"| {run['seed']} | {run['map50']:.3f} | {aps} | {run['center_error_mm_median']} mm "
+                         f"({run['center_error_mm_p90']} mm) | {run['latency_ms_median']} ms |")
+        lines += ["", "Over the three seeds, each class: what became of its handles, and what its detections that are "
+                      "not a handle lay on.", "",
+                  "| class | handles | found | loose box | wrong class | not found | detections | on another handle "
+                  "| duplicates | loose boxes | on the background |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+        for c in classes:
+            missed = {key: sum(run["misses"][c][key] for run in runs) for key in runs[0]["misses"][c]}
+            false = {key: sum(run["false_detections"][c][key] for run in runs)
+                     for key in runs[0]["false_detections"][c]}
+            lines.append(f"| {c} | {missed['handles']} | {rate(missed['found'], missed['handles'])} | "
+                         f"{missed['loose_box']} | {missed['wrong_class']} | {missed['not_found']} | "
+                         f"{false['detections']} | {false['another_handle']} | {false['duplicate']} | "
+                         f"{false['loose_box']} | {false['background']} |")
         lines.append("")
     return lines
 
