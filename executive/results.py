@@ -121,13 +121,27 @@ def _perception_rows(results: dict[str, Any]) -> list[str]:
     return lines
 
 
+PAPER_REPLICATES = 3
+"""Replicates of the paper's experiment: each its own block of training and test scenes (see the splits)."""
+
+
 def _paper_rows(results: dict[str, Any]) -> list[str]:
-    lines = ["| handle | method | sampling | grasped | grasped and opened | training rollouts |",
-             "|---|---|---|---|---|---|"]
-    for row in results["paper"]["rows"]:
-        n = row["episodes"]
-        lines.append(f"| {row['handle']} | {row['method']} | {row['sampling']} | {rate(row['grasps'], n)} | "
-                     f"**{rate(row['pulls'], n)}** | {row['training_rollouts']} |")
+    replicates = [results[f"replicate {k}"]["rows"] for k in range(PAPER_REPLICATES) if f"replicate {k}" in results]
+    first = replicates[0]
+    head = " | ".join(f"replicate {k}" for k in range(len(replicates)))
+    lines = [f"Grasped and opened (the paper's success), each replicate on its own 50 test scenes"
+             f"{', and pooled' if len(replicates) > 1 else ''}; the first replicate's *grasped* beside it.", "",
+             f"| handle | method | sampling | training rollouts | grasped (replicate 0) | {head} |"
+             + (" pooled |" if len(replicates) > 1 else ""),
+             "|---|---|---|---|---|" + "---|" * len(replicates) + ("---|" if len(replicates) > 1 else "")]
+    for index, row in enumerate(first):
+        same = [rows[index] for rows in replicates]
+        assert all((r["handle"], r["method"]) == (row["handle"], row["method"]) for r in same)
+        cells = " | ".join(f"**{rate(r['pulls'], r['episodes'])}**" for r in same)
+        pooled = (f" {rate(sum(r['pulls'] for r in same), sum(r['episodes'] for r in same))} |"
+                  if len(same) > 1 else "")
+        lines.append(f"| {row['handle']} | {row['method']} | {row['sampling']} | {row['training_rollouts']} | "
+                     f"{rate(row['grasps'], row['episodes'])} | {cells} |{pooled}")
     return lines
 
 
@@ -202,7 +216,9 @@ TABLES = {table.name: table for table in (
         "(5, 3, 1) or success-only ones; `cem` is a cross-entropy baseline; `lifelong` learns from the robot's "
         "own verdicts as it goes. The models, the learning curves and the grasp scatters are written under "
         "`runs/bench-paper/`.",
-        (Measurement("paper", ("bench", "paper", "--split", "test", "--workers", "2", "--json")),), _paper_rows),
+        tuple(Measurement(f"replicate {k}", ("bench", "paper", "--split", "test", "--replicate", str(k), "--workers",
+                                             "2", "--out", f"runs/bench-paper-{k}", "--json"))
+              for k in range(PAPER_REPLICATES)), _paper_rows),
     ResultsTable(
         "detector", "The handle detector on held-out frames",
         "The shipped CNN (the dense network and its second stage, as `detect_handle` runs them) on 200 held-out "
