@@ -84,6 +84,7 @@ nav:
       - Finding handles: results/perception.md
       - Speed: results/speed.md
       - The handle detector: results/detector.md
+      - "Costs: workers, recording": results/costs.md
       - "Hand-measured: the paper's table": results/paper-by-hand.md
       - "Hand-measured: perception": results/perception-by-hand.md
       - "Hand-measured: speed": results/speed-by-hand.md

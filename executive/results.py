@@ -174,6 +174,19 @@ def _detector_rows(results: dict[str, Any]) -> list[str]:
     return lines
 
 
+def _cost_rows(results: dict[str, Any]) -> list[str]:
+    workers, recording = results["workers"], results["recording"]
+    n = workers["workers"]
+    return ["| what | without | with | ratio, measured in one run |", "|---|---|---|---|",
+            f"| collecting {workers['episodes']} episodes: 1 process, then {n} | {workers['seconds_1']} s | "
+            f"{workers[f'seconds_{n}']} s | **{workers['speedup']:.2f}× faster** (the same rows: "
+            f"{'yes' if workers['same_rows'] else 'NO'}) |",
+            f"| a rerun recording of {recording['episodes']} `{recording['tree']}` episodes (best of "
+            f"{recording['repeats']}) | {recording['seconds_without']} s | {recording['seconds_with']} s | "
+            f"**{recording['wall_ratio']:.2f}×** ({recording['recording_mb']} MB; the recorder itself "
+            f"{100 * recording['recorder_share']:.1f} % of the run) |"]
+
+
 def _speed_rows(results: dict[str, Any]) -> list[str]:
     speed = results["speed"]
     return ["| | median wall time per episode | physics | rendering the head camera |", "|---|---|---|---|",
@@ -235,6 +248,12 @@ TABLES = {table.name: table for table in (
         "the machine's speed that hour. Wall times move by a third on this shared 2-core machine; the ratio is "
         "the figure to compare.",
         (Measurement("speed", ("bench", "speed", "--split", "test", "--json")),), _speed_rows),
+    ResultsTable(
+        "costs", "What collecting on more processes, and recording, cost",
+        "Collection's speed-up from a process pool (the same rows either way, checked), and what writing a rerun "
+        "recording adds to a run, each measured side by side in one run on this 2-core machine.",
+        (Measurement("workers", ("bench", "workers", "--split", "test", "--workers", "2", "--json")),
+         Measurement("recording", ("bench", "recording", "--split", "test", "--json"))), _cost_rows),
 )}
 """Every results page, by name."""
 
