@@ -286,7 +286,7 @@ def measure(table: ResultsTable, data: Path = DATA, workers: int = 1,
             raise RuntimeError(f"`handlebt {shlex.join(measurement.command)}` printed no JSON: {done.stderr[-2000:]}")
         if progress is not None:
             progress(f"{table.name}: {measurement.row} done")
-        return measurement.row, {"command": "handlebt " + shlex.join(measurement.command),
+        return measurement.row, {"command": "handlebt " + shlex.join(measurement.command), "commit": commit,
                                  "date": started.isoformat(timespec="seconds"), "result": json.loads(done.stdout)}
 
     chosen = [m for m in table.measurements if m.row in wanted]
@@ -311,10 +311,13 @@ def render(table: ResultsTable, data: Path = DATA) -> str:
     lines += table.render_rows({row: m["result"] for row, m in measured.items()})
     machine = kept["machine"]
     dates = sorted(m["date"][:10] for m in measured.values())
-    commit = kept.get("commit") or "not a checkout"
+    commits = {row: m.get("commit") or kept.get("commit") or "not a checkout" for row, m in measured.items()}
+    code = (f"at {next(iter(commits.values()))}" if len(set(commits.values())) == 1 else
+            "at the commit each row names")
     lines += ["", f"Measured {dates[0]}{'' if dates[0] == dates[-1] else ' to ' + dates[-1]} on {machine['cpus']} "
-              f"CPUs ({machine['machine']}, Python {machine['python']}), handlebt {kept['handlebt']} at {commit}; "
+              f"CPUs ({machine['machine']}, Python {machine['python']}), handlebt {kept['handlebt']} {code}; "
               f"rates with their 95 % intervals (Wilson). Re-measure with `handlebt results measure "
               f"{table.name}`. The commands:", ""]
-    lines += [f"- {row}: `{m['command']}`" for row, m in measured.items()]
+    lines += [f"- {row}: `{m['command']}`" + ("" if len(set(commits.values())) == 1 else f" (at {commits[row][:12]})")
+              for row, m in measured.items()]
     return "\n".join([*lines, ""])
