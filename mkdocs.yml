@@ -1,4 +1,4 @@
-# The docs site: `pip install -e '.[docs]'`, then `mkdocs serve` (live) or `mkdocs build --strict` (what CI builds).
+# The docs site, from the checkout's root: `pip install -e '.[docs]'`, then `mkdocs serve` (live) or `mkdocs build --strict` (CI).
 # mkdocs-material, as rerun's and ManiSkill's sites: Markdown pages beside the code, API pages from the docstrings
 # (mkdocstrings), and the reference pages written from the declarations at build time (mkdocs-gen-files running
 # docs/gen_reference.py), so that they cannot drift from the code.

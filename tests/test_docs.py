@@ -69,7 +69,8 @@ def test_the_reference_and_results_pages_are_written_from_the_code():
     assert "`detector_miss`" in pages["reference/fields.md"] and "`bar_length`" in pages["reference/fields.md"]
     assert pages["reference/handlebt.schema.json"] == (ROOT / "trees" / "handlebt.schema.json").read_text()
     for name, table in TABLES.items():
-        assert render(table).startswith(f"# {table.title}"), name
+        page = render(table, DOCS / "results" / "data")
+        assert page.startswith(f"# {table.title}") and "Not measured yet" not in page, name
 
 
 def tutorial_commands(page: Path) -> list[list[str]]:
