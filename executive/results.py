@@ -271,10 +271,14 @@ def measure(table: ResultsTable, data: Path = DATA, workers: int = 1,
     from handlebt.models.experience import project_version
 
     commit = git_commit()  # the code the commands run, read before they start
-    wanted = set(rows) if rows is not None else {m.row for m in table.measurements}
-    unknown = wanted - {m.row for m in table.measurements}
+    known = [m.row for m in table.measurements]
+    wanted = set(rows) if rows is not None else set(known)
+    unknown = sorted(wanted - set(known))
     if unknown:
-        raise ValueError(f"{table.name} has no rows {sorted(unknown)}")
+        from handlebt.executive.core.diagnostics import InputError
+
+        raise InputError.at("row", f"{table.name} has no row {unknown[0]!r}; expected one of: {', '.join(known)}",
+                            line=0)
     path = data / f"{table.name}.json"
     kept = json.loads(path.read_text()) if path.is_file() else {"rows": {}}
 

@@ -9,7 +9,6 @@ from __future__ import annotations
 import argparse
 from collections.abc import Callable, Iterator, Mapping
 from contextlib import contextmanager
-from pathlib import Path
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
 
@@ -118,13 +117,6 @@ def scene_override(args: argparse.Namespace, written: dict[str, Any] | None = No
 
     scene_of(args)  # the preset is not a parameter
     return override(written or {}, args.scene, list(getattr(args, "scene_set", None) or []), "--scene", "--scene-set")
-
-
-def tree_path(written: str) -> Path:
-    """The tree file a user named: a path, or a shipped tree's name (``open_drawer``); InputError if neither."""
-    from handlebt.executive.loading import tree_path as path_of
-
-    return path_of(written)
 
 
 def load(path: str, overrides: dict[str, str] | None = None) -> TreeSpec:

@@ -7,7 +7,8 @@ import json
 from pathlib import Path
 from typing import Any
 
-from handlebt.executive.cli.arguments import EXIT_OK, count, load, option_error, tree_path
+from handlebt.executive.cli.arguments import EXIT_OK, count, load, option_error
+from handlebt.executive.loading import tree_path
 
 
 def replicate(text: str) -> int:

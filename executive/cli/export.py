@@ -7,7 +7,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from handlebt.executive.cli.arguments import EXIT_OK, option_error, tree_path
+from handlebt.executive.cli.arguments import EXIT_OK, option_error
+from handlebt.executive.loading import tree_path
 
 
 def register(sub: Any) -> None:

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from handlebt.executive.cli.arguments import EXIT_OK, count, option_error
+from handlebt.executive.cli.arguments import EXIT_OK, cli_options, count
 
 
 def register(sub: Any) -> None:
@@ -34,13 +34,9 @@ def register(sub: Any) -> None:
 def measure_command(args: argparse.Namespace) -> int:
     from handlebt.executive.results import TABLES, measure
 
-    table = TABLES[args.table]
-    rows = {m.row for m in table.measurements}
-    for row in args.row or ():
-        if row not in rows:
-            raise option_error("--row", f"{args.table} has no row {row!r}; expected one of: {', '.join(sorted(rows))}")
-    written = measure(table, Path(args.data), args.workers, args.row,
-                      progress=lambda line: print(line, file=sys.stderr, flush=True))
+    with cli_options({"row": "--row"}):
+        written = measure(TABLES[args.table], Path(args.data), args.workers, args.row,
+                          progress=lambda line: print(line, file=sys.stderr, flush=True))
     print(f"wrote {written}; the page: handlebt results page {args.table} (or build the docs)")
     return EXIT_OK
 

@@ -57,22 +57,20 @@ def run_command(args: argparse.Namespace) -> int:
             tree, args.seed)
         if args.groot is not None and not args.json:
             print(f"Groot2: connect to 127.0.0.1:{args.groot} (Monitor mode)", flush=True)
-        written = False
+        say = record is not None and not args.json
         try:
             report = run(tree, episodes=args.episodes, seed=args.seed, scene=scene_of(args),
                          faults=dict(args.inject), record=record, learn=args.learn, groot=args.groot, pace=args.pace,
                          max_sim_time=args.max_sim_time, gui=args.gui, spawn=args.spawn,
                          on_episode=None if args.json else _print_episode)
-            written = True
         except InputError:
+            raise  # nothing was recorded
+        except BaseException:  # interrupted: what was recorded so far is kept
+            if say and record is not None and record.exists():
+                _print_recording(record)
             raise
-        except BaseException:
-            written = record is not None and record.exists()
-            raise
-        finally:
-            if written and record is not None and not args.json:
-                print(f"recording: {record} (open it with: rerun {record}); "
-                      f"replay log: {record.with_suffix('.btlog')} (Groot2's log replay)", flush=True)
+        if say and record is not None:
+            _print_recording(record)
     if args.json:
         print(json.dumps(report.to_json(), indent=2))
     else:
@@ -86,6 +84,11 @@ RUN_OPTIONS = {"episodes": "--episodes", "seed": "--seed", "scene": "--scene", "
 RUN_NAMED_OPTIONS = {"set": "--set", "scene": "--scene-set", "faults": "--inject"}
 """The keywords of ``handlebt.run`` that ``handlebt run``'s options give (alone, and with a name after them:
 ``faults detector_miss``), so that its errors name the options a person typed."""
+
+
+def _print_recording(record: Path) -> None:
+    print(f"recording: {record} (open it with: rerun {record}); replay log: {record.with_suffix('.btlog')} "
+          "(Groot2's log replay)", flush=True)
 
 
 def _print_episode(done: EpisodeDone) -> None:
