@@ -10,7 +10,6 @@ round trip of itself: the kinematic estimate is kept at its JSON precision.
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
@@ -60,9 +59,6 @@ class Handle:
                    OrientedBox.from_dict(data["box"]), float(data.get("distance", np.inf)),
                    ArticulationModel.from_json(opens) if isinstance(opens, dict) else None,
                    None if data.get("index") is None else int(data["index"]))
-
-    def indexed(self, index: int) -> Handle:
-        return dataclasses.replace(self, index=index)
 
 
 @dataclass(frozen=True)
