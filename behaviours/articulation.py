@@ -21,7 +21,7 @@ from scipy.spatial.transform import Rotation
 from handlebt.behaviours.handles import bar_thickness, handle_of, is_knob, lever_frame, lever_shaft
 from handlebt.behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
 from handlebt.behaviours.motions import ArcMove, FollowWithBase, door_path, drawer_path
-from handlebt.behaviours.sensing import SlipWatch, grip
+from handlebt.behaviours.sensing import WRIST_TARE, SlipWatch, grip
 from handlebt.executive.core.behaviour import FailureReason
 from handlebt.executive.core.context import EpisodeContext
 from handlebt.executive.core.params import Param
@@ -30,7 +30,8 @@ from handlebt.models import quaternions
 from handlebt.models.articulation import ArticulationModel, fit_path
 from handlebt.models.task import OPENED_KEY, ArticulationKind, PullMeasurement, format_opening
 
-STRAINED_FOR = 0.1  # s the wrist's load must stay above the pull's max_force to stop it (not a passing spike)
+STRAINED_FOR = 0.1  # s the wrist's load must stay above the pull's max_force to stop it: a passing spike, or a
+# gasket's break-away (its force falls as soon as the door moves), is not a latch
 STARTING = 0.03  # m: until the hand has moved this far, a pull is getting its handle going (the force guard's span)
 
 
@@ -44,10 +45,12 @@ STARTING = 0.03  # m: until the hand has moved this far, a pull is getting its h
     Param("speed", "float", "Speed of the hand along the path.", 0.10, unit="m/s", minimum=0.01, maximum=0.5),
     Param("slip_time", "float", "How long the fingers may lose the handle before the pull fails as slipped.",
           0.2, unit="s", minimum=0.0, maximum=5.0),
-    Param("max_force", "float", "The most force the wrist's force-torque sensor may feel along the hand's approach "
-                                "axis (the way a pull or a push loads it) while the pull gets going (its first 3 "
-                                "cm) before it stops: a handle that resists this much is latched or opens the other "
-                                "way.", 40.0, unit="N", minimum=5.0, maximum=500.0),
+    Param("max_force", "float", "The most force the wrist's force-torque sensor (tared as the pull begins) may feel "
+                                "along the hand's approach axis (the way a pull or a push loads it) for 0.1 s while "
+                                "the pull gets going (its first 3 cm): a handle that resists this much that long is "
+                                "latched or opens the other way. A fridge's gasket, which lets go at 15-40 N, is "
+                                "not a latch: its force falls as soon as the door moves.", 40.0,
+          unit="N", minimum=5.0, maximum=500.0),
     Param("output", "str", "Blackboard key the pull's measurement is written to (what moved, how far, by the "
                            "hand's travel).", "opening", blackboard=False, direction="out",
           value_type="opening"),
@@ -71,6 +74,7 @@ class Pull(MotionBehaviour):
         self.handle_centre = np.zeros(3)
         self.path: list[np.ndarray] = []
         self.strained_for = 0.0
+        self.tare = np.zeros(6)  # the wrist sensor's unloaded reading: its offset
 
     def phases(self) -> list[Phase]:
         box, model = handle_of(self)
@@ -90,6 +94,10 @@ class Pull(MotionBehaviour):
             if not sensed.holding:
                 raise PhaseFailure(FailureReason.MISSED, f"the hand holds no handle: {sensed.why}")
             self.slip.hold()
+            # a force-torque sensor's offset drifts: subtract its reading with the hand free (approach's), or now
+            self.tare = self.ctx.sensors.get(WRIST_TARE, None)
+            if self.tare is None:
+                self.tare = self.robot.wrist_wrench()
             hand_position, hand_orientation = self.robot.ee_pose()
             hand_rotation = Rotation.from_quat(hand_orientation).as_matrix()
             self.start_hand = hand_position
@@ -109,7 +117,8 @@ class Pull(MotionBehaviour):
         assert self.model is not None and self.slip is not None  # both set as the pull's phases begin
         hand = self.robot.ee_pose()[0]
         self.path.append(hand)
-        load = abs(float(self.robot.wrist_wrench()[2]))  # along the hand's approach axis: what a pull or push loads
+        # along the hand's approach axis (what a pull or push loads), since the sensor was tared
+        load = abs(float(self.robot.wrist_wrench()[2] - self.tare[2]))
         starting = quaternions.length(hand - self.start_hand) < STARTING  # a latched handle will not get going
         strained = starting and load > self.param("max_force")
         self.strained_for = self.strained_for + self.robot.control_dt if strained else 0.0

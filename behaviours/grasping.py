@@ -27,7 +27,7 @@ from handlebt.behaviours.motions import (
     grasp_orientation,
     standing_pose,
 )
-from handlebt.behaviours.sensing import grip
+from handlebt.behaviours.sensing import WRIST_TARE, grip
 from handlebt.behaviours.skill import Skill
 from handlebt.executive.core.behaviour import FailureReason, ParameterError
 from handlebt.executive.core.context import EpisodeContext
@@ -149,9 +149,16 @@ class Approach(MotionBehaviour):
             ("ready posture", lambda: JointMove(self.robot, ready)),
             ("reposition base", reposition),
             ("pre-grasp", lambda: CartesianMove(self.robot, pre_grasp, orientation, speed=0.4)),
-            ("approach", lambda: CartesianMove(self.robot, target, orientation, speed=self.param("speed"),
-                                               timeout=0.5 + 2 * self.param("pre_grasp") / self.param("speed"))),
+            ("approach", lambda: self._tared(CartesianMove(self.robot, target, orientation, speed=self.param("speed"),
+                                                           timeout=0.5 + 2 * self.param("pre_grasp") /
+                                                           self.param("speed")))),
         ]
+
+    def _tared(self, motion: CartesianMove) -> CartesianMove:
+        """At the pre-grasp, the hand touching nothing: the wrist sensor's reading unloaded, its tare for the
+        skills that read it once the hand holds something (a pull)."""
+        self.ctx.sensors[WRIST_TARE] = self.robot.wrist_wrench()
+        return motion
 
 
 @node("grasp", category="grasping", params=(

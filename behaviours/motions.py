@@ -233,6 +233,10 @@ def standing_pose(robot, grasp, orientation, out_axis, pre_grasp: float, seed_po
     return None
 
 
+FINGERS_STILL = 2e-4  # m the gap may change in a control step while the fingers are still (a reading's resolution
+# and noise: closing fingers move ~3 mm a step)
+
+
 class GripperMove(Motion):
     """Open or close the fingers with a force limit; done when the fingers stop moving."""
 
@@ -252,7 +256,7 @@ class GripperMove(Motion):
 
     def _step(self) -> MotionState:
         gap = self.robot.finger_gap()
-        self.still = self.still + 1 if abs(gap - self.last_gap) < 2e-5 else 0
+        self.still = self.still + 1 if abs(gap - self.last_gap) < FINGERS_STILL else 0
         self.last_gap = gap
         if self.elapsed > 0.15 and self.still >= 6:
             self.state = MotionState.DONE

@@ -21,6 +21,10 @@ WIDER_THAN_HANDLE = 0.002  # m: fingers stopped farther apart than the handle's 
 # The perceived thickness is within 1 mm of the truth (p10-p90, validation scenes of the drawer, fridge and
 # lever door); at 5 mm, hooks 3-5 mm wider than the bar passed for holds and taught run --learn to hook
 
+WRIST_TARE = "wrist_tare"
+"""Key of ``EpisodeContext.sensors`` under which ``approach`` keeps the wrist sensor's unloaded reading (taken at
+the pre-grasp, the hand free): a force-torque sensor's offset drifts, so a skill subtracts it."""
+
 
 SLIP_CLOSING = 0.003  # m: fingers that close this much further than when the pull began have lost their hold
 

@@ -49,7 +49,8 @@ def load_tree(tree: TreeSource, set: Mapping[str, object] | None = None) -> Tree
     ``set`` gives the tree's own ``parameters:`` (``{"policy": "index", "index": 4}``; strings are read as
     YAML, as after ``--set name=``). Raises ``InputError`` with every problem, each at ``file:line:col``.
     """
-    from handlebt.executive.simulation import validate_scene
+    from handlebt.executive.simulation import validate_scene, validate_sensors
 
     written = {name: as_written(value) for name, value in (set or {}).items()}
-    return load_tree_file(tree_path(tree), scene_validator=validate_scene, overrides=written)
+    return load_tree_file(tree_path(tree), scene_validator=validate_scene, overrides=written,
+                          sensors_validator=validate_sensors)

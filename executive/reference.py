@@ -82,12 +82,14 @@ def fields_page() -> str:
     """The fields of ``scene:`` blocks (per preset), ``faults:`` blocks and grasp model files."""
     from handlebt.executive.cli.fields import declared
 
-    lines = ["# Scenes, faults and model files", "",
-             "The fields a tree's `scene:` and `faults:` blocks and a grasp model file may hold, generated from "
-             "their declarations (`handlebt fields scenes|faults|grasp-model` prints the same). A scene field "
-             "that is not written is drawn from its range by the episode's seed where it says so, else takes "
-             "its default.", ""]
-    for what, title in (("scenes", "Scenes"), ("faults", "Faults"), ("grasp-model", "Grasp model files")):
+    lines = ["# Scenes, sensors, faults and model files", "",
+             "The fields a tree's `scene:`, `sensors:` and `faults:` blocks and a grasp model file may hold, "
+             "generated from their declarations (`handlebt fields scenes|sensors|faults|grasp-model` prints the "
+             "same). A scene field that is not written is drawn from its range by the episode's seed where it says "
+             "so, else takes its default. A sensors field that is not written takes its profile's value (the "
+             "defaults below are the realistic profile's; in the ideal profile every sense is exact).", ""]
+    for what, title in (("scenes", "Scenes"), ("sensors", "Sensors"), ("faults", "Faults"),
+                        ("grasp-model", "Grasp model files")):
         lines += [f"## {title}", ""]
         for group, params in declared(what).items():
             lines += [f"### `{group}`", "", params_table(tuple(params), directions=False)]

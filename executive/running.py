@@ -10,6 +10,7 @@ a bad one raises ``InputError`` naming the keyword
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import os
 import sys
@@ -237,6 +238,18 @@ def _episode_settings(tree: TreeSource | TreeSpec, given: Mapping[str, object] |
     return spec, override, {**spec.faults, **check_assignments(_pairs(injected), FAULTS_BY_NAME, "faults", "fault")}
 
 
+def with_sensors(spec: TreeSpec, sensors: str | Mapping[str, object] | None) -> TreeSpec:
+    """The tree with its ``sensors:`` block replaced: a profile's name (``"ideal"``, as ``--sensors ideal``) or a
+    whole block; ``None`` keeps the tree's. InputError when it is wrong."""
+    if sensors is None:
+        return spec
+    from handlebt.executive.simulation import sensor_params
+
+    block: dict[str, object] = {"profile": sensors} if isinstance(sensors, str) else dict(sensors)
+    return dataclasses.replace(spec, sensors=check_assignments(_pairs(block), sensor_params(), "sensors",
+                                                               "sensor parameter"))
+
+
 def _recording_path(record: str | os.PathLike[str] | bool | None, tree: TreeSpec, seed: int) -> Path | None:
     if record is None or record is False:
         return None
@@ -312,6 +325,7 @@ def run(
     set: Mapping[str, object] | None = None,
     scene: str | Mapping[str, object] | None = None,
     faults: Mapping[str, object] | None = None,
+    sensors: str | Mapping[str, object] | None = None,
     record: str | os.PathLike[str] | bool | None = None,
     learn: str | os.PathLike[str] | None = None,
     groot: int | None = None,
@@ -329,6 +343,8 @@ def run(
     its parameters. The scene is the tree's ``scene:`` block unless ``scene`` names another preset (or is a
     mapping with ``preset`` and parameters); any other keyword is a fault (``detector_miss=0.3``, see
     ``handlebt fields faults``) or one of the scene's parameters (``swing="push"``, ``handlebt fields scenes``).
+    ``sensors`` replaces the tree's ``sensors:`` block: ``"ideal"`` (exact senses, an ablation), ``"realistic"``
+    (the default) or a block (``{"depth_noise": 2.0}``, see ``handlebt fields sensors``).
     ``record`` writes a rerun recording and its BT.CPP replay log (``True``: ``runs/TREE-SEED.rrd``);
     ``learn`` names an experience store to learn from after every episode (the model beside it);
     ``groot`` serves Groot2's live monitor on that port (paced to real time unless ``pace`` says otherwise).
@@ -351,6 +367,7 @@ def run(
 
         model = model_beside(Path(learn))
     spec, override, chosen_faults = _episode_settings(tree, set, scene, faults, scene_and_faults, model)
+    spec = with_sensors(spec, sensors)
     world_factory = world if world is not None else _world_factory(gui)
     recording = _recording_path(record, spec, seed)
     results: list[EpisodeResult] = []
@@ -398,6 +415,7 @@ def collect(
     set: Mapping[str, object] | None = None,
     scene: str | Mapping[str, object] | None = None,
     faults: Mapping[str, object] | None = None,
+    sensors: str | Mapping[str, object] | None = None,
     max_sim_time: float | None = None,
     ray: str | None = None,
     progress: bool = True,
@@ -405,13 +423,14 @@ def collect(
 ) -> CollectReport:
     """Run ``episodes`` episodes of a tree (seeds ``seed``, ...) on ``workers`` processes (or Ray tasks: ``ray``
     is ``"local"`` or a cluster's address) and append each to the experience store at ``store`` (created if
-    new) as it finishes, for ``handlebt train``. The tree, scene and faults are given as to ``run``;
+    new) as it finishes, for ``handlebt train``. The tree, scene, faults and sensors are given as to ``run``;
     ``progress`` shows a progress line on stderr. Raises ``InputError`` on any bad input."""
     episodes = _check_whole(episodes, "episodes", 1)
     seed = _check_whole(seed, "seed", 0, MAX_SEED)
     workers = _check_whole(workers, "workers", 1)
     limit = DEFAULT_MAX_SIM_TIME if max_sim_time is None else _check_positive(max_sim_time, "max_sim_time")
     spec, override, chosen_faults = _episode_settings(tree, set, scene, faults, scene_and_faults, None)
+    spec = with_sensors(spec, sensors)
     from handlebt.executive.core.runner import episode_seeds
     from handlebt.executive.learning.collect import collect as collect_episodes
     from handlebt.models.experience import ExperienceStore, StoreError

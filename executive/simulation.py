@@ -58,3 +58,17 @@ def validate_scene(scene: YNode) -> list[Diagnostic]:
     _, problems = check_block(scene, scene_params(preset), "parameter", f" for scene {preset!r}",
                               value_prefix="scene parameter ", also=("preset",))
     return problems
+
+
+@cache
+def sensor_params() -> dict[str, Param]:
+    """The declared parameters of a ``sensors:`` block, by name."""
+    from handlebt.sim.sensors import SensorModel
+
+    return {p.name: p for p in params_of(SensorModel)}
+
+
+def validate_sensors(block: YNode) -> list[Diagnostic]:
+    """Every problem in a ``sensors:`` mapping, located."""
+    _, problems = check_block(block, sensor_params(), "sensor parameter", value_prefix="sensor parameter ")
+    return problems

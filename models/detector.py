@@ -34,6 +34,7 @@ WEIGHTS = Path(__file__).resolve().parent / "params" / "handle_detector.pt"  # t
 CHANNELS = 4  # red, green, blue, depth relief
 RELIEF_WINDOW = 15  # pixels: the neighbourhood a pixel's depth is compared with
 RELIEF_SCALE = 0.05  # metres of standing out that reads as 1
+NO_READING = 5.9  # m: a depth this far is a pixel the camera has no reading for (its far clip, or a hole)
 REFINER_WEIGHTS = Path(__file__).resolve().parent / "params" / "handle_refiner.pt"  # the second stage, if trained
 DENSE_THRESHOLD = 0.2  # the weakest dense peak detect gives by default
 REFINED_THRESHOLD = 0.05  # and the weakest refined score (the geometric mean of its probability and its peak's)
@@ -43,15 +44,20 @@ CANDIDATES = 20  # at most this many of them a frame
 
 def frame_input(rgb: np.ndarray, depth: np.ndarray) -> np.ndarray:
     """The network's input for one frame, 4×H×W float32 (contiguous, planar): colour in 0–1 and the depth
-    relief in −1–1. Planar because ONNX Runtime's convolutions take it so: the compiled network copies
-    nothing before it runs."""
+    relief in −1–1: how far each pixel stands out of the mean of its neighbours that have a reading (a pixel
+    without one, a hole or beyond the far clip, stands out by nothing). Planar because ONNX Runtime's
+    convolutions take it so: the compiled network copies nothing before it runs."""
     depth = np.asarray(depth, dtype=np.float32)
     out = np.empty((CHANNELS, *depth.shape), np.float32)
     for channel, plane in enumerate(cv2.split(np.ascontiguousarray(rgb, dtype=np.uint8))):
         np.multiply(plane, np.float32(1 / 255.0), out=out[channel], dtype=np.float32)
-    relief = cv2.blur(depth, (RELIEF_WINDOW, RELIEF_WINDOW), borderType=cv2.BORDER_REPLICATE)
+    valid = (depth < NO_READING).astype(np.float32)
+    window = (RELIEF_WINDOW, RELIEF_WINDOW)
+    weight = cv2.blur(valid, window, borderType=cv2.BORDER_REPLICATE)
+    relief = cv2.blur(depth * valid, window, borderType=cv2.BORDER_REPLICATE)
+    relief /= np.maximum(weight, np.float32(1e-3))
     relief -= depth
-    relief *= np.float32(1 / RELIEF_SCALE)  # type: ignore[arg-type]
+    relief *= valid * np.float32(1 / RELIEF_SCALE)
     np.clip(relief, -1.0, 1.0, out=out[3])
     return out
 

@@ -4,11 +4,11 @@ Use ``knob_cabinet_urdf`` and ``lever_door_urdf`` through ``handlebt.sim.scenes.
 lever door's latch is physics: the lever and a bolt are one rigid part on the lever's shaft, the bolt
 reaches past the door's free edge into the frame, where a keeper (a fixed box, its own body, so that it
 collides with the bolt) stands in its way, and the door swings only once the lever has turned the bolt
-up past the keeper's top. A preloaded return spring (a position servo at rest with limited torque) holds
-the lever up. Nothing unlocks a joint from a script. A door that is pulled open is a cupboard's (the
-bolt and keeper inside the body, behind the door); one that is pushed hangs on the face of a wall's
-doorway, the room empty beyond it (the bolt in the door's thickness, the keeper on the frame beside the
-door's edge, behind the bolt).
+up past the keeper's top. A preloaded return spring, stiffer the farther the lever turns
+(``handlebt.sim.mechanisms``), holds the lever up. Nothing unlocks a joint from a script. A door that is
+pulled open is a cupboard's (the bolt and keeper inside the body, behind the door); one that is pushed
+hangs on the face of a wall's doorway, the room empty beyond it (the bolt in the door's thickness, the
+keeper on the frame beside the door's edge, behind the bolt).
 """
 
 from __future__ import annotations
@@ -50,7 +50,7 @@ def knob_cabinet_urdf(cfg: KnobCabinetScene) -> str:
     centre_z = KNOB_DOOR_BOTTOM + door_h / 2
     knob_y = -side * (cfg.door_width - cfg.knob_inset)
     knob_z = cfg.knob_height - centre_z
-    door = (f'<link name="door">{inertial(2.0)}'
+    door = (f'<link name="door">{inertial(cfg.door_mass)}'
             f'{box((PANEL / 2, -side * cfg.door_width / 2, 0), (PANEL, cfg.door_width, door_h), "panel")}'
             "</link>")
     sphere = f'<geometry><sphere radius="{cfg.knob_radius:.4f}"/></geometry>'
@@ -142,7 +142,7 @@ def lever_door_urdf(cfg: LeverDoorScene) -> str:
     rose = (f'<origin xyz="{g.front - ROSE_THICKNESS / 2:.4f} {g.pivot[1]:.4f} {g.pivot[2]:.4f}" '
             f'rpy="0 {np.pi / 2:.6f} 0"/><geometry><cylinder radius="{ROSE_RADIUS}" length="{ROSE_THICKNESS}"/>'
             "</geometry>")
-    door = (f'<link name="door">{inertial(4.0)}'
+    door = (f'<link name="door">{inertial(cfg.door_mass)}'
             f'{box((g.front + PANEL / 2, -side * cfg.door_width / 2, 0), (PANEL, cfg.door_width, door_h), "panel")}'
             f'<visual>{rose}<material name="handle"/></visual><collision>{rose}</collision></link>')
     grip_y = grip_centre(cfg)[1]
@@ -176,9 +176,3 @@ def add_keeper(cfg: LeverDoorScene, client: int) -> int:
     shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=[s / 2 for s in g.keeper_size], physicsClientId=client)
     centre = np.add(g.hinge, g.keeper_centre)
     return p.createMultiBody(0, shape, -1, centre.tolist(), physicsClientId=client)
-
-
-def set_return_spring(body: int, joint: int, torque: float, client: int) -> None:
-    """A preloaded return spring: the lever is servoed to rest with at most ``torque`` (N·m)."""
-    p.setJointMotorControl2(body, joint, p.POSITION_CONTROL, targetPosition=0.0, force=torque,
-                            physicsClientId=client)

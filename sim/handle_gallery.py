@@ -24,6 +24,7 @@ from scipy.spatial.transform import Rotation
 from handlebt.models.detector import CLASSES  # the label order the detector is trained on
 from handlebt.sim.bullet import connect, p
 from handlebt.sim.camera import Frame, HeadCamera
+from handlebt.sim.sensors import REALISTIC, SensorModel, SensorState, sensed
 
 MIN_PIXELS = 20  # a handle showing fewer pixels than this is not labelled (and not expected to be found)
 
@@ -199,8 +200,10 @@ def _foreground(client: int, eye: np.ndarray, rotation: np.ndarray, rng: np.rand
         _body(client, shape, at, Rotation.random(random_state=int(rng.integers(2**31))).as_quat())
 
 
-def render_frames(seed: int, count: int, camera: HeadCamera | None = None) -> Iterator[LabelledFrame]:
-    """``count`` labelled frames drawn from ``seed`` (about 50 ms each)."""
+def render_frames(seed: int, count: int, camera: HeadCamera | None = None,
+                  sensors: SensorModel = REALISTIC) -> Iterator[LabelledFrame]:
+    """``count`` labelled frames drawn from ``seed`` (about 50 ms each), the images as a camera with the
+    ``sensors`` model delivers them (noise, holes; the camera's pose is the true one)."""
     camera = camera or HeadCamera()
     client = connect()
     try:
@@ -229,6 +232,7 @@ def render_frames(seed: int, count: int, camera: HeadCamera | None = None) -> It
                     boxes.append(box)
                     classes.append(kind)
                     centres.append(p.getBasePositionAndOrientation(body, physicsClientId=client)[0])
+            frame = sensed(frame, SensorState(sensors, (seed, index)))
             yield LabelledFrame(frame.rgb, frame.depth, np.array(boxes, dtype=np.float32).reshape(-1, 4),
                                 np.array(classes, dtype=np.int64), np.array(centres, dtype=float).reshape(-1, 3),
                                 frame, seed)

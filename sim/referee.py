@@ -32,9 +32,11 @@ class Referee:
         self.attempts: list[GraspAttempt] = []
         self._open: tuple[GraspAttempt, Articulation | None, int, float] | None = None
 
-    def attempt_started(self, attempt: GraspAttempt) -> None:
+    def attempt_started(self, attempt: GraspAttempt, true_point: np.ndarray) -> None:
+        """``attempt`` began, aimed at ``true_point`` (the world frame: where the robot's odometry-frame point
+        truly is)."""
         self._settle()
-        art = self.aimed_at(np.asarray(attempt.world, dtype=float))
+        art = self.aimed_at(true_point)
         held = self.world.held_ticks[art.name] if art else 0
         opening = self.world.opening(art) if art else 0.0
         self.attempts.append(attempt)

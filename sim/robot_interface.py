@@ -2,13 +2,16 @@
 
 Use ``robot_interface`` (``SimWorld.robot_interface`` does) to get the object the skills act
 through. Its methods reach the simulator through closures, so no attribute of it leads to the
-PyBullet client, the scene or the ground-truth probes. Poses are in the robot's odometry frame:
-exact unless ``odometry_noise`` is injected, when the odometry drifts with the distance driven and
-every pose the robot senses or commands is in that drifting frame (as on a real robot).
+PyBullet client, the scene or the ground-truth probes. What it senses passes through the world's sensor
+model (``handlebt.sim.sensors``: noise, holes, offsets; exact in the ``ideal`` profile) and the injected
+faults. Poses are in the robot's odometry frame, which drifts from the world's with the distance driven
+(the base's scale errors and random drift, and an injected ``odometry_noise``); every pose the robot
+senses or commands is in that frame, as on a real robot, and the base's controller closes its loop on it.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -46,18 +49,19 @@ class SensorFaults:
 
 
 class Odometry:
-    """The base's pose as the robot estimates it: the true motion, plus noise per metre driven."""
+    """The base's pose as the robot estimates it: what its wheels sense of each true step."""
 
     def __init__(self, true_pose: np.ndarray):
         self.belief = np.array(true_pose, dtype=float)
         self.last_true = np.array(true_pose, dtype=float)
         self.world_from_odom = np.eye(4)  # maps the odometry frame into the world
 
-    def update(self, true_pose: np.ndarray, noise: float, rng: np.random.Generator) -> None:
-        step = np.linalg.inv(planar(self.last_true)) @ planar(true_pose)
-        moved = float(np.hypot(step[0, 3], step[1, 3]) + 0.3 * abs(pose_of(step)[2]))
-        noisy = pose_of(step) + rng.normal(0.0, noise * moved, 3) if moved > 0 else pose_of(step)
-        self.belief = pose_of(planar(self.belief) @ planar(noisy))
+    def update(self, true_pose: np.ndarray, sense: Callable[[np.ndarray], np.ndarray]) -> None:
+        """Advance the belief by what ``sense`` makes of the true step since the last update (base frame)."""
+        step = pose_of(np.linalg.inv(planar(self.last_true)) @ planar(true_pose))
+        if not np.any(step):
+            return
+        self.belief = pose_of(planar(self.belief) @ planar(sense(step)))
         self.last_true = np.array(true_pose, dtype=float)
         self.world_from_odom = planar(true_pose) @ np.linalg.inv(planar(self.belief))
 
@@ -66,11 +70,13 @@ def robot_interface(world: SimWorld) -> Any:
     """The robot interface (``handlebt.behaviours.robot.Robot``) of a simulated world."""
     arm = world.robot
     faults = world.sensor_faults
+    senses = world.sensors
     odometry = world.odometry
     wrist = arm.joint_index["panda_hand_joint"]
+    last_wrench_at = [world.sim_time]
 
     def drifting() -> bool:
-        return faults.odometry_noise > 0
+        return world.odometry_drifts
 
     def to_odom(transform: np.ndarray) -> np.ndarray:
         return np.linalg.inv(odometry.world_from_odom) @ transform if drifting() else transform
@@ -92,7 +98,7 @@ def robot_interface(world: SimWorld) -> Any:
 
         @property
         def arm_positions(self) -> np.ndarray:
-            return arm.arm_positions
+            return senses.joints(arm.arm_positions)
 
         def arm_velocities(self) -> np.ndarray:
             return np.array([s[1] for s in arm.joint_feedback(arm.arm)])
@@ -101,16 +107,18 @@ def robot_interface(world: SimWorld) -> Any:
             return np.array([s[3] for s in arm.joint_feedback(arm.arm)])
 
         def finger_positions(self) -> np.ndarray:
-            return arm.joint_positions(arm.fingers)
+            return senses.fingers(arm.joint_positions(arm.fingers))
 
         def finger_efforts(self) -> np.ndarray:
             return -np.array([s[3] for s in arm.joint_feedback(arm.fingers)])
 
         def finger_gap(self) -> float:
-            return arm.finger_gap()
+            return float(np.sum(self.finger_positions()))
 
         def wrist_wrench(self) -> np.ndarray:
-            reading = np.array(arm.joint_feedback([wrist])[0][2], dtype=float)
+            reading = senses.wrench(np.array(arm.joint_feedback([wrist])[0][2], dtype=float),
+                                    world.sim_time - last_wrench_at[0])
+            last_wrench_at[0] = world.sim_time
             if faults.ft_noise > 0:
                 reading += faults.rng.normal(0.0, faults.ft_noise, 6) * np.array([1, 1, 1, 0.1, 0.1, 0.1])
             return reading
@@ -124,8 +132,10 @@ def robot_interface(world: SimWorld) -> Any:
 
         def camera_frame(self) -> Frame:
             frame = world.capture()
-            pose = to_odom(frame.camera_to_world) @ faults.camera_pose_error
-            return Frame(frame.rgb, frame.depth, None, frame.intrinsics, pose, frame.far)  # type: ignore[arg-type]
+            pose = to_odom(frame.camera_to_world) @ senses.camera_error @ faults.camera_pose_error
+            rgb = senses.colour(frame.rgb)
+            depth = senses.depth(frame.depth, float(frame.intrinsics[1, 1]), frame.far)
+            return Frame(rgb, depth, None, frame.intrinsics, pose, frame.far)  # type: ignore[arg-type]
 
         def posture(self, name: str) -> np.ndarray:
             return arm.posture(name)
@@ -140,7 +150,7 @@ def robot_interface(world: SimWorld) -> Any:
             arm.command_arm(joints, max_velocity)
 
         def command_base(self, pose: Any, max_velocity: float = 0.5) -> None:
-            if drifting():
+            if drifting():  # the base's controller servos on its odometry: the goal where odometry puts it now
                 target = pose_of(odometry.world_from_odom @ planar(pose))
                 yaw = arm.base_pose[2]  # the same turn in the world frame, the short way from where it is
                 target[2] = yaw + (target[2] - yaw + np.pi) % (2 * np.pi) - np.pi

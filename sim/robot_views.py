@@ -21,6 +21,7 @@ from handlebt.sim.bullet import p
 from handlebt.sim.handle_gallery import LabelledFrame, mask_box
 from handlebt.sim.robot import FOLDED_POSE
 from handlebt.sim.scene_config import PRESETS, scene_fields
+from handlebt.sim.sensors import REALISTIC, SensorModel, sensed
 from handlebt.sim.world import SimWorld, build_world
 
 BACK = (-0.45, 0.1)  # m: the base's offset along the approach axis from the nominal pose (negative: back)
@@ -28,15 +29,17 @@ SIDEWAYS, YAW = 0.2, 15.0  # m and degrees either way
 READY_SHARE, AJAR_SHARE = 0.2, 0.25  # frames with the arm held ready in view; with the target part open
 
 
-def render_robot_views(seeds: Sequence[int], presets: Sequence[str] = tuple(PRESETS)) -> Iterator[LabelledFrame]:
-    """One labelled frame per seed (about 50 ms each), the presets taken in turn."""
+def render_robot_views(seeds: Sequence[int], presets: Sequence[str] = tuple(PRESETS),
+                       sensors: SensorModel = REALISTIC) -> Iterator[LabelledFrame]:
+    """One labelled frame per seed (about 50 ms each), the presets taken in turn, the images as a camera with
+    the ``sensors`` model delivers them."""
     for index, seed in enumerate(seeds):
         rng = np.random.default_rng([seed, 104729])
         preset = presets[index % len(presets)]
         block: dict = {"preset": preset}
         if "decoys" in scene_fields(preset) and rng.random() < 0.5:
             block["decoys"] = int(rng.integers(1, 4))
-        world = build_world(block, seed)
+        world = build_world(block, seed, sensors=sensors)
         try:
             yield _view(world, rng, seed)
         finally:
@@ -54,7 +57,7 @@ def _view(world: SimWorld, rng: np.random.Generator, seed: int) -> LabelledFrame
         target = world.target
         p.resetJointState(target.body, target.joint, float(rng.uniform(0.05, 0.5)) * target.limit,
                           physicsClientId=client)
-    frame = world.camera_frame()
+    frame = sensed(world.camera_frame(), world.sensors)
     centres = {art.body + ((art.handle_link + 1) << 24): world.handle_box(art).centre for art in world.articulations}
     boxes, classes, where = [], [], []
     for label in world.handle_labels():

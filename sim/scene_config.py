@@ -20,8 +20,9 @@ import numpy as np
 def _f(default: Any, doc: str, *, unit: str = "", lo: float | None = None, hi: float | None = None,
        rand: tuple[float, float] | None = None, pick: tuple[str, ...] | None = None,
        choices: tuple[str, ...] | None = None) -> Any:
-    """A scene parameter. ``rand`` is the range a seed draws a number from; ``pick`` the choices a seed
-    picks among (also the only values allowed); ``choices`` the values allowed, none drawn by a seed."""
+    """A scene parameter. ``rand`` is the range a seed draws a number from (a draw past the allowed ``lo`` or
+    ``hi`` is that bound: a range reaching below 0 puts that share of scenes at 0, "none"); ``pick`` the choices
+    a seed picks among (also the only values allowed); ``choices`` the values allowed, none drawn by a seed."""
     return field(default=default, metadata={"doc": doc, "unit": unit, "min": lo, "max": hi, "rand": rand,
                                             "choices": pick or choices, "pick": pick})
 
@@ -43,7 +44,32 @@ def _travel(drawer: str) -> Any:
 
 
 def _drawer_friction(drawer: str) -> Any:
-    return _f(6.0, f"Force resisting {drawer}'s motion.", unit="N", lo=0.0, hi=100.0, rand=(4.0, 8.0))
+    return _f(6.0, f"Force resisting {drawer}'s motion (runners from ball-bearing slides to worn wooden ones).",
+              unit="N", lo=0.0, hi=100.0, rand=(3.0, 15.0))
+
+
+def _soft_close(drawer: str) -> Any:
+    return _f(8.0, f"Force with which {drawer}'s soft-close pulls it shut over its last centimetres (0: none; a "
+                   "seed draws about a third without one).", unit="N", lo=0.0, hi=40.0, rand=(-6.0, 14.0))
+
+
+def _soft_close_range() -> Any:
+    return _f(0.04, "Over how much of its last travel the soft-close pulls it in.", unit="m", lo=0.0, hi=0.1,
+              rand=(0.02, 0.05))
+
+
+def _door_mass(default: float, rand: tuple[float, float]) -> Any:
+    return _f(default, "Mass of the door.", unit="kg", lo=0.5, hi=40.0, rand=rand)
+
+
+def _door_damping(rand: tuple[float, float]) -> Any:
+    return _f(0.5, "Viscous damping of the door's hinge (its seals, a damped hinge).", unit="N·m·s/rad", lo=0.0,
+              hi=20.0, rand=rand)
+
+
+def _closer(top: float) -> Any:
+    return _f(0.0, "Torque of a self-closing hinge's spring, drawing the door shut wherever it is (0: none; a "
+                   "seed draws about half the doors without one).", unit="N·m", lo=0.0, hi=10.0, rand=(-top, top))
 
 
 def _door_friction(default: float = 1.0, hi: float = 30.0, rand: tuple[float, float] = (0.6, 1.4)) -> Any:
@@ -99,6 +125,8 @@ class DrawerScene(RobotStart, HandleParams):
                               rand=(0.88, 0.96))
     travel: float = _travel("the drawer")
     joint_friction: float = _drawer_friction("the drawer")
+    soft_close: float = _soft_close("the drawer")
+    soft_close_range: float = _soft_close_range()
     decoys: int = _decoys()
     panel_color: tuple[float, float, float] = _colour((0.76, 0.66, 0.52), "the cabinet")
     handle_color: tuple[float, float, float] = _colour((0.55, 0.57, 0.60), "the handle")
@@ -118,6 +146,15 @@ class FridgeScene(RobotStart, HandleParams):
     handle_inset: float = _f(0.06, "Distance from the door's free edge to the handle.", unit="m",
                              lo=0.03, hi=0.2)
     joint_friction: float = _door_friction()
+    gasket_force: float = _f(25.0, "Force at the handle at which the door's magnetic gasket lets go (it holds the "
+                                   "shut door; a pull must break it away before the door moves).", unit="N",
+                             lo=0.0, hi=80.0, rand=(15.0, 40.0))
+    closing_torque: float = _f(2.0, "Torque with which the gasket and the hinge's cam draw the door shut over its "
+                                    "last `closing_angle`.", unit="N·m", lo=0.0, hi=10.0, rand=(1.0, 3.0))
+    closing_angle: float = _f(8.0, "Over how many of its last degrees the door is drawn shut.", unit="deg", lo=0.0,
+                              hi=30.0)
+    door_mass: float = _door_mass(6.0, (4.0, 10.0))
+    door_damping: float = _door_damping((0.3, 1.5))
     panel_color: tuple[float, float, float] = _colour((0.92, 0.92, 0.94), "the fridge")
     handle_color: tuple[float, float, float] = _colour((0.35, 0.36, 0.40), "the handle")
     bar_length: float = _f(0.24, "Length of the bar.", unit="m", lo=0.06, hi=0.40, rand=(0.20, 0.28))
@@ -137,6 +174,8 @@ class CabinetScene(RobotStart, HandleParams):
                                lo=0.17, hi=0.25)
     travel: float = _travel("each drawer")
     joint_friction: float = _drawer_friction("each drawer")
+    soft_close: float = _soft_close("each drawer")
+    soft_close_range: float = _soft_close_range()
     decoys: int = _decoys()
     panel_color: tuple[float, float, float] = _colour((0.60, 0.45, 0.35), "the cabinet")
     handle_color: tuple[float, float, float] = _colour((0.80, 0.80, 0.82), "the handles")
@@ -159,6 +198,11 @@ class KnobCabinetScene(RobotStart):
     knob_inset: float = _f(0.05, "Distance from the door's free edge to the knob's centre.", unit="m",
                            lo=0.03, hi=0.15)
     joint_friction: float = _door_friction(0.5, hi=10.0, rand=(0.3, 0.7))
+    catch_force: float = _f(5.0, "Force at the knob at which the door's magnetic catch lets go.", unit="N", lo=0.0,
+                            hi=40.0, rand=(2.0, 10.0))
+    door_mass: float = _door_mass(2.0, (1.5, 4.0))
+    door_damping: float = _door_damping((0.05, 0.4))
+    closer_torque: float = _closer(0.6)
     handle_friction: float = _handle_friction("the knob")
     panel_color: tuple[float, float, float] = _colour((0.55, 0.40, 0.30), "the cabinet")
     handle_color: tuple[float, float, float] = _colour((0.80, 0.78, 0.70), "the knob")
@@ -183,14 +227,19 @@ class LeverDoorScene(RobotStart):
                             hi=0.10, rand=(0.05, 0.07))
     latch_angle: float = _f(30.0, "How far the lever must be turned down before the bolt clears the keeper.",
                             unit="deg", lo=15.0, hi=45.0, rand=(25.0, 35.0))
-    spring_torque: float = _f(0.8, "Torque of the lever's return spring (preloaded: it holds the lever up until "
-                                   "pressed harder).", unit="N·m", lo=0.1, hi=3.0, rand=(0.5, 1.0))
+    spring_torque: float = _f(0.8, "Torque of the lever's return spring at rest (preloaded: it holds the lever up "
+                                   "until pressed harder).", unit="N·m", lo=0.1, hi=3.0, rand=(0.5, 1.0))
+    spring_rate: float = _f(0.8, "How much more the lever's spring pushes back per radian it is turned down.",
+                            unit="N·m/rad", lo=0.0, hi=5.0, rand=(0.3, 1.2))
     door_width: float = _f(0.55, "Width of the door (hinge to free edge).", unit="m", lo=0.4, hi=0.8,
                            rand=(0.50, 0.60))
     hinge_side: str = _hinge_side()
     swing: str = _f("pull", "Which way the door opens: pull (toward the robot) or push (away, through a doorway); "
                             "the robot is never told.", choices=("pull", "push"))
     joint_friction: float = _door_friction()
+    door_mass: float = _door_mass(4.0, (4.0, 12.0))
+    door_damping: float = _door_damping((0.3, 2.0))
+    closer_torque: float = _closer(3.0)
     handle_friction: float = _handle_friction("the lever")
     panel_color: tuple[float, float, float] = _colour((0.85, 0.83, 0.78), "the cupboard")
     handle_color: tuple[float, float, float] = _colour((0.30, 0.30, 0.33), "the lever")
@@ -224,7 +273,8 @@ def scene_from_dict(block: dict[str, Any], seed: int) -> Any:
             rand = spec.metadata.get("rand") if spec.metadata else None
             draw = float(rng.uniform(*rand)) if rand else None  # always draw: same stream for every block
             if draw is not None and name not in values:
-                values[name] = draw
+                lo, hi = spec.metadata.get("min"), spec.metadata.get("max")
+                values[name] = min(max(draw, lo if lo is not None else draw), hi if hi is not None else draw)
         for name, spec in fields.items():  # then the choices (after every number, so those draws stay put)
             pick = spec.metadata.get("pick") if spec.metadata else None
             choice = pick[int(rng.integers(len(pick)))] if pick else None

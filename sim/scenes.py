@@ -16,11 +16,13 @@ from scipy.spatial.transform import Rotation
 
 from handlebt.sim import doors
 from handlebt.sim.bullet import p
+from handlebt.sim.mechanisms import Mechanism
 from handlebt.sim.scene_config import CabinetScene, FridgeScene, KnobCabinetScene, LeverDoorScene
 from handlebt.sim.urdf_cache import cached_urdf
 from handlebt.sim.urdf_parts import PANEL, bar_link, box, inertial, materials, standoffs
 
 DRAWER_FACE_HEIGHT = 0.16
+LEVER_FRICTION = 0.02  # N·m: the lever's shaft turning in its rose
 # handle frame axes in the parent (panel) frame
 DRAWER_HANDLE_RPY = (0.0, 0.0, np.pi)  # x out (-x world), y along the bar (-y world), z up
 DOOR_HANDLE_RPY = tuple(Rotation.from_matrix(np.array([[-1, 0, 0], [0, 0, 1], [0, 1, 0]])).as_euler("xyz"))
@@ -43,6 +45,7 @@ class Articulation:
     hinge_point_world: np.ndarray | None = None
     handle_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)  # the handle's centre in its link's frame
     latch: Latch | None = None  # a door held shut until its lever is pressed
+    mechanism: Mechanism | None = None  # what resists its joint (friction, a gasket, springs)
 
 
 @dataclass(frozen=True)
@@ -68,6 +71,7 @@ class Scene:
     preset: str
     decoys: list[Decoy]
     fixtures: tuple[int, ...] = ()  # bodies of the scene besides ``body`` (a latch's keeper)
+    mechanisms: tuple[Mechanism, ...] = ()  # every joint's resistance, applied before each physics step
 
 
 DECOY_SLOTS = ((0.20, -0.22), (-0.20, -0.22), (0.20, -0.40), (-0.20, -0.40))  # (y, z below the top handle)
@@ -129,7 +133,7 @@ def _fridge_urdf(cfg: FridgeScene) -> str:
     hinge_y = side * (width / 2 - 0.01)
     door_h = height - 0.1
     handle_y = -side * (cfg.door_width - cfg.handle_inset)
-    door = (f'<link name="door">{inertial(4.0)}'
+    door = (f'<link name="door">{inertial(cfg.door_mass)}'
             f'{box((PANEL / 2, -side * cfg.door_width / 2, 0), (PANEL, cfg.door_width, door_h), "panel")}'
             + standoffs(0.0, handle_y, cfg.handle_height - door_h / 2 - 0.05, cfg.bar_length, cfg.standoff, "z") +
             "</link>")
@@ -155,11 +159,22 @@ def _joint_named(body: int, name: str, client: int) -> int:
     raise KeyError(name)
 
 
-def _make_passive(body: int, joint: int, friction: float, client: int) -> None:
-    """URDF joints start motor-locked; a zero-velocity motor with a small force acts as friction."""
-    p.setJointMotorControl2(body, joint, p.VELOCITY_CONTROL, targetVelocity=0.0, force=friction,
-                            physicsClientId=client)
-    p.changeDynamics(body, joint, jointDamping=0.0, linearDamping=0.0, angularDamping=0.0, physicsClientId=client)
+GASKET_TRAVEL = 0.004  # m at the handle over which a fridge's magnetic gasket holds the shut door
+CATCH_TRAVEL = 0.003  # m at the knob over which a cabinet's magnetic catch holds
+
+
+def _door_mechanism(cfg, body: int, hinge: int) -> Mechanism:
+    """What resists a door's hinge: friction, damping, and its preset's gasket, catch or closer."""
+    if isinstance(cfg, FridgeScene):
+        reach = cfg.door_width - cfg.handle_inset  # m from the hinge to the handle: a force there is a torque
+        return Mechanism(body, hinge, cfg.joint_friction, breakaway=cfg.gasket_force * reach,
+                         catch=GASKET_TRAVEL / reach, closing=cfg.closing_torque,
+                         closing_range=float(np.radians(cfg.closing_angle)), damping=cfg.door_damping)
+    if isinstance(cfg, KnobCabinetScene):
+        reach = cfg.door_width - cfg.knob_inset
+        return Mechanism(body, hinge, cfg.joint_friction, breakaway=cfg.catch_force * reach, catch=CATCH_TRAVEL / reach,
+                         spring=cfg.closer_torque, damping=cfg.door_damping)
+    return Mechanism(body, hinge, cfg.joint_friction, spring=cfg.closer_torque, damping=cfg.door_damping)
 
 
 def _door(cfg, body: int, handle_class: str, handle_half, client: int, handle_joint: str = "handle0_mount",
@@ -169,9 +184,10 @@ def _door(cfg, body: int, handle_class: str, handle_half, client: int, handle_jo
     info = p.getJointInfo(body, hinge, physicsClientId=client)
     hinge_point = np.array(info[14])  # parent frame position = world (fixed base at the origin)
     axis = np.array(info[13])  # the joint's axis in its parent's frame: the world's
-    _make_passive(body, hinge, cfg.joint_friction, client)
+    mechanism = _door_mechanism(cfg, body, hinge)
+    mechanism.start(client)
     return Articulation("door", "door", body, hinge, handle, handle_class, 2.0, tuple(handle_half),
-                        cfg.handle_friction, axis, hinge_point, tuple(handle_offset))
+                        cfg.handle_friction, axis, hinge_point, tuple(handle_offset), mechanism=mechanism)
 
 
 def _load(urdf: str, preset: str, client: int) -> int:
@@ -189,16 +205,19 @@ def _drawers(cfg, client: int) -> tuple[int, list[Articulation]]:
     for i in range(len(heights)):
         joint = _joint_named(body, f"drawer{i}_slide", client)
         handle = _joint_named(body, f"handle{i}_mount", client)
-        _make_passive(body, joint, cfg.joint_friction, client)
+        mechanism = Mechanism(body, joint, cfg.joint_friction, closing=cfg.soft_close,
+                              closing_range=cfg.soft_close_range)
+        mechanism.start(client)
         arts.append(Articulation(f"drawer{i}" if len(heights) > 1 else "drawer", "drawer", body, joint, handle,
                                  "horizontal_bar", cfg.travel, (cfg.bar_radius, cfg.bar_length / 2, cfg.bar_radius),
-                                 cfg.handle_friction))
+                                 cfg.handle_friction, mechanism=mechanism))
     return body, arts
 
 
 def build_scene(cfg, client: int) -> Scene:
     """Load the scene's bodies into ``client`` and return its articulations."""
     fixtures: tuple[int, ...] = ()
+    extra: tuple[Mechanism, ...] = ()  # mechanisms of joints that open nothing themselves (a lever's)
     if isinstance(cfg, FridgeScene):
         body = _load(_fridge_urdf(cfg), cfg.preset, client)
         arts = [_door(cfg, body, "vertical_bar", (cfg.bar_radius, cfg.bar_length / 2, cfg.bar_radius), client)]
@@ -210,8 +229,9 @@ def build_scene(cfg, client: int) -> Scene:
         half = (doors.LEVER_DEPTH / 2, cfg.lever_length / 2, doors.LEVER_THICKNESS / 2)
         art = _door(cfg, body, "lever", half, client, "lever_shaft", doors.grip_centre(cfg))
         art.latch = Latch(art.handle_link, float(np.radians(cfg.latch_angle)))
-        p.changeDynamics(body, art.handle_link, jointDamping=0.0, physicsClientId=client)
-        doors.set_return_spring(body, art.handle_link, cfg.spring_torque, client)
+        lever = Mechanism(body, art.handle_link, LEVER_FRICTION, spring=cfg.spring_torque, stiffness=cfg.spring_rate)
+        lever.start(client)
+        extra = (lever,)
         fixtures = (doors.add_keeper(cfg, client),)
         arts = [art]
     else:
@@ -223,4 +243,5 @@ def build_scene(cfg, client: int) -> Scene:
         link_name = p.getJointInfo(body, j, physicsClientId=client)[12].decode()
         if link_name.startswith(("knob", "lever")):
             decoys.append(Decoy(j, "knob" if link_name.startswith("knob") else "lever"))
-    return Scene(body, arts, cfg.preset, decoys, fixtures)
+    mechanisms = tuple(art.mechanism for art in arts if art.mechanism is not None) + extra
+    return Scene(body, arts, cfg.preset, decoys, fixtures, tuple(m for m in mechanisms if not m.passive))

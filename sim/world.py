@@ -24,6 +24,7 @@ from handlebt.sim.robot import MobileManipulator
 from handlebt.sim.robot_interface import Odometry, SensorFaults, robot_interface
 from handlebt.sim.scene_config import scene_from_dict
 from handlebt.sim.scenes import Articulation, build_scene
+from handlebt.sim.sensors import REALISTIC, SensorModel, SensorState, sensor_model
 from handlebt.sim.stage import PHYSICS_HZ, acquire_stage, release_stage
 from handlebt.sim.visual_meshes import VisualMesh
 
@@ -76,7 +77,7 @@ class SimWorld:
 
     control_dt = SUBSTEPS / PHYSICS_HZ
 
-    def __init__(self, config: Any, seed: int, gui: bool = False):
+    def __init__(self, config: Any, seed: int, gui: bool = False, sensors: SensorModel = REALISTIC):
         self.config = config
         self.seed = seed
         self.gui = gui
@@ -92,6 +93,7 @@ class SimWorld:
         self.camera = HeadCamera()
         self.odometry = Odometry(self.robot.base_pose)
         self.sensor_faults = SensorFaults()
+        self.sensors = SensorState(sensors, seed)
         self._last_segmentation: np.ndarray | None = None
         self._interface: Any = None
         self.sim_time = 0.0
@@ -119,6 +121,22 @@ class SimWorld:
                                           camera_error, rng)
         self._interface = None
 
+    def use_sensors(self, model: SensorModel | dict[str, Any]) -> None:
+        """Give the robot senses like ``model`` (or a validated ``sensors:`` block; the world is built with the
+        realistic ones) for this episode, its per-robot errors drawn from the world's seed. Call before the
+        episode's first step."""
+        self.sensors = SensorState(model if isinstance(model, SensorModel) else sensor_model(model), self.seed)
+        self._interface = None
+
+    @property
+    def odometry_drifts(self) -> bool:
+        """Whether the robot's odometry frame leaves the world's (the sensor model's base errors, or a fault)."""
+        return self.sensors.drifting or self.sensor_faults.odometry_noise > 0
+
+    def odometry_to_world(self, point: Any) -> np.ndarray:
+        """A point the robot gave in its odometry frame, in the world's (ground truth, for the referee)."""
+        return (self.odometry.world_from_odom @ np.append(np.asarray(point, dtype=float), 1.0))[:3]
+
     def robot_interface(self) -> Any:
         """What the skills act through: the robot's senses, kinematic model and commands, no ground truth."""
         if self._interface is None:
@@ -132,16 +150,28 @@ class SimWorld:
     def step(self) -> None:
         if self.stall_rate > 0:
             self._maybe_stall()
+        mechanisms = self.scene.mechanisms
         for _ in range(SUBSTEPS):
+            for mechanism in mechanisms:  # what holds and springs the doors and drawers, as they are now
+                mechanism.apply(self.client)
             p.stepSimulation(physicsClientId=self.client)
         self.robot.after_physics_step()
         self.steps += SUBSTEPS
         self.sim_time += self.control_dt
-        if self.sensor_faults.odometry_noise > 0:
-            self.odometry.update(self.robot.base_pose, self.sensor_faults.odometry_noise, self.sensor_faults.rng)
+        if self.odometry_drifts:
+            self.odometry.update(self.robot.base_pose, self._sense_step)
         self.held = self._held_now()
         if self.held is not None and self._fingers_still():  # a hold, not a touch while the fingers close
             self.held_ticks[self.held.name] += 1
+
+    def _sense_step(self, true_step: np.ndarray) -> np.ndarray:
+        """What the odometry makes of a true step of the base: the sensor model's errors, then a fault's."""
+        sensed = self.sensors.odometry_step(true_step, 0.0)
+        noise = self.sensor_faults.odometry_noise
+        if noise > 0:
+            moved = float(np.hypot(true_step[0], true_step[1]) + 0.3 * abs(true_step[2]))
+            sensed = sensed + self.sensor_faults.rng.normal(0.0, noise * moved, 3)
+        return sensed
 
     def _maybe_stall(self) -> None:
         """While stalled, every joint holds where it is, whatever was commanded."""
@@ -279,14 +309,16 @@ class SimWorld:
     # -- the referee ---------------------------------------------------------------------------
 
     def attempt_started(self, attempt: GraspAttempt) -> None:
-        """A skill began a grasp attempt: the referee scores it from ground truth when it is over."""
-        self.referee.attempt_started(attempt)
+        """A skill began a grasp attempt (its point in the robot's odometry frame): the referee scores it from
+        ground truth, in the world's frame, when it is over."""
+        self.referee.attempt_started(attempt, self.odometry_to_world(attempt.world))
 
     def report(self) -> EpisodeReport:
         """The referee's account of the episode (call it once the episode has ended)."""
         return self.referee.report()
 
 
-def build_world(scene: dict[str, Any], seed: int, gui: bool = False) -> SimWorld:
-    """The world a ``scene:`` block (already validated) and a seed describe."""
-    return SimWorld(scene_from_dict(scene, seed), seed, gui=gui)
+def build_world(scene: dict[str, Any], seed: int, gui: bool = False, sensors: SensorModel = REALISTIC) -> SimWorld:
+    """The world a ``scene:`` block (already validated) and a seed describe, the robot sensing it as
+    ``sensors`` says (realistic unless told)."""
+    return SimWorld(scene_from_dict(scene, seed), seed, gui=gui, sensors=sensors)

@@ -40,12 +40,17 @@ def run_watching(path, seed=0, **kwargs):
     return result, seen
 
 
+@pytest.mark.parametrize(("sensors", "within_mm", "within_deg"), [("ideal", 4, 3), ("realistic", 10, 5)])
 @pytest.mark.parametrize("detector", ["cnn", "oracle"])
 @pytest.mark.parametrize(("preset", "handle_class", "owner"), [("drawer", "horizontal_bar", "drawer"),
                                                               ("fridge", "vertical_bar", "door")])
-def test_detect_handle_places_a_3d_box_on_the_true_handle(write_tree, preset, handle_class, owner, detector):
+def test_detect_handle_places_a_3d_box_on_the_true_handle(write_tree, preset, handle_class, owner, detector, sensors,
+                                                          within_mm, within_deg):
+    """Exact senses place the box within millimetres; a real camera's noise, holes and its calibration's few
+    millimetres of error (the robot has not moved yet: its odometry is the world's) within a centimetre."""
     path = write_tree(f"""
         scene: {{preset: {preset}}}
+        sensors: {{profile: {sensors}}}
         root: {{detect_handle: {{detector: {detector}}}}}
     """)
     result, seen = run_watching(path, seed=5)
@@ -61,8 +66,8 @@ def test_detect_handle_places_a_3d_box_on_the_true_handle(write_tree, preset, ha
         assert np.linalg.norm(np.array(opens["hinge_point"])[:2] - seen["hinges"]["door"][:2]) < 0.03
     centre = np.array(detection["box"]["centre"])
     rotation = np.array(detection["box"]["rotation"])
-    assert np.linalg.norm(centre - truth.centre) < 0.004  # one-view bias toward the camera corrected
-    assert np.degrees(np.arccos(np.clip(np.diag(rotation.T @ truth.rotation), -1, 1))).max() < 3
+    assert np.linalg.norm(centre - truth.centre) < within_mm / 1000  # one-view bias toward the camera corrected
+    assert np.degrees(np.arccos(np.clip(np.diag(rotation.T @ truth.rotation), -1, 1))).max() < within_deg
     assert detection["box"]["half_extents"][1] == pytest.approx(truth.half_extents[1], abs=0.01)
     u0, v0, u1, v1 = detection["box2d"]
     assert 0 <= u0 < u1 <= 320 and 0 <= v0 < v1 <= 240
@@ -235,7 +240,7 @@ def test_pull_opens_the_drawer_and_verify_confirms_it(write_tree):
     path = write_tree(f"""
         scene: {FIXED_DRAWER}
         root:
-          sequence: [{GRASP_ATTEMPT}, {{pull: {{distance: 0.30}}}},
+          sequence: [{LEARNED_GRASP_ATTEMPT}, {{pull: {{distance: 0.30}}}},
                      {{verify: {{check: opened, min_distance: 0.25}}}}]
     """)
     result, seen = run_watching(path)
@@ -248,11 +253,13 @@ def test_pull_swings_the_fridge_door_along_its_hinge(write_tree):
     path = write_tree(f"""
         scene: {{preset: fridge, randomize: false}}
         root:
-          sequence: [{GRASP_ATTEMPT}, {{pull: {{angle: 70}}}}, {{verify: {{check: opened, min_angle: 60}}}}]
+          sequence: [{LEARNED_GRASP_ATTEMPT}, {{pull: {{angle: 70}}}}, {{verify: {{check: opened, min_angle: 60}}}}]
     """)
     result, seen = run_watching(path)
     assert result.status == "SUCCESS", result.failure
-    assert np.degrees(seen["openings"]["door"]) == pytest.approx(70, abs=4)
+    # by its odometry, the base carried the hand 70 degrees round; its wheels' few per cent of error, the
+    # hand's compliance and the door's closing torque leave the door within a few degrees of that
+    assert np.degrees(seen["openings"]["door"]) == pytest.approx(70, abs=8)
     assert result.report.kind == "door"
 
 
@@ -260,7 +267,7 @@ def test_a_slippery_handle_slips_during_the_pull(write_tree):
     path = write_tree(f"""
         scene: {{preset: drawer, randomize: false, handle_friction: 0.05, joint_friction: 60}}
         root:
-          sequence: [{GRASP_ATTEMPT}, {{pull: {{distance: 0.30}}}}]
+          sequence: [{LEARNED_GRASP_ATTEMPT}, {{pull: {{distance: 0.30}}}}]
     """)
     result, _ = run_watching(path)
     assert result.status == "FAILURE"

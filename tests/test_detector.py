@@ -163,11 +163,14 @@ def test_only_the_layers_the_networks_use_are_translated():
 
 
 def test_the_shipped_weights_find_handles_in_scenes_never_trained_on():
-    from handlebt.executive.learning.detector_recipe import EVAL_SEED
+    """The robot's own views of validation scenes, as its realistic camera delivers them (noise, holes): what
+    ``detect_handle`` is asked about. (The gallery's harder, generic frames are ``detector eval``'s.)"""
+    from handlebt.executive.learning.splits import Split, seeds
+    from handlebt.sim.robot_views import render_robot_views
 
     net = detector.load_weights(detector.WEIGHTS)
     found = total = 0
-    for frame in render_frames(seed=EVAL_SEED + 77, count=60):  # ~150 handles: a few misses are not a tenth
+    for frame in render_robot_views(seeds(Split.VALIDATION, 60, offset=77)):  # ~100 handles
         detections = detector.detect(net, frame.rgb, frame.depth)
         for box, kind in zip(frame.boxes, frame.classes, strict=True):
             total += 1

@@ -40,11 +40,13 @@ def test_a_box_alone_gives_a_3d_box_on_the_true_handle(preset):
 
 
 def test_exact_2d_boxes_of_rendered_handles_give_their_true_centres():
+    """The geometry alone: exact depth, exact boxes (a real camera's noise is the next test's)."""
     from handlebt.sim.handle_gallery import CLASSES, render_frames
+    from handlebt.sim.sensors import IDEAL
 
     rng = np.random.default_rng(0)
     errors = {name: [] for name in CLASSES}
-    for frame in render_frames(seed=31, count=60):  # enough handles that one occluded by clutter is not a tenth
+    for frame in render_frames(seed=31, count=60, sensors=IDEAL):  # enough handles that one occluded is not a tenth
         for box, kind, centre in zip(frame.boxes.astype(int).tolist(), frame.classes, frame.centres, strict=True):
             if box[0] > 0 and box[1] > 0 and box[2] < 320 and box[3] < 240:
                 located = locate(frame.frame, {"box2d": box}, np.zeros(frame.depth.shape, dtype=bool), rng)
@@ -70,3 +72,25 @@ def test_a_bar_seen_obliquely_is_centred_by_its_surface_not_its_pixel_count():
     box = handle_box_from_points(seen, wall, camera, rng, pixel_angle=1 / 290)
     assert abs(box.centre[1]) < 0.0002  # along the bar; by count of points it moved 0.4 mm toward the near end
     assert box.half_extents[1] == pytest.approx(0.15, abs=0.002)
+
+
+def test_a_real_cameras_depth_still_places_handles_within_a_centimetre():
+    """The same boxes on depth as an Xtion-like camera gives it (noise, quantisation, shadows, holes): handles
+    0.6-2.5 m away placed within a centimetre (at 2.5 m the disparity's steps alone are 18 mm), a handle whose
+    depth the camera lost reported as none, not guessed."""
+    from handlebt.sim.handle_gallery import render_frames
+    from handlebt.sim.sensors import REALISTIC
+
+    rng = np.random.default_rng(0)
+    errors, lost, seen = [], 0, 0
+    for frame in render_frames(seed=31, count=60, sensors=REALISTIC):
+        for box, centre in zip(frame.boxes.astype(int).tolist(), frame.centres, strict=True):
+            if box[0] > 0 and box[1] > 0 and box[2] < 320 and box[3] < 240:
+                seen += 1
+                located = locate(frame.frame, {"box2d": box}, np.zeros(frame.depth.shape, dtype=bool), rng)
+                if located is None:
+                    lost += 1
+                else:
+                    errors.append(np.linalg.norm(located.centre - centre))
+    assert lost <= 0.1 * seen
+    assert np.median(errors) < 0.010

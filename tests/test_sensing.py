@@ -102,16 +102,21 @@ class Truth(Observer):
 
 
 def test_odometry_drifts_with_the_distance_driven_and_the_robot_still_drives_where_it_believes(write_tree):
-    path = write_tree("""
-        scene: {preset: drawer, randomize: false}
-        root: {sequence: [{move_base: {forward: -0.5}}, {move_base: {left: 0.5}}]}
-    """)
-    exact, noisy = Truth(), Truth()
-    assert run_episode(load_tree(path), 0, simulated_world, observers=(exact,)).status == "SUCCESS"
-    assert run_episode(load_tree(path), 0, simulated_world, observers=(noisy,),
+    def drive(sensors: str) -> Path:
+        return write_tree(f"""
+            scene: {{preset: drawer, randomize: false}}
+            sensors: {{profile: {sensors}}}
+            root: {{sequence: [{{move_base: {{forward: -0.5}}}}, {{move_base: {{left: 0.5}}}}]}}
+        """)
+
+    exact, noisy, real = Truth(), Truth(), Truth()
+    assert run_episode(load_tree(drive("ideal")), 0, simulated_world, observers=(exact,)).status == "SUCCESS"
+    assert run_episode(load_tree(drive("ideal")), 0, simulated_world, observers=(noisy,),
                        faults={"odometry_noise": 0.05}).status == "SUCCESS"
+    assert run_episode(load_tree(drive("realistic")), 0, simulated_world, observers=(real,)).status == "SUCCESS"
     assert exact.drift == 0.0
     assert 0.001 < noisy.drift < 0.2
+    assert 0.001 < real.drift < 0.1  # a real base's few per cent over a metre driven
 
 
 def test_sensor_faults_reach_the_senses_and_nothing_else():

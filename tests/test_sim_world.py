@@ -10,6 +10,7 @@ from scipy.spatial.transform import Rotation
 
 from handlebt.executive.bench.scripted import scripted_open
 from handlebt.sim.scene_config import scene_from_dict
+from handlebt.sim.sensors import IDEAL
 from handlebt.sim.world import build_world
 
 
@@ -340,6 +341,7 @@ def test_a_reused_stage_hands_its_next_world_no_contact_and_no_effort_of_the_las
     world = world_of("fridge", seed=4)
     assert world.client == client  # the stage was reused
     assert p.getContactPoints(physicsClientId=world.client) == ()
+    world.use_sensors(IDEAL)  # the efforts themselves, not a real wrist sensor's offset
     senses = world.robot_interface()
     assert not senses.wrist_wrench().any() and not senses.arm_efforts().any() and not senses.finger_efforts().any()
     world.step()

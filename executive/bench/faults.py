@@ -14,6 +14,7 @@ from typing import Any
 from handlebt.executive.core.faults import no_faults
 from handlebt.executive.core.tree_loader import load_tree
 from handlebt.executive.learning.collect import run_many
+from handlebt.executive.running import with_sensors
 from handlebt.executive.shipped import SHIPPED_TREES
 from handlebt.models.task import agreement
 
@@ -36,8 +37,10 @@ LEVELS: tuple[tuple[str, dict[str, Any]], ...] = (
 )
 
 
-def bench_faults(episodes: int = 20, seed: int = 0, workers: int = 2, tree_path: Path = TREE) -> dict[str, Any]:
-    tree = load_tree(tree_path)
+def bench_faults(episodes: int = 20, seed: int = 0, workers: int = 2, tree_path: Path = TREE,
+                 sensors: str | None = None) -> dict[str, Any]:
+    """The tree under each fault of ``LEVELS``, the robot's senses as ``sensors`` says (default: realistic)."""
+    tree = with_sensors(load_tree(tree_path), sensors)
     rows = []
     for label, injected in LEVELS:
         faults = {**no_faults(), **injected}

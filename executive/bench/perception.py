@@ -17,6 +17,7 @@ import numpy as np
 from handlebt.executive.core.observer import Observer, TickInfo
 from handlebt.executive.core.runner import run_episode
 from handlebt.executive.core.tree_loader import load_tree
+from handlebt.executive.running import with_sensors
 from handlebt.executive.shipped import SHIPPED_TREES
 from handlebt.executive.simulation import simulated_world
 from handlebt.models.handle import json_form
@@ -58,9 +59,11 @@ class PresetFigures:
                 "center_error_mm_p90": round(float(np.percentile(errors, 90)), 2), "called": self.classes}
 
 
-def bench_perception(episodes: int = 20, seed: int = 0, presets: tuple[str, ...] = PRESETS) -> list[dict[str, Any]]:
-    """Look once in each of ``episodes`` scenes of every preset (seeds ``seed``…); one row per preset."""
-    tree = load_tree(LOOK)
+def bench_perception(episodes: int = 20, seed: int = 0, presets: tuple[str, ...] = PRESETS,
+                     sensors: str | None = None) -> list[dict[str, Any]]:
+    """Look once in each of ``episodes`` scenes of every preset (seeds ``seed``…), the robot's senses as
+    ``sensors`` says (default: realistic); one row per preset."""
+    tree = with_sensors(load_tree(LOOK), sensors)
     rows = []
     for preset in presets:
         figures = PresetFigures(preset)

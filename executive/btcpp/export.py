@@ -5,7 +5,7 @@ Use ``export_tree`` on a tree file: every tree file and included subtree becomes
 whose ``with:`` values are its port remappings (``_autoremap``: handlebt subtrees share the
 blackboard), a subtree's ``${parameter}`` the blackboard port ``{parameter}``, and a
 ``<TreeNodesModel>`` declares every handlebt node the tree uses with its ports, from the registry.
-The tree's scene, blackboard and faults, which BT.CPP has no place for, travel in a ``<handlebt>``
+The tree's scene, sensors, blackboard and faults, which BT.CPP has no place for, travel in a ``<handlebt>``
 element that BT.CPP ignores and ``importer`` reads back.
 """
 
@@ -33,7 +33,7 @@ from handlebt.executive.core.yaml_source import YNode, load_yaml_file
 
 MODEL_TAGS = {"leaf": "Action", "composite": "Control", "decorator": "Decorator"}
 METADATA_TAG = "handlebt"
-TREE_SETTINGS = ("scene", "blackboard", "faults")
+TREE_SETTINGS = ("scene", "sensors", "blackboard", "faults")
 
 
 @dataclass(kw_only=True)
@@ -154,14 +154,15 @@ def port_model(param: Param) -> ET.Element:
 
 
 def export_tree(path: str | Path, registry: Registry | None = None,
-                scene_validator: SceneValidator | None = None) -> str:
+                scene_validator: SceneValidator | None = None, sensors_validator: SceneValidator | None = None) -> str:
     """The tree file at ``path`` as BT.CPP v4 XML.
 
     Raises ``InputError`` if the tree is invalid, or says something BT.CPP's ports cannot.
     """
     registry = registry or default_registry()
     path = Path(path)
-    load_tree(path, registry, scene_validator)  # every problem, located, before anything is written
+    # every problem, located, before anything is written
+    load_tree(path, registry, scene_validator, sensors_validator=sensors_validator)
     exporter = _Exporter(registry)
     main = exporter.tree_file(path, str(path))
     if exporter.errors:

@@ -95,8 +95,19 @@ def episode_options(command: argparse.ArgumentParser) -> None:
     command.add_argument("--inject", type=assignment, action="append", default=[], metavar="FAULT=LEVEL",
                          help="inject a fault (repeatable), e.g. --inject detector_miss=0.3; `handlebt fields faults` "
                               "lists them")
+    sensors_option(command)
     command.add_argument("--max-sim-time", type=seconds, default=None, metavar="S",
                          help="sim-time limit per episode in seconds (default 120)")
+
+
+def sensors_option(command: argparse.ArgumentParser) -> None:
+    """``--sensors realistic|ideal``: the robot's senses (every command that runs the robot or renders its views)."""
+    from handlebt.sim.sensors import PROFILES
+
+    command.add_argument("--sensors", choices=PROFILES, default=None,
+                         help="the robot's senses: realistic (noisy, holed depth, drifting odometry and force "
+                              "readings, as a real robot's; the default) or ideal (exact: an ablation); replaces the "
+                              "tree's sensors: block (`handlebt fields sensors`)")
 
 
 def scene_of(args: argparse.Namespace) -> dict[str, str] | None:

@@ -7,7 +7,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from handlebt.executive.cli.arguments import EXIT_OK, count, load, option_error
+from handlebt.executive.cli.arguments import EXIT_OK, count, load, option_error, sensors_option
 from handlebt.executive.loading import tree_path
 
 
@@ -62,10 +62,18 @@ def register(sub: Any) -> None:
     bench.add_argument("--workers", type=count, default=2, help="processes running episodes (default 2)")
     bench.add_argument("--out", default="runs/bench-paper", help="folder for the store, models and figures")
     bench.add_argument("--json", action="store_true", help="print the rows as one JSON object")
+    sensors_option(bench)
     bench.set_defaults(handler=bench_command)
 
 
+SENSING_BENCHES = ("perception", "faults")
+"""The benches ``--sensors`` applies to (the others run in the default, realistic world)."""
+
+
 def bench_command(args: argparse.Namespace) -> int:
+    if args.sensors is not None and args.which not in SENSING_BENCHES:
+        raise option_error("--sensors", f"bench {args.which} runs in the default (realistic) world; --sensors "
+                                        f"applies to: {', '.join(SENSING_BENCHES)}")
     return {"paper": _paper, "workers": _workers, "recording": _recording, "faults": _faults,
             "physics": _physics, "sweep": _sweep, "speed": _speed, "perception": _perception}[args.which](args)
 
@@ -74,7 +82,7 @@ def _perception(args: argparse.Namespace) -> int:
     from handlebt.executive.bench.perception import bench_perception, format_table
 
     episodes = args.episodes or 20
-    rows = bench_perception(episodes, _first_seed(args, episodes))
+    rows = bench_perception(episodes, _first_seed(args, episodes), sensors=args.sensors)
     return _print(args, {"rows": rows}, format_table(rows))
 
 
@@ -100,7 +108,8 @@ def _faults(args: argparse.Namespace) -> int:
 
     tree = tree_path(args.tree) if args.tree else TREE
     load(str(tree))
-    report = bench_faults(args.episodes or 20, _first_seed(args, args.episodes or 20), args.workers, tree)
+    report = bench_faults(args.episodes or 20, _first_seed(args, args.episodes or 20), args.workers, tree,
+                          sensors=args.sensors)
     return _print(args, report, format_table(report))
 
 

@@ -26,7 +26,8 @@ def collect_command(args: argparse.Namespace) -> int:
     with cli_options(COLLECT_OPTIONS, {"set": "--set", "scene": "--scene-set", "faults": "--inject"}):
         tree = load(args.tree, dict(args.set))
         report = collect(tree, episodes=args.episodes, store=args.store, seed=args.seed, workers=args.workers,
-                         scene=scene_of(args), faults=dict(args.inject), max_sim_time=args.max_sim_time, ray=args.ray)
+                         scene=scene_of(args), faults=dict(args.inject), sensors=args.sensors,
+                         max_sim_time=args.max_sim_time, ray=args.ray)
     print(report.summary())
     return EXIT_OK
 

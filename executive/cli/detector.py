@@ -7,7 +7,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from handlebt.executive.cli.arguments import EXIT_OK, count, option_error, seed, whole_number_in
+from handlebt.executive.cli.arguments import EXIT_OK, count, option_error, seed, sensors_option, whole_number_in
 from handlebt.executive.learning.detector_recipe import (
     EVAL_SEED,
     FRAMES,
@@ -59,6 +59,7 @@ def register(sub: Any) -> None:
     detector.add_argument("--no-refiner", action="store_true",
                           help="eval: the dense network alone, even where a refiner is trained")
     detector.add_argument("--json", action="store_true", help="eval: print the figures as one JSON object")
+    sensors_option(detector)
     detector.set_defaults(handler=detector_command)
 
 
@@ -88,7 +89,7 @@ def detector_command(args: argparse.Namespace) -> int:
         robot_views = ROBOT_VIEWS if args.robot_views is None else args.robot_views
         report = train_detector(args.frames or FRAMES, args.steps or STEPS,
                                 TRAIN_SEED if args.seed is None else args.seed[0], weights, robot_views,
-                                width=args.width or WIDTH)
+                                width=args.width or WIDTH, sensors=args.sensors or "realistic")
         print(f"trained a network of width {report['width']} on {report['frames']} gallery frames and "
               f"{report['robot_views']} robot views for {report['steps']} steps in {report['seconds']} s; final "
               f"loss {report['loss'][-1]}; wrote {report['weights']}")
@@ -104,7 +105,7 @@ def detector_command(args: argparse.Namespace) -> int:
     seeds = list(dict.fromkeys(args.seed or [EVAL_SEED]))
     try:
         figures = evaluate_seeds(args.scenes, seeds, weights, Path(args.refiner) if args.refiner else None,
-                                 dense_only=args.no_refiner)
+                                 dense_only=args.no_refiner, sensors=args.sensors or "realistic")
     except OtherDenseWeightsError as exc:
         if args.refiner:
             raise option_error("--refiner", str(exc)) from None
@@ -145,7 +146,7 @@ def _train_refiner(args: argparse.Namespace, weights: Path) -> int:
                                             f"got {robot_views}")
     try:
         report = train_refiner(weights, out, args.frames or REFINER_FRAMES, robot_views, args.steps or REFINER_STEPS,
-                               REFINER_SEED if args.seed is None else args.seed[0])
+                               REFINER_SEED if args.seed is None else args.seed[0], sensors=args.sensors or "realistic")
     except ValueError as exc:
         raise option_error("--weights", f"{weights}: {exc}") from None
     print(f"trained the refiner over {report['weights']} on {report['candidates']} candidates in {report['frames']} "

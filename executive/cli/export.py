@@ -20,9 +20,9 @@ def register(sub: Any) -> None:
 
 def export_command(args: argparse.Namespace) -> int:
     from handlebt.executive.btcpp.export import export_tree
-    from handlebt.executive.simulation import validate_scene
+    from handlebt.executive.simulation import validate_scene, validate_sensors
 
-    xml = export_tree(tree_path(args.tree), scene_validator=validate_scene)
+    xml = export_tree(tree_path(args.tree), scene_validator=validate_scene, sensors_validator=validate_sensors)
     if args.output is None:
         sys.stdout.write(xml)
         return EXIT_OK

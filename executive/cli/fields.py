@@ -1,4 +1,4 @@
-"""``handlebt fields``: the declared fields of a scene block, a faults block or a grasp model file.
+"""``handlebt fields``: the declared fields of a scene block, a sensors block, a faults block or a grasp model file.
 
 The same declarations validate those blocks and files and describe them in the JSON Schema.
 """
@@ -13,9 +13,9 @@ from handlebt.executive.cli.arguments import EXIT_OK
 
 
 def register(sub: Any) -> None:
-    fields = sub.add_parser("fields", help="list the fields of scene: blocks (per preset), faults: blocks or "
-                                           "grasp model files")
-    fields.add_argument("what", choices=("scenes", "faults", "grasp-model"))
+    fields = sub.add_parser("fields", help="list the fields of scene: blocks (per preset), sensors: blocks, faults: "
+                                           "blocks or grasp model files")
+    fields.add_argument("what", choices=("scenes", "sensors", "faults", "grasp-model"))
     fields.add_argument("--json", action="store_true")
     fields.set_defaults(handler=fields_command)
 
@@ -27,6 +27,10 @@ def declared(what: str) -> dict[str, tuple[Any, ...]]:
         from handlebt.sim.scene_config import PRESETS
 
         return {f"scene: {{preset: {preset}}}": tuple(scene_params(preset).values()) for preset in PRESETS}
+    if what == "sensors":
+        from handlebt.executive.simulation import sensor_params
+
+        return {"sensors:": tuple(sensor_params().values())}
     if what == "faults":
         from handlebt.executive.core.faults import FAULTS
 

@@ -27,7 +27,7 @@ def register(sub: Any) -> None:
 def import_command(args: argparse.Namespace) -> int:
     from handlebt.executive.btcpp.importer import import_tree
     from handlebt.executive.core.tree_loader import load_tree
-    from handlebt.executive.simulation import validate_scene
+    from handlebt.executive.simulation import validate_scene, validate_sensors
 
     imported = import_tree(args.xml, args.output, main=args.main, scene_validator=validate_scene)
     existing = [str(path) for path in imported.files if path.exists()]
@@ -41,7 +41,8 @@ def import_command(args: argparse.Namespace) -> int:
             staged.parent.mkdir(parents=True, exist_ok=True)
             staged.write_text(text)
         try:
-            load_tree(Path(scratch) / imported.main.name, scene_validator=validate_scene)
+            load_tree(Path(scratch) / imported.main.name, scene_validator=validate_scene,
+                      sensors_validator=validate_sensors)
         except InputError as exc:  # say where the file would have been written
             raise InputError([Diagnostic(Location(d.location.file.replace(scratch, str(base)), d.location.line,
                                                   d.location.column), d.message) for d in exc.diagnostics]) from None

@@ -60,7 +60,8 @@ def run_command(args: argparse.Namespace) -> int:
         say = record is not None and not args.json
         try:
             report = run(tree, episodes=args.episodes, seed=args.seed, scene=scene_of(args),
-                         faults=dict(args.inject), record=record, learn=args.learn, groot=args.groot, pace=args.pace,
+                         faults=dict(args.inject), sensors=args.sensors, record=record, learn=args.learn,
+                         groot=args.groot, pace=args.pace,
                          max_sim_time=args.max_sim_time, gui=args.gui, spawn=args.spawn,
                          on_episode=None if args.json else _print_episode)
         except InputError:

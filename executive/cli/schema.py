@@ -28,9 +28,11 @@ def schema_command(args: argparse.Namespace) -> int:
 
 
 def project_schema() -> dict[str, Any]:
-    """The schema of this installation's trees: every registered node, the simulator's scenes, the faults."""
+    """The schema of this installation's trees: every registered node, the simulator's scenes and sensors, the
+    faults."""
     from handlebt.executive.core.schema import tree_schema
-    from handlebt.executive.simulation import scene_params
+    from handlebt.executive.simulation import scene_params, sensor_params
     from handlebt.sim.scene_config import PRESETS
 
-    return tree_schema(scenes={preset: tuple(scene_params(preset).values()) for preset in PRESETS})
+    return tree_schema(scenes={preset: tuple(scene_params(preset).values()) for preset in PRESETS},
+                       sensors=tuple(sensor_params().values()))

@@ -121,7 +121,8 @@ class EpisodeContext:
     seed: int = 0
     record: EpisodeRecord = field(default_factory=EpisodeRecord)
     sensors: dict[str, Any] = field(default_factory=dict)
-    """The latest data each sensor gave a behaviour (e.g. ``head_camera`` → frame), for recorders."""
+    """The latest data each sensor gave a behaviour (e.g. ``head_camera`` → frame, for recorders; ``wrist_tare``
+    → the wrist's unloaded reading, for the skills that read its force)."""
     faults: dict[str, Any] = field(default_factory=dict)
     """Injected faults (see ``handlebt.executive.core.faults``) with their own random stream, ``fault_rng``."""
     fault_rng: np.random.Generator = field(default_factory=lambda: fault_stream(0))

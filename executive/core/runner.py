@@ -26,7 +26,15 @@ from handlebt.executive.core.faults import fault_rng
 from handlebt.executive.core.observer import Observer, TickInfo
 from handlebt.executive.core.registry import Registry
 from handlebt.executive.core.tree_loader import TreeSpec
-from handlebt.executive.core.world import Embodied, FaultInjectable, HasGroundTruth, Refereed, Report, WorldFactory
+from handlebt.executive.core.world import (
+    Embodied,
+    FaultInjectable,
+    HasGroundTruth,
+    Refereed,
+    Report,
+    Sensing,
+    WorldFactory,
+)
 
 DEFAULT_MAX_SIM_TIME = 120.0
 
@@ -105,6 +113,7 @@ def run_episode(
     """Build a world and the tree, tick to the end, return the episode's result.
 
     ``faults`` (see ``handlebt.executive.core.faults``) replace the tree's own ``faults:`` when given;
+    the tree's ``sensors:`` block goes to a world that senses (``Sensing``);
     ``registry`` (default: every registered node type) builds the tree.
     """
     wall_start = time.perf_counter()
@@ -118,6 +127,8 @@ def run_episode(
     try:
         referee = world if isinstance(world, Refereed) else None
         faults_rng = fault_rng(seed)
+        if isinstance(world, Sensing):
+            world.use_sensors(dict(tree.sensors))
         if isinstance(world, FaultInjectable):
             world.inject_faults(faults, faults_rng)
         ctx = EpisodeContext(world.robot_interface() if isinstance(world, Embodied) else None,

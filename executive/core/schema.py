@@ -57,11 +57,12 @@ def _scene_schema(scenes: dict[str, tuple[Param, ...]] | None) -> dict[str, Any]
     return {**described, "anyOf": alternatives}
 
 
-def tree_schema(registry: Registry | None = None, scenes: dict[str, tuple[Param, ...]] | None = None
-                ) -> dict[str, Any]:
+def tree_schema(registry: Registry | None = None, scenes: dict[str, tuple[Param, ...]] | None = None,
+                sensors: tuple[Param, ...] | None = None) -> dict[str, Any]:
     """The schema of a tree file (subtree files validate against it too).
 
-    ``scenes`` gives each scene preset's parameters; without it ``scene:`` is any mapping.
+    ``scenes`` gives each scene preset's parameters, ``sensors`` a ``sensors:`` block's; without them the
+    blocks are any mapping.
     """
     registry = registry or default_registry()
     include = {
@@ -85,6 +86,9 @@ def tree_schema(registry: Registry | None = None, scenes: dict[str, tuple[Param,
             "name": {"type": "string", "description": "The tree's name (default: the file name)."},
             "description": {"type": "string"},
             "scene": _scene_schema(scenes),
+            "sensors": ({"type": "object", "description": "The robot's senses (see `handlebt fields sensors`).",
+                         "properties": {p.name: p.json_schema() for p in sensors}, "additionalProperties": False}
+                        if sensors is not None else {"type": "object"}),
             "blackboard": {"type": "object", "description": "Initial blackboard values."},
             "parameters": {"type": "object", "description": "Parameters (with defaults) used as ${name}."},
             "inputs": {"type": "array", "items": {"type": "string"},

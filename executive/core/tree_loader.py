@@ -20,7 +20,7 @@ from handlebt.executive.core.params import SUBSTITUTION, as_blackboard_ref
 from handlebt.executive.core.registry import NodeType, Registry, default_registry
 from handlebt.executive.core.yaml_source import YNode, load_yaml_file, load_yaml_text
 
-TREE_KEYS = ("name", "description", "scene", "blackboard", "faults", "parameters", "inputs", "root")
+TREE_KEYS = ("name", "description", "scene", "sensors", "blackboard", "faults", "parameters", "inputs", "root")
 SUBTREE_KEYS = ("name", "description", "parameters", "inputs", "root")
 MAX_INCLUDE_DEPTH = 16
 BLACKBOARD_KEY = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
@@ -68,6 +68,8 @@ class TreeSpec:
     faults: dict[str, Any] = field(default_factory=no_faults)
     overrides: dict[str, str] = field(default_factory=dict)
     """The tree's parameters as they were set when it was loaded (``--set name=value``), as written."""
+    sensors: dict[str, Any] = field(default_factory=dict)
+    """The tree's ``sensors:`` block as written (the world's sensor model; empty: the world's default)."""
 
 
 @dataclass
@@ -88,9 +90,11 @@ def _kind_of(value: Any) -> str:
 
 
 class _Loader:
-    def __init__(self, registry: Registry, scene_validator: SceneValidator | None):
+    def __init__(self, registry: Registry, scene_validator: SceneValidator | None,
+                 sensors_validator: SceneValidator | None = None):
         self.registry = registry
         self.scene_validator = scene_validator
+        self.sensors_validator = sensors_validator
         self.errors: list[Diagnostic] = []
 
     def error(self, loc: Location, message: str) -> None:
@@ -112,6 +116,7 @@ class _Loader:
         name = self._string(doc, "name", path.stem)
         description = self._string(doc, "description", "")
         scene = self._scene(doc)
+        sensors = self._sensors(doc)
         blackboard = self._blackboard(doc)
         faults = no_faults()
         if "faults" in doc.value:
@@ -122,7 +127,7 @@ class _Loader:
             self.errors.extend(check_data_flow(root, self.registry, [*blackboard, *inputs]))
         if self.errors or root is None:
             return None
-        return TreeSpec(name, path, root, scene, blackboard, description, faults)
+        return TreeSpec(name, path, root, scene, blackboard, description, faults, sensors=sensors)
 
     def _check_keys(self, doc: YNode, allowed: tuple[str, ...], what: str) -> None:
         for key in doc.value:
@@ -183,6 +188,19 @@ class _Loader:
             self.errors.extend(self.scene_validator(scene))
         block: dict[str, Any] = scene.plain()
         return block
+
+    def _sensors(self, doc: YNode) -> dict[str, Any]:
+        if "sensors" not in doc.value:
+            return {}
+        block = doc.value["sensors"]
+        if not block.is_map:
+            self.error(block.loc, f"`sensors` must be a mapping such as {{profile: ideal}}, "
+                                  f"found {_kind_of(block.value)}")
+            return {}
+        if self.sensors_validator is not None:
+            self.errors.extend(self.sensors_validator(block))
+        values: dict[str, Any] = block.plain()
+        return values
 
     def _blackboard(self, doc: YNode) -> dict[str, Any]:
         if "blackboard" not in doc.value:
@@ -422,13 +440,15 @@ def load_tree(
     registry: Registry | None = None,
     scene_validator: SceneValidator | None = None,
     overrides: dict[str, str] | None = None,
+    sensors_validator: SceneValidator | None = None,
 ) -> TreeSpec:
     """Load and validate a tree file; raise ``InputError`` listing every problem.
 
-    ``overrides`` set the tree's own ``parameters:`` (values as written after ``--set name=``).
+    ``overrides`` set the tree's own ``parameters:`` (values as written after ``--set name=``); the
+    validators check its ``scene:`` and ``sensors:`` blocks (without them any mapping is taken).
     """
     path = Path(path)
-    loader = _Loader(registry or default_registry(), scene_validator)
+    loader = _Loader(registry or default_registry(), scene_validator, sensors_validator)
     given = {name: parameter_override(name, text) for name, text in (overrides or {}).items()}
     spec = loader.load(path, str(path), given)
     if loader.errors or spec is None:

@@ -56,6 +56,15 @@ class FaultInjectable(Protocol):
 
 
 @runtime_checkable
+class Sensing(Protocol):
+    """A world whose robot's senses follow a declared sensor model (the simulator's ``sensors:`` block, see
+    ``handlebt fields sensors``): it takes the episode's block (validated; empty: its default) before the
+    first step."""
+
+    def use_sensors(self, sensors: dict[str, Any]) -> None: ...
+
+
+@runtime_checkable
 class Embodied(Protocol):
     """A world with a robot in it: the skills act through ``robot_interface()`` (see ``handlebt.behaviours.robot``)."""
 

@@ -38,13 +38,16 @@ from handlebt.models.detection_metrics import false_detections, iou, mean_averag
 
 
 def train_detector(frames: int = FRAMES, steps: int = STEPS, seed: int = TRAIN_SEED, out: Path = detector.WEIGHTS,
-                   robot_views: int = ROBOT_VIEWS, progress: bool = True, width: int = WIDTH) -> dict[str, Any]:
+                   robot_views: int = ROBOT_VIEWS, progress: bool = True, width: int = WIDTH,
+                   sensors: str = "realistic") -> dict[str, Any]:
     """Render ``frames`` gallery frames from ``seed`` and ``robot_views`` frames of the robot's own scenes
-    (training-split seeds), fit a fresh network of ``width`` in ``steps`` batches, write it."""
+    (training-split seeds), as a camera of the ``sensors`` profile delivers them, fit a fresh network of
+    ``width`` in ``steps`` batches, write it."""
     import sys
 
     from handlebt.sim.handle_gallery import render_frames
     from handlebt.sim.robot_views import render_robot_views
+    from handlebt.sim.sensors import sensor_model
 
     if robot_views > MAX_ROBOT_VIEWS:
         raise ValueError(f"at most {MAX_ROBOT_VIEWS} robot views (the training block's seeds left), got {robot_views}")
@@ -52,8 +55,9 @@ def train_detector(frames: int = FRAMES, steps: int = STEPS, seed: int = TRAIN_S
     start = time.perf_counter()
     total = frames + robot_views
     rendered = []
-    sources = itertools.chain(render_frames(seed, frames), render_robot_views(
-        seeds(Split.TRAINING, robot_views, offset=ROBOT_VIEW_OFFSET)))
+    model = sensor_model(profile=sensors)
+    sources = itertools.chain(render_frames(seed, frames, sensors=model), render_robot_views(
+        seeds(Split.TRAINING, robot_views, offset=ROBOT_VIEW_OFFSET), sensors=model))
     for i, frame in enumerate(sources):
         rendered.append(detector.training_frame(frame))  # only what training reads: a tenth of the memory
         if progress and (i + 1) % max(1, total // 10) == 0:
@@ -77,7 +81,7 @@ def train_detector(frames: int = FRAMES, steps: int = STEPS, seed: int = TRAIN_S
 
 def train_refiner(weights: Path = detector.WEIGHTS, out: Path = detector.REFINER_WEIGHTS,
                   frames: int = REFINER_FRAMES, robot_views: int = REFINER_ROBOT_VIEWS, steps: int = REFINER_STEPS,
-                  seed: int = REFINER_SEED, progress: bool = True) -> dict[str, Any]:
+                  seed: int = REFINER_SEED, progress: bool = True, sensors: str = "realistic") -> dict[str, Any]:
     """Train the second stage over the dense network in ``weights``: render ``frames`` gallery frames of
     ``seed`` and ``robot_views`` robot views of training scenes the dense network never saw, take its
     candidates in them (as inference finds them), fit a fresh refiner in ``steps`` batches, write it."""
@@ -85,6 +89,7 @@ def train_refiner(weights: Path = detector.WEIGHTS, out: Path = detector.REFINER
 
     from handlebt.sim.handle_gallery import render_frames
     from handlebt.sim.robot_views import render_robot_views
+    from handlebt.sim.sensors import sensor_model
 
     if robot_views > MAX_REFINER_ROBOT_VIEWS:
         raise ValueError(f"at most {MAX_REFINER_ROBOT_VIEWS} robot views for the refiner, got {robot_views}")
@@ -97,8 +102,9 @@ def train_refiner(weights: Path = detector.WEIGHTS, out: Path = detector.REFINER
             print(f"refiner: {message}, {time.perf_counter() - start:.0f} s", file=sys.stderr, flush=True)
 
     total = frames + robot_views
-    sources = itertools.chain(render_frames(seed, frames), render_robot_views(
-        seeds(Split.TRAINING, robot_views, offset=REFINER_ROBOT_VIEW_OFFSET)))
+    model = sensor_model(profile=sensors)
+    sources = itertools.chain(render_frames(seed, frames, sensors=model), render_robot_views(
+        seeds(Split.TRAINING, robot_views, offset=REFINER_ROBOT_VIEW_OFFSET), sensors=model))
 
     def looked_at() -> Iterator[tuple[torch.Tensor, refiner.Candidates, np.ndarray, np.ndarray]]:
         """Each frame with the dense network's candidates in it, as inference finds them (one at a time: a
@@ -131,14 +137,15 @@ def _truncated(box: np.ndarray, shape: tuple[int, int]) -> bool:
 
 
 def _evaluate(net: detector.DenseNetwork, second: refiner.Refiner | None, scenes: int,
-              seed: int) -> dict[str, Any]:
+              seed: int, sensors: str) -> dict[str, Any]:
     from handlebt.behaviours.perception import locate
     from handlebt.sim.handle_gallery import render_frames
+    from handlebt.sim.sensors import sensor_model
 
     torch.set_num_threads(1)
     truth, found, latencies, errors = [], [], [], []
     rng = np.random.default_rng(seed)
-    for labelled in render_frames(seed, scenes):
+    for labelled in render_frames(seed, scenes, sensors=sensor_model(profile=sensors)):
         start = time.perf_counter()
         detections = detector.detect(net, labelled.rgb, labelled.depth, refiner=second)
         latencies.append(1000 * (time.perf_counter() - start))
@@ -170,20 +177,22 @@ def _evaluate(net: detector.DenseNetwork, second: refiner.Refiner | None, scenes
 
 
 def evaluate_seeds(scenes: int, seeds: list[int], weights: Path = detector.WEIGHTS,
-                   refiner_path: Path | None = None, dense_only: bool = False) -> dict[str, Any]:
+                   refiner_path: Path | None = None, dense_only: bool = False,
+                   sensors: str = "realistic") -> dict[str, Any]:
     """A detector (the dense network in ``weights``, and the refiner ``handlebt.models.detector.load_detector``
     finds unless ``dense_only``) on held-out scenes of each seed: mAP@0.5 (overall, per class), what each
     class missed and what its false detections lie on (``handlebt.models.detection_metrics.misses`` and
     ``false_detections``, over every detection
     ``handlebt.models.detector.detect`` gives), the 3D centre error and the latency; and what holds over
     all the seeds: the mean and minimum mAP@0.5 and each class's lowest AP (a detector that must hold on any
-    seed is judged by its worst).
+    seed is judged by its worst). The frames are as a camera of the ``sensors`` profile delivers them.
 
     The centre error is over the handles found (IoU ≥ 0.5, right class) that lie wholly in view: the
     centre of a handle the image cuts is not seen.
     """
     net, second = detector.load_detector(weights, refiner_path, dense_only)
-    runs = [{"seed": seed, "refined": second is not None, **_evaluate(net, second, scenes, seed)} for seed in seeds]
+    runs = [{"seed": seed, "refined": second is not None, "sensors": sensors,
+             **_evaluate(net, second, scenes, seed, sensors)} for seed in seeds]
     maps = [run["map50"] for run in runs]
     lowest = {name: min((run["per_class"][name] for run in runs if run["per_class"][name] is not None), default=None)
               for name in detector.CLASSES}

@@ -1,0 +1,137 @@
+"""A user runs the robot in the default, realistic world: its senses err as a real robot's do, its doors and
+drawers resist as a kitchen's do, and the ideal world is one option away, as an ablation."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import handlebt
+from handlebt.executive.cli import main
+from handlebt.sim.bullet import p
+from handlebt.sim.sensors import IDEAL, REALISTIC, SensorState, sensor_model
+from handlebt.sim.world import build_world
+
+
+def test_the_sensor_model_is_declared_once_and_listed_validated_and_in_the_schema(capsys, write_tree):
+    assert main(["fields", "sensors", "--json"]) == 0
+    fields = json.loads(capsys.readouterr().out)["sensors:"]
+    assert {"profile", "depth_noise", "depth_near", "ft_bias", "base_scale_error", "camera_tilt"} <= {
+        f["name"] for f in fields}
+    assert main(["schema"]) == 0
+    schema = json.loads(capsys.readouterr().out)
+    assert set(schema["properties"]["sensors"]["properties"]) == {f["name"] for f in fields}
+    path = write_tree("""
+        sensors: {profile: perfect, depth_nose: 2}
+        root: {detect_handle: {}}
+    """)
+    assert main(["validate", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert f"{path}:1:20: sensor parameter " in err and "'realistic', 'ideal'" in err
+    assert f"{path}:1:29: unknown sensor parameter 'depth_nose'" in err and "did you mean 'depth_noise'" in err
+
+
+def test_the_realistic_world_is_the_default_and_the_ideal_one_an_option():
+    tree = handlebt.load_tree("open_drawer")
+    assert tree.sensors == {}  # the world's default: realistic
+    realistic = handlebt.run(tree, seed=3)
+    ideal = handlebt.run(tree, seed=3, sensors="ideal")
+    assert realistic.episodes[0].ticks != ideal.episodes[0].ticks  # the senses differ, so does the episode
+    assert handlebt.run(tree, seed=3).to_json()["episodes"][0]["ticks"] == realistic.episodes[0].ticks  # the same
+    with pytest.raises(handlebt.InputError, match="sensors profile"):
+        handlebt.run(tree, sensors="perfect")
+
+
+def test_a_real_depth_camera_has_noise_steps_and_holes_and_the_ideal_one_none():
+    world = build_world({"preset": "drawer", "randomize": False}, 0)
+    try:
+        frame = world.camera_frame()
+        exact = SensorState(IDEAL, 0).depth(frame.depth, float(frame.intrinsics[1, 1]), frame.far)
+        assert np.array_equal(exact, frame.depth)
+        real = SensorState(REALISTIC, 0).depth(frame.depth, float(frame.intrinsics[1, 1]), frame.far)
+        again = SensorState(REALISTIC, 0).depth(frame.depth, float(frame.intrinsics[1, 1]), frame.far)
+        assert np.array_equal(real, again)  # the same seed, the same frame
+        seen, read = frame.depth < frame.far * 0.99, real < frame.far * 0.99
+        assert read.sum() < 0.97 * seen.sum()  # shadows beside edges, grazing floors: no reading there
+        both = seen & read & (np.abs(real - frame.depth) < 0.05)
+        error = np.abs(real - frame.depth)[both]
+        assert 0.0005 < float(np.median(error)) < 0.005  # a millimetre or two at a metre, as Nguyen et al. measured
+        near = sensor_model({"depth_near": 2.0})  # a camera that reads nothing nearer than 2 m
+        read_near = (SensorState(near, 0).depth(frame.depth, float(frame.intrinsics[1, 1]), frame.far)
+                     < frame.far * 0.99)[frame.depth < 1.9]
+        assert read_near.mean() < 0.01  # only where an edge's jitter lends a pixel a farther neighbour's depth
+    finally:
+        world.close()
+
+
+def test_the_wrist_sensor_has_an_offset_that_wanders_so_skills_tare_it():
+    unloaded = np.zeros(6)
+    wrist = SensorState(REALISTIC, 0)
+    first = wrist.wrench(unloaded, 0.0)
+    assert np.linalg.norm(first[:3]) > 0.2  # an offset of newtons with nothing on the hand
+    for _ in range(600):  # read at every control step for ten seconds
+        later = wrist.wrench(unloaded, 1 / 60)
+    assert 0.02 < np.linalg.norm(later[:3] - first[:3]) < 1.5  # ~0.05 N/√s: a tare holds for a pull, not all day
+    assert not SensorState(IDEAL, 0).wrench(unloaded, 1.0).any()
+
+
+def test_the_referee_scores_where_the_robot_truly_reached_whatever_its_odometry_believes():
+    report = handlebt.run("open_drawer", episodes=2, seed=11, odometry_noise=0.05)
+    for episode in report.episodes:
+        if episode.succeeded:
+            assert episode.report.grasps[-1].outcome == "grasp+pull"
+    assert report.agreement is None or report.agreement >= 0.5
+
+
+def _held_shut(preset: str, block: dict, pull: float, seconds: float = 1.0) -> float:
+    """How far a force of ``pull`` newtons at the handle (toward the robot) opens the shut door or drawer."""
+    world = build_world({"preset": preset, "randomize": False, **block}, 0)
+    try:
+        art = world.target
+        for _ in range(int(seconds / world.control_dt)):
+            centre = world.handle_box(art).centre
+            for _sub in range(4):
+                for mechanism in world.scene.mechanisms:
+                    mechanism.apply(world.client)
+                p.applyExternalForce(art.body, art.handle_link, [-pull, 0, 0], centre.tolist(), p.WORLD_FRAME,
+                                     physicsClientId=world.client)
+                p.stepSimulation(physicsClientId=world.client)
+        return world.opening(art)
+    finally:
+        world.close()
+
+
+def test_a_fridge_gasket_holds_the_door_until_pulled_past_its_break_away_force():
+    gasket = {"gasket_force": 30.0}
+    assert np.degrees(_held_shut("fridge", gasket, 20.0)) < 1.0  # under the gasket's 30 N: it stays shut
+    assert np.degrees(_held_shut("fridge", gasket, 45.0)) > 10.0  # past it: it gives way, and swings
+
+
+def test_a_soft_close_drawer_draws_itself_in_from_ajar():
+    world = build_world({"preset": "drawer", "randomize": False, "soft_close": 10.0, "soft_close_range": 0.04,
+                         "joint_friction": 3.0}, 0)
+    try:
+        p.resetJointState(world.target.body, world.target.joint, 0.015, physicsClientId=world.client)
+        for _ in range(120):
+            world.step()
+        assert world.opening() < 0.005
+        p.resetJointState(world.target.body, world.target.joint, 0.10, physicsClientId=world.client)
+        for _ in range(120):
+            world.step()
+        assert world.opening() == pytest.approx(0.10, abs=0.002)  # beyond its range it stays where it is
+    finally:
+        world.close()
+
+
+def test_a_self_closing_door_swings_shut_and_a_free_one_stays_open():
+    for closer, shut in ((2.0, True), (0.0, False)):
+        world = build_world({"preset": "lever_door", "randomize": False, "closer_torque": closer}, 0)
+        try:
+            p.resetJointState(world.target.body, world.target.joint, 0.6, physicsClientId=world.client)
+            for _ in range(300):
+                world.step()
+            assert (world.opening() < 0.05) is shut
+        finally:
+            world.close()
