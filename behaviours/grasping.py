@@ -24,7 +24,7 @@ from handlebt.behaviours.motions import (
     GripperMove,
     JointMove,
     MotionState,
-    grasp_orientation,
+    grasp_orientations,
     standing_pose,
 )
 from handlebt.behaviours.sensing import WRIST_TARE, grip
@@ -126,7 +126,8 @@ class Approach(MotionBehaviour):
 
     def phases(self) -> list[Phase]:
         target, box = grasp_target(self)
-        orientation = grasp_orientation(box.rotation)
+        candidates = grasp_orientations(box.rotation)
+        chosen = [candidates[0]]  # the hand's orientation, once a standing pose is found for one of them
         out = box.rotation[:, 0]
         pre_grasp = target + self.param("pre_grasp") * out
         robot = self.robot
@@ -139,17 +140,19 @@ class Approach(MotionBehaviour):
         def reposition():
             if not self.param("reposition"):
                 return None
-            pose = standing_pose(robot, target, orientation, out, self.param("pre_grasp"), ready)
-            if pose is None:
-                raise PhaseFailure(FailureReason.UNREACHABLE, "no standing pose puts the grasp within the arm's reach")
-            return BaseMove(self.robot, pose)
+            for orientation in candidates:
+                pose = standing_pose(robot, target, orientation, out, self.param("pre_grasp"), ready)
+                if pose is not None:
+                    chosen[0] = orientation
+                    return BaseMove(self.robot, pose)
+            raise PhaseFailure(FailureReason.UNREACHABLE, "no standing pose puts the grasp within the arm's reach")
 
         return [
             ("open hand", open_hand),
             ("ready posture", lambda: JointMove(self.robot, ready)),
             ("reposition base", reposition),
-            ("pre-grasp", lambda: CartesianMove(self.robot, pre_grasp, orientation, speed=0.4)),
-            ("approach", lambda: self._tared(CartesianMove(self.robot, target, orientation, speed=self.param("speed"),
+            ("pre-grasp", lambda: CartesianMove(self.robot, pre_grasp, chosen[0], speed=0.4)),
+            ("approach", lambda: self._tared(CartesianMove(self.robot, target, chosen[0], speed=self.param("speed"),
                                                            timeout=0.5 + 2 * self.param("pre_grasp") /
                                                            self.param("speed")))),
         ]

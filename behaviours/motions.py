@@ -75,6 +75,14 @@ def grasp_orientation(rotation: np.ndarray) -> np.ndarray:
     return Rotation.from_matrix(np.column_stack([np.cross(fingers, approach), fingers, approach])).as_quat()
 
 
+def grasp_orientations(rotation: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``grasp_orientation``, then the same grasp with the hand turned half a turn about its approach axis (a
+    parallel gripper holds the same either way round): for a vertical bar, whose fingers close level, the
+    first may put the wrist past its joint's limit where the second does not."""
+    first = grasp_orientation(rotation)
+    return first, (Rotation.from_quat(first) * Rotation.from_rotvec([0.0, 0.0, np.pi])).as_quat()
+
+
 class PathMove(Motion):
     """Base class: carry the hand along a path of poses, the arm alone, by IK at every control step.
 

@@ -74,27 +74,37 @@ def opened_within(episode: dict[str, Any], attempts: int) -> bool:
 
 
 def _tree_rows(results: dict[str, Any]) -> list[str]:
-    lines = ["| tree | sampling | opened by the 1st attempt | ≤ 3 attempts | ≤ 6 (after looking again) | "
-             "tree succeeded | attempts per episode | agreement | wall time per episode |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| tree | sampling | senses | opened by the 1st attempt | ≤ 3 attempts | ≤ 6 (after looking again) | "
+             "tree succeeded | unreachable | attempts per episode | agreement | wall time per episode |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for row, data in results.items():
-        tree, sampling = row.rsplit(" ", 1)
+        tree, rest = row.split(" ", 1)
+        sampling, _, senses = rest.partition(" ")
         episodes = data["episodes"]
         n = len(episodes)
         within = {k: sum(opened_within(e, k) for e in episodes) for k in (1, 3, 6)}
         succeeded = sum(e["status"] == "SUCCESS" for e in episodes)
+        unreachable = sum((e.get("failure") or {}).get("reason") == "unreachable" for e in episodes)
         wall = sum(e["wall_time"] for e in episodes) / n
         agreement = "–" if data.get("agreement") is None else f"{data['agreement']:.2f}"
-        lines.append(f"| {tree} | {sampling} | {rate(within[1], n)} | {rate(within[3], n)} | **{rate(within[6], n)}** "
-                     f"| {rate(succeeded, n)} | {data['mean_attempts']:.1f} | {agreement} | {wall:.2f} s |")
+        senses = senses.strip("()").removesuffix(" senses") or "realistic"
+        lines.append(f"| {tree} | {sampling} | {senses} | {rate(within[1], n)} | {rate(within[3], n)} | "
+                     f"**{rate(within[6], n)}** | {rate(succeeded, n)} | {unreachable} | {data['mean_attempts']:.1f} "
+                     f"| {agreement} | {wall:.2f} s |")
     return lines
 
 
+TREES = ("open_drawer", "open_fridge", "open_lever_door", "open_knob_cabinet")
+
+
 def _tree_measurements(episodes: int = 50) -> tuple[Measurement, ...]:
-    trees = ("open_drawer", "open_fridge", "open_lever_door", "open_knob_cabinet")
-    return tuple(Measurement(f"{tree} {sampling}", ("run", tree, "--episodes", str(episodes), "--seed", str(TEST_SEEDS),
-                                                   "--json", "--no-record", *extra))
-                 for tree in trees for sampling, extra in (("learned", ()), ("uniform", ("--set", "model=null"))))
+    def command(tree: str, *extra: str) -> tuple[str, ...]:
+        return ("run", tree, "--episodes", str(episodes), "--seed", str(TEST_SEEDS), "--json", "--no-record", *extra)
+
+    rows = [Measurement(f"{tree} {sampling}", command(tree, *extra))
+            for tree in TREES for sampling, extra in (("learned", ()), ("uniform", ("--set", "model=null")))]
+    rows += [Measurement(f"{tree} learned (ideal senses)", command(tree, "--sensors", "ideal")) for tree in TREES]
+    return tuple(rows)
 
 
 def _fault_rows(results: dict[str, Any]) -> list[str]:
@@ -203,10 +213,14 @@ def _speed_rows(results: dict[str, Any]) -> list[str]:
 TABLES = {table.name: table for table in (
     ResultsTable(
         "trees", "The shipped trees",
-        "Each shipped tree on the 50 test scenes 200 000–200 049 (never used to choose a setting), with the "
-        "shipped grasp models (learned) and sampling uniformly in the handle's box (`--set model=null`). "
-        "*Opened within k attempts* is the referee's verdict from ground truth; *agreement* the share of "
-        "attempts on which the robot's own verdict was the referee's; the wall time is this machine's.",
+        "Each shipped tree on the 50 test scenes 200 000–200 049 (never used to choose a setting), in the "
+        "default world (realistic senses, resisting mechanisms, kitchens' variety: `handlebt fields scenes` and "
+        "`handlebt fields sensors`), with the shipped grasp models (learned) and sampling uniformly in the "
+        "handle's box (`--set model=null`); the *ideal senses* rows are an ablation (`--sensors ideal`: exact "
+        "depth, encoders, force and odometry, on the same scenes). *Opened within k attempts* is the referee's "
+        "verdict from ground truth; *unreachable* counts the episodes that ended so (a scene outside the "
+        "robot's reach: counted in every rate, never dropped); *agreement* the share of attempts on which the "
+        "robot's own verdict was the referee's; the wall time is this machine's.",
         _tree_measurements(), _tree_rows),
     ResultsTable(
         "faults", "Recovering from injected faults",

@@ -377,9 +377,10 @@ def save_weights(net: HandleNet, path, meta: dict | None = None) -> None:
     partial.replace(path)
 
 
-def load_weights(path) -> HandleNet:
+def load_weights(path, folded: bool = True) -> HandleNet:
     """A trained network from a file written by ``save_weights``, folded for inference (see
-    ``HandleNet.fold_batch_norm``); ValueError when the file is not one."""
+    ``HandleNet.fold_batch_norm``; ``folded=False``: as it was trained, to train it further); ValueError when
+    the file is not one."""
     try:
         saved = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as exc:  # torch raises many kinds for a file that is not its own
@@ -395,7 +396,7 @@ def load_weights(path) -> HandleNet:
         net.load_state_dict(saved["state"])
     except RuntimeError:
         raise ValueError(f"weights for another layout of the network (expected format {WEIGHTS_FORMAT})") from None
-    return net.fold_batch_norm()
+    return net.fold_batch_norm() if folded else net
 
 
 def file_digest(path) -> str:

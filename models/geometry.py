@@ -79,6 +79,9 @@ def fit_plane(points: np.ndarray, rng: np.random.Generator, threshold: float = 0
     return normal, float(normal @ centroid)
 
 
+LEVEL_WITHIN = 10.0  # deg: a panel's normal this near level is taken for level (fronts of furniture are plumb)
+
+
 def handle_box_from_points(handle: np.ndarray, panel: np.ndarray, camera: np.ndarray,
                            rng: np.random.Generator, pixel_angle: float = 0.0) -> OrientedBox | None:
     """An oriented box around a handle seen from one viewpoint.
@@ -93,6 +96,9 @@ def handle_box_from_points(handle: np.ndarray, panel: np.ndarray, camera: np.nda
         return None
     camera = np.asarray(camera, dtype=float)
     normal = _panel_normal(handle, panel, camera, rng)
+    if abs(normal @ UP) < np.sin(np.radians(LEVEL_WITHIN)):  # a furniture front stands plumb: a normal a few
+        normal = normal - UP * (normal @ UP)  # degrees off level is the depth's noise, not the panel's lean
+        normal /= np.linalg.norm(normal)
     mean = handle.mean(axis=0)
     in_plane = handle - np.outer(handle @ normal, normal)
     centred = in_plane - in_plane.mean(axis=0)

@@ -36,7 +36,8 @@ def _randomize() -> Any:
 
 
 def _distance(front: str) -> Any:
-    return _f(0.72, f"Distance from the robot base to {front}.", unit="m", lo=0.5, hi=1.0)
+    return _f(0.72, f"Distance from the robot base to {front} at the start.", unit="m", lo=0.5, hi=1.5,
+              rand=(0.6, 1.2))
 
 
 def _travel(drawer: str) -> Any:
@@ -93,24 +94,33 @@ def _colour(default: tuple[float, float, float], of: str) -> Any:
     return _f(default, f"RGB colour of {of}.", lo=0.0, hi=1.0)
 
 
+REACH_HEIGHTS = (0.80, 1.20)
+"""m: the handle heights the robot's hand reaches level and moves in straight from its pre-grasp, from the standing
+distances ``approach`` tries (measured: its IK finds standing poses from 0.80 to 1.35 m, the straight move in
+stalls above ~1.25 m): the envelope seeds draw handle heights in. Lower drawers and higher wall cabinets lie
+outside it; an episode there fails as ``unreachable`` (tests/test_realistic_world.py)."""
+
+
 @dataclass
 class RobotStart:
     """Where the robot's base starts, relative to its nominal pose in front of the handle."""
 
-    start_dx: float = _f(0.0, "Offset of the base along the approach axis.", unit="m", lo=-0.3, hi=0.3,
-                         rand=(-0.10, 0.10))
-    start_dy: float = _f(0.0, "Sideways offset of the base.", unit="m", lo=-0.3, hi=0.3, rand=(-0.10, 0.10))
-    start_yaw: float = _f(0.0, "Yaw offset of the base.", unit="deg", lo=-30.0, hi=30.0, rand=(-10.0, 10.0))
+    start_dx: float = _f(0.0, "Offset of the base along the approach axis (the scene's `distance` draws how far "
+                              "away it starts).", unit="m", lo=-0.3, hi=0.3)
+    start_dy: float = _f(0.0, "Sideways offset of the base.", unit="m", lo=-0.3, hi=0.3, rand=(-0.25, 0.25))
+    start_yaw: float = _f(0.0, "Yaw offset of the base.", unit="deg", lo=-45.0, hi=45.0, rand=(-30.0, 30.0))
 
 
 @dataclass
 class HandleParams:
     """A fixed bar handle on two standoffs."""
 
-    bar_length: float = _f(0.14, "Length of the bar.", unit="m", lo=0.06, hi=0.40, rand=(0.11, 0.17))
-    bar_radius: float = _f(0.010, "Radius of the bar.", unit="m", lo=0.005, hi=0.02, rand=(0.008, 0.012))
-    standoff: float = _f(0.040, "Clearance between the panel and the bar's near surface.", unit="m",
-                         lo=0.02, hi=0.08, rand=(0.035, 0.045))
+    bar_length: float = _f(0.14, "Length of the bar (kitchens' run from 8 to 45 cm).", unit="m", lo=0.06, hi=0.50,
+                           rand=(0.08, 0.45))
+    bar_radius: float = _f(0.010, "Radius of the bar (8-16 mm thick).", unit="m", lo=0.004, hi=0.02,
+                           rand=(0.004, 0.008))
+    standoff: float = _f(0.030, "Clearance between the panel and the bar's near surface (with the bar, it stands "
+                                "25-50 mm proud).", unit="m", lo=0.015, hi=0.08, rand=(0.017, 0.034))
     handle_friction: float = _handle_friction("the handle")
 
 
@@ -121,8 +131,9 @@ class DrawerScene(RobotStart, HandleParams):
     preset: str = "drawer"
     randomize: bool = _randomize()
     distance: float = _distance("the drawer front")
-    handle_height: float = _f(0.92, "Height of the handle's centre.", unit="m", lo=0.80, hi=1.05,
-                              rand=(0.88, 0.96))
+    handle_height: float = _f(0.92, "Height of the handle's centre (a seed draws within the robot's reach, "
+                                    "REACH_HEIGHTS; lower or higher ones it cannot reach).", unit="m", lo=0.20,
+                              hi=1.80, rand=REACH_HEIGHTS)
     travel: float = _travel("the drawer")
     joint_friction: float = _drawer_friction("the drawer")
     soft_close: float = _soft_close("the drawer")
@@ -139,12 +150,14 @@ class FridgeScene(RobotStart, HandleParams):
     preset: str = "fridge"
     randomize: bool = _randomize()
     distance: float = _distance("the door's front")
-    handle_height: float = _f(0.95, "Height of the handle's centre.", unit="m", lo=0.80, hi=1.05,
-                              rand=(0.91, 0.99))
-    door_width: float = _f(0.55, "Width of the door (hinge to free edge).", unit="m", lo=0.3, hi=0.9)
+    handle_height: float = _f(0.95, "Height of the handle's centre, anywhere along the door's free edge within "
+                                    "the robot's reach (REACH_HEIGHTS).", unit="m", lo=0.20, hi=1.60,
+                              rand=(0.85, REACH_HEIGHTS[1]))
+    door_width: float = _f(0.55, "Width of the door (hinge to free edge).", unit="m", lo=0.3, hi=0.9,
+                           rand=(0.35, 0.90))
     hinge_side: str = _hinge_side()
     handle_inset: float = _f(0.06, "Distance from the door's free edge to the handle.", unit="m",
-                             lo=0.03, hi=0.2)
+                             lo=0.03, hi=0.2, rand=(0.04, 0.10))
     joint_friction: float = _door_friction()
     gasket_force: float = _f(25.0, "Force at the handle at which the door's magnetic gasket lets go (it holds the "
                                    "shut door; a pull must break it away before the door moves).", unit="N",
@@ -157,7 +170,7 @@ class FridgeScene(RobotStart, HandleParams):
     door_damping: float = _door_damping((0.3, 1.5))
     panel_color: tuple[float, float, float] = _colour((0.92, 0.92, 0.94), "the fridge")
     handle_color: tuple[float, float, float] = _colour((0.35, 0.36, 0.40), "the handle")
-    bar_length: float = _f(0.24, "Length of the bar.", unit="m", lo=0.06, hi=0.40, rand=(0.20, 0.28))
+    bar_length: float = _f(0.24, "Length of the bar.", unit="m", lo=0.06, hi=0.50, rand=(0.12, 0.45))
 
 
 @dataclass
@@ -188,12 +201,13 @@ class KnobCabinetScene(RobotStart):
     preset: str = "knob_cabinet"
     randomize: bool = _randomize()
     distance: float = _distance("the door's front")
-    knob_height: float = _f(0.90, "Height of the knob's centre.", unit="m", lo=0.80, hi=1.0, rand=(0.86, 0.94))
+    knob_height: float = _f(0.90, "Height of the knob's centre (on the wall cabinet's door, 0.45-1.05 m).", unit="m",
+                            lo=0.50, hi=1.0, rand=(0.80, 0.98))
     knob_radius: float = _f(0.020, "Radius of the knob.", unit="m", lo=0.012, hi=0.03, rand=(0.017, 0.023))
     stem: float = _f(0.030, "Length of the knob's stem, from the door to the knob.", unit="m", lo=0.015, hi=0.06,
                      rand=(0.025, 0.035))
     door_width: float = _f(0.40, "Width of the door (hinge to free edge).", unit="m", lo=0.25, hi=0.6,
-                           rand=(0.35, 0.45))
+                           rand=(0.35, 0.55))
     hinge_side: str = _hinge_side()
     knob_inset: float = _f(0.05, "Distance from the door's free edge to the knob's centre.", unit="m",
                            lo=0.03, hi=0.15)
@@ -221,7 +235,7 @@ class LeverDoorScene(RobotStart):
     preset: str = "lever_door"
     randomize: bool = _randomize()
     distance: float = _distance("the door's front")
-    lever_height: float = _f(0.95, "Height of the lever's pivot.", unit="m", lo=0.85, hi=1.05, rand=(0.91, 0.99))
+    lever_height: float = _f(0.95, "Height of the lever's pivot.", unit="m", lo=0.85, hi=1.30, rand=(0.88, 1.10))
     lever_length: float = _f(0.12, "Length of the lever's grip.", unit="m", lo=0.08, hi=0.16, rand=(0.10, 0.13))
     lever_inset: float = _f(0.06, "Distance from the door's free edge to the lever's pivot.", unit="m", lo=0.04,
                             hi=0.10, rand=(0.05, 0.07))
@@ -231,8 +245,8 @@ class LeverDoorScene(RobotStart):
                                    "until pressed harder).", unit="N·m", lo=0.1, hi=3.0, rand=(0.5, 1.0))
     spring_rate: float = _f(0.8, "How much more the lever's spring pushes back per radian it is turned down.",
                             unit="N·m/rad", lo=0.0, hi=5.0, rand=(0.3, 1.2))
-    door_width: float = _f(0.55, "Width of the door (hinge to free edge).", unit="m", lo=0.4, hi=0.8,
-                           rand=(0.50, 0.60))
+    door_width: float = _f(0.55, "Width of the door (hinge to free edge).", unit="m", lo=0.4, hi=0.9,
+                           rand=(0.45, 0.90))
     hinge_side: str = _hinge_side()
     swing: str = _f("pull", "Which way the door opens: pull (toward the robot) or push (away, through a doorway); "
                             "the robot is never told.", choices=("pull", "push"))

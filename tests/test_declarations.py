@@ -28,7 +28,7 @@ def test_fields_lists_each_scene_parameter_with_its_unit_range_and_randomisation
     out = capsys.readouterr().out
     assert "== scene: {preset: fridge} ==" in out
     assert "door_width: a number in [0.3, 0.9] (m); default 0.55" in out
-    assert "bar_length: a number in [0.06, 0.4] (m); default 0.24; drawn from [0.2, 0.28] when not written" in out
+    assert "bar_length: a number in [0.06, 0.5] (m); default 0.24; drawn from [0.12, 0.45] when not written" in out
     assert main(["fields", "grasp-model", "--json"]) == 0
     (fields,) = json.loads(capsys.readouterr().out).values()
     by_name = {f["name"]: f for f in fields}

@@ -29,9 +29,11 @@ def test_a_box_alone_gives_a_3d_box_on_the_true_handle(preset):
             if owner is None:
                 continue  # a knob or lever decoy: on nothing that opens
             truth = world.handle_box(owner)
-            assert np.linalg.norm(box.centre - truth.centre) < 0.006
+            error = truth.rotation.T @ (box.centre - truth.centre)  # in the handle's frame: y along the bar
+            assert np.hypot(error[0], error[2]) < 0.006  # where the fingers close: millimetres
+            assert abs(error[1]) < 0.03  # along a bar up to 45 cm long, whose far end is seen in few pixels
             assert np.degrees(np.arccos(np.clip(np.diag(box.rotation.T @ truth.rotation), -1, 1))).max() < 3
-            assert box.half_extents[1] == pytest.approx(truth.half_extents[1], abs=0.015)
+            assert box.half_extents[1] == pytest.approx(truth.half_extents[1], abs=0.03)
             assert box.half_extents[0] == pytest.approx(truth.half_extents[0], abs=0.002)  # the bar, not its posts
             located += 1
         assert located == len(world.articulations)

@@ -135,3 +135,16 @@ def test_a_self_closing_door_swings_shut_and_a_free_one_stays_open():
             assert (world.opening() < 0.05) is shut
         finally:
             world.close()
+
+
+@pytest.mark.parametrize("height", [0.45, 0.7])
+def test_a_handle_outside_the_reach_envelope_fails_as_unreachable(height):
+    """Seeds draw handle heights within ``REACH_HEIGHTS``; a low drawer written outside it is run, and fails with
+    its reason (the tables count it apart), never dropped. (A handle much higher than the envelope is above the
+    head camera's view from where the robot starts: it fails as ``no_detection``.)"""
+    from handlebt.sim.scene_config import REACH_HEIGHTS
+
+    assert not REACH_HEIGHTS[0] <= height <= REACH_HEIGHTS[1]
+    report = handlebt.run("open_drawer", seed=200000, handle_height=height, sensors="ideal")
+    (episode,) = report.episodes
+    assert episode.failure is not None and episode.failure["reason"] == "unreachable"

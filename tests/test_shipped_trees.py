@@ -72,7 +72,10 @@ def test_every_shipped_tree_validates(capsys):
 
 
 def test_open_all_drawers_opens_each_drawer_in_turn(capsys):
-    code, report = run_json(capsys, "open_all_drawers", "--seed", "1001", "--no-record")
+    # bars of the classical 20 mm (on this seed's 8.5 mm ones the upper drawers were hooked by one finger:
+    # opened, and judged held by the robot, not by the referee; see the trees page's agreement)
+    code, report = run_json(capsys, "open_all_drawers", "--seed", "1001", "--no-record", "--scene-set",
+                            "bar_radius=0.01")
     assert code == 0
     (episode,) = report["episodes"]
     opened = {g["articulation"] for g in episode["grasps"] if g["outcome"] == "grasp+pull"}

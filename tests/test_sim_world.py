@@ -78,7 +78,8 @@ def test_the_same_seed_builds_the_same_world_and_another_seed_another():
 def test_randomised_start_poses_stay_in_the_documented_range():
     for seed in range(20):
         cfg = scene_from_dict({"preset": "fridge"}, seed)
-        assert abs(cfg.start_dx) <= 0.1 and abs(cfg.start_dy) <= 0.1 and abs(cfg.start_yaw) <= 10
+        assert 0.6 <= cfg.distance <= 1.2 and cfg.start_dx == 0.0  # how far away it starts: the distance's draw
+        assert abs(cfg.start_dy) <= 0.25 and abs(cfg.start_yaw) <= 30
 
 
 def test_back_projected_handle_pixels_lie_on_the_true_handle(world_of):

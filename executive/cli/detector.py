@@ -59,6 +59,9 @@ def register(sub: Any) -> None:
     detector.add_argument("--no-refiner", action="store_true",
                           help="eval: the dense network alone, even where a refiner is trained")
     detector.add_argument("--json", action="store_true", help="eval: print the figures as one JSON object")
+    detector.add_argument("--init", default=None, metavar="WEIGHTS",
+                          help="train (dense): go on training these weights instead of a fresh network (a few "
+                               "thousand --steps adapt them to other frames, e.g. another sensor model's)")
     sensors_option(detector)
     detector.set_defaults(handler=detector_command)
 
@@ -89,7 +92,8 @@ def detector_command(args: argparse.Namespace) -> int:
         robot_views = ROBOT_VIEWS if args.robot_views is None else args.robot_views
         report = train_detector(args.frames or FRAMES, args.steps or STEPS,
                                 TRAIN_SEED if args.seed is None else args.seed[0], weights, robot_views,
-                                width=args.width or WIDTH, sensors=args.sensors or "realistic")
+                                width=args.width or WIDTH, sensors=args.sensors or "realistic",
+                                init=_init_weights(args))
         print(f"trained a network of width {report['width']} on {report['frames']} gallery frames and "
               f"{report['robot_views']} robot views for {report['steps']} steps in {report['seconds']} s; final "
               f"loss {report['loss'][-1]}; wrote {report['weights']}")
@@ -128,6 +132,22 @@ def detector_command(args: argparse.Namespace) -> int:
         print(f"over {len(seeds)} seeds: mAP@0.5 mean {figures['map50_mean']}, minimum {figures['map50_min']}; "
               f"each class's lowest AP: {lowest}")
     return EXIT_OK
+
+
+def _init_weights(args: argparse.Namespace) -> Path | None:
+    if args.init is None:
+        return None
+    if not Path(args.init).is_file():
+        raise option_error("--init", f"no weights at {args.init} to go on training")
+    if args.width is not None:
+        raise option_error("--width", "the network's width is that of the --init weights")
+    from handlebt.models.detector import load_weights
+
+    try:
+        load_weights(args.init, folded=False)
+    except ValueError as exc:
+        raise option_error("--init", f"{args.init}: {exc}") from None
+    return Path(args.init)
 
 
 def _train_refiner(args: argparse.Namespace, weights: Path) -> int:

@@ -39,10 +39,11 @@ from handlebt.models.detection_metrics import false_detections, iou, mean_averag
 
 def train_detector(frames: int = FRAMES, steps: int = STEPS, seed: int = TRAIN_SEED, out: Path = detector.WEIGHTS,
                    robot_views: int = ROBOT_VIEWS, progress: bool = True, width: int = WIDTH,
-                   sensors: str = "realistic") -> dict[str, Any]:
+                   sensors: str = "realistic", init: Path | None = None) -> dict[str, Any]:
     """Render ``frames`` gallery frames from ``seed`` and ``robot_views`` frames of the robot's own scenes
     (training-split seeds), as a camera of the ``sensors`` profile delivers them, fit a fresh network of
-    ``width`` in ``steps`` batches, write it."""
+    ``width`` in ``steps`` batches (or go on fitting the one in ``init``: a few thousand steps adapt trained
+    weights to other frames, a fresh network needs tens of thousands), write it."""
     import sys
 
     from handlebt.sim.handle_gallery import render_frames
@@ -64,7 +65,7 @@ def train_detector(frames: int = FRAMES, steps: int = STEPS, seed: int = TRAIN_S
             print(f"detector: rendered {i + 1}/{total} frames ({frames} gallery, {robot_views} robot views), "
                   f"{time.perf_counter() - start:.0f} s", file=sys.stderr, flush=True)
     torch.manual_seed(seed)  # the initial weights too: the same command writes the same file
-    net = detector.HandleNet(width=width)
+    net = detector.HandleNet(width=width) if init is None else detector.load_weights(init, folded=False)
 
     def report(step: int, value: float) -> None:
         if progress:
@@ -74,7 +75,8 @@ def train_detector(frames: int = FRAMES, steps: int = STEPS, seed: int = TRAIN_S
     history = detector.train(net, rendered, steps, seed=seed, on_progress=report,
                              report_every=max(1, min(100, steps // 10)))
     detector.save_weights(net, out, {"frames": frames, "robot_views": robot_views, "steps": steps, "seed": seed,
-                                     "loss": history})
+                                     "loss": history, "sensors": sensors,
+                                     "init": None if init is None else Path(init).name})
     return {"weights": str(out), "width": width, "frames": frames, "robot_views": robot_views, "steps": steps,
             "loss": [round(v, 4) for v in history], "seconds": round(time.perf_counter() - start, 1)}
 
