@@ -121,13 +121,18 @@ def _fault_rows(results: dict[str, Any]) -> list[str]:
 
 
 def _perception_rows(results: dict[str, Any]) -> list[str]:
-    lines = ["| scene | handles | found | class right (of found) | centre error, median | 90th percentile | called |",
-             "|---|---|---|---|---|---|---|"]
-    for row in results["perception"]["rows"]:
-        called = ", ".join(f"{name} {count}" for name, count in sorted(row["called"].items()))
-        lines.append(f"| {row['preset']} | {row['handles']} | {rate(row['found'], row['handles'])} | "
-                     f"{rate(row['right_class'], row['found'])} | {row['center_error_mm_median']} mm | "
-                     f"{row['center_error_mm_p90']} mm | {called} |")
+    lines = []
+    for name, data in results.items():
+        if len(results) > 1:
+            lines += [f"**{name}**", ""]
+        lines += ["| scene | handles | found | class right (of found) | centre error, median | 90th percentile | "
+                  "called |", "|---|---|---|---|---|---|---|"]
+        for row in data["rows"]:
+            called = ", ".join(f"{kind} {count}" for kind, count in sorted(row["called"].items()))
+            lines.append(f"| {row['preset']} | {row['handles']} | {rate(row['found'], row['handles'])} | "
+                         f"{rate(row['right_class'], row['found'])} | {row['center_error_mm_median']} mm | "
+                         f"{row['center_error_mm_p90']} mm | {called} |")
+        lines.append("")
     return lines
 
 
@@ -224,7 +229,8 @@ TABLES = {table.name: table for table in (
         _tree_measurements(), _tree_rows),
     ResultsTable(
         "faults", "Recovering from injected faults",
-        "`open_drawer` under each injected fault at the level its row states, on 20 test scenes (200 000 and "
+        "`open_drawer` in the realistic world under each injected fault (on top of the realistic senses) at the "
+        "level its row states, on 20 test scenes (200 000 and "
         "up; `handlebt fields faults` says what each fault does). Every failure ends with a typed reason; "
         "*agreement* is the share of attempts on which the robot's verdict was the referee's.",
         (Measurement("faults", ("bench", "faults", "--split", "test", "--json")),), _fault_rows),
@@ -232,8 +238,12 @@ TABLES = {table.name: table for table in (
         "perception", "Finding handles: one look on the robot's own scenes",
         "`detect_handle` with the shipped detector, one look from where each test scene (200 000 and up, 20 per "
         "preset) puts the robot: how many of the handles in view it found (within 5 cm of the true centre), "
-        "whether it called them by their class, and how far its 3D box's centre is from the true one.",
-        (Measurement("perception", ("bench", "perception", "--split", "test", "--json")),), _perception_rows),
+        "whether it called them by their class, and how far its 3D box's centre is from the true one (which, in "
+        "the realistic world, includes the camera's calibration error of a few millimetres). The ideal senses are "
+        "an ablation.",
+        (Measurement("perception", ("bench", "perception", "--split", "test", "--json")),
+         Measurement("perception (ideal senses)", ("bench", "perception", "--split", "test", "--sensors", "ideal",
+                                                   "--json"))), _perception_rows),
     ResultsTable(
         "paper", "The paper's table, and the baselines",
         "The reference paper's experiment on each handle class: every method trains on its own budget of "
@@ -249,12 +259,16 @@ TABLES = {table.name: table for table in (
     ResultsTable(
         "detector", "The handle detector on held-out frames",
         "The shipped CNN (the dense network and its second stage, as `detect_handle` runs them) on 200 held-out "
-        "rendered scenes of each of three seeds no training frame came from: average precision at IoU 0.5, "
+        "rendered scenes of each of three seeds no training frame came from, the frames as the realistic camera "
+        "delivers them (noise, holes; the ideal frames are an ablation): average precision at IoU 0.5, "
         "overall and per class, what it missed and where it saw a handle that is not there, the 3D centre error "
         "of the handles it found wholly in view, and its latency on one core. How the detector was chosen is "
         "in [the hand-measured account](perception-by-hand.md).",
         (Measurement("shipped detector", ("detector", "eval", "--seed", "100000", "--seed", "200000", "--seed",
-                                          "300000", "--json")),), _detector_rows),
+                                          "300000", "--json")),
+         Measurement("shipped detector, ideal frames", ("detector", "eval", "--seed", "100000", "--seed", "200000",
+                                                        "--seed", "300000", "--sensors", "ideal", "--json"))),
+        _detector_rows),
     ResultsTable(
         "speed", "Speed: a tree's episode beside a scripted rollout",
         "Where `open_drawer`'s time goes, beside a scripted rollout of the same task on the same scenes (no tree, "

@@ -193,14 +193,16 @@ def _refused_look_with_the_cnn(write_tree, monkeypatch, capsys) -> str:
 
 
 def test_the_shipped_weights_are_what_a_plain_detector_train_writes():
-    """The docs say `handlebt detector train`, then `--stage refiner`, wrote the shipped files: their
-    recorded settings are the recipe's defaults, and the refiner names the shipped dense network."""
+    """The docs say a plain `handlebt detector train` on ideal frames, `--init` on realistic ones for
+    ``ADAPT_STEPS``, then `--stage refiner`, wrote the shipped files: their recorded settings are the recipe's
+    defaults, and the refiner names the shipped dense network."""
     from handlebt.executive.learning import detector_recipe as recipe
 
     dense = torch.load(detector.WEIGHTS, weights_only=False)
     assert dense["width"] == recipe.WIDTH
-    assert {key: dense["meta"][key] for key in ("frames", "robot_views", "steps", "seed")} == {
-        "frames": recipe.FRAMES, "robot_views": recipe.ROBOT_VIEWS, "steps": recipe.STEPS, "seed": recipe.TRAIN_SEED}
+    assert {key: dense["meta"][key] for key in ("frames", "robot_views", "steps", "seed", "sensors", "init")} == {
+        "frames": recipe.FRAMES, "robot_views": recipe.ROBOT_VIEWS, "steps": recipe.ADAPT_STEPS,
+        "seed": recipe.TRAIN_SEED, "sensors": "realistic", "init": "handle_detector.pt"}
     refiner = torch.load(detector.REFINER_WEIGHTS, weights_only=False)
     assert {key: refiner["meta"][key] for key in ("frames", "robot_views", "steps", "seed")} == {
         "frames": recipe.REFINER_FRAMES, "robot_views": recipe.REFINER_ROBOT_VIEWS, "steps": recipe.REFINER_STEPS,

@@ -140,9 +140,9 @@ def test_the_readmes_results_are_the_measured_ones():
     readme = (ROOT / "README.md").read_text(encoding="utf-8")
     for tree in ("open_drawer", "open_fridge", "open_lever_door", "open_knob_cabinet"):
         quoted = []
-        for sampling in ("learned", "uniform"):
-            episodes = rows[f"{tree} {sampling}"]["result"]["episodes"]
+        for row in ("learned", "uniform", "learned (ideal senses)"):
+            episodes = rows[f"{tree} {row}"]["result"]["episodes"]
             opened = sum(opened_within(episode, 6) for episode in episodes)
             low, high = wilson(opened, len(episodes))
             quoted.append(f"{100 * opened / len(episodes):.0f} % [{100 * low:.0f}, {100 * high:.0f}]")
-        assert f"| {tree} | {quoted[0]} | {quoted[1]} |" in readme, (tree, quoted)
+        assert f"| {tree} | {quoted[0]} | {quoted[1]} | {quoted[2]} |" in readme, (tree, quoted)

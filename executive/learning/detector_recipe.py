@@ -7,6 +7,9 @@ from handlebt.executive.learning.splits import BLOCK
 
 TRAIN_SEED, EVAL_SEED = 1, 100_000  # gallery scenes: training and evaluation never share a seed
 FRAMES, STEPS = 8000, 24000  # rendered gallery frames; batches of 32 random crops
+# The shipped dense network: a fresh one trained so on ideal frames (`--sensors ideal`, 0.2's weights), then
+# trained on for ADAPT_STEPS on realistic frames (`--init` those weights), the refiner trained over it afresh.
+ADAPT_STEPS = 6000
 WIDTH = 8  # the dense network's first layer's channels (its deeper layers have 2, 4 and 6 times as many)
 ROBOT_VIEWS = 2000  # frames from the robot's own camera in its own scenes (training-split seeds only)
 ROBOT_VIEW_OFFSET = 5000  # where in the training split's first block those scenes start

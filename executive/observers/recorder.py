@@ -410,7 +410,9 @@ class Recorder(Observer):
                       rr.Pinhole(image_from_camera=frame.intrinsics, width=width, height=height,
                                  camera_xyz=rr.ViewCoordinates.RDF, image_plane_distance=0.3))
         self._log(f"{CAMERA}/rgb", rr.Image(frame.rgb))
-        self._log(f"{CAMERA}/depth", rr.DepthImage(frame.depth, meter=1.0))
+        # the frame the robot received, noise and holes and all; a pixel without a reading is 0, rerun's "none"
+        self._log(f"{CAMERA}/depth", rr.DepthImage(np.where(frame.valid_depth(), frame.depth, 0.0).astype(np.float32),
+                                                   meter=1.0))
         detections = json_form(ctx.blackboard.get("detections", None) or [])
         labels = [f"{d.get('class')} {d.get('score', 0):.2f}" for d in detections]
         self._log(f"{CAMERA}/rgb/detections", rr.Boxes2D(
