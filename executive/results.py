@@ -252,9 +252,11 @@ TABLES = {table.name: table for table in (
         "samples in the handle's inflated box; the `wmle-*` rows are W-MLE Gaussians with the paper's weights "
         "(5, 3, 1) or success-only ones; `cem` is a cross-entropy baseline; `lifelong` learns from the robot's "
         "own verdicts as it goes. The models, the learning curves and the grasp scatters are written under "
-        "`runs/bench-paper/`.",
+        "`runs/bench-paper-K/`; replicate 0's run also writes the shipped grasp models (`--ship`). In the default, "
+        "realistic world.",
         tuple(Measurement(f"replicate {k}", ("bench", "paper", "--split", "test", "--replicate", str(k), "--workers",
-                                             "2", "--out", f"runs/bench-paper-{k}", "--json"))
+                                             "2", "--out", f"runs/bench-paper-{k}", "--json", *(("--ship",) if k == 0
+                                                                                              else ())))
               for k in range(PAPER_REPLICATES)), _paper_rows),
     ResultsTable(
         "detector", "The handle detector on held-out frames",
