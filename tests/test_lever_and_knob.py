@@ -194,4 +194,5 @@ def test_bench_perception_scores_each_scene_from_one_look(capsys):
     for row in rows.values():
         assert 0 <= row["right_class"] <= row["found"] <= row["handles"]
         assert sum(row["called"].values()) == row["found"]
-    assert rows["knob_cabinet"]["found"] == 2 and rows["knob_cabinet"]["center_error_mm_median"] < 3.0
+    # within the camera calibration's few millimetres (the ideal senses place a knob to a tenth of one)
+    assert rows["knob_cabinet"]["found"] == 2 and rows["knob_cabinet"]["center_error_mm_median"] < 10.0

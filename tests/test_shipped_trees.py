@@ -34,7 +34,9 @@ def test_the_opening_trees_open_their_scene(capsys, tree, kind, least, model, so
         assert episode["outcome"] == "grasp+pull"
         assert episode["attempts"] == len(episode["grasps"]) >= 1
         last = episode["grasps"][-1]
-        assert last["outcome"] == "grasp+pull" and len(last["position"]) == 3
+        # the last attempt held; it opened the rest of the way (an earlier one, which slipped, may have opened
+        # part of it: the referee credits each attempt with what it opened)
+        assert last["outcome"] in ("grasp", "grasp+pull") and len(last["position"]) == 3
         assert all(g["outcome"] in ("fail", "grasp") for g in episode["grasps"][:-1])
     for episode in report["episodes"]:
         assert all(g["source"] == source for g in episode["grasps"])

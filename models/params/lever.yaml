@@ -2,27 +2,28 @@
 format: handlebt.grasp_model/1
 handle_class: lever
 frame: handle
-mean: [-0.012066, 0.003548, -0.002435]
+mean: [-0.006404, 0.008701, 0.001722]
 covariance:
-- [2.4504e-05, -5.2072e-05, -1.413e-06]
-- [-5.2072e-05, 0.000702567, 1.0139e-05]
-- [-1.413e-06, 1.0139e-05, 2.4102e-05]
+- [5.0624e-05, 5.153e-05, 1.8974e-05]
+- [5.153e-05, 0.000398639, 4.5723e-05]
+- [1.8974e-05, 4.5723e-05, 1.6056e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 22, grasp: 0, fail: 3}
+outcomes: {grasp+pull: 18, grasp: 2, fail: 5}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-18T20:21:29+00:00'
+fitted_at: '2026-12-22T07:29:04+00:00'
 provenance:
-  handlebt: 0.1.0
-  commit: 2a4bd3c740dc6174591e771b0f1deee634d7a5c5
-  command: handlebt bench paper --split test --ship --json
+  handlebt: 0.3.0.dev0
+  commit: 7e82cc6fe8a0c22edf7fe2bea925949b417403de-dirty
+  command: handlebt bench paper --split test --replicate 0 --workers 2 --out runs/bench-paper-0
+    --json --ship
   replicate: 0
   training_seeds: [0, 99]
-  store: runs/bench-paper/experience-test-0.sqlite
+  store: runs/bench-paper-0/experience-test-0.sqlite
   batches: [lever_door-uniform-test-0, lever_door-success-only-round2-test-0, lever_door-success-only-round3-test-0]
   detector: cnn
-  detector_files: {handle_detector.pt: 4f5508685fc3564b, handle_refiner.pt: 346729622f781657}
+  detector_files: {handle_detector.pt: 2c81b2f6076e4a20, handle_refiner.pt: b0fbd7fec04769ac}
   rollouts: 100
   rounds: 3
   weighting: success_only
