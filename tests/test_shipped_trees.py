@@ -31,7 +31,7 @@ def test_the_opening_trees_open_their_scene(capsys, tree, kind, least, model, so
     assert code == (0 if len(opened) == 2 else 1)  # any failed episode fails the run
     for episode in opened:
         assert episode["grasped"] and episode["kind"] == kind and episode["opened"] >= least
-        assert episode["outcome"] == "grasp+pull"
+        assert episode["outcome"] in ("grasp", "grasp+pull")  # opened, maybe by more than one attempt's pull
         assert episode["attempts"] == len(episode["grasps"]) >= 1
         last = episode["grasps"][-1]
         # the last attempt held; it opened the rest of the way (an earlier one, which slipped, may have opened
