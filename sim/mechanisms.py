@@ -1,13 +1,14 @@
 """What makes a door or drawer resist as a kitchen's do: friction, a gasket's or catch's hold when shut, a
 soft-close pull over the last of its travel, a closer's spring, damping.
 
-Use ``Mechanism.of`` for each articulation a scene builds, and ``Mechanism.apply`` before every physics step
-(``SimWorld.step`` does): the joint's motor holds it with its static friction (and, while shut, the
-gasket's break-away force), and its spring and damping act as a joint torque. Nothing is scripted: the
-robot's pull moves the joint only once it overcomes what holds it. The parameters are declared with the
-scenes (``handlebt.sim.scene_config``); typical figures: a fridge's magnetic gasket lets go at 15–40 N at
-the handle, a soft-close drawer draws itself in over its last 3–5 cm with 5–15 N, a cabinet's magnetic
-catch holds with a few newtons.
+Build a ``Mechanism`` for each joint a scene's parts move on (``handlebt.sim.scenes.build_scene`` does), call
+``start`` once and ``apply`` before every physics step (``SimWorld.step`` does): the joint's motor holds it
+with its static friction (and, while shut, the gasket's break-away force), and its springs and damping act
+as a joint torque (PyBullet applies a torque command for one step only, hence every step). Nothing is
+scripted: the robot's pull moves the joint only once it overcomes what holds it. The parameters are
+declared with the scenes (``handlebt.sim.scene_config``); typical figures: a fridge's magnetic gasket lets go
+at 15–40 N at the handle, a soft-close drawer draws itself in over its last 2–5 cm with up to 14 N, a
+cabinet's magnetic catch holds with a few newtons.
 """
 
 from __future__ import annotations

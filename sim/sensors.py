@@ -17,7 +17,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 PROFILES = ("realistic", "ideal")
 DEFAULT_PROFILE = "realistic"
@@ -154,6 +153,8 @@ class SensorState:
     sensor's offset, the base's scale errors), and what drifts with time."""
 
     def __init__(self, model: SensorModel, seed: int | tuple[int, ...]):
+        from scipy.spatial.transform import Rotation  # here: the CLI's parser reads this module's PROFILES
+
         self.model = model
         calibration = np.random.default_rng([model.robot, 0xCA1B])  # the robot's own, whatever the episode
         self.camera_error = np.eye(4)  # the camera's calibrated pose in its true one's frame
