@@ -115,8 +115,8 @@ class _Loader:
         root = self._root(doc, scope)
         name = self._string(doc, "name", path.stem)
         description = self._string(doc, "description", "")
-        scene = self._scene(doc)
-        sensors = self._sensors(doc)
+        scene = self._world_block(doc, "scene", "{preset: drawer}", self.scene_validator)
+        sensors = self._world_block(doc, "sensors", "{profile: ideal}", self.sensors_validator)
         blackboard = self._blackboard(doc)
         faults = no_faults()
         if "faults" in doc.value:
@@ -176,29 +176,16 @@ class _Loader:
                 self.error(value.loc, f"unknown {what} {key!r}{hint}; this tree declares: {known}")
         return {**declared, **{k: v for k, v in given.items() if k in declared}}
 
-    def _scene(self, doc: YNode) -> dict[str, Any]:
-        if "scene" not in doc.value:
+    def _world_block(self, doc: YNode, key: str, example: str, validator: SceneValidator | None) -> dict[str, Any]:
+        """A block the world reads (``scene:``, ``sensors:``), checked by the world's validator where there is one."""
+        if key not in doc.value:
             return {}
-        scene = doc.value["scene"]
-        if not scene.is_map:
-            self.error(scene.loc, f"`scene` must be a mapping such as {{preset: drawer}}, "
-                                  f"found {_kind_of(scene.value)}")
-            return {}
-        if self.scene_validator is not None:
-            self.errors.extend(self.scene_validator(scene))
-        block: dict[str, Any] = scene.plain()
-        return block
-
-    def _sensors(self, doc: YNode) -> dict[str, Any]:
-        if "sensors" not in doc.value:
-            return {}
-        block = doc.value["sensors"]
+        block = doc.value[key]
         if not block.is_map:
-            self.error(block.loc, f"`sensors` must be a mapping such as {{profile: ideal}}, "
-                                  f"found {_kind_of(block.value)}")
+            self.error(block.loc, f"`{key}` must be a mapping such as {example}, found {_kind_of(block.value)}")
             return {}
-        if self.sensors_validator is not None:
-            self.errors.extend(self.sensors_validator(block))
+        if validator is not None:
+            self.errors.extend(validator(block))
         values: dict[str, Any] = block.plain()
         return values
 
