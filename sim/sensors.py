@@ -140,6 +140,12 @@ def sensor_rng(seed: int | tuple[int, ...]) -> np.random.Generator:
     return np.random.default_rng([*np.atleast_1d(seed).tolist(), 0x5E45])
 
 
+def travelled(step: np.ndarray) -> float:
+    """How far a planar step (dx, dy, dyaw) moved the base, for drift per metre: its distance, and a turn
+    counted as 0.3 m per radian (the wheels' travel on a base of that radius)."""
+    return float(np.hypot(step[0], step[1]) + 0.3 * abs(step[2]))
+
+
 def sensed(frame: Any, senses: SensorState) -> Any:
     """A rendered ``handlebt.sim.camera.Frame`` with its images as the camera delivers them (its pose untouched)."""
     if senses.model.ideal:
@@ -188,16 +194,14 @@ class SensorState:
         noise = self.rng.normal(0.0, m.ft_noise, 6) * np.array([1, 1, 1, 0.01, 0.01, 0.01]) if m.ft_noise else 0.0
         return reading + self.ft_offset + noise
 
-    def odometry_step(self, true_step: np.ndarray, noise: float) -> np.ndarray:
+    def odometry_step(self, true_step: np.ndarray) -> np.ndarray:
         """What the odometry senses of a true planar step (dx, dy, dyaw in the base's frame): the base
-        travels ``base_scale`` and turns ``yaw_scale`` times what its wheels report, plus random drift
-        (the model's and an injected fault's ``noise``) per metre moved."""
+        travels ``base_scale`` and turns ``yaw_scale`` times what its wheels report, plus random drift per
+        metre moved (``travelled``)."""
         sensed = np.array([true_step[0] / self.base_scale, true_step[1] / self.base_scale,
                            true_step[2] / self.yaw_scale])
-        moved = float(np.hypot(true_step[0], true_step[1]) + 0.3 * abs(true_step[2]))
-        level = self.model.odometry_drift + noise
-        if moved > 0 and level > 0:
-            sensed = sensed + self.rng.normal(0.0, level * moved, 3)
+        if self.model.odometry_drift > 0:
+            sensed = sensed + self.rng.normal(0.0, self.model.odometry_drift * travelled(true_step), 3)
         return sensed
 
     # -- the head camera -------------------------------------------------------------------------
@@ -229,13 +233,13 @@ class SensorState:
         if m.depth_noise > 0:
             z = self._lateral(z, valid, scale)
             valid = z < far * 0.99
-        theta = self._incidence(z, valid, focal)
-        if m.grazing_limit < 90.0:
+        theta = self._incidence(z, valid, focal) if m.grazing_limit < 90.0 or m.depth_noise > 0 else None
+        if theta is not None and m.grazing_limit < 90.0:
             valid &= theta < np.radians(m.grazing_limit)
         if m.projector_baseline > 0:
             valid &= ~self._shadowed(z, valid, focal * m.projector_baseline)
         valid &= (z >= m.depth_near) & (z <= m.depth_far)
-        if m.depth_noise > 0:
+        if theta is not None and m.depth_noise > 0:
             zs = np.where(valid, z, 1.0)
             angle = np.minimum(theta, np.radians(85.0))
             sigma = (0.0012 + 0.0019 * (zs - 0.4) ** 2 + 0.0001 / np.sqrt(zs) * angle**2 / (np.pi / 2 - angle) ** 2)

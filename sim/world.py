@@ -24,7 +24,7 @@ from handlebt.sim.robot import MobileManipulator
 from handlebt.sim.robot_interface import Odometry, SensorFaults, robot_interface
 from handlebt.sim.scene_config import scene_from_dict
 from handlebt.sim.scenes import Articulation, build_scene
-from handlebt.sim.sensors import REALISTIC, SensorModel, SensorState, sensor_model
+from handlebt.sim.sensors import REALISTIC, SensorModel, SensorState, sensor_model, travelled
 from handlebt.sim.stage import PHYSICS_HZ, acquire_stage, release_stage
 from handlebt.sim.visual_meshes import VisualMesh
 
@@ -166,11 +166,10 @@ class SimWorld:
 
     def _sense_step(self, true_step: np.ndarray) -> np.ndarray:
         """What the odometry makes of a true step of the base: the sensor model's errors, then a fault's."""
-        sensed = self.sensors.odometry_step(true_step, 0.0)
+        sensed = self.sensors.odometry_step(true_step)
         noise = self.sensor_faults.odometry_noise
-        if noise > 0:
-            moved = float(np.hypot(true_step[0], true_step[1]) + 0.3 * abs(true_step[2]))
-            sensed = sensed + self.sensor_faults.rng.normal(0.0, noise * moved, 3)
+        if noise > 0:  # the fault's draws on the fault's own stream
+            sensed = sensed + self.sensor_faults.rng.normal(0.0, noise * travelled(true_step), 3)
         return sensed
 
     def _maybe_stall(self) -> None:
