@@ -8,6 +8,7 @@ result and the experience store, ``Outcome`` for the paper's three outcome level
 from __future__ import annotations
 
 import math
+import statistics
 from collections.abc import Iterable
 from dataclasses import asdict, dataclass, field, fields
 from enum import StrEnum
@@ -57,7 +58,8 @@ class GraspAttempt:
     world frame, both in metres. ``source`` is ``gaussian`` (``model_id`` says which model) or
     ``uniform`` (``fallback`` says why). ``judged`` is the robot's own verdict (``verify`` raises it);
     the referee fills ``outcome``, ``articulation`` (what the grasp was on, from ground truth),
-    ``held_s`` and ``opened`` when the attempt is over.
+    ``held_s``, ``opened`` and ``peak_force`` (the most net contact force between the robot and the furniture
+    over any control step of the attempt, N) when the attempt is over.
     """
 
     position: list[float]
@@ -72,11 +74,12 @@ class GraspAttempt:
     held_s: float | None = None
     opened: float | None = None
     detector: str | None = None  # which detector saw the handle the grasp was sampled on
+    peak_force: float | None = None  # N, the referee's (ground truth)
 
     def to_json(self) -> dict[str, Any]:
         """The attempt as ``run --json`` and the store write it (unset optional fields left out)."""
         data = asdict(self)
-        for name in ("model_id", "fallback", "articulation", "held_s", "opened", "detector"):
+        for name in ("model_id", "fallback", "articulation", "held_s", "opened", "detector", "peak_force"):
             if data[name] is None:
                 del data[name]
         data["outcome"], data["judged"] = str(self.outcome), str(self.judged)
@@ -167,3 +170,11 @@ def agreement(reports: Iterable[EpisodeReport | None]) -> float | None:
     without attempts."""
     attempts = [a for report in reports if report is not None for a in report.grasps]
     return round(sum(a.judged == a.outcome for a in attempts) / len(attempts), 4) if attempts else None
+
+
+def peak_forces(reports: Iterable[EpisodeReport | None]) -> dict[str, float] | None:
+    """The median and maximum of the attempts' peak contact forces with the furniture (N, by the referee:
+    ground truth, for scoring); None without a measured attempt."""
+    peaks = [a.peak_force for report in reports if report is not None for a in report.grasps
+             if a.peak_force is not None]
+    return {"median": round(statistics.median(peaks), 1), "max": round(max(peaks), 1)} if peaks else None

@@ -31,6 +31,12 @@ class Referee:
         self.world = world
         self.attempts: list[GraspAttempt] = []
         self._open: tuple[GraspAttempt, Articulation | None, int, float] | None = None
+        self._peak = 0.0  # N: the most force between the robot and the furniture since the attempt began
+
+    def felt(self, force: float) -> None:
+        """The net contact force between the robot and the furniture over the last control step (N): the world
+        calls this every step."""
+        self._peak = max(self._peak, force)
 
     def attempt_started(self, attempt: GraspAttempt, true_point: np.ndarray) -> None:
         """``attempt`` began, aimed at ``true_point`` (the world frame: where the robot's odometry-frame point
@@ -41,6 +47,7 @@ class Referee:
         opening = self.world.opening(art) if art else 0.0
         self.attempts.append(attempt)
         self._open = (attempt, art, held, opening)
+        self._peak = 0.0
 
     def aimed_at(self, point: np.ndarray) -> Articulation | None:
         """The articulation whose true handle box lies nearest ``point`` (world), within ``AIMED_WITHIN``."""
@@ -58,6 +65,7 @@ class Referee:
             return
         attempt, art, held_before, opening_before = self._open
         self._open = None
+        attempt.peak_force = round(self._peak, 1)
         if art is None:
             attempt.outcome = Outcome.FAIL
             return

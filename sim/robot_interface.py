@@ -72,7 +72,6 @@ def robot_interface(world: SimWorld) -> Any:
     faults = world.sensor_faults
     senses = world.sensors
     odometry = world.odometry
-    wrist = arm.joint_index["panda_hand_joint"]
     last_wrench_at = [world.sim_time]
 
     def drifting() -> bool:
@@ -116,8 +115,7 @@ def robot_interface(world: SimWorld) -> Any:
             return float(np.sum(self.finger_positions()))
 
         def wrist_wrench(self) -> np.ndarray:
-            reading = senses.wrench(np.array(arm.joint_feedback([wrist])[0][2], dtype=float),
-                                    world.sim_time - last_wrench_at[0])
+            reading = senses.wrench(world.wrist_load.copy(), world.sim_time - last_wrench_at[0])
             last_wrench_at[0] = world.sim_time
             if faults.ft_noise > 0:
                 reading += faults.rng.normal(0.0, faults.ft_noise, 6) * np.array([1, 1, 1, 0.1, 0.1, 0.1])

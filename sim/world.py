@@ -25,7 +25,7 @@ from handlebt.sim.robot_interface import Odometry, SensorFaults, robot_interface
 from handlebt.sim.scene_config import scene_from_dict
 from handlebt.sim.scenes import Articulation, build_scene
 from handlebt.sim.sensors import REALISTIC, SensorModel, SensorState, sensor_model, travelled
-from handlebt.sim.stage import PHYSICS_HZ, acquire_stage, release_stage
+from handlebt.sim.stage import PHYSICS_HZ, WRIST_SENSOR_JOINT, acquire_stage, release_stage
 from handlebt.sim.visual_meshes import VisualMesh
 
 SUBSTEPS = 4  # one control step = 1/60 s
@@ -102,6 +102,9 @@ class SimWorld:
         self.held: Articulation | None = None
         self.stall_rate, self.stall_time, self.stalled_until, self.stalls = 0.0, 1.0, -1.0, 0
         self.fault_rng = np.random.default_rng(0)  # inject_faults replaces it; drawn from at a fault's rate only
+        self.wrist_joint = self.robot.joint_index[WRIST_SENSOR_JOINT]
+        self.wrist_load = np.zeros(6)  # the wrist's true load over the last control step (none before the first)
+        self.furniture = tuple(sorted({self.scene.body, *self.scene.fixtures, *(a.body for a in self.articulations)}))
         self.referee = Referee(self)
 
     # -- time --------------------------------------------------------------------------------
@@ -151,10 +154,17 @@ class SimWorld:
         if self.stall_rate > 0:
             self._maybe_stall()
         mechanisms = self.scene.mechanisms
+        pushed, load = np.zeros(3), np.zeros(6)
         for _ in range(SUBSTEPS):
             for mechanism in mechanisms:  # what holds and springs the doors and drawers, as they are now
                 mechanism.apply(self.client)
             p.stepSimulation(physicsClientId=self.client)
+            pushed += self._contact_force()
+            load += p.getJointState(self.robot.body, self.wrist_joint, physicsClientId=self.client)[2]
+        self.referee.felt(float(np.linalg.norm(pushed)) / SUBSTEPS)
+        # a force-torque sensor low-passes what it measures (its anti-aliasing filter): the control step's mean,
+        # not the last substep's reaction, which can swing sign from one substep to the next while a grip sticks
+        self.wrist_load = load / SUBSTEPS
         self.robot.after_physics_step()
         self.steps += SUBSTEPS
         self.sim_time += self.control_dt
@@ -300,6 +310,15 @@ class SimWorld:
             if art.handle_link in left and art.handle_link in right:
                 return art
         return None
+
+    def _contact_force(self) -> np.ndarray:
+        """The net force (N, world) the furniture exerts on the robot now, over every contact (ground truth)."""
+        total = np.zeros(3)
+        for body in self.furniture:
+            for contact in p.getContactPoints(bodyA=self.robot.body, bodyB=body, physicsClientId=self.client):
+                total += (contact[9] * np.asarray(contact[7]) + contact[10] * np.asarray(contact[11])
+                          + contact[12] * np.asarray(contact[13]))
+        return total
 
     def openings(self) -> dict[str, float]:
         """How far each articulation is open, by name (metres or radians)."""
