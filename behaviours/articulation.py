@@ -1,12 +1,13 @@
 """Articulation skills: opening what a held handle belongs to.
 
 ``press_lever`` turns a held lever down about its shaft, drawing the latch of the door it is on, and
-keeps it down. ``pull`` takes what the robot estimated the handle belongs to when it saw it (``detect_handle``'s
-``opens``: a drawer slides along its front's normal, a door swings about the hinge at its panel's far
-edge) and carries the hand along that path by driving the base, the arm held still. It watches the
-fingers for a slip and the wrist's force while the handle gets going (a latch, or a door that opens the
-other way, resists), and measures how far it opened by its own hand's travel; the line or circle that
-fits the hand's path is its account of what moved.
+keeps it down. ``pull`` starts from what the robot estimated the handle belongs to when it saw it
+(``detect_handle``'s ``opens``: a drawer slides along its front's normal, a door swings about the hinge at its
+panel's far edge) and carries the hand by driving the base, the arm held still: compliantly by default,
+yielding to the force the wrist feels across the motion and re-estimating the line or arc from the hand's
+own path (``handlebt.behaviours.compliance``); or stiffly along the first estimate (``control: stiff``, the
+baseline). It watches the fingers for a slip and the wrist's force while the handle gets going (a latch,
+or a door that opens the other way, resists), and measures how far it opened by its own hand's travel.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ import numpy as np
 from py_trees.common import Status
 from scipy.spatial.transform import Rotation
 
+from handlebt.behaviours.compliance import ArticulationTracker, CompliantFollow
 from handlebt.behaviours.handles import bar_thickness, handle_of, is_knob, lever_frame, lever_shaft
 from handlebt.behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
 from handlebt.behaviours.motions import ArcMove, FollowWithBase, door_path, drawer_path
@@ -33,6 +35,8 @@ from handlebt.models.task import OPENED_KEY, ArticulationKind, PullMeasurement, 
 STRAINED_FOR = 0.1  # s the wrist's load must stay above the pull's max_force to stop it: a passing spike, or a
 # gasket's break-away (its force falls as soon as the door moves), is not a latch
 STARTING = 0.03  # m: until the hand has moved this far, a pull is getting its handle going (the force guard's span)
+CONTROLS = ("compliant", "stiff")
+MAX_HELD_AT = 0.04  # m: the handle lies at most this far along the approach from the grasp point (the pads' length)
 
 
 @node("pull", category="articulation", writes=(OPENED_KEY,), params=(
@@ -43,6 +47,10 @@ STARTING = 0.03  # m: until the hand has moved this far, a pull is getting its h
                           "same hinge). Drawers always come out toward the robot.", "toward",
           choices=("toward", "away")),
     Param("speed", "float", "Speed of the hand along the path.", 0.10, unit="m/s", minimum=0.01, maximum=0.5),
+    Param("control", "str", "How the hand is carried: compliant (it yields to the force the wrist feels across "
+                            "its motion and follows the line or arc its own path shows) or stiff (along the "
+                            "estimate from perception, whatever the handle does: the baseline).", "compliant",
+          choices=CONTROLS),
     Param("slip_time", "float", "How long the fingers may lose the handle before the pull fails as slipped.",
           0.2, unit="s", minimum=0.0, maximum=5.0),
     Param("max_force", "float", "The most force the wrist's force-torque sensor (tared as the pull begins) may feel "
@@ -57,7 +65,7 @@ STARTING = 0.03  # m: until the hand has moved this far, a pull is getting its h
 ))
 class Pull(MotionBehaviour):
     """Open the held handle's drawer straight out by ``distance``, or its door along the hinge arc by ``angle``
-    (``swing: away`` pushes a door instead).
+    (``swing: away`` pushes a door instead), the hand yielding to what the mechanism allows (``control``).
 
     Fails with ``missed`` when the hand holds nothing at the start (the grasp check), ``slipped`` when the
     fingers close on the way (the handle slipped out from between them) and ``timeout`` when the wrist feels
@@ -75,6 +83,8 @@ class Pull(MotionBehaviour):
         self.path: list[np.ndarray] = []
         self.strained_for = 0.0
         self.tare = np.zeros(6)  # the wrist sensor's unloaded reading: its offset
+        self.tracker: ArticulationTracker | None = None  # what a compliant pull re-estimates as the hand moves
+        self.follow: CompliantFollow | None = None
 
     def phases(self) -> list[Phase]:
         box, model = handle_of(self)
@@ -85,7 +95,7 @@ class Pull(MotionBehaviour):
             self.model = dataclasses.replace(self.model, hinge_axis=-self.model.hinge_axis,
                                              evidence=f"{self.model.evidence}; pushed away about it")
         self.strained_for = 0.0
-        self.thickness, self.path = bar_thickness(box), []
+        self.thickness, self.path, self.tracker, self.follow = bar_thickness(box), [], None, None
         self.slip = SlipWatch(self.robot, self.param("slip_time"))
         self.handle_centre = box.centre
 
@@ -101,15 +111,25 @@ class Pull(MotionBehaviour):
             hand_position, hand_orientation = self.robot.ee_pose()
             hand_rotation = Rotation.from_quat(hand_orientation).as_matrix()
             self.start_hand = hand_position
-            model = self.model
+            model, speed = self.model, self.param("speed")
+            if self.param("control") == "compliant":
+                approach = hand_rotation[:, 2]  # the handle's axis lies this far along it, between the pads
+                held_at = float(np.clip((self.handle_centre - hand_position) @ approach, 0.0, MAX_HELD_AT))
+                held = hand_position + approach * held_at
+                self.tracker = ArticulationTracker(model, held)
+                goals = {ArticulationKind.DRAWER: self.param("distance"),
+                         ArticulationKind.DOOR: float(np.radians(self.param("angle")))}
+                length = self.tracker.arc_length(goals[model.kind])
+                self.follow = CompliantFollow(self.robot, self.tracker, goals, speed, self.tare, held_at,
+                                              timeout=5.0 + 2 * length / speed)
+                return self.follow
             if model.kind == ArticulationKind.DRAWER:
                 path = drawer_path(hand_position, hand_rotation, model.axis)
                 length = self.param("distance")
             else:
                 path = door_path(hand_position, hand_rotation, model.hinge_point, model.hinge_axis)
                 length = np.radians(self.param("angle")) * path.radius
-            return FollowWithBase(self.robot, path, length, self.param("speed"),
-                                  timeout=5.0 + 2 * length / self.param("speed"))
+            return FollowWithBase(self.robot, path, length, speed, timeout=5.0 + 2 * length / speed)
 
         return [("pull", follow)]
 
@@ -126,31 +146,46 @@ class Pull(MotionBehaviour):
             self.motion.stop()
             opened = self._measure()
             return self.fail(FailureReason.TIMEOUT, f"the handle resists with {load:.0f} N at "
-                                                    f"{format_opening(opened, self.model.kind)} open (latched, or "
+                                                    f"{format_opening(opened, self._kind())} open (latched, or "
                                                     "it opens the other way): stopped before the grasp gives")
         lost = self.slip.slipped()
         if lost is not None:
             self.motion.stop()
             opened = self._measure()
             return self.fail(FailureReason.SLIPPED, f"the handle slipped out of the fingers at "
-                                                    f"{format_opening(opened, self.model.kind)} open: {lost.why}")
+                                                    f"{format_opening(opened, self._kind())} open: {lost.why}")
         return None
 
     def finished(self) -> Status:
         assert self.model is not None
         opened = self._measure(final=True)
-        fitted = fit_path(np.array(self.path)) if self.path else None
-        account = f"; {fitted.model.evidence}" if fitted else ""
-        self.feedback_message = f"{self.model.kind} open {format_opening(opened, self.model.kind)} by the hand's " \
+        if self.tracker is not None:
+            account = f"; {self.tracker.model.evidence}"
+            if self.follow is not None and self.follow.stalled:
+                account += "; it stopped coming (at its end, or held)"
+        else:
+            fitted = fit_path(np.array(self.path)) if self.path else None
+            account = f"; {fitted.model.evidence}" if fitted else ""
+        kind = self._kind()
+        self.feedback_message = f"{kind} open {format_opening(opened, kind)} by the hand's " \
                                 f"travel{account}"
         return Status.SUCCESS
 
+    def _kind(self) -> ArticulationKind:
+        """What the pull is opening, as last estimated (a compliant pull may find a drawer's path a door's)."""
+        assert self.model is not None
+        return self.tracker.model.kind if self.tracker is not None else self.model.kind
+
     def _measure(self, final: bool = False) -> float:
-        """How far the hand has opened it (its own travel, along the estimated axis or about the hinge),
+        """How far the hand has opened it (its own travel, along the axis or about the hinge as last estimated),
         written as the pull's output; a pull that ends having opened it enough joins the robot's record."""
         hand = self.robot.ee_pose()[0]
         assert self.model is not None
-        measured = PullMeasurement(self.model.kind, self.model.opening_of(self.start_hand, hand),
+        if self.tracker is not None and self.follow is not None:
+            opened = self.tracker.opened(self.follow.held_point())
+        else:
+            opened = self.model.opening_of(self.start_hand, hand)
+        measured = PullMeasurement(self._kind(), opened,
                                    self.handle_centre.round(4).tolist(), hand.round(4).tolist())
         self.ctx.blackboard.set(self.params["output"], measured.to_json())
         if final and measured.opened_enough:

@@ -15,6 +15,7 @@ import numpy as np
 from py_trees.common import Status
 from scipy.spatial.transform import Rotation
 
+from handlebt.behaviours.compliance import CentringClose
 from handlebt.behaviours.handles import bar_thickness, grasp_target, handle_of, is_knob, perceived_handle
 from handlebt.behaviours.model_files import load_grasp_model
 from handlebt.behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
@@ -165,13 +166,26 @@ class Approach(MotionBehaviour):
 
 
 @node("grasp", category="grasping", params=(
-    Param("force", "float", "Force each finger closes with.", 40.0, unit="N", minimum=1.0, maximum=100.0),
+    Param("force", "float", "Force each finger squeezes with once both touch the handle.", 40.0, unit="N",
+          minimum=1.0, maximum=100.0),
+    Param("touch_force", "float", "Force each finger closes with until they stop on the handle, the hand yielding "
+                                  "along the fingers' axis to what the wrist feels: the first finger to touch a "
+                                  "handle not centred between them pushes the hand over it, not the handle.", 10.0,
+          unit="N", minimum=1.0, maximum=100.0),
 ))
 class Grasp(MotionBehaviour):
-    """Close the fingers with a force limit until they stop; whether they hold is for ``verify`` to say."""
+    """Close the fingers gently, the hand centring itself on the handle by the wrist's force (``touch_force``), then
+    squeeze (``force``); whether they hold is for ``verify`` to say."""
 
     def phases(self) -> list[Phase]:
-        return [("close", lambda: GripperMove(self.robot, close=True, force=self.param("force")))]
+        touch, squeeze = self.param("touch_force"), self.param("force")
+
+        def close() -> CentringClose:
+            tare = self.ctx.sensors.get(WRIST_TARE)
+            return CentringClose(self.robot, min(touch, squeeze), self.robot.wrist_wrench() if tare is None else tare)
+
+        return [("close", close),
+                ("squeeze", lambda: GripperMove(self.robot, close=True, force=squeeze) if squeeze > touch else None)]
 
 
 @node("release", category="grasping", params=())

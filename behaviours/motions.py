@@ -275,7 +275,9 @@ class GripperMove(Motion):
 
 
 class FollowWithBase(Motion):
-    """Carry the hand along a path by moving the base, the arm held still (pulls and door arcs).
+    """Carry the hand along a fixed path by moving the base, the arm held still: a stiff pull, for scripted
+    episodes that know the true path and for ``pull``'s ``control: stiff`` baseline (``CompliantFollow``,
+    in ``handlebt.behaviours.compliance``, yields to the handle instead).
 
     ``path(s)`` gives the hand's world pose (position, rotation matrix) after ``s`` metres.
     """
@@ -283,9 +285,7 @@ class FollowWithBase(Motion):
     def __init__(self, robot, path, length: float, speed: float, timeout: float = 20.0):
         super().__init__(robot, timeout)
         self.path, self.length, self.speed = path, length, speed
-        base = self.robot.base_pose
-        hand_pos, hand_orn = self.robot.ee_pose()
-        self.base_in_hand = np.linalg.inv(_pose(hand_pos, Rotation.from_quat(hand_orn).as_matrix())) @ _planar(base)
+        self.base_in_hand = base_in_hand(self.robot)
         self.hold = self.robot.arm_positions
         self.s = 0.0
         self.target: np.ndarray | None = None
@@ -295,16 +295,26 @@ class FollowWithBase(Motion):
         if self.target is None or quaternions.length(current[:2] - self.target[:2]) < TRACKING_LAG:
             self.s = min(self.length, self.s + self.speed * self.robot.control_dt)  # else wait for the base
         position, rotation = self.path(self.s)
-        base = _pose(position, rotation) @ self.base_in_hand
-        yaw = float(np.arctan2(base[1, 0], base[0, 0]))
-        current_yaw = current[2]
-        yaw = current_yaw + (yaw - current_yaw + np.pi) % (2 * np.pi) - np.pi
-        self.target = np.array([base[0, 3], base[1, 3], yaw])
+        self.target = base_carrying(self.robot, position, rotation, self.base_in_hand)
         self.robot.command_base(self.target, max_velocity=1.0)
         self.robot.command_arm(self.hold)
         if self.s >= self.length:
             self.state = MotionState.DONE
         return self.state
+
+
+def base_in_hand(robot: Robot) -> np.ndarray:
+    """The base's pose in the hand's frame now (4×4): held fixed while the base carries the hand."""
+    hand_pos, hand_orn = robot.ee_pose()
+    return np.linalg.inv(_pose(hand_pos, Rotation.from_quat(hand_orn).as_matrix())) @ _planar(robot.base_pose)
+
+
+def base_carrying(robot: Robot, position, rotation, in_hand: np.ndarray) -> np.ndarray:
+    """The base pose (x, y, yaw; the yaw the short way from the base's) that puts the hand, the arm as it is
+    when ``in_hand`` was taken (``base_in_hand``), at ``position`` with ``rotation``."""
+    base = _pose(position, rotation) @ in_hand
+    yaw, current = float(np.arctan2(base[1, 0], base[0, 0])), robot.base_pose[2]
+    return np.array([base[0, 3], base[1, 3], current + (yaw - current + np.pi) % (2 * np.pi) - np.pi])
 
 
 def _pose(position, rotation) -> np.ndarray:

@@ -38,7 +38,9 @@ def test_the_realistic_world_is_the_default_and_the_ideal_one_an_option():
     assert tree.sensors == {}  # the world's default: realistic
     realistic = handlebt.run(tree, seed=3)
     ideal = handlebt.run(tree, seed=3, sensors="ideal")
-    assert realistic.episodes[0].ticks != ideal.episodes[0].ticks  # the senses differ, so does the episode
+    # the senses differ, so does what the robot did: where it grasped, how far it measured the drawer out
+    real, exact = realistic.episodes[0].report, ideal.episodes[0].report
+    assert (real.grasps[0].position, real.grasps[0].opened) != (exact.grasps[0].position, exact.grasps[0].opened)
     assert handlebt.run(tree, seed=3).to_json()["episodes"][0]["ticks"] == realistic.episodes[0].ticks  # the same
     with pytest.raises(handlebt.InputError, match="sensors profile"):
         handlebt.run(tree, sensors="perfect")

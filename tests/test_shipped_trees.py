@@ -73,13 +73,16 @@ def test_every_shipped_tree_validates(capsys):
     assert capsys.readouterr().out.count(": ok") == len(trees)
 
 
-def test_open_all_drawers_opens_each_drawer_in_turn(capsys):
-    # bars of the classical 20 mm (on this seed's 8.5 mm ones the upper drawers were hooked by one finger:
-    # opened, and judged held by the robot, not by the referee; see the trees page's agreement)
+def test_open_all_drawers_opens_each_drawer_in_turn_and_passes_over_one_out_of_reach(capsys):
+    # bars of the classical 20 mm (on this seed's 8.5 mm ones the upper drawers were hooked by one finger), drawers
+    # 25 cm apart: the hand, 20 cm across its fingers, then fits between an open drawer and the next one's bar (at the
+    # default 17 cm it meets the open drawer above, and the compliant pull stops there: docs/limitations.md)
     code, report = run_json(capsys, "open_all_drawers", "--seed", "1001", "--no-record", "--scene-set",
-                            "bar_radius=0.01")
+                            "bar_radius=0.01", "--scene-set", "drawer_spacing=0.25")
     assert code == 0
     (episode,) = report["episodes"]
     opened = {g["articulation"] for g in episode["grasps"] if g["outcome"] == "grasp+pull"}
-    assert opened == {"drawer0", "drawer1", "drawer2"}  # by the referee: each attempt opened its drawer
+    assert opened == {"drawer0", "drawer1"}  # by the referee: each attempt opened its drawer
     assert all(g["judged"] == g["outcome"] for g in episode["grasps"])
+    assert "unreachable" in " ".join(episode["events"])  # the lowest, 72 cm up, is below the arm's reach: passed over
+    assert all(episode["openings"][name] >= 0.20 for name in opened)  # and opening one left the other open

@@ -7,6 +7,7 @@ name: open-all-drawers
 scene: {preset: cabinet}
 parameters:
   model: ../models/params/horizontal_bar.yaml   # the learned drawer-handle model (null: uniform)
+  control: compliant   # how the pull carries the hand; --set control=stiff: the baseline
 root:
   sequence:
     name: open every drawer
@@ -33,7 +34,7 @@ root:
                           name: up to three grasps
                           attempts: 3
                           child: {include: {file: subtrees/attempt_grasp.yaml, with: {model: "${model}"}}}
-                      - include: subtrees/pull_open.yaml
+                      - include: {file: subtrees/pull_open.yaml, with: {control: "${control}"}}
                       - release: {}
                       - retreat: {distance: 0.10}
                 - condition:

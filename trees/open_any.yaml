@@ -18,6 +18,7 @@ parameters:
   knob_model: ../models/params/knob.yaml
   horizontal_bar_model: ../models/params/horizontal_bar.yaml
   vertical_bar_model: ../models/params/vertical_bar.yaml
+  control: compliant          # how the pull carries the hand; --set control=stiff: the baseline
 root:
   retry:
     name: look again after a failed pull
@@ -39,7 +40,7 @@ root:
                           name: up to three grasps on the lever
                           attempts: 3
                           child: {include: {file: subtrees/attempt_grasp.yaml, with: {model: "${lever_model}"}}}
-                      - include: subtrees/press_and_pull.yaml
+                      - include: {file: subtrees/press_and_pull.yaml, with: {control: "${control}"}}
                 - sequence:
                     name: a knob, pulled
                     children:
@@ -48,7 +49,7 @@ root:
                           name: up to three grasps on the knob
                           attempts: 3
                           child: {include: {file: subtrees/attempt_grasp.yaml, with: {model: "${knob_model}"}}}
-                      - include: subtrees/pull_open.yaml
+                      - include: {file: subtrees/pull_open.yaml, with: {control: "${control}"}}
                 - sequence:
                     name: a horizontal bar, pulled
                     children:
@@ -57,7 +58,7 @@ root:
                           name: up to three grasps on the horizontal bar
                           attempts: 3
                           child: {include: {file: subtrees/attempt_grasp.yaml, with: {model: "${horizontal_bar_model}"}}}
-                      - include: subtrees/pull_open.yaml
+                      - include: {file: subtrees/pull_open.yaml, with: {control: "${control}"}}
                 - sequence:
                     name: a vertical bar, pulled
                     children:
@@ -66,4 +67,4 @@ root:
                           name: up to three grasps on the vertical bar
                           attempts: 3
                           child: {include: {file: subtrees/attempt_grasp.yaml, with: {model: "${vertical_bar_model}"}}}
-                      - include: subtrees/pull_open.yaml
+                      - include: {file: subtrees/pull_open.yaml, with: {control: "${control}"}}

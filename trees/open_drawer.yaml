@@ -7,6 +7,7 @@ name: open-drawer
 scene: {preset: drawer}
 parameters:
   model: ../models/params/horizontal_bar.yaml   # learned by `handlebt bench paper`; --set model=null: uniform
+  control: compliant   # how the pull carries the hand; --set control=stiff: the baseline
 root:
   retry:
     name: look again after a failed pull
@@ -21,4 +22,4 @@ root:
               name: up to three grasps
               attempts: 3
               child: {include: {file: subtrees/attempt_grasp.yaml, with: {model: "${model}"}}}
-          - include: {file: subtrees/pull_open.yaml, with: {distance: 0.30, min_distance: 0.25}}
+          - include: {file: subtrees/pull_open.yaml, with: {distance: 0.30, min_distance: 0.25, control: "${control}"}}

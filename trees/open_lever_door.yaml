@@ -8,6 +8,7 @@ name: open-lever-door
 scene: {preset: lever_door}
 parameters:
   model: ../models/params/lever.yaml   # learned by `handlebt bench paper`; --set model=null: uniform
+  control: compliant   # how the pull carries the hand; --set control=stiff: the baseline
 root:
   retry:
     name: look again after a failed pull
@@ -26,4 +27,4 @@ root:
               name: up to three grasps
               attempts: 3
               child: {include: {file: subtrees/attempt_grasp.yaml, with: {model: "${model}"}}}
-          - include: {file: subtrees/press_and_pull.yaml, with: {press: 45.0, angle: 75.0, min_angle: 60.0}}
+          - include: {file: subtrees/press_and_pull.yaml, with: {press: 45.0, angle: 75.0, min_angle: 60.0, control: "${control}"}}

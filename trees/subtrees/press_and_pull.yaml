@@ -9,6 +9,7 @@ parameters:
   press: 45.0       # deg the lever is turned down (latches free at about 25-35)
   angle: 75.0       # deg the door is swung
   min_angle: 60.0   # deg it must be open to succeed
+  control: compliant  # compliant: the hand yields to the door; stiff: along the first estimate (the baseline)
 inputs: [handle]   # the held lever (what select_handle writes)
 root:
   selector:
@@ -18,12 +19,12 @@ root:
           name: press, pull and check
           children:
             - press_lever: {angle: "${press}"}
-            - pull: {angle: "${angle}", speed: 0.10, swing: toward}
+            - pull: {angle: "${angle}", speed: 0.10, swing: toward, control: "${control}"}
             - verify: {check: opened, min_angle: "${min_angle}"}
       - sequence:
           name: it will not come toward the robot, push it
           children:
-            - pull: {angle: "${angle}", speed: 0.10, swing: away}
+            - pull: {angle: "${angle}", speed: 0.10, swing: away, control: "${control}"}
             - verify: {check: opened, min_angle: "${min_angle}"}
       - success_is_failure:
           name: back off

@@ -8,6 +8,7 @@ parameters:
   angle: 75.0         # deg, doors
   min_distance: 0.25  # m a drawer must be open to succeed
   min_angle: 60.0     # deg a door must be open to succeed
+  control: compliant  # compliant: the hand yields to the handle; stiff: along the first estimate (the baseline)
 inputs: [handle]   # the held handle (what select_handle writes)
 root:
   selector:
@@ -16,7 +17,7 @@ root:
       - sequence:
           name: pull and check
           children:
-            - pull: {distance: "${distance}", angle: "${angle}", speed: 0.10}
+            - pull: {distance: "${distance}", angle: "${angle}", speed: 0.10, control: "${control}"}
             - verify: {check: opened, min_distance: "${min_distance}", min_angle: "${min_angle}"}
       - success_is_failure:
           name: back off

@@ -1,0 +1,305 @@
+"""Compliant pulling: the hand follows what the held handle allows, by the force the wrist feels.
+
+Use ``CompliantFollow`` to open a drawer or door whose motion the robot has estimated only roughly (from the
+panel it saw, from a drifting odometry): ``pull`` does by default (``control: compliant``). A stiff pull
+along a wrong line or arc fights the mechanism's joint, with tens of newtons that grow with the error and
+the distance, until the grasp slips or something breaks; this one yields to them.
+
+The law is an admittance on the wrist's force-torque reading (tared with the hand free, so the sensor's
+drifting offset is gone; the hand turns only about the vertical while it pulls, so its own weight stays in
+the tare and out of the horizontal force used here). The hand's commanded velocity is the pull's speed
+along the estimated direction of motion plus ``ADMITTANCE`` times the force the handle exerts across that
+direction: the hand moves the way the mechanism pushes it, which regulates the force in the directions it
+resists toward zero. Along the direction of motion the pull slows as the handle resists more than
+``EASE_FROM`` and backs off past ``HOLD_AT``, so that what the hand applies stays bounded whatever the
+mechanism does. The direction itself is re-estimated online, as in equilibrium-point pulling (Jain & Kemp,
+"Pulling open doors and drawers: coordinating an omni-directional base and a compliant arm with
+equilibrium point control", ICRA 2010): the line or circle that fits the hand's own path so far replaces
+the estimate from perception as soon as the path says more than it did. The base carries the hand (the
+arm held still), so the base keeps the arm in its reach by construction.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from handlebt.behaviours.motions import FINGERS_STILL, Motion, MotionState, base_carrying, base_in_hand
+from handlebt.behaviours.robot import Robot
+from handlebt.executive.core.behaviour import FailureReason
+from handlebt.models.articulation import ArticulationModel, PathFit, fit_path
+from handlebt.models.task import ArticulationKind
+
+ADMITTANCE = 0.0006  # m/s per N: how fast the hand yields to a force across its motion (10 N -> 6 mm/s).
+# The loop's gain per control step, ADMITTANCE x the grip's stiffness x 1/60 s, must stay well below 1: a held
+# bar measured ~6e4 N/m (at 0.002 m/s/N the hand chattered a step either way at +-67 N), a gain of 0.6 here.
+EASE_FROM = 30.0  # N resisting the motion above which the pull slows (a gasket lets go at 15-40 N) ...
+HOLD_AT = 60.0  # N ... and at which it stops advancing; above it the hand backs off, ADMITTANCE per newton
+MAX_LEAD = 0.015  # m: the hand's command never runs further than this ahead of the hand (no wind-up)
+REFIT_AFTER = 0.04  # m of the hand's travel before its path may replace the estimate from perception
+REFIT_EVERY = 5  # control steps between refits
+HINGE_PRIOR = 0.08  # m²: the weight of perception's hinge in the refit (as much as ~20 points of the path 3 cm out)
+MIN_RADIUS, MAX_RADIUS = 0.1, 3.0  # m: a refit hinge outside these is no door's (kept: the last estimate)
+
+
+@dataclass(frozen=True)
+class CurveTest:
+    """When a path taken for a drawer's is a door's: the circle's ``radius`` (m) at most, the line's RMS miss
+    (``line_residual``, m) at least, the circle's at most ``residual_ratio`` of the line's, and the hand at least
+    ``swept`` (rad) round it."""
+
+    radius: float
+    line_residual: float
+    residual_ratio: float
+    swept: float
+
+
+CURVED = CurveTest(radius=1.5, line_residual=0.001, residual_ratio=0.3, swept=float(np.radians(10.0)))
+STALLED_FOR = 1.0  # s without progress, the handle resisting, (at the mechanism's end, or held) ends the pull
+PROGRESS = 0.002  # m of opening (or its arc at the handle) that counts as progress
+
+
+def contact_force(robot: Robot, tare: np.ndarray) -> np.ndarray:
+    """The force the held handle exerts on the hand (N, odometry frame), from the wrist's reading less its
+    ``tare`` (the reading with the hand free). The sensor reads the hand's load in the hand's own frame."""
+    _, orientation = robot.ee_pose()
+    return -Rotation.from_quat(orientation).as_matrix() @ (robot.wrist_wrench()[:3] - tare[:3])
+
+
+def horizontal(vector: np.ndarray) -> np.ndarray:
+    return np.array([vector[0], vector[1], 0.0])
+
+
+def unit(vector: np.ndarray) -> np.ndarray:
+    norm = float(np.linalg.norm(vector))
+    return vector / norm if norm > 1e-9 else vector
+
+
+@dataclass
+class ArticulationTracker:
+    """What the hand is opening, re-estimated as it moves: starts from perception's estimate (``model``) and
+    takes the line or circle fitted to the hand's path once the path says more. The kind stays perception's: a
+    pull taken for a drawer's whose path the compliant hand finds clearly curved (``CURVED``) is noted in
+    ``curved`` (a door, most likely, that a straight pull cannot open; following a circle fitted to a path that
+    began straight chases its own error round ever tighter circles, tried)."""
+
+    model: ArticulationModel
+    start: np.ndarray
+    refits: int = 0
+
+    def __post_init__(self) -> None:
+        self.path: list[np.ndarray] = [np.asarray(self.start, dtype=float)]
+        self.prior = self.model
+        self.curved: ArticulationModel | None = None  # the circle a drawer's path turned out to follow
+
+    def update(self, hand: np.ndarray) -> None:
+        self.path.append(np.asarray(hand, dtype=float))
+        if len(self.path) % REFIT_EVERY or np.linalg.norm(horizontal(hand - self.start)) < REFIT_AFTER:
+            return
+        if self.model.kind == ArticulationKind.DOOR:
+            self._refit_hinge(hand)
+            return
+        fitted = fit_path(np.array(self.path))
+        if fitted is None:
+            return
+        if fitted.model.kind == ArticulationKind.DOOR:
+            self._maybe_a_door(fitted, hand)
+            return
+        axis = fitted.model.axis
+        assert axis is not None and self.prior.axis is not None
+        if axis @ self.prior.axis < 0:
+            axis = -axis
+        self.model = replace(self.model, axis=axis, evidence=f"{self.prior.evidence}; re-estimated from the hand's "
+                                                             "path (a line)")
+        self.refits += 1
+
+    def _maybe_a_door(self, fitted: PathFit, hand: np.ndarray) -> None:
+        """Note that a drawer's pull is a door's when its path is a circle beyond doubt: far enough round, a tight
+        enough circle, and a line that misses it by more than a compliant hand's wander."""
+        door = fitted.model
+        if (door.radius is None or door.radius > CURVED.radius or fitted.line_residual < CURVED.line_residual
+                or fitted.circle_residual > CURVED.residual_ratio * fitted.line_residual
+                or abs(door.opening_of(self.start, hand)) < CURVED.swept):
+            return
+        self.curved = door
+
+    def _refit_hinge(self, hand: np.ndarray) -> None:
+        """The hinge (a vertical axis) that best puts the hand's path on a circle through where it started,
+        drawn toward perception's hinge by ``HINGE_PRIOR`` (a short arc says little about its radius).
+
+        Every point p of a circle about c through the start s has |p|² - |s|² = 2 c·(p - s): linear in c,
+        solved by least squares with the prior as a ridge."""
+        assert self.prior.hinge_point is not None and self.prior.hinge_axis is not None
+        start = self.start[:2]
+        moved = np.array(self.path)[:, :2] - start
+        prior = self.prior.hinge_point[:2] - start
+        normal = 4.0 * moved.T @ moved + HINGE_PRIOR * np.eye(2)
+        rhs = 2.0 * moved.T @ np.sum(moved ** 2, axis=1) + HINGE_PRIOR * prior
+        centre = np.linalg.solve(normal, rhs)
+        radius = float(np.linalg.norm(centre))
+        if not MIN_RADIUS < radius < MAX_RADIUS:
+            return
+        hinge = np.array([*(start + centre), self.prior.hinge_point[2]])
+        a, b = -centre, moved[-1] - centre  # from the hinge to the start, and to the hand now
+        swept = float(a[0] * b[1] - a[1] * b[0])  # the way the hand went round it: the opening way
+        self.model = replace(self.model, hinge_point=hinge, hinge_axis=np.array([0.0, 0.0, np.sign(swept) or 1.0]),
+                             radius=radius, evidence=f"{self.prior.evidence}; re-estimated from the hand's path "
+                                                     f"(a circle of radius {radius:.2f} m)")
+        self.refits += 1
+
+    def direction(self, hand: np.ndarray) -> np.ndarray:
+        """The unit horizontal direction the handle moves in as it opens, at the hand."""
+        if self.model.kind == ArticulationKind.DRAWER:
+            assert self.model.axis is not None
+            return unit(horizontal(self.model.axis))
+        assert self.model.hinge_point is not None and self.model.hinge_axis is not None
+        return unit(horizontal(np.cross(self.model.hinge_axis, hand - self.model.hinge_point)))
+
+    def opened(self, hand: np.ndarray) -> float:
+        """How far it has opened since the start, by the current estimate: m, or rad."""
+        return self.model.opening_of(self.start, hand)
+
+    def turned(self, hand: np.ndarray) -> float:
+        """How far the handle has turned about the vertical since the start (rad, counter-clockwise; 0 for a
+        drawer), about the hinge as now estimated: the hand turns with it."""
+        if self.model.kind == ArticulationKind.DRAWER:
+            return 0.0
+        assert self.model.hinge_point is not None
+        a, b = (horizontal(self.start - self.model.hinge_point), horizontal(hand - self.model.hinge_point))
+        return float(np.arctan2(a[0] * b[1] - a[1] * b[0], a @ b))
+
+    def arc_length(self, amount: float) -> float:
+        """An opening (m or rad) as the distance the handle travels (m)."""
+        if self.model.kind == ArticulationKind.DRAWER:
+            return amount
+        assert self.model.hinge_point is not None
+        return amount * float(np.linalg.norm(horizontal(self.start - self.model.hinge_point)))
+
+
+class CompliantFollow(Motion):
+    """Open the held handle by its goal (``goals``: m for a drawer, rad for a door) along what ``tracker`` estimates,
+    yielding to the force across the motion (see the module): the base carries the hand, the arm held still.
+
+    Done when the estimate says it has opened its goal, or when the handle has stopped coming for
+    ``STALLED_FOR`` (at its end, or held: ``stalled`` says so, and the pull's own measurement says how far).
+    Fails with ``not_opened`` when a drawer's handle turns out to swing (``ArticulationTracker.curved``).
+    """
+
+    def __init__(self, robot: Robot, tracker: ArticulationTracker, goals: dict[ArticulationKind, float], speed: float,
+                 tare: np.ndarray,
+                 held_at: float = 0.0, timeout: float = 20.0):
+        super().__init__(robot, timeout)
+        self.tracker, self.goals, self.speed, self.tare = tracker, goals, speed, np.asarray(tare, dtype=float)
+        self.held_at = held_at  # m along the hand's approach axis from its grasp point to the handle's axis
+        _, orientation = robot.ee_pose()
+        self.start_rotation = Rotation.from_quat(orientation).as_matrix()
+        self.in_hand = base_in_hand(robot)
+        self.hold = robot.arm_positions
+        self.target = self.held_point()  # where the held point of the handle is to be
+        self.best, self.still_for, self.stalled = 0.0, 0.0, False
+        self.force = np.zeros(3)  # the last force the handle exerted on the hand (odometry frame), for the record
+
+    def held_point(self) -> np.ndarray:
+        """The point of the handle the fingers hold (on its axis, between the finger pads), odometry frame: the
+        point that rides the drawer's line or the door's circle. The hand may turn about it (a bar in a parallel
+        gripper does), and its grasp point then swings round it, off the circle."""
+        hand, orientation = self.robot.ee_pose()
+        return hand + Rotation.from_quat(orientation).as_matrix() @ self._in_grasp()
+
+    def _in_grasp(self) -> np.ndarray:
+        """The held point in the hand's frame: ``held_at`` along the approach, and across the fingers wherever the
+        handle sits between them now (the midpoint of their pads, by their encoders). Both fingers squeeze with
+        their full force, so a force across them slides the handle between them freely (up to a finger's stop):
+        the hand's own pose does not say where the handle is along that axis."""
+        first, second = self.robot.finger_positions()  # each finger's travel from the middle, + and - along y
+        return np.array([0.0, (first - second) / 2, self.held_at])
+
+    def _step(self) -> MotionState:
+        dt = self.robot.control_dt
+        held = self.held_point()
+        self.tracker.update(held)
+        opened = self.tracker.opened(held)
+        if opened >= self.goals[self.tracker.model.kind]:
+            self.state = MotionState.DONE
+            return self.state
+        if self.tracker.curved is not None:
+            self.stop()
+            radius = self.tracker.curved.radius or 0.0
+            return self.fail(FailureReason.NOT_OPENED, f"the handle does not come out straight as a drawer's does: "
+                                                       f"its path curves round {radius:.2f} m off (a door?)")
+        self.force = contact_force(self.robot, self.tare)
+        along = self.tracker.direction(held)
+        pushed = horizontal(self.force)
+        resisted = -float(pushed @ along)  # the handle holding back against the motion
+        progress = self.tracker.arc_length(opened)
+        if progress > self.best + PROGRESS or resisted < EASE_FROM:  # a stalled controller is not a stuck handle
+            self.best, self.still_for = max(self.best, progress), 0.0
+        else:
+            self.still_for += dt
+            if self.still_for >= STALLED_FOR:
+                self.stalled, self.state = True, MotionState.DONE
+                self.stop()
+                return self.state
+        across = pushed + resisted * along
+        ease = float(np.clip((HOLD_AT - resisted) / (HOLD_AT - EASE_FROM), 0.0, 1.0))
+        velocity = self.speed * ease * along + ADMITTANCE * across
+        if resisted > HOLD_AT:
+            velocity -= ADMITTANCE * (resisted - HOLD_AT) * along
+        self.target = self.target + velocity * dt
+        lead = horizontal(self.target - held)
+        if np.linalg.norm(lead) > MAX_LEAD:
+            self.target = np.array([*(held[:2] + lead[:2] * MAX_LEAD / np.linalg.norm(lead)), self.target[2]])
+        rotation = Rotation.from_euler("z", self.tracker.turned(held)).as_matrix() @ self.start_rotation
+        hand = self.target - rotation @ self._in_grasp()
+        self.robot.command_base(base_carrying(self.robot, hand, rotation, self.in_hand), max_velocity=1.0)
+        self.robot.command_arm(self.hold)
+        return self.state
+
+
+CENTRING_ADMITTANCE = 0.004  # m/s per N: how fast the closing hand yields along its fingers' axis (10 N -> 4 cm/s)
+MAX_CENTRING = 0.025  # m the hand may shift along the fingers' axis while it centres (half the open hand, less)
+
+
+class CentringClose(Motion):
+    """Close the fingers with at most ``force`` each, the hand yielding along the fingers' axis to the force the
+    wrist feels, until they stop: the finger that touches a handle first pushes the hand over it instead of
+    pushing it (and the furniture it is on), so the hand centres on a handle it was not centred on.
+
+    ``tare`` is the wrist's reading with the hand free (``approach`` takes it at the pre-grasp). Like
+    ``GripperMove``, running out of time is not a failure: whether the fingers hold is for the grasp check.
+    """
+
+    def __init__(self, robot: Robot, force: float, tare: np.ndarray, timeout: float = 2.0):
+        super().__init__(robot, timeout)
+        self.tare = np.asarray(tare, dtype=float)
+        self.position, orientation = robot.ee_pose()
+        self.orientation = orientation
+        self.fingers_axis = Rotation.from_quat(orientation).as_matrix()[:, 1]
+        self.shift = 0.0  # m along the fingers' axis the hand has yielded so far
+        robot.command_gripper(0.0, force)
+        self.last_gap, self.still = robot.finger_gap(), 0
+
+    def step(self) -> MotionState:
+        if self.state == MotionState.RUNNING and self.elapsed + self.robot.control_dt > self.timeout:
+            self.state = MotionState.DONE
+            return self.state
+        return super().step()
+
+    def _step(self) -> MotionState:
+        along = float(contact_force(self.robot, self.tare) @ self.fingers_axis)
+        self.shift = float(np.clip(self.shift + CENTRING_ADMITTANCE * along * self.robot.control_dt, -MAX_CENTRING,
+                                   MAX_CENTRING))
+        solution = self.robot.solve_ik(self.position + self.shift * self.fingers_axis, self.orientation)
+        if solution.ok:
+            self.robot.command_arm(solution.joints)
+        gap = self.robot.finger_gap()
+        self.still = self.still + 1 if abs(gap - self.last_gap) < FINGERS_STILL else 0
+        self.last_gap = gap
+        if self.elapsed > 0.15 and self.still >= 6:
+            self.state = MotionState.DONE
+        return self.state
+
+    def stop(self) -> None:
+        self.robot.command_arm(self.robot.arm_positions)
