@@ -22,7 +22,7 @@ from handlebt.executive.core.context import EpisodeContext
 from handlebt.executive.core.diagnostics import InputError
 from handlebt.executive.core.params import Param
 from handlebt.executive.core.registry import node
-from handlebt.models.articulation import from_panel
+from handlebt.models.articulation import from_panel, misestimated
 from handlebt.models.geometry import OrientedBox, handle_box_from_points, split_roi, subsample
 from handlebt.models.handle import Handle
 from handlebt.models.task import OPENED_KEY
@@ -219,6 +219,8 @@ class DetectHandle(Skill):
             if faults.get("box_noise", 0.0) > 0:
                 box.centre = box.centre + fault_rng.normal(0.0, faults["box_noise"], 3)
             opens = from_panel(box.centre, box.rotation[:, 0], panel_points(frame, detection["box2d"]))
+            opens = misestimated(opens, box.centre, faults.get("hinge_error", 0.0),
+                                 np.radians(faults.get("axis_error", 0.0)), fault_rng)
             if detection["class"] == "lever":
                 box = lever_frame(box, opens)
             detections.append({

@@ -14,6 +14,7 @@ import math
 import os
 import platform
 import shlex
+import statistics
 import subprocess
 import sys
 from collections.abc import Callable, Iterable
@@ -74,9 +75,11 @@ def opened_within(episode: dict[str, Any], attempts: int) -> bool:
 
 
 def _tree_rows(results: dict[str, Any]) -> list[str]:
-    lines = ["| tree | sampling | senses | opened by the 1st attempt | ≤ 3 attempts | ≤ 6 (after looking again) | "
-             "tree succeeded | unreachable | attempts per episode | agreement | wall time per episode |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| tree | sampling | senses | pull | opened by the 1st attempt | ≤ 3 attempts | "
+             "≤ 6 (after looking again) | tree succeeded | unreachable | attempts per episode | agreement | "
+             "peak force, median | maximum | "
+             "wall time per episode |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for row, data in results.items():
         tree, rest = row.split(" ", 1)
         sampling, _, senses = rest.partition(" ")
@@ -87,10 +90,14 @@ def _tree_rows(results: dict[str, Any]) -> list[str]:
         unreachable = sum((e.get("failure") or {}).get("reason") == "unreachable" for e in episodes)
         wall = sum(e["wall_time"] for e in episodes) / n
         agreement = "–" if data.get("agreement") is None else f"{data['agreement']:.2f}"
-        senses = senses.strip("()").removesuffix(" senses") or "realistic"
-        lines.append(f"| {tree} | {sampling} | {senses} | {rate(within[1], n)} | {rate(within[3], n)} | "
+        variant = senses.strip("()")  # the row's one change from the default world and pull, if any
+        senses = variant.removesuffix(" senses") if variant.endswith(" senses") else "realistic"
+        pull = variant.removesuffix(" pull") if variant.endswith(" pull") else "compliant"
+        peaks = [g["peak_force"] for e in episodes for g in e.get("grasps", []) if g.get("peak_force") is not None]
+        force = f"{statistics.median(peaks):.0f} N | {max(peaks):.0f} N" if peaks else "– | –"
+        lines.append(f"| {tree} | {sampling} | {senses} | {pull} | {rate(within[1], n)} | {rate(within[3], n)} | "
                      f"**{rate(within[6], n)}** | {rate(succeeded, n)} | {unreachable} | {data['mean_attempts']:.1f} "
-                     f"| {agreement} | {wall:.2f} s |")
+                     f"| {agreement} | {force} | {wall:.2f} s |")
     return lines
 
 
@@ -103,20 +110,24 @@ def _tree_measurements(episodes: int = 50) -> tuple[Measurement, ...]:
 
     rows = [Measurement(f"{tree} {sampling}", command(tree, *extra))
             for tree in TREES for sampling, extra in (("learned", ()), ("uniform", ("--set", "model=null")))]
+    rows += [Measurement(f"{tree} learned (stiff pull)", command(tree, "--set", "control=stiff")) for tree in TREES]
     rows += [Measurement(f"{tree} learned (ideal senses)", command(tree, "--sensors", "ideal")) for tree in TREES]
     return tuple(rows)
 
 
 def _fault_rows(results: dict[str, Any]) -> list[str]:
-    lines = ["| fault injected | episodes succeeded | attempts per episode | agreement | how the failures ended |",
-             "|---|---|---|---|---|"]
+    lines = ["| fault injected | tree | episodes succeeded | attempts per episode | agreement | peak force, median | "
+             "maximum | how the failures ended |",
+             "|---|---|---|---|---|---|---|---|"]
     for row in results["faults"]["rows"]:
         n = row["episodes"]
         succeeded = round(row["success_rate"] * n)
         failures = ", ".join(f"`{reason}` {count}" for reason, count in sorted(row["failures"].items())) or "–"
         agreement = "–" if row["agreement"] is None else f"{row['agreement']:.2f}"
-        lines.append(f"| `{row['fault']}` | {rate(succeeded, n)} | {row['mean_attempts']:.1f} | {agreement} "
-                     f"| {failures} |")
+        peak = row.get("peak_force")
+        force = f"{peak['median']:.0f} N | {peak['max']:.0f} N" if peak else "– | –"
+        lines.append(f"| `{row['fault']}` | {row.get('tree', '–')} | {rate(succeeded, n)} | {row['mean_attempts']:.1f} "
+                     f"| {agreement} | {force} | {failures} |")
     return lines
 
 
@@ -221,18 +232,25 @@ TABLES = {table.name: table for table in (
         "Each shipped tree on the 50 test scenes 200 000–200 049 (never used to choose a setting), in the "
         "default world (realistic senses, resisting mechanisms, kitchens' variety: `handlebt fields scenes` and "
         "`handlebt fields sensors`), with the shipped grasp models (learned) and sampling uniformly in the "
-        "handle's box (`--set model=null`); the *ideal senses* rows are an ablation (`--sensors ideal`: exact "
-        "depth, encoders, force and odometry, on the same scenes). *Opened within k attempts* is the referee's "
+        "handle's box (`--set model=null`); the *stiff pull* rows are the baseline the compliant pull replaced "
+        "(`--set control=stiff`: the hand carried along perception's first estimate of the drawer's line or the "
+        "door's arc, whatever the handle does); the *ideal senses* rows are an ablation (`--sensors ideal`: exact "
+        "depth, encoders, force and odometry, on the same scenes). The *peak force* is the referee's: per attempt, "
+        "the most net contact force between the robot and the furniture (ground truth, for scoring only). "
+        "*Opened within k attempts* is the referee's "
         "verdict from ground truth; *unreachable* counts the episodes that ended so (a scene outside the "
         "robot's reach: counted in every rate, never dropped); *agreement* the share of attempts on which the "
         "robot's own verdict was the referee's; the wall time is this machine's.",
         _tree_measurements(), _tree_rows),
     ResultsTable(
         "faults", "Recovering from injected faults",
-        "`open_drawer` in the realistic world under each injected fault (on top of the realistic senses) at the "
-        "level its row states, on 20 test scenes (200 000 and "
-        "up; `handlebt fields faults` says what each fault does). Every failure ends with a typed reason; "
-        "*agreement* is the share of attempts on which the robot's verdict was the referee's.",
+        "`open_drawer` (or the tree a row names) in the realistic world under each injected fault (on top of the "
+        "realistic senses) at the level its row states, on 20 test scenes (200 000 and "
+        "up; `handlebt fields faults` says what each fault does). The *stiff pull* rows are the baseline for the "
+        "wrong estimates of what a handle is on (`axis_error`, `hinge_error`): the same faults, the hand carried "
+        "along the wrong estimate. Every failure ends with a typed reason; "
+        "*agreement* is the share of attempts on which the robot's verdict was the referee's; the *peak force* is "
+        "the referee's (the most net contact force between the robot and the furniture in an attempt).",
         (Measurement("faults", ("bench", "faults", "--split", "test", "--json")),), _fault_rows),
     ResultsTable(
         "perception", "Finding handles: one look on the robot's own scenes",

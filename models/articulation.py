@@ -10,6 +10,7 @@ here reads a map or a URDF.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
@@ -99,6 +100,40 @@ def from_panel(centre: np.ndarray, out: np.ndarray, points: np.ndarray) -> Artic
                                                            f"{abs(far):.2f} m to the other: a door hinged there")
     drawer.evidence = f"panel {-low:.2f} m and {high:.2f} m to either side: a drawer along its normal"
     return drawer
+
+
+def misestimated(model: ArticulationModel, centre: np.ndarray, hinge_error: float, axis_error: float,
+                 rng: np.random.Generator) -> ArticulationModel:
+    """``model`` made wrong on purpose (the ``hinge_error`` and ``axis_error`` faults): a door's hinge moved by
+    N(0, ``hinge_error``) m in each horizontal axis (its radius to the handle at ``centre`` following) and its
+    axis tilted by N(0, ``axis_error``) rad about a horizontal direction drawn at random; a drawer's axis turned
+    about the vertical by N(0, ``axis_error``) rad. Draws only for the errors that are set."""
+    if model.kind == ArticulationKind.DRAWER:
+        if axis_error <= 0:
+            return model
+        assert model.axis is not None
+        turn = rng.normal(0.0, axis_error)
+        c, s = np.cos(turn), np.sin(turn)
+        axis = np.array([c * model.axis[0] - s * model.axis[1], s * model.axis[0] + c * model.axis[1], model.axis[2]])
+        return dataclasses.replace(model, axis=axis, evidence=f"{model.evidence}; its axis "
+                                                              f"{np.degrees(turn):+.0f} deg off (injected)")
+    assert model.hinge_point is not None and model.hinge_axis is not None
+    hinge, hinge_axis, notes = model.hinge_point, model.hinge_axis, []
+    if hinge_error > 0:
+        shift = np.array([*rng.normal(0.0, hinge_error, 2), 0.0])
+        hinge = hinge + shift
+        notes.append(f"its hinge {100 * np.linalg.norm(shift):.0f} cm off")
+    if axis_error > 0:
+        heading, tilt = rng.uniform(0.0, 2 * np.pi), rng.normal(0.0, axis_error)
+        about = np.array([np.cos(heading), np.sin(heading), 0.0])  # Rodrigues' rotation of the axis about it
+        hinge_axis = (hinge_axis * np.cos(tilt) + np.cross(about, hinge_axis) * np.sin(tilt)
+                      + about * (about @ hinge_axis) * (1 - np.cos(tilt)))
+        notes.append(f"its axis tilted {np.degrees(abs(tilt)):.0f} deg")
+    if not notes:
+        return model
+    radius = float(np.linalg.norm((np.asarray(centre) - hinge)[:2]))
+    return dataclasses.replace(model, hinge_point=hinge, hinge_axis=hinge_axis, radius=radius,
+                               evidence=f"{model.evidence}; {', '.join(notes)} (injected)")
 
 
 def _run_around(values: np.ndarray) -> tuple[float, float]:

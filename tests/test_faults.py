@@ -72,3 +72,25 @@ def test_a_faults_block_in_a_tree_is_validated_and_can_be_overridden(write_tree,
     assert main(["run", str(good), "--no-record"]) == 1
     assert "reason=no_detection" in capsys.readouterr().out
     assert main(["run", str(good), "--no-record", "--inject", "detector_miss=0"]) == 0
+
+
+def test_every_row_of_the_faults_bench_injects_declared_faults_into_a_tree_that_loads():
+    from handlebt.executive.bench.faults import LEVELS
+    from handlebt.executive.core.faults import FAULTS_BY_NAME
+    from handlebt.executive.loading import load_tree as load_named
+
+    for level in LEVELS:
+        assert set(level.faults) <= set(FAULTS_BY_NAME), level.label
+        load_named(level.tree or OPEN_DRAWER, set=level.set)  # InputError if a row names what is not there
+    labels = {level.label for level in LEVELS}
+    # the wrong estimates of what a handle is on, each beside the stiff pull as its baseline
+    assert {"axis_error=10", "axis_error=10, stiff pull", "hinge_error=0.05", "hinge_error=0.05, stiff pull"} <= labels
+
+
+def test_a_fridge_whose_hinge_the_robot_misplaces_still_opens(capsys):
+    main(["run", str(TREES / "open_fridge.yaml"), "--no-record", "--json", "--seed", "3", "--inject",
+          "hinge_error=0.05"])
+    report = json.loads(capsys.readouterr().out)
+    (episode,) = report["episodes"]
+    assert report["faults"] == {"hinge_error": 0.05}
+    assert episode["status"] == "SUCCESS" and episode["outcome"] == "grasp+pull", episode["failure"]

@@ -35,6 +35,12 @@ FAULTS = (
           unit="m/m", minimum=0.0, maximum=0.5, blackboard=False),
     Param("ft_noise", "float", "Standard deviation of the wrist force-torque sensor's force readings (torques: "
                                "a tenth of it, in N·m).", 0.0, unit="N", minimum=0.0, maximum=50.0, blackboard=False),
+    Param("hinge_error", "float", "Standard deviation of the error added to each estimated door hinge's position "
+                                  "(in each horizontal axis; the radius follows), drawn per detection.", 0.0,
+          unit="m", minimum=0.0, maximum=0.3, blackboard=False),
+    Param("axis_error", "float", "Standard deviation of the error in each estimated drawer axis (turned about the "
+                                 "vertical) or door hinge axis (tilted from it), drawn per detection.", 0.0,
+          unit="deg", minimum=0.0, maximum=45.0, blackboard=False),
     Param("camera_pose_error", "float", "Standard deviation of a fixed error in the head camera's pose, drawn "
                                         "once per episode: metres in each position axis, radians about each axis.",
           0.0, unit="m, rad", minimum=0.0, maximum=0.1, blackboard=False),

@@ -1,0 +1,80 @@
+"""A user opens drawers and doors whose motion the robot misjudged: the compliant pull follows what the handle
+allows, and re-estimates the drawer's line or the door's hinge from its own hand's path; the stiff pull, the
+baseline, fights the mechanism along the wrong estimate."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from handlebt.behaviours.compliance import REFIT_AFTER, ArticulationTracker
+from handlebt.executive.cli import main
+from handlebt.models.articulation import ArticulationModel, misestimated
+from handlebt.models.task import ArticulationKind
+
+
+def test_a_drawer_pulled_off_its_estimated_axis_is_refitted_to_the_line_its_handle_takes():
+    wrong = ArticulationModel(ArticulationKind.DRAWER, axis=np.array([np.cos(0.2), np.sin(0.2), 0.0]))
+    start = np.array([1.0, 0.0, 0.9])
+    tracker = ArticulationTracker(wrong, start)
+    for step in range(1, 61):  # the handle comes straight out along -x, 5 mm a step, whatever the estimate said
+        tracker.update(start + np.array([0.005 * step, 0.0, 0.0]))
+    assert tracker.refits > 0
+    assert tracker.model.axis == pytest.approx([1.0, 0.0, 0.0], abs=1e-3)
+    assert tracker.opened(start + np.array([0.3, 0.0, 0.0])) == pytest.approx(0.3, abs=1e-3)
+    assert tracker.curved is None
+
+
+def test_a_door_whose_hinge_was_misplaced_is_refitted_to_the_circle_its_handle_takes():
+    hinge, radius = np.array([0.5, 0.5, 0.9]), 0.5
+    estimate = ArticulationModel(ArticulationKind.DOOR, hinge_point=hinge + np.array([0.05, -0.04, 0.0]),
+                                 hinge_axis=np.array([0.0, 0.0, 1.0]), radius=0.45)
+    start = hinge + np.array([0.0, -radius, 0.0])
+    tracker = ArticulationTracker(estimate, start)
+    for angle in np.radians(np.linspace(0.2, 60.0, 300)):  # 60 deg in 5 s, a point each control step (60 Hz)
+        tracker.update(hinge + radius * np.array([np.sin(angle), -np.cos(angle), 0.0]))
+    assert tracker.model.hinge_point[:2] == pytest.approx(hinge[:2], abs=0.01)
+    assert tracker.model.radius == pytest.approx(radius, abs=0.01)
+    assert np.degrees(tracker.opened(hinge + radius * np.array([np.sin(1.0), -np.cos(1.0), 0.0]))) == pytest.approx(
+        np.degrees(1.0), abs=1.0)
+
+
+def test_a_short_path_says_too_little_to_replace_perceptions_estimate():
+    estimate = ArticulationModel(ArticulationKind.DRAWER, axis=np.array([1.0, 0.0, 0.0]))
+    tracker = ArticulationTracker(estimate, np.zeros(3))
+    for step in range(1, 20):
+        tracker.update(np.array([0.0, 0.9 * REFIT_AFTER * step / 20, 0.0]))  # sideways, but less than REFIT_AFTER
+    assert tracker.refits == 0 and tracker.model is estimate
+
+
+def test_the_estimate_faults_make_perceptions_estimate_wrong_by_the_stated_spread():
+    rng = np.random.default_rng(0)
+    drawer = ArticulationModel(ArticulationKind.DRAWER, axis=np.array([1.0, 0.0, 0.0]))
+    turns = [np.degrees(np.arctan2(m.axis[1], m.axis[0]))
+             for m in (misestimated(drawer, np.zeros(3), 0.0, np.radians(10.0), rng) for _ in range(400))]
+    assert np.std(turns) == pytest.approx(10.0, rel=0.15)
+    door = ArticulationModel(ArticulationKind.DOOR, hinge_point=np.zeros(3), hinge_axis=np.array([0.0, 0.0, 1.0]),
+                             radius=0.5)
+    moved = misestimated(door, np.array([0.0, -0.5, 0.0]), 0.05, 0.0, rng)
+    assert moved.hinge_point[2] == 0.0 and np.all(moved.hinge_axis == door.hinge_axis)
+    assert moved.radius == pytest.approx(np.linalg.norm(moved.hinge_point[:2] - [0.0, -0.5]))
+    assert "(injected)" in moved.evidence
+    assert misestimated(door, np.zeros(3), 0.0, 0.0, rng) is door  # no fault set: nothing drawn, nothing changed
+
+
+def run_drawer(capsys, *extra: str) -> dict:
+    code = main(["run", "open_drawer", "--seed", "0", "--no-record", "--json", "--inject", "axis_error=15", *extra])
+    episode = json.loads(capsys.readouterr().out)["episodes"][0]
+    return {"code": code, **episode}
+
+
+def test_a_drawer_whose_axis_the_robot_misjudges_opens_compliantly_where_the_stiff_pull_slips(capsys):
+    compliant = run_drawer(capsys)
+    stiff = run_drawer(capsys, "--set", "control=stiff")
+    assert compliant["code"] == 0 and compliant["grasps"][0]["outcome"] == "grasp+pull"  # the referee's verdict
+    assert compliant["openings"]["drawer"] >= 0.25
+    assert stiff["code"] == 1 and stiff["failure"]["reason"] == "slipped"  # it dragged the handle out of the fingers
+    # each attempt's peak contact force with the furniture (the referee's): the stiff pull fights the runners
+    assert max(g["peak_force"] for g in compliant["grasps"]) < min(g["peak_force"] for g in stiff["grasps"])
