@@ -20,6 +20,7 @@ from py_trees.common import Status
 from scipy.spatial.transform import Rotation
 
 from handlebt.behaviours.compliance import ArticulationTracker, CompliantFollow
+from handlebt.behaviours.contact import ContactWatch
 from handlebt.behaviours.handles import bar_thickness, handle_of, is_knob, lever_frame, lever_shaft
 from handlebt.behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
 from handlebt.behaviours.motions import ArcMove, FollowWithBase, door_path, drawer_path
@@ -70,7 +71,8 @@ class Pull(MotionBehaviour):
     Fails with ``missed`` when the hand holds nothing at the start (the grasp check), ``slipped`` when the
     fingers close on the way (the handle slipped out from between them) and ``timeout`` when the wrist feels
     the handle resist more than ``max_force`` before it gets going (a door still latched, or one that opens
-    the other way).
+    the other way). A compliant pull also fails with ``collision`` when the arm feels unexpected contact
+    (``handlebt.behaviours.contact``): it stops there rather than push on through whatever it touches.
     """
 
     def __init__(self, name: str, params: dict[str, Any], ctx: EpisodeContext):
@@ -85,6 +87,7 @@ class Pull(MotionBehaviour):
         self.tare = np.zeros(6)  # the wrist sensor's unloaded reading: its offset
         self.tracker: ArticulationTracker | None = None  # what a compliant pull re-estimates as the hand moves
         self.follow: CompliantFollow | None = None
+        self.contact: ContactWatch | None = None  # what a compliant pull feels of the arm touching something
 
     def phases(self) -> list[Phase]:
         box, model = handle_of(self)
@@ -95,7 +98,7 @@ class Pull(MotionBehaviour):
             self.model = dataclasses.replace(self.model, hinge_axis=-self.model.hinge_axis,
                                              evidence=f"{self.model.evidence}; pushed away about it")
         self.strained_for = 0.0
-        self.thickness, self.path, self.tracker, self.follow = bar_thickness(box), [], None, None
+        self.thickness, self.path, self.tracker, self.follow, self.contact = bar_thickness(box), [], None, None, None
         self.slip = SlipWatch(self.robot, self.param("slip_time"))
         self.handle_centre = box.centre
 
@@ -122,6 +125,7 @@ class Pull(MotionBehaviour):
                 length = self.tracker.arc_length(goals[model.kind])
                 self.follow = CompliantFollow(self.robot, self.tracker, goals, speed, self.tare, held_at,
                                               timeout=5.0 + 2 * length / speed)
+                self.contact = ContactWatch(self.robot, self.tare)
                 return self.follow
             if model.kind == ArticulationKind.DRAWER:
                 path = drawer_path(hand_position, hand_rotation, model.axis)
@@ -137,6 +141,12 @@ class Pull(MotionBehaviour):
         assert self.model is not None and self.slip is not None  # both set as the pull's phases begin
         hand = self.robot.ee_pose()[0]
         self.path.append(hand)
+        touched = self.contact.touched() if self.contact is not None else None
+        if touched is not None:
+            self.motion.stop()
+            opened = self._measure()
+            return self.fail(FailureReason.COLLISION, f"stopped at {format_opening(opened, self._kind())} open: "
+                                                      f"{touched.why}")
         # along the hand's approach axis (what a pull or push loads), since the sensor was tared
         load = abs(float(self.robot.wrist_wrench()[2] - self.tare[2]))
         starting = quaternions.length(hand - self.start_hand) < STARTING  # a latched handle will not get going

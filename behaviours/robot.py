@@ -59,6 +59,11 @@ class Robot(Protocol):
     def arm_efforts(self) -> np.ndarray:
         """The torques the arm's joint motors apply (N·m)."""
 
+    def holding_efforts(self, arm_joints: np.ndarray, wrist_load: np.ndarray) -> np.ndarray:
+        """The torques (N·m) the arm's motors would apply holding it still at ``arm_joints`` (rad) under gravity and
+        ``wrist_load`` (N: the wrist's force reading less its unloaded one, in the hand's frame), by the robot's model
+        of itself: compare ``arm_efforts`` with it to feel contact elsewhere on the arm."""
+
     def finger_positions(self) -> np.ndarray:
         """Each finger's opening from the hand's centre (m): left, right."""
 

@@ -190,6 +190,12 @@ class MobileManipulator:
         start = self.arm_positions if seed is None else np.asarray(seed, dtype=float)
         return self._ik.solve(np.asarray(position, float), np.asarray(orientation, float), base, start)
 
+    def holding_efforts(self, arm: np.ndarray, wrist_load: np.ndarray) -> np.ndarray:
+        """The torques (N·m) the arm's motors apply to hold it still at ``arm`` (rad) under gravity and the force
+        ``wrist_load`` (N: what the wrist's sensor reads less its unloaded reading, in the hand's frame), by the
+        robot's own model (its URDF): what a torque-residual observer compares the measured efforts with."""
+        return self._ik.holding_efforts(np.asarray(arm, dtype=float), np.asarray(wrist_load, dtype=float))
+
     def reachable(self, position, orientation, base_pose=None) -> IKResult:
         """Whether any arm posture reaches the pose: IK from the current posture, then from fixed restarts.
 
@@ -227,6 +233,7 @@ def _kinematic_model() -> tuple[int, int]:
     model = _kinematic_models.get(pid)
     if model is None or not p.isConnected(model[0]):
         client = connect()
+        p.setGravity(0.0, 0.0, -9.81, physicsClientId=client)  # as the world (stage.py): holding_efforts
         model = (client, p.loadURDF(robot_urdf_path(), useFixedBase=True, physicsClientId=client))
         _kinematic_models[pid] = model
     return model
@@ -248,6 +255,21 @@ class _IKSolver:
 
     def close(self) -> None:
         """Nothing to release: the kinematic model stays loaded for the process's next world."""
+
+    def holding_efforts(self, arm: np.ndarray, wrist_load: np.ndarray) -> np.ndarray:
+        """See ``MobileManipulator.holding_efforts``: gravity's torques by inverse dynamics at rest, and the
+        Jacobian's transpose times the load the wrist carries (the hand's pull on the arm, which the motors hold)."""
+        body, link, client = self.body, self.robot.ee_link, self.client
+        values = [0.0, 0.0, 0.0, *(float(v) for v in arm), FINGER_OPEN, FINGER_OPEN]
+        p.resetJointStatesMultiDof(body, [*self.joints, *self.robot.fingers], [[v] for v in values],
+                                   physicsClientId=client)
+        state = p.getLinkState(body, link, computeForwardKinematics=True, physicsClientId=client)
+        zeros = [0.0] * len(values)
+        gravity = np.array(p.calculateInverseDynamics(body, values, zeros, zeros, physicsClientId=client))
+        lin, ang = p.calculateJacobian(body, link, state[2], values, zeros, zeros, physicsClientId=client)
+        turn = np.array(state[5])
+        load = np.concatenate([quaternions.rotate(turn, wrist_load[:3]), quaternions.rotate(turn, wrist_load[3:])])
+        return (gravity + np.array((*lin, *ang)).T @ load)[self.arm_columns]
 
     def solve(self, position, orientation, base, start, iterations: int = 150) -> IKResult:
         target = np.asarray(orientation, dtype=float) / np.linalg.norm(orientation)

@@ -105,6 +105,9 @@ def robot_interface(world: SimWorld) -> Any:
         def arm_efforts(self) -> np.ndarray:
             return np.array([s[3] for s in arm.joint_feedback(arm.arm)])
 
+        def holding_efforts(self, arm_joints: np.ndarray, wrist_load: np.ndarray) -> np.ndarray:
+            return arm.holding_efforts(arm_joints, wrist_load)
+
         def finger_positions(self) -> np.ndarray:
             return senses.fingers(arm.joint_positions(arm.fingers))
 

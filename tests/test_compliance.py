@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from handlebt.behaviours.compliance import REFIT_AFTER, ArticulationTracker
+from handlebt.behaviours.contact import ContactWatch
 from handlebt.executive.cli import main
 from handlebt.models.articulation import ArticulationModel, misestimated
 from handlebt.models.task import ArticulationKind
@@ -78,3 +79,55 @@ def test_a_drawer_whose_axis_the_robot_misjudges_opens_compliantly_where_the_sti
     assert stiff["code"] == 1 and stiff["failure"]["reason"] == "slipped"  # it dragged the handle out of the fingers
     # each attempt's peak contact force with the furniture (the referee's): the stiff pull fights the runners
     assert max(g["peak_force"] for g in compliant["grasps"]) < min(g["peak_force"] for g in stiff["grasps"])
+
+
+@pytest.fixture
+def pushed_robot(monkeypatch):
+    """A robot on the real simulator, arm held in its ready posture, that the test pushes on one of its links."""
+    from handlebt.sim import world as world_module
+    from handlebt.sim.world import build_world
+
+    world = build_world({"preset": "drawer", "randomize": False, "distance": 1.5}, 0)
+    push = {"link": world.robot.ee_link, "force": np.zeros(3)}
+    step = world_module.p.stepSimulation
+
+    def pushed_step(**kwargs):
+        position = world_module.p.getLinkState(world.robot.body, push["link"], physicsClientId=world.client)[0]
+        world_module.p.applyExternalForce(world.robot.body, push["link"], push["force"].tolist(), position,
+                                          world_module.p.WORLD_FRAME, physicsClientId=world.client)
+        return step(**kwargs)
+
+    monkeypatch.setattr(world_module.p, "stepSimulation", pushed_step)
+    robot = world.robot_interface()
+    robot.command_arm(robot.posture("ready"))
+    for _ in range(60):
+        world.step()
+    yield world, robot, push
+    world.close()
+
+
+def test_the_arm_feels_a_push_on_its_forearm_but_not_one_its_wrist_sensor_accounts_for(pushed_robot):
+    world, robot, push = pushed_robot
+    watch = ContactWatch(robot, robot.wrist_wrench())
+    push["force"] = np.array([-40.0, 0.0, -40.0])  # a handle pulling the hand: the wrist reads it
+    for _ in range(60):
+        world.step()
+        assert watch.touched() is None
+    assert np.max(np.abs(watch.residual())) < 5.0  # N·m: the model accounts for it
+    push["force"] = np.array([0.0, 150.0, 0.0])  # a forearm pressed sideways into a door frame
+    push["link"] = world.robot.link_index["panda_link5"]
+    felt = None
+    for _ in range(30):
+        world.step()
+        felt = felt or watch.touched()
+    assert felt is not None and felt.residual == pytest.approx(watch.residual()[felt.joint - 1], rel=0.2)
+    assert "something touches the arm" in felt.why
+
+
+def test_a_door_pushed_away_stops_where_the_arm_meets_its_frame(capsys):
+    # this seed's door opens away; pushing it about 20 deg round brings the forearm against the doorway's frame
+    code = main(["run", "open_lever_door", "--seed", "100002", "--scene-set", "swing=push", "--no-record", "--json"])
+    episode = json.loads(capsys.readouterr().out)["episodes"][0]
+    assert code == 1
+    (collision,) = [event for event in episode["events"] if event.startswith("pull: collision: ")]
+    assert "something touches the arm" in collision

@@ -38,6 +38,9 @@ class MyRobot:
     def arm_efforts(self) -> np.ndarray:
         return np.zeros(7)
 
+    def holding_efforts(self, arm_joints: np.ndarray, wrist_load: np.ndarray) -> np.ndarray:
+        return np.zeros(7)  # your arm's dynamics model: gravity's torques at arm_joints, less J^T wrist_load
+
     def finger_positions(self) -> np.ndarray:
         return np.full(2, self.finger_open)
 

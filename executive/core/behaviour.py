@@ -30,6 +30,7 @@ class FailureReason(StrEnum):
     SLIPPED = "slipped"
     TIMEOUT = "timeout"
     NOT_OPENED = "not_opened"
+    COLLISION = "collision"  # the arm felt unexpected contact (its joints' torque residual) and stopped
     BAD_PARAMETER = "bad_parameter"
     MISSING_INPUT = "missing_input"
     CONDITION_FALSE = "condition_false"

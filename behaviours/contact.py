@@ -1,0 +1,65 @@
+"""Feeling unexpected contact on the arm: what its joints bear against what its own model says they should.
+
+Use ``ContactWatch`` in a skill that moves the arm, or carries it on the base, while the hand holds
+something: it compares the efforts the arm's motors apply (``Robot.arm_efforts``) with what the robot's
+model of itself says they would be holding the arm where its encoders say it is, under gravity and the
+load its wrist sensor reads (``Robot.holding_efforts``). What remains, the torque residual, is a force on
+the arm somewhere other than the hand: a forearm against a door frame, an elbow on an open drawer. It is
+the static form of the momentum observer (De Luca & Mattone, "Sensorless robot collision detection and
+hybrid force/motion control", ICRA 2005), enough for an arm the base carries with its joints held still;
+contact on the hand itself shows at the wrist, where ``CompliantFollow`` yields to it.
+
+A residual must stay above ``RESIDUAL_LIMIT`` for ``CONTACT_FOR`` to count: the arm settling after a move,
+or a stick-slip jolt at the handle, passes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from handlebt.behaviours.robot import Robot
+
+RESIDUAL_LIMIT = 25.0  # N·m on any joint. Measured: a held arm's residual stays within ~5 N·m under a load at the
+# hand; pulling a drawer, up to ~15 N·m on the shoulder that the model does not explain (no contact found); a
+# forearm shoved into a door frame, 40-100 N·m. A 60 N sideways push on the forearm reads only ~13 N·m: the
+# watch notices contact of ~120 N and more there, less nearer the shoulder
+CONTACT_FOR = 0.1  # s a residual must last to be a contact
+
+
+@dataclass(frozen=True)
+class Contact:
+    """Unexpected contact: which arm joint (1-7, base to wrist) feels it most, and by how much (N·m)."""
+
+    joint: int
+    residual: float
+
+    @property
+    def why(self) -> str:
+        return (f"joint {self.joint} of the arm bears {self.residual:+.0f} N·m more than its model expects "
+                "holding the arm and what the wrist carries: something touches the arm")
+
+
+class ContactWatch:
+    """Watch the arm for unexpected contact; ``tare`` is the wrist's unloaded reading (six values)."""
+
+    def __init__(self, robot: Robot, tare: np.ndarray):
+        self.robot = robot
+        self.tare = np.asarray(tare, dtype=float)
+        self.lasting = 0.0
+
+    def residual(self) -> np.ndarray:
+        """The arm's measured joint efforts less what its model expects now (N·m, one per joint)."""
+        load = self.robot.wrist_wrench() - self.tare
+        return self.robot.arm_efforts() - self.robot.holding_efforts(self.robot.arm_positions, load)
+
+    def touched(self) -> Contact | None:
+        """Call once per control step: the contact once a residual has lasted ``CONTACT_FOR``, else None."""
+        residual = self.residual()
+        joint = int(np.argmax(np.abs(residual)))
+        if abs(residual[joint]) < RESIDUAL_LIMIT:
+            self.lasting = 0.0
+            return None
+        self.lasting += self.robot.control_dt
+        return Contact(joint + 1, float(residual[joint])) if self.lasting >= CONTACT_FOR else None
