@@ -26,7 +26,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from handlebt.behaviours.motions import FINGERS_STILL, Motion, MotionState, base_carrying, base_in_hand
+from handlebt.behaviours.motions import GripperMove, Motion, MotionState, base_carrying, base_in_hand
 from handlebt.behaviours.robot import Robot
 from handlebt.executive.core.behaviour import FailureReason
 from handlebt.models.articulation import ArticulationModel, PathFit, fit_path
@@ -262,7 +262,7 @@ CENTRING_ADMITTANCE = 0.004  # m/s per N: how fast the closing hand yields along
 MAX_CENTRING = 0.025  # m the hand may shift along the fingers' axis while it centres (half the open hand, less)
 
 
-class CentringClose(Motion):
+class CentringClose(GripperMove):
     """Close the fingers with at most ``force`` each, the hand yielding along the fingers' axis to the force the
     wrist feels, until they stop: the finger that touches a handle first pushes the hand over it instead of
     pushing it (and the furniture it is on), so the hand centres on a handle it was not centred on.
@@ -272,20 +272,11 @@ class CentringClose(Motion):
     """
 
     def __init__(self, robot: Robot, force: float, tare: np.ndarray, timeout: float = 2.0):
-        super().__init__(robot, timeout)
+        super().__init__(robot, close=True, force=force, timeout=timeout)
         self.tare = np.asarray(tare, dtype=float)
-        self.position, orientation = robot.ee_pose()
-        self.orientation = orientation
-        self.fingers_axis = Rotation.from_quat(orientation).as_matrix()[:, 1]
+        self.position, self.orientation = robot.ee_pose()
+        self.fingers_axis = Rotation.from_quat(self.orientation).as_matrix()[:, 1]
         self.shift = 0.0  # m along the fingers' axis the hand has yielded so far
-        robot.command_gripper(0.0, force)
-        self.last_gap, self.still = robot.finger_gap(), 0
-
-    def step(self) -> MotionState:
-        if self.state == MotionState.RUNNING and self.elapsed + self.robot.control_dt > self.timeout:
-            self.state = MotionState.DONE
-            return self.state
-        return super().step()
 
     def _step(self) -> MotionState:
         along = float(contact_force(self.robot, self.tare) @ self.fingers_axis)
@@ -294,12 +285,7 @@ class CentringClose(Motion):
         solution = self.robot.solve_ik(self.position + self.shift * self.fingers_axis, self.orientation)
         if solution.ok:
             self.robot.command_arm(solution.joints)
-        gap = self.robot.finger_gap()
-        self.still = self.still + 1 if abs(gap - self.last_gap) < FINGERS_STILL else 0
-        self.last_gap = gap
-        if self.elapsed > 0.15 and self.still >= 6:
-            self.state = MotionState.DONE
-        return self.state
+        return super()._step()
 
     def stop(self) -> None:
         self.robot.command_arm(self.robot.arm_positions)

@@ -11,6 +11,10 @@ contact on the hand itself shows at the wrist, where ``CompliantFollow`` yields 
 
 A residual must stay above ``RESIDUAL_LIMIT`` for ``CONTACT_FOR`` to count: the arm settling after a move,
 or a stick-slip jolt at the handle, passes.
+
+Use ``GuardedMove`` for a hand moving in until it meets what it is reaching for: it stops where the wrist
+feels the hand pressed back (``approach``'s last straight move in, whose fingertips may reach the panel
+behind a bar before the grasp point does), rather than driving the fingers into the furniture.
 """
 
 from __future__ import annotations
@@ -19,6 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from handlebt.behaviours.compliance import contact_force, unit
+from handlebt.behaviours.motions import CartesianMove, MotionState
 from handlebt.behaviours.robot import Robot
 
 RESIDUAL_LIMIT = 25.0  # N·m on any joint. Measured: a held arm's residual stays within ~5 N·m under a load at the
@@ -63,3 +69,30 @@ class ContactWatch:
             return None
         self.lasting += self.robot.control_dt
         return Contact(joint + 1, float(residual[joint])) if self.lasting >= CONTACT_FOR else None
+
+
+GUARD_FORCE = 15.0  # N pressing the hand back against its motion: it has met something (a bar only between the
+# fingers pushes them sideways, not back)
+GUARD_FOR = 2  # control steps the press must last (one step's jolt passes)
+
+
+class GuardedMove(CartesianMove):
+    """Move the grasp point in a straight line to a pose, stopping early where the wrist feels the hand pressed
+    back by more than ``GUARD_FORCE`` (``touched``: done, not failed; the hand is as far in as it goes).
+    ``tare`` is the wrist's reading with the hand free, taken as the move begins."""
+
+    def __init__(self, robot: Robot, position: np.ndarray, orientation: np.ndarray, tare: np.ndarray,
+                 speed: float = 0.1, timeout: float = 8.0):
+        super().__init__(robot, position, orientation, speed=speed, timeout=timeout)
+        self.tare = np.asarray(tare, dtype=float)
+        self.direction = unit(self.goal - self.start)
+        self.touched, self.pressed = False, 0
+
+    def _step(self) -> MotionState:
+        pressed_back = -float(contact_force(self.robot, self.tare) @ self.direction)
+        self.pressed = self.pressed + 1 if pressed_back > GUARD_FORCE else 0
+        if self.pressed >= GUARD_FOR:
+            self.touched, self.state = True, MotionState.DONE
+            self.stop()
+            return self.state
+        return super()._step()

@@ -16,6 +16,7 @@ from py_trees.common import Status
 from scipy.spatial.transform import Rotation
 
 from handlebt.behaviours.compliance import CentringClose
+from handlebt.behaviours.contact import GuardedMove
 from handlebt.behaviours.handles import bar_thickness, grasp_target, handle_of, is_knob, perceived_handle
 from handlebt.behaviours.model_files import load_grasp_model
 from handlebt.behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
@@ -119,10 +120,11 @@ class SampleGrasp(Skill):
     Param("reposition", "bool", "First drive the base to a pose from which the grasp is within reach.", True),
 ))
 class Approach(MotionBehaviour):
-    """Open the hand, reach the pre-grasp standoff in front of the grasp, then move straight in.
+    """Open the hand, reach the pre-grasp standoff in front of the grasp, then move straight in, stopping short
+    where the wrist feels the hand pressed back (its fingertips on the panel behind a bar: ``GuardedMove``).
 
     Fails with ``unreachable`` when no standing pose (or IK) reaches the grasp, ``timeout`` when the
-    hand is blocked on its way in.
+    hand is held up on its way without being pressed back.
     """
 
     def phases(self) -> list[Phase]:
@@ -153,16 +155,16 @@ class Approach(MotionBehaviour):
             ("ready posture", lambda: JointMove(self.robot, ready)),
             ("reposition base", reposition),
             ("pre-grasp", lambda: CartesianMove(self.robot, pre_grasp, chosen[0], speed=0.4)),
-            ("approach", lambda: self._tared(CartesianMove(self.robot, target, chosen[0], speed=self.param("speed"),
-                                                           timeout=0.5 + 2 * self.param("pre_grasp") /
-                                                           self.param("speed")))),
+            ("approach", lambda: GuardedMove(self.robot, target, chosen[0], self._tare(), speed=self.param("speed"),
+                                             timeout=0.5 + 2 * self.param("pre_grasp") / self.param("speed"))),
         ]
 
-    def _tared(self, motion: CartesianMove) -> CartesianMove:
+    def _tare(self) -> np.ndarray:
         """At the pre-grasp, the hand touching nothing: the wrist sensor's reading unloaded, its tare for the
-        skills that read it once the hand holds something (a pull)."""
-        self.ctx.sensors[WRIST_TARE] = self.robot.wrist_wrench()
-        return motion
+        guarded move in and for the skills that read it once the hand holds something (a pull)."""
+        tare = self.robot.wrist_wrench()
+        self.ctx.sensors[WRIST_TARE] = tare
+        return tare
 
 
 @node("grasp", category="grasping", params=(

@@ -125,8 +125,8 @@ def test_the_arm_feels_a_push_on_its_forearm_but_not_one_its_wrist_sensor_accoun
 
 
 def test_a_door_pushed_away_stops_where_the_arm_meets_its_frame(capsys):
-    # this seed's door opens away; pushing it about 20 deg round brings the forearm against the doorway's frame
-    code = main(["run", "open_lever_door", "--seed", "100002", "--scene-set", "swing=push", "--no-record", "--json"])
+    # this seed's door opens away; pushing it some 16 deg round brings the arm against the doorway's frame
+    code = main(["run", "open_lever_door", "--seed", "100000", "--scene-set", "swing=push", "--no-record", "--json"])
     episode = json.loads(capsys.readouterr().out)["episodes"][0]
     assert code == 1
     (collision,) = [event for event in episode["events"] if event.startswith("pull: collision: ")]
