@@ -133,6 +133,7 @@ def test_the_docs_site_builds_with_warnings_as_errors(tmp_path):
 def test_the_readmes_results_are_the_measured_ones():
     """The README's short table quotes the trees' page: each figure is what the measurements give."""
     import json
+    import statistics
 
     from handlebt.executive.results import opened_within, wilson
 
@@ -140,9 +141,14 @@ def test_the_readmes_results_are_the_measured_ones():
     readme = (ROOT / "README.md").read_text(encoding="utf-8")
     for tree in ("open_drawer", "open_fridge", "open_lever_door", "open_knob_cabinet"):
         quoted = []
-        for row in ("learned", "uniform", "learned (ideal senses)"):
+        for row in ("learned", "uniform", "learned (stiff pull)", "learned (ideal senses)"):
             episodes = rows[f"{tree} {row}"]["result"]["episodes"]
             opened = sum(opened_within(episode, 6) for episode in episodes)
             low, high = wilson(opened, len(episodes))
             quoted.append(f"{100 * opened / len(episodes):.0f} % [{100 * low:.0f}, {100 * high:.0f}]")
-        assert f"| {tree} | {quoted[0]} | {quoted[1]} | {quoted[2]} |" in readme, (tree, quoted)
+        forces = []
+        for row in ("learned", "learned (stiff pull)"):
+            peaks = [g["peak_force"] for e in rows[f"{tree} {row}"]["result"]["episodes"] for g in e["grasps"]
+                     if g.get("peak_force") is not None]
+            forces.append(f"{statistics.median(peaks):.0f} / {max(peaks):.0f} N")
+        assert f"| {tree} | {' | '.join(quoted)} | {forces[0]} (stiff: {forces[1]}) |" in readme, (tree, quoted, forces)
