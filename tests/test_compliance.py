@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 from handlebt.behaviours.compliance import REFIT_AFTER, ArticulationTracker
-from handlebt.behaviours.contact import ContactWatch
+from handlebt.behaviours.contact import ContactWatch, GuardedMove
+from handlebt.behaviours.motions import MotionState
 from handlebt.executive.cli import main
 from handlebt.models.articulation import ArticulationModel, misestimated
 from handlebt.models.task import ArticulationKind
@@ -131,3 +132,27 @@ def test_a_door_pushed_away_stops_where_the_arm_meets_its_frame(capsys):
     assert code == 1
     (collision,) = [event for event in episode["events"] if event.startswith("pull: collision: ")]
     assert "something touches the arm" in collision
+
+
+def test_a_guarded_move_in_stops_where_the_hand_is_pressed_back(pushed_robot):
+    world, robot, push = pushed_robot
+    start, orientation = robot.ee_pose()
+    goal = start + np.array([0.08, 0.0, 0.0])
+
+    def move_in(pressed_back: float) -> GuardedMove:
+        robot.command_arm(robot.posture("ready"))
+        push["force"] = np.zeros(3)
+        for _ in range(60):
+            world.step()
+        move = GuardedMove(robot, goal, orientation, robot.wrist_wrench(), speed=0.1)
+        push["force"] = np.array([-pressed_back, 0.0, 0.0])
+        while move.step() == MotionState.RUNNING:
+            world.step()
+        return move
+
+    free = move_in(0.0)
+    assert free.state == MotionState.DONE and not free.touched
+    assert np.linalg.norm(robot.ee_pose()[0] - goal) < 0.005  # all the way in
+    held_up = move_in(40.0)  # the fingertips on a panel: 40 N pressing the hand back
+    assert held_up.state == MotionState.DONE and held_up.touched
+    assert np.linalg.norm(robot.ee_pose()[0] - goal) > 0.05  # it stopped where it was pressed back
