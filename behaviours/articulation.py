@@ -145,7 +145,7 @@ class Pull(MotionBehaviour):
         if touched is not None:
             self.motion.stop()
             opened = self._measure()
-            return self.fail(FailureReason.COLLISION, f"stopped at {format_opening(opened, self._kind())} open: "
+            return self.fail(FailureReason.COLLISION, f"stopped at {format_opening(opened, self.model.kind)} open: "
                                                       f"{touched.why}")
         # along the hand's approach axis (what a pull or push loads), since the sensor was tared
         load = abs(float(self.robot.wrist_wrench()[2] - self.tare[2]))
@@ -156,14 +156,14 @@ class Pull(MotionBehaviour):
             self.motion.stop()
             opened = self._measure()
             return self.fail(FailureReason.TIMEOUT, f"the handle resists with {load:.0f} N at "
-                                                    f"{format_opening(opened, self._kind())} open (latched, or "
+                                                    f"{format_opening(opened, self.model.kind)} open (latched, or "
                                                     "it opens the other way): stopped before the grasp gives")
         lost = self.slip.slipped()
         if lost is not None:
             self.motion.stop()
             opened = self._measure()
             return self.fail(FailureReason.SLIPPED, f"the handle slipped out of the fingers at "
-                                                    f"{format_opening(opened, self._kind())} open: {lost.why}")
+                                                    f"{format_opening(opened, self.model.kind)} open: {lost.why}")
         return None
 
     def finished(self) -> Status:
@@ -176,15 +176,10 @@ class Pull(MotionBehaviour):
         else:
             fitted = fit_path(np.array(self.path)) if self.path else None
             account = f"; {fitted.model.evidence}" if fitted else ""
-        kind = self._kind()
+        kind = self.model.kind
         self.feedback_message = f"{kind} open {format_opening(opened, kind)} by the hand's " \
                                 f"travel{account}"
         return Status.SUCCESS
-
-    def _kind(self) -> ArticulationKind:
-        """What the pull is opening, as last estimated (a compliant pull may find a drawer's path a door's)."""
-        assert self.model is not None
-        return self.tracker.model.kind if self.tracker is not None else self.model.kind
 
     def _measure(self, final: bool = False) -> float:
         """How far the hand has opened it (its own travel, along the axis or about the hinge as last estimated),
@@ -195,7 +190,7 @@ class Pull(MotionBehaviour):
             opened = self.tracker.opened(self.follow.held_point())
         else:
             opened = self.model.opening_of(self.start_hand, hand)
-        measured = PullMeasurement(self._kind(), opened,
+        measured = PullMeasurement(self.model.kind, opened,
                                    self.handle_centre.round(4).tolist(), hand.round(4).tolist())
         self.ctx.blackboard.set(self.params["output"], measured.to_json())
         if final and measured.opened_enough:
