@@ -120,10 +120,10 @@ class Pull(MotionBehaviour):
                 held_at = float(np.clip((self.handle_centre - hand_position) @ approach, 0.0, MAX_HELD_AT))
                 held = hand_position + approach * held_at
                 self.tracker = ArticulationTracker(model, held)
-                goals = {ArticulationKind.DRAWER: self.param("distance"),
-                         ArticulationKind.DOOR: float(np.radians(self.param("angle")))}
-                length = self.tracker.arc_length(goals[model.kind])
-                self.follow = CompliantFollow(self.robot, self.tracker, goals, speed, self.tare, held_at,
+                goal = (self.param("distance") if model.kind == ArticulationKind.DRAWER
+                        else float(np.radians(self.param("angle"))))
+                length = self.tracker.arc_length(goal)
+                self.follow = CompliantFollow(self.robot, self.tracker, goal, speed, self.tare, held_at,
                                               timeout=5.0 + 2 * length / speed)
                 self.contact = ContactWatch(self.robot, self.tare)
                 return self.follow

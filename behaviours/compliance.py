@@ -179,7 +179,7 @@ class ArticulationTracker:
 
 
 class CompliantFollow(Motion):
-    """Open the held handle by its goal (``goals``: m for a drawer, rad for a door) along what ``tracker`` estimates,
+    """Open the held handle by ``goal`` (m for a drawer, rad for a door) along what ``tracker`` estimates,
     yielding to the force across the motion (see the module): the base carries the hand, the arm held still.
 
     Done when the estimate says it has opened its goal, or when the handle has stopped coming for
@@ -187,11 +187,10 @@ class CompliantFollow(Motion):
     Fails with ``not_opened`` when a drawer's handle turns out to swing (``ArticulationTracker.curved``).
     """
 
-    def __init__(self, robot: Robot, tracker: ArticulationTracker, goals: dict[ArticulationKind, float], speed: float,
-                 tare: np.ndarray,
+    def __init__(self, robot: Robot, tracker: ArticulationTracker, goal: float, speed: float, tare: np.ndarray,
                  held_at: float = 0.0, timeout: float = 20.0):
         super().__init__(robot, timeout)
-        self.tracker, self.goals, self.speed, self.tare = tracker, goals, speed, np.asarray(tare, dtype=float)
+        self.tracker, self.goal, self.speed, self.tare = tracker, goal, speed, np.asarray(tare, dtype=float)
         self.held_at = held_at  # m along the hand's approach axis from its grasp point to the handle's axis
         _, orientation = robot.ee_pose()
         self.start_rotation = Rotation.from_quat(orientation).as_matrix()
@@ -199,7 +198,6 @@ class CompliantFollow(Motion):
         self.hold = robot.arm_positions
         self.target = self.held_point()  # where the held point of the handle is to be
         self.best, self.still_for, self.stalled = 0.0, 0.0, False
-        self.force = np.zeros(3)  # the last force the handle exerted on the hand (odometry frame), for the record
 
     def held_point(self) -> np.ndarray:
         """The point of the handle the fingers hold (on its axis, between the finger pads), odometry frame: the
@@ -221,7 +219,7 @@ class CompliantFollow(Motion):
         held = self.held_point()
         self.tracker.update(held)
         opened = self.tracker.opened(held)
-        if opened >= self.goals[self.tracker.model.kind]:
+        if opened >= self.goal:
             self.state = MotionState.DONE
             return self.state
         if self.tracker.curved is not None:
@@ -229,9 +227,8 @@ class CompliantFollow(Motion):
             radius = self.tracker.curved.radius or 0.0
             return self.fail(FailureReason.NOT_OPENED, f"the handle does not come out straight as a drawer's does: "
                                                        f"its path curves round {radius:.2f} m off (a door?)")
-        self.force = contact_force(self.robot, self.tare)
         along = self.tracker.direction(held)
-        pushed = horizontal(self.force)
+        pushed = horizontal(contact_force(self.robot, self.tare))
         resisted = -float(pushed @ along)  # the handle holding back against the motion
         progress = self.tracker.arc_length(opened)
         if progress > self.best + PROGRESS or resisted < EASE_FROM:  # a stalled controller is not a stuck handle
