@@ -47,6 +47,9 @@ class Robot(Protocol):
     """Seconds of one control step (the skills are ticked once per step)."""
     finger_open: float
     """Each finger's travel when the hand is fully open (m)."""
+    base_footprint: tuple[float, float]
+    """Half the base's length and half its width (m), about the base frame's origin: how close it may stand to a
+    wall (``push_door`` keeps it out of a doorway)."""
 
     # -- what it senses of itself ------------------------------------------------------------
     @property

@@ -20,6 +20,7 @@ from scipy.spatial.transform import Rotation
 
 from handlebt.sim.camera import Frame
 from handlebt.sim.robot import FINGER_OPEN
+from handlebt.sim.robot_model import BASE_SIZE
 
 if TYPE_CHECKING:
     from handlebt.sim.world import SimWorld
@@ -73,6 +74,22 @@ def robot_interface(world: SimWorld) -> Any:
     senses = world.sensors
     odometry = world.odometry
     last_wrench_at = [world.sim_time]
+    readings: dict[str, tuple[int, np.ndarray]] = {}
+
+    def this_step(name: str, read: Callable[[], np.ndarray]) -> np.ndarray:
+        """A sensor's message for this control step: read once, and the same to every skill that asks until the
+        world steps (a driver publishes each sensor once a cycle; its noise is drawn once a cycle too)."""
+        cached = readings.get(name)
+        if cached is None or cached[0] != world.steps:
+            cached = readings[name] = (world.steps, read())
+        return cached[1].copy()
+
+    def read_wrench() -> np.ndarray:
+        reading = senses.wrench(world.wrist_load.copy(), world.sim_time - last_wrench_at[0])
+        last_wrench_at[0] = world.sim_time
+        if faults.ft_noise > 0:
+            reading += faults.rng.normal(0.0, faults.ft_noise, 6) * np.array([1, 1, 1, 0.1, 0.1, 0.1])
+        return reading
 
     def drifting() -> bool:
         return world.odometry_drifts
@@ -94,10 +111,11 @@ def robot_interface(world: SimWorld) -> Any:
         __slots__ = ()
         control_dt = world.control_dt
         finger_open = FINGER_OPEN
+        base_footprint = (BASE_SIZE[0] / 2, BASE_SIZE[1] / 2)
 
         @property
         def arm_positions(self) -> np.ndarray:
-            return senses.joints(arm.arm_positions)
+            return this_step("joints", lambda: senses.joints(arm.arm_positions))
 
         def arm_velocities(self) -> np.ndarray:
             return np.array([s[1] for s in arm.joint_feedback(arm.arm)])
@@ -118,11 +136,7 @@ def robot_interface(world: SimWorld) -> Any:
             return float(np.sum(self.finger_positions()))
 
         def wrist_wrench(self) -> np.ndarray:
-            reading = senses.wrench(world.wrist_load.copy(), world.sim_time - last_wrench_at[0])
-            last_wrench_at[0] = world.sim_time
-            if faults.ft_noise > 0:
-                reading += faults.rng.normal(0.0, faults.ft_noise, 6) * np.array([1, 1, 1, 0.1, 0.1, 0.1])
-            return reading
+            return this_step("wrench", read_wrench)
 
         @property
         def base_pose(self) -> np.ndarray:

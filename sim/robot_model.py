@@ -17,6 +17,7 @@ from handlebt.sim.urdf_cache import cached_urdf
 ARM_MOUNT = (0.12, 0.0, 0.25)  # Panda base on the platform, in the base frame
 CAMERA_MOUNT = (-0.05, 0.0, 1.30)  # head camera on the mast, in the base frame
 CAMERA_PITCH = 0.50  # rad, looking down
+BASE_SIZE = (0.55, 0.50, 0.25)  # m: the platform's box (length, width, height), centred on the base frame's x-y
 
 
 def _panda_body() -> str:
@@ -35,6 +36,7 @@ def _virtual_link(name: str) -> str:
 def robot_urdf() -> str:
     ax, ay, az = ARM_MOUNT
     cx, cy, cz = CAMERA_MOUNT
+    bl, bw, bh = BASE_SIZE
     return f"""<?xml version="1.0"?>
 <robot name="handlebt_mobile_manipulator">
   <material name="base_grey"><color rgba="0.25 0.27 0.30 1"/></material>
@@ -57,9 +59,9 @@ def robot_urdf() -> str:
   <link name="base_link">
     <inertial><origin xyz="0 0 0.15"/><mass value="40"/>
       <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
-    <visual><origin xyz="0 0 0.125"/><geometry><box size="0.55 0.50 0.25"/></geometry>
+    <visual><origin xyz="0 0 {bh / 2}"/><geometry><box size="{bl} {bw} {bh}"/></geometry>
       <material name="base_grey"/></visual>
-    <collision><origin xyz="0 0 0.125"/><geometry><box size="0.55 0.50 0.25"/></geometry></collision>
+    <collision><origin xyz="0 0 {bh / 2}"/><geometry><box size="{bl} {bw} {bh}"/></geometry></collision>
     <visual><origin xyz="{cx} 0 {(0.25 + cz) / 2}"/><geometry><cylinder radius="0.03" length="{cz - 0.25}"/></geometry>
       <material name="base_grey"/></visual>
   </link>

@@ -14,6 +14,7 @@ from handlebt.executive.core.runner import run_episode
 from handlebt.executive.core.tree_loader import load_tree
 from handlebt.executive.simulation import simulated_world
 from handlebt.sim.scene_config import scene_from_dict
+from handlebt.sim.sensors import IDEAL
 from handlebt.sim.world import SimWorld, build_world
 
 GRASP_ONCE = str(Path(__file__).resolve().parent.parent / "trees" / "grasp_and_pull.yaml")
@@ -120,15 +121,20 @@ def test_odometry_drifts_with_the_distance_driven_and_the_robot_still_drives_whe
 
 
 def test_sensor_faults_reach_the_senses_and_nothing_else():
-    world = build_world({"preset": "drawer", "randomize": False}, 0)
+    world = build_world({"preset": "drawer", "randomize": False}, 0, sensors=IDEAL)  # the fault's noise alone
     try:
         robot = world.robot_interface()
-        clean_wrench, clean_camera = robot.wrist_wrench(), robot.camera_frame().camera_to_world
+        clean_camera = robot.camera_frame().camera_to_world
         world.inject_faults({"ft_noise": 2.0, "camera_pose_error": 0.01}, np.random.default_rng(1))
         robot = world.robot_interface()
-        readings = np.array([robot.wrist_wrench() for _ in range(50)])
-        assert readings[:, :3].std(axis=0).mean() == pytest.approx(2.0, rel=0.4)
-        assert np.abs(readings.mean(axis=0)[:3] - clean_wrench[:3]).max() < 1.5
+        assert np.array_equal(robot.wrist_wrench(), robot.wrist_wrench())  # one reading a control step, to all
+        errors = []
+        for _ in range(50):
+            errors.append(robot.wrist_wrench() - world.wrist_load)  # the reading less the truth
+            world.step()
+        errors = np.array(errors)
+        assert errors[:, :3].std(axis=0).mean() == pytest.approx(2.0, rel=0.4)
+        assert np.abs(errors.mean(axis=0)[:3]).max() < 1.5
         shifted = robot.camera_frame().camera_to_world
         assert 0.001 < np.linalg.norm(shifted[:3, 3] - clean_camera[:3, 3]) < 0.08
     finally:

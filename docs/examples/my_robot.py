@@ -20,6 +20,7 @@ class MyRobot:
 
     control_dt = CONTROL_DT
     finger_open = 0.04
+    base_footprint = (0.30, 0.25)  # m: half the base's length and width
 
     def __init__(self) -> None:
         self._base = np.zeros(3)  # x, y, yaw by odometry
