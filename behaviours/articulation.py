@@ -13,19 +13,39 @@ or a door that opens the other way, resists), and measures how far it opened by 
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
 from py_trees.common import Status
 from scipy.spatial.transform import Rotation
 
-from handlebt.behaviours.compliance import ArticulationTracker, CompliantFollow
-from handlebt.behaviours.contact import ContactWatch
+from handlebt.behaviours.compliance import HINGE_PRIOR, ArticulationTracker, CompliantFollow
+from handlebt.behaviours.contact import ContactWatch, GuardedMove
 from handlebt.behaviours.handles import bar_thickness, handle_of, is_knob, lever_frame, lever_shaft
 from handlebt.behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
-from handlebt.behaviours.motions import ArcMove, FollowWithBase, door_path, drawer_path
+from handlebt.behaviours.motions import (
+    ArcMove,
+    BaseMove,
+    CartesianMove,
+    FollowWithBase,
+    GripperMove,
+    door_path,
+    drawer_path,
+)
+from handlebt.behaviours.pushing import (
+    PUSH_HINGE_PRIOR,
+    STANDOFF,
+    ArcPush,
+    DoorSeen,
+    PushPlan,
+    StanceMove,
+    door_seen,
+    push_stance,
+    tucked_pose,
+)
 from handlebt.behaviours.sensing import WRIST_TARE, SlipWatch, grip
-from handlebt.executive.core.behaviour import FailureReason
+from handlebt.executive.core.behaviour import FailureReason, ParameterError
 from handlebt.executive.core.context import EpisodeContext
 from handlebt.executive.core.params import Param
 from handlebt.executive.core.registry import node
@@ -190,12 +210,173 @@ class Pull(MotionBehaviour):
             opened = self.tracker.opened(self.follow.held_point())
         else:
             opened = self.model.opening_of(self.start_hand, hand)
-        measured = PullMeasurement(self.model.kind, opened,
-                                   self.handle_centre.round(4).tolist(), hand.round(4).tolist())
+        estimate = self.tracker.model if self.tracker is not None else self.model
+        measured = PullMeasurement(self.model.kind, opened, self.handle_centre.round(4).tolist(),
+                                   hand.round(4).tolist(), estimate)
         self.ctx.blackboard.set(self.params["output"], measured.to_json())
         if final and measured.opened_enough:
             self.ctx.blackboard.set(OPENED_KEY, [*self.ctx.blackboard.get(OPENED_KEY, []), measured.to_json()])
         return measured.opened
+
+
+PUSH_SQUEEZE = 20.0  # N: the fingers closed for pushing (a fist, not a grip)
+PUSH_ROUNDS = 3  # pushes at most: the first, and two more after stepping the base closer
+TOUCH_BEYOND = 0.06  # m past the panel's estimated plane the hand may move in before it must have touched
+
+
+@node("push_door", category="articulation", writes=(OPENED_KEY,), params=(
+    Param("handle", "mapping", "The handle the door was cracked open by (a detection: its box says which way the "
+                               "closed panel faces).", "{handle}", value_type="handle"),
+    Param("opening", "mapping", "What the pull that cracked the door open measured (pull writes it, with the "
+                                "hinge it estimated).", "{opening}", value_type="opening"),
+    Param("angle", "float", "How far to push the door open.", 75.0, unit="deg", minimum=5.0, maximum=110.0),
+    Param("speed", "float", "Speed of the hand round the hinge.", 0.10, unit="m/s", minimum=0.01, maximum=0.5),
+    Param("output", "str", "Blackboard key the push's measurement is written to (how far the door is open, by the "
+                           "hand on its panel).", "opening", blackboard=False, direction="out",
+          value_type="opening"),
+))
+class PushDoor(MotionBehaviour):
+    """Push open a door that opens away from the robot, once it is unlatched and ajar and the hand has let go:
+    put it after ``pull: {swing: away}`` (which cracks it open holding the handle), ``release`` and ``retreat``.
+
+    The base moves to a stance facing the door, its footprint short of the door's plane (it never enters the
+    doorway); the hand closes, moves in until it touches the panel, and swings round the hinge the pull
+    estimated, pushing the door ahead of it (``handlebt.behaviours.pushing``). Fails with ``missing_input`` when
+    ``opening`` is not a door's and ``unreachable`` when no stance lets the arm reach the push; where the arm's
+    reach ends short of ``angle``, the base steps closer (the hand holding the door) and the push goes on, up to
+    three pushes. How far the door opened is the hand's angle round the hinge, refitted from its own path, its
+    fingertips on the panel: put ``verify: {check: opened}`` after it.
+    """
+
+    def __init__(self, name: str, params: dict[str, Any], ctx: EpisodeContext):
+        super().__init__(name, params, ctx)
+        self.plan: PushPlan | None = None
+        self.measured: PullMeasurement | None = None
+        self.push: ArcPush | None = None
+        self.seen: DoorSeen | None = None  # the door as the camera last saw it, after the last push
+        self.tare = np.zeros(6)
+
+    def phases(self) -> Iterator[Phase]:
+        try:
+            self.measured = PullMeasurement.from_json(self.param("opening"))
+        except (KeyError, TypeError, ValueError) as exc:
+            raise ParameterError(f"parameter 'opening' is not what pull writes ({type(exc).__name__}: {exc}); pass "
+                                 "\"{opening}\"") from None
+        self.plan, self.push, self.seen = None, None, None
+        return self._phases(self.measured, float(np.radians(self.param("angle"))))
+
+    def _phases(self, measured: PullMeasurement, goal: float) -> Iterator[Phase]:
+        """Stand, reach, touch and push; then, while the arm's reach ended the push short of the goal, step the
+        base closer (the hand holding the door where it is) and push on."""
+        handle = np.asarray(measured.handle)
+        box, seen_as = handle_of(self)
+        out = box.rotation[:, 0]  # the closed panel's normal, toward the robot
+        # a point of the closed panel's face: perception's hinge is on it (the pull's refit moves the hinge's circle
+        # centre off it); else the handle's box, its back against the face
+        wall = (seen_as.hinge_point if seen_as is not None and seen_as.hinge_point is not None
+                else box.centre - box.half_extents[0] * out)
+
+        def plan():
+            model = measured.model
+            if measured.kind != ArticulationKind.DOOR or model is None or model.hinge_point is None:
+                raise PhaseFailure(FailureReason.MISSING_INPUT, "the opening measured is not a door's with an "
+                                                                "estimated hinge: nothing to push round")
+            self.plan = push_stance(self.robot, model, handle, out, wall, max(0.0, min(measured.opened, goal)), goal,
+                                    self.robot.base_footprint)
+            if self.plan is None:
+                raise PhaseFailure(FailureReason.UNREACHABLE, "no stance short of the door's plane lets the arm reach "
+                                                              "the push")
+            return GripperMove(self.robot, close=True, force=PUSH_SQUEEZE)
+
+        def withdraw():  # the hand in by the base, clear of the door, while the base moves
+            assert self.plan is not None
+            if not self.plan.moved:
+                return None
+            tucked = tucked_pose(self.robot)
+            if tucked is None:
+                raise PhaseFailure(FailureReason.UNREACHABLE, "the arm cannot draw the hand in to move the base")
+            return CartesianMove(self.robot, *tucked, speed=0.2)
+
+        def stand():
+            assert self.plan is not None
+            return BaseMove(self.robot, self.plan.base, speed=0.2) if self.plan.moved else None
+
+        def reach():
+            assert self.plan is not None
+            return CartesianMove(self.robot, *self.plan.pose(self.plan.start, STANDOFF), speed=0.2)
+
+        def touch():
+            assert self.plan is not None
+            self.tare = self.robot.wrist_wrench()  # the hand free, in the air
+            return GuardedMove(self.robot, *self.plan.pose(self.plan.start, -TOUCH_BEYOND), self.tare, speed=0.05)
+
+        def push():
+            assert self.plan is not None
+            prior = self.push.tracker.model if self.push is not None else None
+            weight = HINGE_PRIOR if self.seen is not None else PUSH_HINGE_PRIOR  # a hinge seen holds the refit
+            self.seen = None
+            length = (self.plan.goal - self.plan.start) * self.plan.radius
+            self.push = ArcPush(self.robot, self.plan, handle, self.param("speed"), self.tare, prior, weight,
+                                timeout=5.0 + 2 * length / self.param("speed"))
+            return self.push
+
+        def step_closer():
+            assert self.plan is not None
+            return StanceMove(self.robot, self.plan.base)
+
+        yield from [("close the hand", plan), ("withdraw", withdraw), ("stand", stand), ("reach", reach),
+                    ("touch", touch), ("push", push)]
+        for _ in range(PUSH_ROUNDS - 1):
+            assert self.push is not None and self.plan is not None
+            hand = self.robot.ee_pose()[0]
+            opened = self._look(hand)
+            if self.push.stalled or opened >= goal:
+                return
+            restance = push_stance(self.robot, self.push.tracker.model, handle, out, wall, opened, goal,
+                                   self.robot.base_footprint, hand=hand)
+            if restance is None:
+                return
+            self.plan = restance
+            yield from [("step closer", step_closer), ("push on", push)]
+        self._look(self.robot.ee_pose()[0])
+
+    def _look(self, hand: np.ndarray) -> float:
+        """How far open the door is now: as the camera sees its panel past the doorway (``door_seen``), which also
+        corrects the hinge the push goes on about; else by the hand's angle round the hinge as estimated."""
+        assert self.push is not None and self.plan is not None
+        frame = self.robot.camera_frame()
+        self.seen = door_seen(frame.back_project(frame.valid_depth()), self.plan, hand)
+        if self.seen is None:
+            return self.push.opened(hand)
+        model = self.push.tracker.model
+        self.push.tracker.model = dataclasses.replace(
+            model, hinge_point=self.seen.hinge, radius=float(np.linalg.norm((hand - self.seen.hinge)[:2])),
+            evidence=f"{model.evidence}; its panel seen {np.degrees(self.seen.angle):.0f} deg open "
+                     f"({self.seen.points} points)")
+        return self.seen.angle
+
+    def finished(self) -> Status:
+        opened = self._measure(final=True)
+        assert self.push is not None
+        why = ("; it stopped coming (at its stop, or held)" if self.push.stalled
+               else "; as far as the arm reaches" if self.push.out_of_reach else "")
+        self.feedback_message = (f"door pushed open {format_opening(opened, ArticulationKind.DOOR)} by the hand on "
+                                 f"its panel{why}")
+        return Status.SUCCESS
+
+    def _measure(self, final: bool = False) -> float:
+        """How far open the door is by the hand's angle round the hinge (written as the output; a push that ends
+        with it open enough joins the robot's record)."""
+        assert self.plan is not None and self.measured is not None
+        hand = self.robot.ee_pose()[0]
+        opened = (self.seen.angle if self.seen is not None else self.push.opened(hand) if self.push is not None
+                  else self.plan.opened(hand))
+        model = self.push.tracker.model if self.push is not None else self.measured.model
+        measured = PullMeasurement(ArticulationKind.DOOR, opened, self.measured.handle, hand.round(4).tolist(), model)
+        self.ctx.blackboard.set(self.params["output"], measured.to_json())
+        if final and measured.opened_enough:
+            self.ctx.blackboard.set(OPENED_KEY, [*self.ctx.blackboard.get(OPENED_KEY, []), measured.to_json()])
+        return opened
 
 
 @node("press_lever", category="articulation", params=(

@@ -88,6 +88,7 @@ class ArticulationTracker:
     model: ArticulationModel
     start: np.ndarray
     refits: int = 0
+    prior_weight: float = HINGE_PRIOR  # m²: how much the first estimate's hinge holds the refit
 
     def __post_init__(self) -> None:
         self.path: list[np.ndarray] = [np.asarray(self.start, dtype=float)]
@@ -127,7 +128,7 @@ class ArticulationTracker:
 
     def _refit_hinge(self, hand: np.ndarray) -> None:
         """The hinge (a vertical axis) that best puts the hand's path on a circle through where it started,
-        drawn toward perception's hinge by ``HINGE_PRIOR`` (a short arc says little about its radius).
+        drawn toward perception's hinge by ``prior_weight`` (a short arc says little about its radius).
 
         Every point p of a circle about c through the start s has |p|² - |s|² = 2 c·(p - s): linear in c,
         solved by least squares with the prior as a ridge."""
@@ -135,8 +136,8 @@ class ArticulationTracker:
         start = self.start[:2]
         moved = np.array(self.path)[:, :2] - start
         prior = self.prior.hinge_point[:2] - start
-        normal = 4.0 * moved.T @ moved + HINGE_PRIOR * np.eye(2)
-        rhs = 2.0 * moved.T @ np.sum(moved ** 2, axis=1) + HINGE_PRIOR * prior
+        normal = 4.0 * moved.T @ moved + self.prior_weight * np.eye(2)
+        rhs = 2.0 * moved.T @ np.sum(moved ** 2, axis=1) + self.prior_weight * prior
         centre = np.linalg.solve(normal, rhs)
         radius = float(np.linalg.norm(centre))
         if not MIN_RADIUS < radius < MAX_RADIUS:

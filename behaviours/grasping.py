@@ -202,25 +202,37 @@ class Release(MotionBehaviour):
     Param("distance", "float", "How far to back the hand away, against its approach direction.", 0.10,
           unit="m", minimum=0.0, maximum=0.5),
     Param("speed", "float", "Speed of the retreat.", 0.2, unit="m/s", minimum=0.01, maximum=0.5),
+    Param("lift", "float", "How far to raise the hand first, the fingers open: a lever let go of springs up "
+                           "against the upper finger, and backing out from under it would drag its door along.",
+          0.0, unit="m", minimum=0.0, maximum=0.1),
 ))
 class Retreat(MotionBehaviour):
-    """Back the hand straight out along its approach axis (the base backs off when the arm cannot)."""
+    """Back the hand straight out along its approach axis (the base backs off when the arm cannot reach the whole
+    way), raising it by ``lift`` first."""
 
     def phases(self) -> list[Phase]:
+        def lift():
+            up = self.param("lift")
+            if up <= 0:
+                return None
+            position, orientation = self.robot.ee_pose()
+            return CartesianMove(self.robot, position + np.array([0.0, 0.0, up]), orientation, speed=0.05)
+
         def back_off():
             robot = self.robot
             position, orientation = robot.ee_pose()
             approach_axis = Rotation.from_quat(orientation).as_matrix()[:, 2]
             distance = self.param("distance")
+            along = [position - share * distance * approach_axis for share in (0.25, 0.5, 0.75)]
             move = CartesianMove(self.robot, position - distance * approach_axis, orientation,
                                  speed=self.param("speed"))
-            if move.state != MotionState.FAILED:
+            if move.state != MotionState.FAILED and all(robot.solve_ik(point, orientation).ok for point in along):
                 return move
             x, y, yaw = robot.base_pose
             return BaseMove(self.robot, (x - distance * np.cos(yaw), y - distance * np.sin(yaw), yaw),
                             speed=self.param("speed"))
 
-        return [("back off", back_off)]
+        return [("lift", lift), ("back off", back_off)]
 
 
 CHECKS = ("grasp", "opened")

@@ -8,7 +8,7 @@ reason when one fails, and holds the robot still when the tree interrupts it.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from typing import Any
 
 from py_trees.common import Status
@@ -39,7 +39,8 @@ class MotionBehaviour(Skill):
         self._phase = ""
         self._failed: Status | None = None
 
-    def phases(self) -> list[Phase]:
+    def phases(self) -> Iterable[Phase]:
+        """The phases in order: a list, or a generator that decides the next once the last is done."""
         raise NotImplementedError
 
     @property

@@ -101,27 +101,35 @@ OPENED_KEY = "opened_handles"
 
 @dataclass
 class PullMeasurement:
-    """What the robot measured of a pull, from its own hand's travel: what moved (``kind``), how far
-    (``opened``: m for a drawer, rad for a door), where the handle was when it began (``handle``) and
-    where the hand left it (``handle_end``)."""
+    """What the robot measured of a pull (or a push), from its own hand's travel: what moved (``kind``), how far
+    (``opened``: m for a drawer, rad for a door), where the handle was when it began (``handle``), where the hand
+    left it (``handle_end``), and the line or hinge it moved along as last estimated (``model``: an
+    ``ArticulationModel``, which a later skill on the same door, ``push_door``, starts from)."""
 
     kind: ArticulationKind
     opened: float
     handle: list[float]
     handle_end: list[float]
+    model: Any = None  # ArticulationModel | None (models.articulation imports this module)
 
     @property
     def opened_enough(self) -> bool:
         return self.opened >= OPEN_ENOUGH[self.kind]
 
     def to_json(self) -> dict[str, Any]:
-        return {"kind": str(self.kind), "opened": round(float(self.opened), 5), "handle": list(self.handle),
+        data = {"kind": str(self.kind), "opened": round(float(self.opened), 5), "handle": list(self.handle),
                 "handle_end": list(self.handle_end)}
+        if self.model is not None:
+            data["model"] = self.model.to_json()
+        return data
 
     @classmethod
     def from_json(cls, data: dict[str, Any]) -> PullMeasurement:
+        from handlebt.models.articulation import ArticulationModel  # a cycle at import time: the model needs the kind
+
+        model = ArticulationModel.from_json(data["model"]) if data.get("model") else None
         return cls(ArticulationKind(data["kind"]), float(data["opened"]), list(data["handle"]),
-                   list(data.get("handle_end", data["handle"])))
+                   list(data.get("handle_end", data["handle"])), model)
 
 
 @dataclass

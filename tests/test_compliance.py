@@ -1,6 +1,7 @@
 """A user opens drawers and doors whose motion the robot misjudged: the compliant pull follows what the handle
 allows, and re-estimates the drawer's line or the door's hinge from its own hand's path; the stiff pull, the
-baseline, fights the mechanism along the wrong estimate."""
+baseline, fights the mechanism along the wrong estimate. A door that opens away is cracked open by its handle and
+pushed open by its panel, the camera checking how far."""
 
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ import pytest
 from handlebt.behaviours.compliance import REFIT_AFTER, ArticulationTracker
 from handlebt.behaviours.contact import ContactWatch, GuardedMove
 from handlebt.behaviours.motions import MotionState
+from handlebt.behaviours.pushing import PushPlan, door_seen
 from handlebt.executive.cli import main
 from handlebt.models.articulation import ArticulationModel, misestimated
 from handlebt.models.task import ArticulationKind
@@ -125,13 +127,48 @@ def test_the_arm_feels_a_push_on_its_forearm_but_not_one_its_wrist_sensor_accoun
     assert "something touches the arm" in felt.why
 
 
-def test_a_door_pushed_away_stops_where_the_arm_meets_its_frame(capsys):
-    # this seed's door opens away; pushing it some 16 deg round brings the arm against the doorway's frame
-    code = main(["run", "open_lever_door", "--seed", "100000", "--scene-set", "swing=push", "--no-record", "--json"])
+def test_a_door_that_opens_away_is_cracked_by_its_lever_then_pushed_open_by_its_panel(capsys):
+    # this seed's door opens away, and is wide: its hinge was outside the camera's view, estimated 16 cm short
+    code = main(["run", "open_lever_door", "--seed", "100008", "--scene-set", "swing=push", "--no-record", "--json"])
     episode = json.loads(capsys.readouterr().out)["episodes"][0]
-    assert code == 1
-    (collision,) = [event for event in episode["events"] if event.startswith("pull: collision: ")]
-    assert "something touches the arm" in collision
+    assert episode["events"][0].startswith("pull: timeout")  # pulled first: it will not come toward the robot
+    assert code == 0 and episode["grasps"][-1]["judged"] == "grasp+pull"  # the robot's verdict ...
+    assert episode["openings"]["door"] >= np.radians(60.0)  # ... and the referee's
+    assert episode["grasps"][-1]["outcome"] == "grasp+pull"
+
+
+def panel_plan() -> PushPlan:
+    """A door closed along +y from a hinge at the origin, the robot on its -x side, opening away about +z."""
+    return PushPlan(base=np.array([-0.6, 0.2, 0.0]), hinge=np.zeros(3), axis=np.array([0.0, 0.0, -1.0]),
+                    closed=np.array([0.0, 1.0, 0.0]), radius=0.2, height=1.0, start=0.0, goal=np.radians(80.0),
+                    handle=np.array([-0.05, 0.55, 1.0]), wall=np.array([0.0, 0.3, 1.0]))
+
+
+def seen_room(angle: float, rng: np.random.Generator) -> np.ndarray:
+    """Depth points of that room with the door open ``angle``: its panel (front face), the wall beside the doorway
+    and the doorway's side at the hinge, each with a few millimetres of noise."""
+    along = rng.uniform(0.0, 0.6, 3000)
+    heights = rng.uniform(0.1, 1.9, 3000)
+    panel = np.stack([along * np.sin(angle), along * np.cos(angle), heights], axis=1)
+    wall = np.stack([np.zeros(2000), rng.uniform(-1.0, -0.01, 2000), rng.uniform(0.1, 1.9, 2000)], axis=1)
+    jamb = np.stack([rng.uniform(0.0, 0.12, 1000), np.full(1000, -0.003), rng.uniform(0.1, 1.9, 1000)], axis=1)
+    points = np.concatenate([panel, wall, jamb])
+    return points + rng.normal(0.0, 0.003, points.shape)
+
+
+def test_the_camera_sees_how_far_a_pushed_door_is_open_and_where_its_hinge_is():
+    rng = np.random.default_rng(0)
+    plan = panel_plan()
+    for degrees in (30.0, 55.0, 80.0):
+        angle = np.radians(degrees)
+        hand = np.array([0.25 * np.sin(angle) - 0.01, 0.25 * np.cos(angle), 1.0])  # its fingertips on the panel
+        seen = door_seen(seen_room(angle, rng), plan, hand)
+        assert seen is not None and abs(np.degrees(seen.angle) - degrees) < 2.0
+        assert np.linalg.norm(seen.hinge[:2]) < 0.03
+    # a hand that is nowhere near the line fitted: what the camera saw is not the panel it pushes
+    assert door_seen(seen_room(np.radians(55.0), rng), plan, np.array([0.3, 0.0, 1.0])) is None
+    # a door still shut shows no panel past the doorway
+    assert door_seen(seen_room(0.0, rng), plan, np.array([-0.01, 0.25, 1.0])) is None
 
 
 def test_a_guarded_move_in_stops_where_the_hand_is_pressed_back(pushed_robot):

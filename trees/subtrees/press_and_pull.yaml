@@ -2,13 +2,18 @@
 # Open a latched door by its held lever: press the lever down about its shaft (drawing the latch),
 # swing the door `angle` along its hinge arc with the lever still down (the base follows), and check it
 # opened at least `min_angle`. The robot cannot see which way a door opens: it pulls first, and when
-# the door will not come (the pull fails), pushes it the other way, the lever still down. When both
-# fail, open the hand and back off, and fail with the reason so the caller can look again.
+# the door will not come (the pull fails), pushes it the other way, the lever still down, just far enough
+# to crack it open (`crack`); then it lets go and pushes the door open by its panel, the base short of the
+# doorway (push_door). When both fail, open the hand and back off, and fail with the reason so the caller
+# can look again.
 name: press-and-pull
 parameters:
   press: 45.0       # deg the lever is turned down (latches free at about 25-35)
   angle: 75.0       # deg the door is swung
   min_angle: 60.0   # deg it must be open to succeed
+  crack: 10.0       # deg a door that opens away is pushed holding the lever, before the hand lets go and pushes
+  push_angle: 80.0  # deg it is then pushed open by its panel (the camera checks how far: the hand's own
+                    # estimate can be 10-20 deg off where the hinge was out of the camera's view)
   control: compliant  # compliant: the hand yields to the door; stiff: along the first estimate (the baseline)
 inputs: [handle]   # the held lever (what select_handle writes)
 root:
@@ -24,7 +29,10 @@ root:
       - sequence:
           name: it will not come toward the robot, push it
           children:
-            - pull: {angle: "${angle}", speed: 0.10, swing: away, control: "${control}"}
+            - pull: {angle: "${crack}", speed: 0.10, swing: away, control: "${control}"}
+            - release: {}
+            - retreat: {distance: 0.08, lift: 0.03}   # clear of the lever as it springs up
+            - push_door: {angle: "${push_angle}", speed: 0.05}
             - verify: {check: opened, min_angle: "${min_angle}"}
       - success_is_failure:
           name: back off
