@@ -20,12 +20,11 @@ import numpy as np
 from py_trees.common import Status
 from scipy.spatial.transform import Rotation
 
-from handlebt.behaviours.compliance import HINGE_PRIOR, ArticulationTracker, CompliantFollow
+from handlebt.behaviours.compliance import HINGE_PRIOR, ArticulationTracker, CompliantFollow, YieldingArc
 from handlebt.behaviours.contact import ContactWatch, GuardedMove
 from handlebt.behaviours.handles import bar_thickness, handle_of, is_knob, lever_frame, lever_shaft
 from handlebt.behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
 from handlebt.behaviours.motions import (
-    ArcMove,
     BaseMove,
     CartesianMove,
     FollowWithBase,
@@ -401,7 +400,7 @@ class PressLever(MotionBehaviour):
     def __init__(self, name: str, params: dict[str, Any], ctx: EpisodeContext):
         super().__init__(name, params, ctx)
         self.slip: SlipWatch | None = None
-        self.arc: ArcMove | None = None
+        self.arc: YieldingArc | None = None
 
     def phases(self) -> list[Phase]:
         box, model = handle_of(self)
@@ -417,8 +416,10 @@ class PressLever(MotionBehaviour):
                 raise PhaseFailure(FailureReason.MISSED, f"the hand holds no lever: {sensed.why}")
             self.slip.hold()
             angle = np.radians(self.param("angle"))
-            self.arc = ArcMove(self.robot, pivot, axis, angle, np.radians(self.param("speed")),
-                               timeout=2.0 + 2 * angle / np.radians(self.param("speed")))
+            tare = self.ctx.sensors.get(WRIST_TARE, None)  # the wrist's reading with the hand free (approach's)
+            self.arc = YieldingArc(self.robot, pivot, axis, angle, np.radians(self.param("speed")),
+                                   self.robot.wrist_wrench() if tare is None else tare,
+                                   timeout=2.0 + 2 * angle / np.radians(self.param("speed")))
             return self.arc
 
         return [("press", turn)]

@@ -26,7 +26,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from handlebt.behaviours.motions import GripperMove, Motion, MotionState, base_carrying, base_in_hand
+from handlebt.behaviours.motions import ArcMove, GripperMove, Motion, MotionState, base_carrying, base_in_hand
 from handlebt.behaviours.robot import Robot
 from handlebt.executive.core.behaviour import FailureReason
 from handlebt.models.articulation import ArticulationModel, PathFit, fit_path
@@ -287,3 +287,34 @@ class CentringClose(GripperMove):
 
     def stop(self) -> None:
         self.robot.command_arm(self.robot.arm_positions)
+
+
+MAX_YIELD = 0.02  # m a yielding arc's hand may give way across its motion (a shaft estimated a couple of cm off)
+
+
+class YieldingArc(ArcMove):
+    """``ArcMove`` that yields across its motion to the force the wrist feels, as ``CompliantFollow`` does
+    (``ADMITTANCE``): a held lever turned about a shaft estimated a centimetre off is followed round its own shaft
+    instead of being forced round the estimate (which pressed it with 50-75 N across its motion, measured).
+    ``tare`` is the wrist's reading with the hand free. The hand turns about a horizontal axis here, so its own
+    weight shifts in the sensor's frame by up to a few newtons: within ``MAX_YIELD`` it drifts a few mm."""
+
+    def __init__(self, robot: Robot, pivot: np.ndarray, axis: np.ndarray, angle: float, speed: float,
+                 tare: np.ndarray, timeout: float = 6.0):
+        self.offset = np.zeros(3)  # how far the hand has given way, added to the arc (before the arc is built)
+        super().__init__(robot, pivot, axis, angle, speed, timeout=timeout)
+        self.tare = np.asarray(tare, dtype=float)
+
+    def pose_at(self, fraction: float) -> tuple[np.ndarray, np.ndarray]:
+        position, orientation = super().pose_at(fraction)
+        return position + self.offset, orientation
+
+    def _step(self) -> MotionState:
+        hand = self.robot.ee_pose()[0]
+        along = unit(np.cross(self.axis, hand - self.pivot))
+        force = contact_force(self.robot, self.tare)
+        offset = self.offset + ADMITTANCE * (force - (force @ along) * along) * self.robot.control_dt
+        norm = float(np.linalg.norm(offset))
+        self.offset = offset * (MAX_YIELD / norm) if norm > MAX_YIELD else offset
+        self.goal = self.pose_at(1.0)[0]
+        return super()._step()
