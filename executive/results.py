@@ -75,14 +75,14 @@ def opened_within(episode: dict[str, Any], attempts: int) -> bool:
 
 
 def _tree_rows(results: dict[str, Any]) -> list[str]:
-    lines = ["| tree | sampling | senses | pull | opened by the 1st attempt | ≤ 3 attempts | "
+    lines = ["| tree | sampling | scenes | senses | pull | opened by the 1st attempt | ≤ 3 attempts | "
              "≤ 6 (after looking again) | tree succeeded | unreachable | attempts per episode | agreement | "
              "peak force, median | maximum | "
              "wall time per episode |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for row, data in results.items():
         tree, rest = row.split(" ", 1)
-        sampling, _, senses = rest.partition(" ")
+        sampling, _, variant = rest.partition(" ")
         episodes = data["episodes"]
         n = len(episodes)
         within = {k: sum(opened_within(e, k) for e in episodes) for k in (1, 3, 6)}
@@ -90,12 +90,13 @@ def _tree_rows(results: dict[str, Any]) -> list[str]:
         unreachable = sum((e.get("failure") or {}).get("reason") == "unreachable" for e in episodes)
         wall = sum(e["wall_time"] for e in episodes) / n
         agreement = "–" if data.get("agreement") is None else f"{data['agreement']:.2f}"
-        variant = senses.strip("()")  # the row's one change from the default world and pull, if any
-        senses = variant.removesuffix(" senses") if variant.endswith(" senses") else "realistic"
-        pull = variant.removesuffix(" pull") if variant.endswith(" pull") else "compliant"
+        changes = [c for c in variant.strip("()").split(", ") if c]  # the row's changes from the defaults, if any
+        senses = next((c.removesuffix(" senses") for c in changes if c.endswith(" senses")), "realistic")
+        pull = next((c.removesuffix(" pull") for c in changes if c.endswith(" pull")), "compliant")
+        scenes = ", ".join(c for c in changes if not c.endswith((" senses", " pull"))) or "default"
         peaks = [g["peak_force"] for e in episodes for g in e.get("grasps", []) if g.get("peak_force") is not None]
         force = f"{statistics.median(peaks):.0f} N | {max(peaks):.0f} N" if peaks else "– | –"
-        lines.append(f"| {tree} | {sampling} | {senses} | {pull} | {rate(within[1], n)} | {rate(within[3], n)} | "
+        lines.append(f"| {tree} | {sampling} | {scenes} | {senses} | {pull} | {rate(within[1], n)} | {rate(within[3], n)} | "
                      f"**{rate(within[6], n)}** | {rate(succeeded, n)} | {unreachable} | {data['mean_attempts']:.1f} "
                      f"| {agreement} | {force} | {wall:.2f} s |")
     return lines
@@ -112,6 +113,10 @@ def _tree_measurements(episodes: int = 50) -> tuple[Measurement, ...]:
             for tree in TREES for sampling, extra in (("learned", ()), ("uniform", ("--set", "model=null")))]
     rows += [Measurement(f"{tree} learned (stiff pull)", command(tree, "--set", "control=stiff")) for tree in TREES]
     rows += [Measurement(f"{tree} learned (ideal senses)", command(tree, "--sensors", "ideal")) for tree in TREES]
+    pushed = ("--scene-set", "swing=push")  # lever doors in a wall's doorway, opening away from the robot
+    rows += [Measurement("open_lever_door learned (doors that open away)", command("open_lever_door", *pushed)),
+             Measurement("open_lever_door learned (doors that open away, stiff pull)",
+                         command("open_lever_door", *pushed, "--set", "control=stiff"))]
     return tuple(rows)
 
 
@@ -235,7 +240,9 @@ TABLES = {table.name: table for table in (
         "handle's box (`--set model=null`); the *stiff pull* rows are the baseline the compliant pull replaced "
         "(`--set control=stiff`: the hand carried along perception's first estimate of the drawer's line or the "
         "door's arc, whatever the handle does); the *ideal senses* rows are an ablation (`--sensors ideal`: exact "
-        "depth, encoders, force and odometry, on the same scenes). The *peak force* is the referee's: per attempt, "
+        "depth, encoders, force and odometry, on the same scenes); the *doors that open away* rows are the lever "
+        "door hung in a wall's doorway (`--scene-set swing=push`: the robot is not told, and pulls first). The "
+        "*peak force* is the referee's: per attempt, "
         "the most net contact force between the robot and the furniture (ground truth, for scoring only). "
         "*Opened within k attempts* is the referee's "
         "verdict from ground truth; *unreachable* counts the episodes that ended so (a scene outside the "
