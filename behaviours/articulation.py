@@ -1,13 +1,15 @@
 """Articulation skills: opening what a held handle belongs to.
 
-``press_lever`` turns a held lever down about its shaft, drawing the latch of the door it is on, and
-keeps it down. ``pull`` starts from what the robot estimated the handle belongs to when it saw it
-(``detect_handle``'s ``opens``: a drawer slides along its front's normal, a door swings about the hinge at its
-panel's far edge) and carries the hand by driving the base, the arm held still: compliantly by default,
+``press_lever`` turns a held lever down about its shaft, drawing the latch of the door it is on, and keeps it
+down, yielding across the turn. ``pull`` starts from what the robot estimated the handle belongs to when it saw
+it (``detect_handle``'s ``opens``: a drawer slides along its front's normal, a door swings about the hinge at
+its panel's far edge) and carries the hand by driving the base, the arm held still: compliantly by default,
 yielding to the force the wrist feels across the motion and re-estimating the line or arc from the hand's
 own path (``handlebt.behaviours.compliance``); or stiffly along the first estimate (``control: stiff``, the
 baseline). It watches the fingers for a slip and the wrist's force while the handle gets going (a latch,
 or a door that opens the other way, resists), and measures how far it opened by its own hand's travel.
+``push_door`` pushes open, by its panel, a door that opens away once a pull has cracked it
+(``handlebt.behaviours.pushing``).
 """
 
 from __future__ import annotations
@@ -230,8 +232,9 @@ TOUCH_BEYOND = 0.06  # m past the panel's estimated plane the hand may move in b
                                 "hinge it estimated).", "{opening}", value_type="opening"),
     Param("angle", "float", "How far to push the door open.", 75.0, unit="deg", minimum=5.0, maximum=110.0),
     Param("speed", "float", "Speed of the hand round the hinge.", 0.10, unit="m/s", minimum=0.01, maximum=0.5),
-    Param("output", "str", "Blackboard key the push's measurement is written to (how far the door is open, by the "
-                           "hand on its panel).", "opening", blackboard=False, direction="out",
+    Param("output", "str", "Blackboard key the push's measurement is written to (how far the door is open, as the "
+                           "camera saw its panel, else by the hand on it).", "opening", blackboard=False,
+          direction="out",
           value_type="opening"),
 ))
 class PushDoor(MotionBehaviour):
@@ -241,10 +244,11 @@ class PushDoor(MotionBehaviour):
     The base moves to a stance facing the door, its footprint short of the door's plane (it never enters the
     doorway); the hand closes, moves in until it touches the panel, and swings round the hinge the pull
     estimated, pushing the door ahead of it (``handlebt.behaviours.pushing``). Fails with ``missing_input`` when
-    ``opening`` is not a door's and ``unreachable`` when no stance lets the arm reach the push; where the arm's
-    reach ends short of ``angle``, the base steps closer (the hand holding the door) and the push goes on, up to
-    three pushes. How far the door opened is the hand's angle round the hinge, refitted from its own path, its
-    fingertips on the panel: put ``verify: {check: opened}`` after it.
+    ``opening`` is not a door's and ``unreachable`` when no stance lets the arm reach the push. After each push the
+    camera measures the door (``door_seen``); where it saw the door short of ``angle``, or the arm's reach ended
+    first, the base steps closer (the hand holding the door) and the push goes on, up to three pushes. How far
+    the door opened is the camera's angle, else the hand's own round the hinge refitted from its path: put
+    ``verify: {check: opened}`` after it.
     """
 
     def __init__(self, name: str, params: dict[str, Any], ctx: EpisodeContext):
@@ -265,8 +269,9 @@ class PushDoor(MotionBehaviour):
         return self._phases(self.measured, float(np.radians(self.param("angle"))))
 
     def _phases(self, measured: PullMeasurement, goal: float) -> Iterator[Phase]:
-        """Stand, reach, touch and push; then, while the arm's reach ended the push short of the goal, step the
-        base closer (the hand holding the door where it is) and push on."""
+        """Stand, reach, touch and push; then, while the door is short of the goal as the camera sees it (or the
+        hand's estimate, where the camera sees none), step the base closer (the hand holding the door where it is)
+        and push on."""
         handle = np.asarray(measured.handle)
         box, seen_as = handle_of(self)
         out = box.rotation[:, 0]  # the closed panel's normal, toward the robot
@@ -364,8 +369,8 @@ class PushDoor(MotionBehaviour):
         return Status.SUCCESS
 
     def _measure(self, final: bool = False) -> float:
-        """How far open the door is by the hand's angle round the hinge (written as the output; a push that ends
-        with it open enough joins the robot's record)."""
+        """How far open the door is, as the camera last saw it, else by the hand's angle round the hinge (written
+        as the output; a push that ends with it open enough joins the robot's record)."""
         assert self.plan is not None and self.measured is not None
         hand = self.robot.ee_pose()[0]
         opened = (self.seen.angle if self.seen is not None else self.push.opened(hand) if self.push is not None

@@ -180,7 +180,8 @@ def _reaches(robot: Robot, plan: PushPlan, angles: list[float], hand: np.ndarray
 
 
 BEYOND = 0.05  # m past the closed door's face a point must lie to be of the door pushed open (not the wall)
-JAMB_CLEAR = 0.03  # m along the closed door from the hinge a point must lie (not the doorway's side beside it)
+JAMB_CLEAR = 0.03  # m along the closed door from the hinge a point must lie (not the doorway's side beside it) ...
+DOORWAY_DEPTH = 0.20  # m ... unless it lies this far past the door's plane: deeper than an interior wall
 HAND_ON_PANEL = 0.06  # m: the hand pushing the panel lies at most this far off the line its points fit
 LOOK_BAND = (0.30, 0.15)  # m: panel points from this height up to this far below the hand (the arm is not there)
 MIN_PANEL_POINTS = 150
@@ -199,16 +200,21 @@ class DoorSeen:
 
 def door_seen(points: np.ndarray, plan: PushPlan, hand: np.ndarray) -> DoorSeen | None:
     """The door a push swung away, from depth ``points`` (N×3, odometry frame): the points past the door's closed
-    plane, within the doorway's width, in a band of heights below the hand (``LOOK_BAND``), lie on its panel;
-    the line they fit is the panel's. ``None`` when too few are seen (the door is still nearly shut, or hidden).
+    plane, within the door's width of its hinge and clear of the doorway's side, in a band of heights below the
+    hand (``LOOK_BAND``), lie on its panel; the line they fit is the panel's, kept only if the hand pushing the
+    panel lies on it. ``None`` when too few are seen (the door is still nearly shut, or hidden).
 
     Use it to check how far a push opened a door: the hand's own angle rests on the hinge as estimated, and a
     wide door's hinge is often outside the camera's view when the robot first looks (15-20 cm short)."""
     beyond = -(points - plan.wall) @ plan.front
     along = (points - plan.hinge) @ plan.closed
     low, below_hand = LOOK_BAND
-    panel = points[(beyond > BEYOND) & (along > JAMB_CLEAR) & (along < plan.handle_radius)
-                   & (points[:, 2] > low) & (points[:, 2] < hand[2] - below_hand)]
+    reach = plan.handle_radius + 0.1  # no point of the panel lies further from the hinge
+    # beside the hinge (along <= JAMB_CLEAR) lies the doorway's side, but only as deep as the wall: a door pushed
+    # past 90 deg lies there too, and further beyond
+    clear_of_jamb = (along > JAMB_CLEAR) | (beyond > DOORWAY_DEPTH)
+    panel = points[(beyond > BEYOND) & (beyond < reach) & (along > -reach) & (along < plan.handle_radius)
+                   & clear_of_jamb & (points[:, 2] > low) & (points[:, 2] < hand[2] - below_hand)]
     if len(panel) < MIN_PANEL_POINTS:
         return None
     flat = panel[:, :2]

@@ -159,7 +159,7 @@ def seen_room(angle: float, rng: np.random.Generator) -> np.ndarray:
 def test_the_camera_sees_how_far_a_pushed_door_is_open_and_where_its_hinge_is():
     rng = np.random.default_rng(0)
     plan = panel_plan()
-    for degrees in (30.0, 55.0, 80.0):
+    for degrees in (30.0, 55.0, 80.0, 100.0):  # past 90 deg, beside the doorway's side
         angle = np.radians(degrees)
         hand = np.array([0.25 * np.sin(angle) - 0.01, 0.25 * np.cos(angle), 1.0])  # its fingertips on the panel
         seen = door_seen(seen_room(angle, rng), plan, hand)
