@@ -66,7 +66,7 @@ nav:
       - What the robot knows, and the referee: concepts/robot-and-referee.md
       - Seeds and splits: concepts/seeds-and-splits.md
       - The skills and how they fail: concepts/skills.md
-      - Compliant pulling and feeling contact: concepts/compliance.md
+      - Compliant pulling, pushing and feeling contact: concepts/compliance.md
       - The simulated world: concepts/simulated-world.md
       - Watching a run in rerun: concepts/recordings.md
       - "Reliability: bad input, faults, interruptions": concepts/reliability.md

@@ -152,3 +152,14 @@ def test_the_readmes_results_are_the_measured_ones():
                      if g.get("peak_force") is not None]
             forces.append(f"{statistics.median(peaks):.0f} / {max(peaks):.0f} N")
         assert f"| {tree} | {' | '.join(quoted)} | {forces[0]} (stiff: {forces[1]}) |" in readme, (tree, quoted, forces)
+    pushed = [rows[f"open_lever_door learned (doors that open away{variant})"]["result"]["episodes"]
+              for variant in ("", ", stiff pull")]
+    rates, forces = [], []
+    for episodes in pushed:
+        opened = sum(opened_within(episode, 6) for episode in episodes)
+        low, high = wilson(opened, len(episodes))
+        rates.append(f"{100 * opened / len(episodes):.0f} % [{100 * low:.0f}, {100 * high:.0f}]")
+        peaks = [g["peak_force"] for e in episodes for g in e["grasps"] if g.get("peak_force") is not None]
+        forces.append(f"{statistics.median(peaks):.0f} / {max(peaks):.0f} N")
+    assert (f"| open_lever_door, doors that open away | {rates[0]} | – | {rates[1]} | – | {forces[0]} "
+            f"(stiff: {forces[1]}) |") in readme, (rates, forces)
