@@ -123,8 +123,9 @@ def push_stance(robot: Robot, model: ArticulationModel, handle: np.ndarray, out:
     """Where to stand and push from: the base where it is when that serves, else the first of the stances
     ``CONTACT_SHARES`` x ``STANCE_DEPTHS`` x ``STANCE_SHIFTS`` (in that order) from which the arm reaches the push's
     whole arc, ``start`` to ``goal`` open (rad), with the base's ``footprint`` (half its length, half its width, m)
-    short of the door's plane; ``None`` when none does. With ``hand`` (the hand on the panel now, its reach
-    spent) the push goes on from there: the stances are the base's others, the contact the hand's.
+    short of the door's plane; ``None`` when none does. With ``hand`` (the hand on the panel now) the push goes on
+    from there, the contact the hand's: from where the base stands if the arm reaches the rest of the arc, else
+    from the first stance to which the base can step with the arm holding the hand where it is.
 
     ``model`` is the door's hinge as estimated (its axis positive the way it opens), ``handle`` where the handle
     was with the door closed, ``out`` the closed panel's normal toward the robot (the handle's detected box: the
