@@ -40,7 +40,6 @@ from handlebt.behaviours.pushing import (
     ArcPush,
     DoorSeen,
     PushPlan,
-    Retrace,
     StanceMove,
     door_seen,
     push_stance,
@@ -53,7 +52,7 @@ from handlebt.executive.core.params import Param
 from handlebt.executive.core.registry import node
 from handlebt.models import quaternions
 from handlebt.models.articulation import ArticulationModel, fit_path
-from handlebt.models.task import OPEN_ENOUGH, OPENED_KEY, ArticulationKind, PullMeasurement, format_opening
+from handlebt.models.task import OPENED_KEY, ArticulationKind, PullMeasurement, format_opening
 
 STRAINED_FOR = 0.1  # s the wrist's load must stay above the pull's max_force to stop it: a passing spike, or a
 # gasket's break-away (its force falls as soon as the door moves), is not a latch
@@ -258,7 +257,6 @@ class PushDoor(MotionBehaviour):
         self.measured: PullMeasurement | None = None
         self.push: ArcPush | None = None
         self.seen: DoorSeen | None = None  # the door as the camera last saw it, after the last push
-        self.pushed: list[np.ndarray] = []  # the hand's path while it pushed, every push's, oldest first
         self.tare = np.zeros(6)
 
     def phases(self) -> Iterator[Phase]:
@@ -267,7 +265,7 @@ class PushDoor(MotionBehaviour):
         except (KeyError, TypeError, ValueError) as exc:
             raise ParameterError(f"parameter 'opening' is not what pull writes ({type(exc).__name__}: {exc}); pass "
                                  "\"{opening}\"") from None
-        self.plan, self.push, self.seen, self.pushed = None, None, None, []
+        self.plan, self.push, self.seen = None, None, None
         return self._phases(self.measured, float(np.radians(self.param("angle"))))
 
     def _phases(self, measured: PullMeasurement, goal: float) -> Iterator[Phase]:
@@ -330,28 +328,21 @@ class PushDoor(MotionBehaviour):
             assert self.plan is not None
             return StanceMove(self.robot, self.plan.base)
 
-        def back_out():  # the door not opened enough: the hand comes out of the doorway the way it went in
-            assert self.push is not None
-            return Retrace(self.robot, self.pushed, Rotation.from_matrix(self.push.start_rotation).as_quat())
-
         yield from [("close the hand", plan), ("withdraw", withdraw), ("stand", stand), ("reach", reach),
                     ("touch", touch), ("push", push)]
-        opened = 0.0
-        for pushes in range(1, PUSH_ROUNDS + 1):
+        for _ in range(PUSH_ROUNDS - 1):
             assert self.push is not None and self.plan is not None
-            self.pushed += self.push.tracker.path
             hand = self.robot.ee_pose()[0]
             opened = self._look(hand)
-            if self.push.stalled or opened >= goal or pushes == PUSH_ROUNDS:
-                break
+            if self.push.stalled or opened >= goal:
+                return
             restance = push_stance(self.robot, self.push.tracker.model, handle, out, wall, opened, goal,
                                    self.robot.base_footprint, hand=hand)
             if restance is None:
-                break
+                return
             self.plan = restance
             yield from [("step closer", step_closer), ("push on", push)]
-        if opened < OPEN_ENOUGH[ArticulationKind.DOOR]:
-            yield ("back out", back_out)
+        self._look(self.robot.ee_pose()[0])
 
     def _look(self, hand: np.ndarray) -> float:
         """How far open the door is now: as the camera sees its panel past the doorway (``door_seen``), which also

@@ -45,9 +45,8 @@ from handlebt.behaviours.compliance import (
     horizontal,
     unit,
 )
-from handlebt.behaviours.motions import Motion, MotionState, PathMove, grasp_orientation
+from handlebt.behaviours.motions import Motion, MotionState, grasp_orientation
 from handlebt.behaviours.robot import Robot
-from handlebt.models import quaternions
 from handlebt.models.articulation import ArticulationModel
 from handlebt.models.task import ArticulationKind
 
@@ -356,29 +355,3 @@ class ArcPush(Motion):
             return self.state
         self.robot.command_arm(solution.joints)
         return self.state
-
-
-class Retrace(PathMove):
-    """Take the hand back along the path it came by (``path``: its positions, oldest first, odometry frame), turning
-    it back to ``orientation`` on the way: a hand that pushed a door deep into a doorway comes out the way it went
-    in, where nothing was in its way, instead of the arm sweeping across the frame."""
-
-    path_name = "the way it came"
-
-    def __init__(self, robot: Robot, path: list[np.ndarray], orientation: np.ndarray, speed: float = 0.1,
-                 tolerance: float = 0.01, timeout: float = 20.0):
-        super().__init__(robot, timeout)
-        hand, start_orientation = robot.ee_pose()
-        back = np.array([hand, *reversed(path)])
-        steps = np.linalg.norm(np.diff(back, axis=0), axis=1)
-        self.along = np.concatenate([[0.0], np.cumsum(steps)])
-        self.points, self.length = back, float(self.along[-1])
-        self.start, self.goal = hand, back[-1]
-        self.start_orn, self.goal_orn = start_orientation, np.asarray(orientation, dtype=float)
-        self.duration = max(self.length / speed, robot.control_dt)
-        self.tolerance, self.progress = tolerance, 0.0
-
-    def pose_at(self, fraction: float) -> tuple[np.ndarray, np.ndarray]:
-        at = fraction * self.length
-        position = np.array([np.interp(at, self.along, self.points[:, k]) for k in range(3)])
-        return position, quaternions.slerp(self.start_orn, self.goal_orn, fraction)

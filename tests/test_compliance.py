@@ -12,8 +12,8 @@ import pytest
 
 from handlebt.behaviours.compliance import REFIT_AFTER, ArticulationTracker
 from handlebt.behaviours.contact import ContactWatch, GuardedMove
-from handlebt.behaviours.motions import CartesianMove, MotionState
-from handlebt.behaviours.pushing import PushPlan, Retrace, door_seen
+from handlebt.behaviours.motions import MotionState
+from handlebt.behaviours.pushing import PushPlan, door_seen
 from handlebt.executive.cli import main
 from handlebt.models.articulation import ArticulationModel, misestimated
 from handlebt.models.task import ArticulationKind
@@ -193,23 +193,3 @@ def test_a_guarded_move_in_stops_where_the_hand_is_pressed_back(pushed_robot):
     held_up = move_in(40.0)  # the fingertips on a panel: 40 N pressing the hand back
     assert held_up.state == MotionState.DONE and held_up.touched
     assert np.linalg.norm(robot.ee_pose()[0] - goal) > 0.05  # it stopped where it was pressed back
-
-
-def test_a_hand_that_pushed_into_a_doorway_comes_back_out_the_way_it_went_in(pushed_robot):
-    world, robot, _ = pushed_robot
-    start, orientation = robot.ee_pose()
-    bend = start + np.array([0.10, 0.0, 0.0])  # in, then round a corner: the way a push goes
-    path = []
-    for target in (bend, bend + np.array([0.0, 0.10, 0.0])):
-        move = CartesianMove(robot, target, orientation, speed=0.1)
-        while move.step() == MotionState.RUNNING:
-            world.step()
-            path.append(robot.ee_pose()[0])
-    back = Retrace(robot, path, orientation)
-    nearest_the_bend = np.inf
-    while back.step() == MotionState.RUNNING:
-        world.step()
-        nearest_the_bend = min(nearest_the_bend, float(np.linalg.norm(robot.ee_pose()[0] - bend)))
-    assert back.state == MotionState.DONE
-    assert np.linalg.norm(robot.ee_pose()[0] - path[0]) < 0.015  # back where it began ...
-    assert nearest_the_bend < 0.02  # ... by the corner, not the straight line across it (7 cm from the corner)
