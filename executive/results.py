@@ -96,9 +96,9 @@ def _tree_rows(results: dict[str, Any]) -> list[str]:
         scenes = ", ".join(c for c in changes if not c.endswith((" senses", " pull"))) or "default"
         peaks = [g["peak_force"] for e in episodes for g in e.get("grasps", []) if g.get("peak_force") is not None]
         force = f"{statistics.median(peaks):.0f} N | {max(peaks):.0f} N" if peaks else "– | –"
-        lines.append(f"| {tree} | {sampling} | {scenes} | {senses} | {pull} | {rate(within[1], n)} | {rate(within[3], n)} | "
-                     f"**{rate(within[6], n)}** | {rate(succeeded, n)} | {unreachable} | {data['mean_attempts']:.1f} "
-                     f"| {agreement} | {force} | {wall:.2f} s |")
+        lines.append(f"| {tree} | {sampling} | {scenes} | {senses} | {pull} | {rate(within[1], n)} | "
+                     f"{rate(within[3], n)} | **{rate(within[6], n)}** | {rate(succeeded, n)} | {unreachable} | "
+                     f"{data['mean_attempts']:.1f} | {agreement} | {force} | {wall:.2f} s |")
     return lines
 
 
