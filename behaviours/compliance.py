@@ -77,6 +77,27 @@ def unit(vector: np.ndarray) -> np.ndarray:
     return vector / norm if norm > 1e-9 else vector
 
 
+def yielding_velocity(along: np.ndarray, pushed: np.ndarray, speed: float, across_gain: float = ADMITTANCE,
+                      ) -> tuple[np.ndarray, float]:
+    """The hand's commanded velocity under the module's law, and how hard the handle resists (N): ``speed`` along
+    the direction of motion ``along``, eased from ``EASE_FROM`` to nothing at ``HOLD_AT`` and backing off past it,
+    plus ``across_gain`` times the force across the motion (``pushed``: what the handle exerts on the hand)."""
+    resisted = -float(pushed @ along)  # the handle holding back against the motion
+    ease = float(np.clip((HOLD_AT - resisted) / (HOLD_AT - EASE_FROM), 0.0, 1.0))
+    velocity = speed * ease * along + across_gain * (pushed + resisted * along)
+    if resisted > HOLD_AT:
+        velocity -= ADMITTANCE * (resisted - HOLD_AT) * along
+    return velocity, resisted
+
+
+def within_lead(target: np.ndarray, hand: np.ndarray) -> np.ndarray:
+    """``target`` pulled back horizontally to at most ``MAX_LEAD`` ahead of ``hand`` (no wind-up)."""
+    lead = horizontal(target - hand)
+    if np.linalg.norm(lead) <= MAX_LEAD:
+        return target
+    return np.array([*(hand[:2] + lead[:2] * MAX_LEAD / np.linalg.norm(lead)), target[2]])
+
+
 @dataclass
 class ArticulationTracker:
     """What the hand is opening, re-estimated as it moves: starts from perception's estimate (``model``) and
@@ -229,8 +250,7 @@ class CompliantFollow(Motion):
             return self.fail(FailureReason.NOT_OPENED, f"the handle does not come out straight as a drawer's does: "
                                                        f"its path curves round {radius:.2f} m off (a door?)")
         along = self.tracker.direction(held)
-        pushed = horizontal(contact_force(self.robot, self.tare))
-        resisted = -float(pushed @ along)  # the handle holding back against the motion
+        velocity, resisted = yielding_velocity(along, horizontal(contact_force(self.robot, self.tare)), self.speed)
         progress = self.tracker.arc_length(opened)
         if progress > self.best + PROGRESS or resisted < EASE_FROM:  # a stalled controller is not a stuck handle
             self.best, self.still_for = max(self.best, progress), 0.0
@@ -240,15 +260,7 @@ class CompliantFollow(Motion):
                 self.stalled, self.state = True, MotionState.DONE
                 self.stop()
                 return self.state
-        across = pushed + resisted * along
-        ease = float(np.clip((HOLD_AT - resisted) / (HOLD_AT - EASE_FROM), 0.0, 1.0))
-        velocity = self.speed * ease * along + ADMITTANCE * across
-        if resisted > HOLD_AT:
-            velocity -= ADMITTANCE * (resisted - HOLD_AT) * along
-        self.target = self.target + velocity * dt
-        lead = horizontal(self.target - held)
-        if np.linalg.norm(lead) > MAX_LEAD:
-            self.target = np.array([*(held[:2] + lead[:2] * MAX_LEAD / np.linalg.norm(lead)), self.target[2]])
+        self.target = within_lead(self.target + velocity * dt, held)
         rotation = Rotation.from_euler("z", self.tracker.turned(held)).as_matrix() @ self.start_rotation
         hand = self.target - rotation @ self._in_grasp()
         self.robot.command_base(base_carrying(self.robot, hand, rotation, self.in_hand), max_velocity=1.0)

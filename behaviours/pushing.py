@@ -34,16 +34,14 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from handlebt.behaviours.compliance import (
-    ADMITTANCE,
-    EASE_FROM,
-    HOLD_AT,
-    MAX_LEAD,
     PROGRESS,
     STALLED_FOR,
     ArticulationTracker,
     contact_force,
     horizontal,
     unit,
+    within_lead,
+    yielding_velocity,
 )
 from handlebt.behaviours.motions import Motion, MotionState, grasp_orientation
 from handlebt.behaviours.robot import Robot
@@ -336,17 +334,9 @@ class ArcPush(Motion):
                 self.stalled, self.state = True, MotionState.DONE
                 self.stop()
                 return self.state
-        along = self.tracker.direction(hand)
-        pushed = horizontal(contact_force(self.robot, self.tare))
-        resisted = -float(pushed @ along)  # the panel pressing the hand back
-        ease = float(np.clip((HOLD_AT - resisted) / (HOLD_AT - EASE_FROM), 0.0, 1.0))
-        velocity = self.speed * ease * along + SLIDE_ADMITTANCE * (pushed + resisted * along)
-        if resisted > HOLD_AT:
-            velocity -= ADMITTANCE * (resisted - HOLD_AT) * along
-        self.target = self.target + velocity * dt
-        lead = horizontal(self.target - hand)
-        if np.linalg.norm(lead) > MAX_LEAD:
-            self.target = np.array([*(hand[:2] + lead[:2] * MAX_LEAD / np.linalg.norm(lead)), self.target[2]])
+        pushed = horizontal(contact_force(self.robot, self.tare))  # the panel pressing the hand back, and across
+        velocity, _ = yielding_velocity(self.tracker.direction(hand), pushed, self.speed, SLIDE_ADMITTANCE)
+        self.target = within_lead(self.target + velocity * dt, hand)
         rotation = Rotation.from_euler("z", TURN_WITH * self.tracker.turned(hand)).as_matrix() @ self.start_rotation
         solution = self.robot.solve_ik(self.target, Rotation.from_matrix(rotation).as_quat())
         if not solution.ok:
