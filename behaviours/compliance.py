@@ -41,6 +41,10 @@ MAX_LEAD = 0.015  # m: the hand's command never runs further than this ahead of 
 REFIT_AFTER = 0.04  # m of the hand's travel before its path may replace the estimate from perception
 REFIT_EVERY = 5  # control steps between refits
 HINGE_PRIOR = 0.08  # m²: the weight of perception's hinge in the refit (as much as ~20 points of the path 3 cm out)
+LIFT_ADMITTANCE = 2e-5  # m/s per N: how fast the held hand rises to the force it feels upward. The arm's vertical
+# stiffness against a held handle measured ~6e5 N/m: at ADMITTANCE the hand chattered at +-60 N; this is a gain of 0.2
+MAX_LIFT = 0.02  # m the held hand may rise or sink to what it feels vertically (it rests on the handle, or hangs)
+LIFT_PROBE = 0.02  # m: the rise over which the arm's joints per metre of lift are measured (by IK, once)
 MIN_RADIUS, MAX_RADIUS = 0.1, 3.0  # m: a refit hinge outside these is no door's (kept: the last estimate)
 
 
@@ -217,7 +221,8 @@ class CompliantFollow(Motion):
         _, orientation = robot.ee_pose()
         self.start_rotation = Rotation.from_quat(orientation).as_matrix()
         self.in_hand = base_in_hand(robot)
-        self.hold = robot.arm_positions
+        self.hold = robot.arm_setpoint
+        self.lift, self.per_lift = 0.0, lift_column(robot)
         self.target = self.held_point()  # where the held point of the handle is to be
         self.best, self.still_for, self.stalled = 0.0, 0.0, False
 
@@ -250,7 +255,9 @@ class CompliantFollow(Motion):
             return self.fail(FailureReason.NOT_OPENED, f"the handle does not come out straight as a drawer's does: "
                                                        f"its path curves round {radius:.2f} m off (a door?)")
         along = self.tracker.direction(held)
-        velocity, resisted = yielding_velocity(along, horizontal(contact_force(self.robot, self.tare)), self.speed)
+        force = contact_force(self.robot, self.tare)
+        velocity, resisted = yielding_velocity(along, horizontal(force), self.speed)
+        self.lift = float(np.clip(self.lift + LIFT_ADMITTANCE * force[2] * dt, -MAX_LIFT, MAX_LIFT))
         progress = self.tracker.arc_length(opened)
         if progress > self.best + PROGRESS or resisted < EASE_FROM:  # a stalled controller is not a stuck handle
             self.best, self.still_for = max(self.best, progress), 0.0
@@ -264,8 +271,21 @@ class CompliantFollow(Motion):
         rotation = Rotation.from_euler("z", self.tracker.turned(held)).as_matrix() @ self.start_rotation
         hand = self.target - rotation @ self._in_grasp()
         self.robot.command_base(base_carrying(self.robot, hand, rotation, self.in_hand), max_velocity=1.0)
-        self.robot.command_arm(self.hold)
+        self.robot.command_arm(self.hold + self.per_lift * self.lift)
         return self.state
+
+
+def lift_column(robot: Robot) -> np.ndarray:
+    """How the arm's joints change per metre the hand rises, the base and the hand's orientation still (rad/m),
+    from two IK solutions about where the arm is held: for a hand that yields vertically while the base carries
+    it. Zero (no yielding) where IK does not reach the probe."""
+    hand, orientation = robot.ee_pose()
+    seed = robot.arm_setpoint
+    here = robot.solve_ik(hand, orientation, seed=seed)
+    up = robot.solve_ik(hand + np.array([0.0, 0.0, LIFT_PROBE]), orientation, seed=seed)
+    if not (here.ok and up.ok):
+        return np.zeros_like(seed)
+    return (np.asarray(up.joints) - np.asarray(here.joints)) / LIFT_PROBE
 
 
 CENTRING_ADMITTANCE = 0.004  # m/s per N: how fast the closing hand yields along its fingers' axis (10 N -> 4 cm/s)
@@ -297,8 +317,8 @@ class CentringClose(GripperMove):
             self.robot.command_arm(solution.joints)
         return super()._step()
 
-    def stop(self) -> None:
-        self.robot.command_arm(self.robot.arm_positions)
+    def stop(self) -> None:  # the hand stays where it centred: its setpoint, not the (sagging, noisy) encoders'
+        self.robot.command_arm(self.robot.arm_setpoint)
 
 
 MAX_YIELD = 0.02  # m a yielding arc's hand may give way across its motion (a shaft estimated a couple of cm off)

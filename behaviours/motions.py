@@ -204,7 +204,7 @@ class BaseMove(Motion):
         yaw = self.robot.base_pose[2]
         goal[2] = yaw + (goal[2] - yaw + np.pi) % (2 * np.pi) - np.pi  # turn the short way
         self.goal, self.tolerance, self.speed = goal, tolerance, speed
-        self.hold = self.robot.arm_positions
+        self.hold = self.robot.arm_setpoint
         self.robot.command_base(goal, max_velocity=speed)
         self.robot.command_arm(self.hold)
 
@@ -286,7 +286,7 @@ class FollowWithBase(Motion):
         super().__init__(robot, timeout)
         self.path, self.length, self.speed = path, length, speed
         self.base_in_hand = base_in_hand(self.robot)
-        self.hold = self.robot.arm_positions
+        self.hold = self.robot.arm_setpoint
         self.s = 0.0
         self.target: np.ndarray | None = None
 

@@ -56,6 +56,13 @@ class Robot(Protocol):
     def arm_positions(self) -> np.ndarray:
         """The arm's joint positions (rad)."""
 
+    @property
+    def arm_setpoint(self) -> np.ndarray:
+        """The joint positions (rad) the arm was last commanded to hold. Hold a still arm here, not at
+        ``arm_positions``: under gravity and load a joint settles a little short of its setpoint, and the
+        encoders read with noise, so re-commanding what they read moves the arm (a held hand sinks onto what
+        it holds)."""
+
     def arm_velocities(self) -> np.ndarray:
         """The arm's joint velocities (rad/s)."""
 

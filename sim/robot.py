@@ -163,6 +163,7 @@ class MobileManipulator:
     # -- commands ----------------------------------------------------------------------------
 
     def command_arm(self, joints: np.ndarray, max_velocity: float = 1.5) -> None:
+        self.arm_setpoint = np.array(joints, dtype=float)
         for joint, target, force in zip(self.arm, joints, ARM_FORCES, strict=True):
             p.setJointMotorControl2(self.body, joint, p.POSITION_CONTROL, targetPosition=float(target),
                                     force=force, maxVelocity=max_velocity, physicsClientId=self.client)

@@ -117,6 +117,10 @@ def robot_interface(world: SimWorld) -> Any:
         def arm_positions(self) -> np.ndarray:
             return this_step("joints", lambda: senses.joints(arm.arm_positions))
 
+        @property
+        def arm_setpoint(self) -> np.ndarray:
+            return arm.arm_setpoint.copy()
+
         def arm_velocities(self) -> np.ndarray:
             return np.array([s[1] for s in arm.joint_feedback(arm.arm)])
 

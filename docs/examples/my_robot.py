@@ -33,6 +33,10 @@ class MyRobot:
     def arm_positions(self) -> np.ndarray:
         return self._arm.copy()
 
+    @property
+    def arm_setpoint(self) -> np.ndarray:
+        return self._arm.copy()  # the joints your arm's controller was last told to hold
+
     def arm_velocities(self) -> np.ndarray:
         return np.zeros(7)
 
