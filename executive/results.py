@@ -77,9 +77,9 @@ def opened_within(episode: dict[str, Any], attempts: int) -> bool:
 def _tree_rows(results: dict[str, Any]) -> list[str]:
     lines = ["| tree | sampling | scenes | senses | pull | opened by the 1st attempt | ≤ 3 attempts | "
              "≤ 6 (after looking again) | tree succeeded | unreachable | attempts per episode | agreement | "
-             "peak force, median | maximum | "
+             "peak force, median | maximum | needed to open, median | "
              "wall time per episode |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for row, data in results.items():
         tree, rest = row.split(" ", 1)
         sampling, _, variant = rest.partition(" ")
@@ -96,6 +96,8 @@ def _tree_rows(results: dict[str, Any]) -> list[str]:
         scenes = ", ".join(c for c in changes if not c.endswith((" senses", " pull"))) or "default"
         peaks = [g["peak_force"] for e in episodes for g in e.get("grasps", []) if g.get("peak_force") is not None]
         force = f"{statistics.median(peaks):.0f} N | {max(peaks):.0f} N" if peaks else "– | –"
+        needs = [g["needed_force"] for e in episodes for g in e.get("grasps", []) if g.get("needed_force") is not None]
+        force += f" | {statistics.median(needs):.0f} N" if needs else " | –"
         lines.append(f"| {tree} | {sampling} | {scenes} | {senses} | {pull} | {rate(within[1], n)} | "
                      f"{rate(within[3], n)} | **{rate(within[6], n)}** | {rate(succeeded, n)} | {unreachable} | "
                      f"{data['mean_attempts']:.1f} | {agreement} | {force} | {wall:.2f} s |")
@@ -243,8 +245,10 @@ TABLES = {table.name: table for table in (
         "depth, encoders, force and odometry, on the same scenes); the *doors that open away* rows are the lever "
         "door hung in a wall's doorway (`--scene-set swing=push`: the robot is not told, and pulls first). The "
         "*peak force* is the referee's: per attempt, "
-        "the most net contact force between the robot and the furniture (ground truth, for scoring only). "
-        "*Opened within k attempts* is the referee's "
+        "the most net contact force between the robot and the furniture (ground truth, for scoring only); "
+        "*needed to open* is the least force at the handle that starts what the attempt was aimed at, by its "
+        "mechanism's declaration (static friction, a gasket's or catch's hold, the springs drawing it shut; not a "
+        "lever's spring): no pull opens it with less. *Opened within k attempts* is the referee's "
         "verdict from ground truth; *unreachable* counts the episodes that ended so (a scene outside the "
         "robot's reach: counted in every rate, never dropped); *agreement* the share of attempts on which the "
         "robot's own verdict was the referee's; the wall time is this machine's.",

@@ -59,7 +59,8 @@ class GraspAttempt:
     ``uniform`` (``fallback`` says why). ``judged`` is the robot's own verdict (``verify`` raises it);
     the referee fills ``outcome``, ``articulation`` (what the grasp was on, from ground truth),
     ``held_s``, ``opened`` and ``peak_force`` (the most net contact force between the robot and the furniture
-    over any control step of the attempt, N) when the attempt is over.
+    over any control step of the attempt, N) when the attempt is over, and ``needed_force`` (the least force at
+    the handle that starts what it was aimed at opening, by the mechanism's declaration, N) as it begins.
     """
 
     position: list[float]
@@ -75,11 +76,13 @@ class GraspAttempt:
     opened: float | None = None
     detector: str | None = None  # which detector saw the handle the grasp was sampled on
     peak_force: float | None = None  # N, the referee's (ground truth)
+    needed_force: float | None = None  # N, the referee's (ground truth)
 
     def to_json(self) -> dict[str, Any]:
         """The attempt as ``run --json`` and the store write it (unset optional fields left out)."""
         data = asdict(self)
-        for name in ("model_id", "fallback", "articulation", "held_s", "opened", "detector", "peak_force"):
+        for name in ("model_id", "fallback", "articulation", "held_s", "opened", "detector", "peak_force",
+                     "needed_force"):
             if data[name] is None:
                 del data[name]
         data["outcome"], data["judged"] = str(self.outcome), str(self.judged)

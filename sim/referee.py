@@ -45,6 +45,8 @@ class Referee:
         art = self.aimed_at(true_point)
         held = self.world.held_ticks[art.name] if art else 0
         opening = self.world.opening(art) if art else 0.0
+        if art is not None:
+            attempt.needed_force = round(art.needed_force(opening, self.world.handle_box(art).centre), 1)
         self.attempts.append(attempt)
         self._open = (attempt, art, held, opening)
         self._peak = 0.0

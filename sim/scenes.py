@@ -47,6 +47,20 @@ class Articulation:
     latch: Latch | None = None  # a door held shut until its lever is pressed
     mechanism: Mechanism | None = None  # what resists its joint (friction, a gasket, springs)
 
+    def needed_force(self, opening: float, handle: np.ndarray) -> float:
+        """The least force (N) that starts this joint opening from ``opening``, applied at ``handle`` (world) along
+        its motion: its static friction, a gasket's or catch's hold, and the springs drawing it shut, by their
+        declaration (ground truth, for the referee: no pull can open it with less). A latch, which its lever
+        frees, and the lever's own spring are not in it."""
+        if self.mechanism is None:
+            resisting = self.friction
+        else:
+            resisting = self.mechanism.hold(opening) + max(0.0, -self.mechanism.drive(opening, 0.0))
+        if self.kind == "drawer":
+            return resisting
+        assert self.hinge_point_world is not None
+        return resisting / float(np.linalg.norm((np.asarray(handle) - self.hinge_point_world)[:2]))
+
 
 @dataclass(frozen=True)
 class Latch:

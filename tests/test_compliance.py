@@ -137,6 +137,17 @@ def test_a_door_that_opens_away_is_cracked_by_its_lever_then_pushed_open_by_its_
     assert episode["grasps"][-1]["outcome"] == "grasp+pull"
 
 
+def test_a_fridge_held_shut_by_its_gasket_is_pulled_through_it_and_not_much_harder(capsys):
+    code = main(["run", "open_fridge", "--seed", "100000", "--scene-set", "gasket_force=35", "--no-record", "--json"])
+    episode = json.loads(capsys.readouterr().out)["episodes"][0]
+    opening = next(g for g in episode["grasps"] if g["outcome"] == "grasp+pull")
+    assert code == 0
+    # the referee's account: what the door needed (its gasket at the handle, and its hinge's friction and closing
+    # torque), and what the pull that opened it pressed with: at least that, and within 15 N of it
+    assert opening["needed_force"] >= 35.0
+    assert opening["needed_force"] <= opening["peak_force"] <= opening["needed_force"] + 15.0
+
+
 def panel_plan() -> PushPlan:
     """A door closed along +y from a hinge at the origin, the robot on its -x side, opening away about +z."""
     return PushPlan(base=np.array([-0.6, 0.2, 0.0]), hinge=np.zeros(3), axis=np.array([0.0, 0.0, -1.0]),
