@@ -73,13 +73,18 @@ class ContactWatch:
 
 GUARD_FORCE = 15.0  # N pressing the hand back against its motion: it has met something (a bar only between the
 # fingers pushes them sideways, not back)
-GUARD_FOR = 2  # control steps the press must last (one step's jolt passes)
+GUARD_FOR = 2  # control steps the press must last (one step's jolt passes; the hand waits for it, not advancing)
+RELIEVE = 0.002  # m the hand eases back once it has touched, so that it rests on what it met instead of pressing
+CAREFUL_WITHIN = 0.03  # m: over its last few centimetres, where it meets what it moves to, a guarded move ...
+CAREFUL_SPEED = 0.04  # m/s ... goes no faster than this: a step's travel into a rigid knob (~1e5 N/m) is its force
 
 
 class GuardedMove(CartesianMove):
     """Move the grasp point in a straight line to a pose, stopping early where the wrist feels the hand pressed
     back by more than ``GUARD_FORCE`` (``touched``: done, not failed; the hand is as far in as it goes).
-    ``tare`` is the wrist's reading with the hand free, taken as the move begins."""
+    ``tare`` is the wrist's reading with the hand free, taken as the move begins. The last ``CAREFUL_WITHIN`` goes
+    at ``CAREFUL_SPEED`` at most, and a step that feels the press holds the hand's setpoint: at 0.1 m/s the palm
+    met a knob with 56 N, and the next step, still advancing, with 222 N (measured)."""
 
     def __init__(self, robot: Robot, position: np.ndarray, orientation: np.ndarray, tare: np.ndarray,
                  speed: float = 0.1, timeout: float = 8.0):
@@ -93,6 +98,21 @@ class GuardedMove(CartesianMove):
         self.pressed = self.pressed + 1 if pressed_back > GUARD_FORCE else 0
         if self.pressed >= GUARD_FOR:
             self.touched, self.state = True, MotionState.DONE
-            self.stop()
+            hand, orientation = self.robot.ee_pose()
+            eased = self.robot.solve_ik(hand - RELIEVE * self.direction, orientation)
+            if eased.ok:
+                self.robot.command_arm(eased.joints)
+                self.robot.command_base(self.robot.base_pose)
+            else:
+                self.stop()
+            return self.state
+        if self.pressed:  # wait a step, advancing no further: a jolt passes, a touch stays
+            self.robot.command_arm(self.robot.arm_setpoint)
             return self.state
         return super()._step()
+
+    def advance(self) -> float:
+        share = super().advance()
+        if (1.0 - self.progress) * self.distance > CAREFUL_WITHIN:
+            return share
+        return min(share, self.robot.control_dt * CAREFUL_SPEED / max(self.distance, 1e-9))

@@ -102,10 +102,14 @@ class PathMove(Motion):
         """The hand's position and quaternion after ``fraction`` (0 to 1) of the path."""
         raise NotImplementedError
 
+    def advance(self) -> float:
+        """The share of the path to move on by this control step (a subclass may slow parts of it)."""
+        return self.robot.control_dt / self.duration
+
     def _step(self) -> MotionState:
         hand, _ = self.robot.ee_pose()
         if quaternions.length(hand - self.pose_at(self.progress)[0]) < TRACKING_LAG:
-            self.progress = min(1.0, self.progress + self.robot.control_dt / self.duration)
+            self.progress = min(1.0, self.progress + self.advance())
         waypoint, orientation = self.pose_at(self.progress)
         solution = self.robot.solve_ik(waypoint, orientation)
         if not solution.ok:
