@@ -22,7 +22,7 @@ import numpy as np
 from py_trees.common import Status
 from scipy.spatial.transform import Rotation
 
-from handlebt.behaviours.compliance import HINGE_PRIOR, ArticulationTracker, CompliantFollow, YieldingArc
+from handlebt.behaviours.compliance import ArticulationTracker, CompliantFollow, YieldingArc
 from handlebt.behaviours.contact import ContactWatch, GuardedMove
 from handlebt.behaviours.handles import bar_thickness, handle_of, is_knob, lever_frame, lever_shaft
 from handlebt.behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
@@ -317,7 +317,7 @@ class PushDoor(MotionBehaviour):
         def push():
             assert self.plan is not None
             prior = self.push.tracker.model if self.push is not None else None
-            weight = HINGE_PRIOR if self.seen is not None else PUSH_HINGE_PRIOR  # a hinge seen holds the refit
+            weight = np.inf if self.seen is not None else PUSH_HINGE_PRIOR  # a hinge the camera saw is kept
             self.seen = None
             length = (self.plan.goal - self.plan.start) * self.plan.radius
             self.push = ArcPush(self.robot, self.plan, handle, self.param("speed"), self.tare, prior, weight,

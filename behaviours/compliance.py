@@ -41,9 +41,12 @@ MAX_LEAD = 0.015  # m: the hand's command never runs further than this ahead of 
 REFIT_AFTER = 0.04  # m of the hand's travel before its path may replace the estimate from perception
 REFIT_EVERY = 5  # control steps between refits
 HINGE_PRIOR = 0.08  # m²: the weight of perception's hinge in the refit (as much as ~20 points of the path 3 cm out)
-LIFT_ADMITTANCE = 2e-5  # m/s per N: how fast the held hand rises to the force it feels upward. The arm's vertical
-# stiffness against a held handle measured ~6e5 N/m: at ADMITTANCE the hand chattered at +-60 N; this is a gain of 0.2
-MAX_LIFT = 0.02  # m the held hand may rise or sink to what it feels vertically (it rests on the handle, or hangs)
+LIFT_ADMITTANCE = 2e-5  # m/s per N: how fast the held hand first rises to the force it feels upward. The arm's
+# vertical stiffness against a rigid handle measured ~6e5 N/m: at ADMITTANCE the hand chattered at +-60 N; this is a
+# loop gain of 0.2 there. A pressed lever's spring is ~1000x softer, so the gain adapts (``VerticalYield``).
+LIFT_GROWTH = 1.1  # the gain's growth per step while the force keeps its sign (up to ADMITTANCE) ...
+LIFT_DEADBAND = 2.0  # N ... and is above this; a change of sign (an overshoot) cuts it by four
+MAX_LIFT = 0.04  # m the held hand may rise or sink to what it feels vertically (rests on a bar; a lever's spring)
 LIFT_PROBE = 0.02  # m: the rise over which the arm's joints per metre of lift are measured (by IK, once)
 MIN_RADIUS, MAX_RADIUS = 0.1, 3.0  # m: a refit hinge outside these is no door's (kept: the last estimate)
 
@@ -113,7 +116,7 @@ class ArticulationTracker:
     model: ArticulationModel
     start: np.ndarray
     refits: int = 0
-    prior_weight: float = HINGE_PRIOR  # m²: how much the first estimate's hinge holds the refit
+    prior_weight: float = HINGE_PRIOR  # m²: how much the first estimate's hinge holds the refit (inf: it is kept)
 
     def __post_init__(self) -> None:
         self.path: list[np.ndarray] = [np.asarray(self.start, dtype=float)]
@@ -156,8 +159,12 @@ class ArticulationTracker:
         drawn toward perception's hinge by ``prior_weight`` (a short arc says little about its radius).
 
         Every point p of a circle about c through the start s has |p|² - |s|² = 2 c·(p - s): linear in c,
-        solved by least squares with the prior as a ridge."""
+        solved by least squares with the prior as a ridge. An infinite weight keeps the prior: a hinge measured
+        (the camera saw the door's panel) beats one fitted to a hand that may slide along the panel it pushes
+        (measured: a door pushed from 45 deg to 107 deg while the refit said 65 deg)."""
         assert self.prior.hinge_point is not None and self.prior.hinge_axis is not None
+        if np.isinf(self.prior_weight):
+            return
         start = self.start[:2]
         moved = np.array(self.path)[:, :2] - start
         prior = self.prior.hinge_point[:2] - start
@@ -222,7 +229,7 @@ class CompliantFollow(Motion):
         self.start_rotation = Rotation.from_quat(orientation).as_matrix()
         self.in_hand = base_in_hand(robot)
         self.hold = robot.arm_setpoint
-        self.lift, self.per_lift = 0.0, lift_column(robot)
+        self.vertical, self.per_lift = VerticalYield(), lift_column(robot)
         self.target = self.held_point()  # where the held point of the handle is to be
         self.best, self.still_for, self.stalled = 0.0, 0.0, False
 
@@ -257,7 +264,7 @@ class CompliantFollow(Motion):
         along = self.tracker.direction(held)
         force = contact_force(self.robot, self.tare)
         velocity, resisted = yielding_velocity(along, horizontal(force), self.speed)
-        self.lift = float(np.clip(self.lift + LIFT_ADMITTANCE * force[2] * dt, -MAX_LIFT, MAX_LIFT))
+        lift = self.vertical.update(float(force[2]), dt)
         progress = self.tracker.arc_length(opened)
         if progress > self.best + PROGRESS or resisted < EASE_FROM:  # a stalled controller is not a stuck handle
             self.best, self.still_for = max(self.best, progress), 0.0
@@ -271,8 +278,33 @@ class CompliantFollow(Motion):
         rotation = Rotation.from_euler("z", self.tracker.turned(held)).as_matrix() @ self.start_rotation
         hand = self.target - rotation @ self._in_grasp()
         self.robot.command_base(base_carrying(self.robot, hand, rotation, self.in_hand), max_velocity=1.0)
-        self.robot.command_arm(self.hold + self.per_lift * self.lift)
+        self.robot.command_arm(self.hold + self.per_lift * lift)
         return self.state
+
+
+@dataclass
+class VerticalYield:
+    """How far a held hand has risen (m; negative: sunk) to the vertical force it feels, by an integral law whose
+    gain adapts to what it holds: from ``LIFT_ADMITTANCE`` (stable against a rigid bar) it grows by ``LIFT_GROWTH``
+    each step the force keeps pushing the same way, and falls by four when it overshoots, so a soft spring (a
+    pressed lever's) is followed within a second and a rigid handle without chatter. Call ``update`` once a step."""
+
+    lift: float = 0.0
+    gain: float = LIFT_ADMITTANCE
+    pushing: float = 0.0  # the sign of the last force above the deadband
+
+    def update(self, force: float, dt: float) -> float:
+        """``force``: what the handle exerts on the hand vertically (N, up positive). Returns the lift."""
+        if abs(force) <= LIFT_DEADBAND:
+            return self.lift
+        sign = float(np.sign(force))
+        if sign == self.pushing:
+            self.gain = min(self.gain * LIFT_GROWTH, ADMITTANCE)
+        elif self.pushing:
+            self.gain = max(self.gain / 4.0, LIFT_ADMITTANCE)
+        self.pushing = sign
+        self.lift = float(np.clip(self.lift + self.gain * force * dt, -MAX_LIFT, MAX_LIFT))
+        return self.lift
 
 
 def lift_column(robot: Robot) -> np.ndarray:
