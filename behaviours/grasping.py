@@ -29,6 +29,7 @@ from handlebt.behaviours.motions import (
     grasp_orientations,
     standing_pose,
 )
+from handlebt.behaviours.robot import Robot
 from handlebt.behaviours.sensing import WRIST_TARE, grip
 from handlebt.behaviours.skill import Skill
 from handlebt.executive.core.behaviour import FailureReason, ParameterError
@@ -111,6 +112,26 @@ class SampleGrasp(Skill):
         return Status.SUCCESS
 
 
+DRAWN_BEHIND = 0.02  # m: how far behind the pre-grasp's plane the ready hand is drawn before the base moves in
+
+
+def hand_drawn_in(robot: Robot, base_goal: np.ndarray, grasp: np.ndarray, out: np.ndarray,
+                  pre_grasp: float) -> np.ndarray | None:
+    """Where to draw the hand in toward the base (odometry frame), the arm alone, before the base drives to
+    ``base_goal`` carrying it: so that it stops ``DRAWN_BEHIND`` behind the pre-grasp's plane (``pre_grasp`` out
+    of the grasp along ``out``) instead of beyond it, in the handle. ``None`` when it is behind already. A base
+    that drove up with the ready hand ahead of that plane struck a fridge's bar with 340 N a finger (measured)."""
+    hand, _ = robot.ee_pose()
+    x, y, yaw = robot.base_pose
+    gx, gy, goal_yaw = base_goal
+    in_base = Rotation.from_euler("z", -yaw).apply(hand - np.array([x, y, 0.0]))
+    at_goal = np.array([gx, gy, 0.0]) + Rotation.from_euler("z", goal_yaw).apply(in_base)
+    short = pre_grasp + DRAWN_BEHIND - float((at_goal - grasp) @ out)
+    if short <= 0:
+        return None
+    return hand - short * np.array([np.cos(yaw), np.sin(yaw), 0.0])
+
+
 @node("approach", category="grasping", params=(
     Param("grasp", "mapping", "The grasp sample to reach.", "{grasp}", value_type="grasp"),
     Param("pre_grasp", "float", "Standoff in front of the grasp, reached first.", 0.10, unit="m",
@@ -122,6 +143,8 @@ class SampleGrasp(Skill):
 class Approach(MotionBehaviour):
     """Open the hand, reach the pre-grasp standoff in front of the grasp, then move straight in, stopping short
     where the wrist feels the hand pressed back (its fingertips on the panel behind a bar: ``GuardedMove``).
+    Where the base must drive in to stand within reach, the ready hand is first drawn in so that it arrives
+    behind the pre-grasp (``hand_drawn_in``), not in the handle.
 
     Fails with ``unreachable`` when no standing pose (or IK) reaches the grasp, ``timeout`` when the
     hand is held up on its way without being pressed back.
@@ -140,19 +163,32 @@ class Approach(MotionBehaviour):
         def open_hand():
             return None if robot.finger_gap() > 2 * robot.finger_open - 0.005 else GripperMove(self.robot, close=False)
 
-        def reposition():
+        standing: list[np.ndarray] = []
+
+        def draw_in():
             if not self.param("reposition"):
                 return None
             for orientation in candidates:
                 pose = standing_pose(robot, target, orientation, out, self.param("pre_grasp"), ready)
                 if pose is not None:
                     chosen[0] = orientation
-                    return BaseMove(self.robot, pose)
-            raise PhaseFailure(FailureReason.UNREACHABLE, "no standing pose puts the grasp within the arm's reach")
+                    standing.append(pose)
+                    break
+            else:
+                raise PhaseFailure(FailureReason.UNREACHABLE, "no standing pose puts the grasp within the arm's reach")
+            drawn = hand_drawn_in(robot, pose, target, out, self.param("pre_grasp"))
+            if drawn is None:
+                return None
+            move = CartesianMove(self.robot, drawn, robot.ee_pose()[1], speed=0.4)
+            return None if move.state == MotionState.FAILED else move
+
+        def reposition():
+            return BaseMove(self.robot, standing[0]) if standing else None
 
         return [
             ("open hand", open_hand),
             ("ready posture", lambda: JointMove(self.robot, ready)),
+            ("draw in", draw_in),
             ("reposition base", reposition),
             ("pre-grasp", lambda: CartesianMove(self.robot, pre_grasp, chosen[0], speed=0.4)),
             ("approach", lambda: GuardedMove(self.robot, target, chosen[0], self._tare(), speed=self.param("speed"),

@@ -148,6 +148,15 @@ def test_a_fridge_held_shut_by_its_gasket_is_pulled_through_it_and_not_much_hard
     assert opening["needed_force"] <= opening["peak_force"] <= opening["needed_force"] + 15.0
 
 
+def test_a_robot_that_drives_up_to_a_fridge_draws_its_hand_in_first_and_does_not_strike_the_bar(capsys):
+    # this seed stands the robot close: driving up with the hand in its ready posture, the open fingers struck
+    # the fridge's bar with 634 N before any pull
+    code = main(["run", "open_fridge", "--seed", "100035", "--no-record", "--json"])
+    episode = json.loads(capsys.readouterr().out)["episodes"][0]
+    assert code == 0
+    assert max(g["peak_force"] for g in episode["grasps"]) < 80.0
+
+
 def panel_plan() -> PushPlan:
     """A door closed along +y from a hinge at the origin, the robot on its -x side, opening away about +z."""
     return PushPlan(base=np.array([-0.6, 0.2, 0.0]), hinge=np.zeros(3), axis=np.array([0.0, 0.0, -1.0]),
