@@ -393,8 +393,8 @@ class PushDoor(MotionBehaviour):
 ))
 class PressLever(MotionBehaviour):
     """Turn the held lever down by ``angle`` about its shaft, the arm alone, and hold it there: put it
-    between ``verify: {check: grasp}`` and ``pull`` on a lever door (the pull then swings the door with the
-    lever still down).
+    between ``verify: {check: grasp}`` and ``pull`` on a lever door (the pull then swings the door, its hand
+    yielding up as the lever's spring pushes it: the lever rises within a second, the bolt past its keeper).
 
     The shaft is at the lever's end away from the door's estimated hinge, its axis out of the door.
     Fails with ``missed`` when the hand holds nothing, ``missing_input`` when the lever is not on a door
