@@ -28,7 +28,7 @@ from handlebt.behaviours.robot import Robot  # noqa: E402 (after the version, wh
 from handlebt.executive.core.behaviour import Action, FailureReason, ParameterError  # noqa: E402
 from handlebt.executive.core.diagnostics import Diagnostic, InputError, Location  # noqa: E402
 from handlebt.executive.core.params import Param  # noqa: E402
-from handlebt.executive.core.registry import node  # noqa: E402
+from handlebt.executive.core.registry import PluginError, node  # noqa: E402
 from handlebt.executive.core.runner import EpisodeResult  # noqa: E402
 from handlebt.executive.core.tree_loader import TreeSpec  # noqa: E402
 from handlebt.executive.loading import load_tree  # noqa: E402
@@ -47,6 +47,7 @@ __all__ = [
     "Location",
     "Param",
     "ParameterError",
+    "PluginError",
     "Robot",
     "RunReport",
     "TreeSpec",

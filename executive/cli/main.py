@@ -31,6 +31,7 @@ from handlebt.executive.cli import (
 )
 from handlebt.executive.cli.arguments import EXIT_INPUT, EXIT_OK
 from handlebt.executive.core.diagnostics import InputError
+from handlebt.executive.core.registry import PluginError
 
 COMMANDS = (run, collect, train, bench, results, detector, validate, test, show, export, import_xml, recording,
             schema, nodes, fields)
@@ -60,7 +61,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     signal.signal(signal.SIGTERM, _on_sigterm)
     try:
         return args.handler(args)
-    except InputError as exc:
+    except (InputError, PluginError) as exc:
         print(exc, file=sys.stderr)
         return EXIT_INPUT
     except KeyboardInterrupt:

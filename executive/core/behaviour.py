@@ -39,6 +39,13 @@ class FailureReason(StrEnum):
     INTERNAL_ERROR = "internal_error"  # a behaviour raised: a bug, reported as a failure with where it happened
 
 
+def bug(exc: BaseException) -> str:
+    """An exception raised by a behaviour's own code, as a failure's message: its type, text and the file and line
+    it was raised at (the innermost frame)."""
+    where = traceback.extract_tb(exc.__traceback__)[-1]
+    return f"{type(exc).__name__}: {exc} (at {Path(where.filename).name}:{where.lineno})"
+
+
 class ParameterError(Exception):
     """A parameter read from the blackboard is missing or of the wrong kind."""
 
@@ -52,7 +59,7 @@ class Action(LeafTick, py_trees.behaviour.Behaviour):
         super().__init__(name=name)
         self.params = params
         self.ctx = ctx
-        self._start_error: ParameterError | None = None
+        self._start_error: tuple[FailureReason, str] | None = None  # why start() failed: the episode fails so
 
     @property
     def robot(self) -> Any:
@@ -95,17 +102,15 @@ class Action(LeafTick, py_trees.behaviour.Behaviour):
         try:
             self.start()
         except ParameterError as exc:
-            self._start_error = exc
+            self._start_error = (FailureReason.BAD_PARAMETER, str(exc))
         except InputError:
             raise
-        except Exception as exc:
-            where = traceback.extract_tb(exc.__traceback__)[-1]
-            self._start_error = ParameterError(f"{type(exc).__name__} while starting: {exc} (at "
-                                               f"{Path(where.filename).name}:{where.lineno})")
+        except Exception as exc:  # a bug, not a bad parameter: named as one, with where it happened
+            self._start_error = (FailureReason.INTERNAL_ERROR, f"{bug(exc)} while starting")
 
     def update(self) -> Status:
         if self._start_error is not None:
-            return self.fail(FailureReason.BAD_PARAMETER, str(self._start_error))
+            return self.fail(*self._start_error)
         try:
             return self.step()
         except ParameterError as exc:
@@ -113,6 +118,4 @@ class Action(LeafTick, py_trees.behaviour.Behaviour):
         except InputError:
             raise  # bad input (a malformed model file) stops the run with its location
         except Exception as exc:  # a bug must end the episode with a reason, not take the run down
-            where = traceback.extract_tb(exc.__traceback__)[-1]
-            return self.fail(FailureReason.INTERNAL_ERROR, f"{type(exc).__name__}: {exc} (at "
-                                                           f"{Path(where.filename).name}:{where.lineno})")
+            return self.fail(FailureReason.INTERNAL_ERROR, bug(exc))

@@ -9,7 +9,6 @@ any plugin does (nothing named in a tree file is ever imported). ``default_regis
 from __future__ import annotations
 
 import importlib
-import warnings
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from functools import cache
@@ -133,18 +132,24 @@ class Registry:
         return iter(self._types[name] for name in self.names())
 
 
+class PluginError(Exception):
+    """A package installed as a ``handlebt.nodes`` plugin failed to import: its nodes would be missing, and a tree
+    using them would fail later as an unknown node type. Fix or uninstall the package."""
+
+
 @cache
 def default_registry() -> Registry:
-    """The built-in node types plus every module registered under ``handlebt.nodes`` (the skills too)."""
+    """The built-in node types plus every module registered under ``handlebt.nodes`` (the skills too). Raises
+    ``PluginError``, naming the plugin and what it raised, when one does not import."""
     for module in BUILTIN_MODULES:
         importlib.import_module(module)
     for entry in entry_points(group=ENTRY_POINT_GROUP):
         try:
             loaded = entry.load()
-        except Exception as exc:  # a broken plugin must not take the executive down
-            warnings.warn(f"handlebt: node plugin {entry.name!r} ({entry.value}) failed to load: {exc}",
-                          stacklevel=2)
-            continue
+        except Exception as exc:
+            raise PluginError(f"handlebt: node plugin {entry.name!r} ({entry.value}, from the "
+                              f"{ENTRY_POINT_GROUP!r} entry points) failed to import: {type(exc).__name__}: {exc}; "
+                              f"fix or uninstall its package") from exc
         if callable(loaded) and not isinstance(loaded, type):
             loaded()
     return Registry(_declared)
