@@ -91,6 +91,18 @@ def test_each_attempt_has_the_robots_verdict_beside_the_referees(capsys):
     assert report["agreement"] == pytest.approx(sum(g["judged"] == g["outcome"] for g in attempts) / len(attempts))
 
 
+def test_the_robots_verdict_is_its_own_and_can_differ_from_the_referees(capsys):
+    # sampling uniformly, this seed's second grasp closes the fingers all but shut by their encoders (0.8 mm from
+    # the centre each): the robot judges it missed and tries again, while the referee, from ground truth, finds
+    # both fingers on the bar, still, for 0.28 s: a grasp
+    code = main(["run", "open_drawer", "--seed", "100012", "--set", "model=null", "--json", "--no-record"])
+    episode = json.loads(capsys.readouterr().out)["episodes"][0]
+    second, last = episode["grasps"][1], episode["grasps"][-1]
+    assert (second["judged"], second["outcome"]) == ("fail", "grasp")
+    assert episode["events"][1].startswith("verify: missed")
+    assert code == 0 and last["judged"] == last["outcome"] == "grasp+pull"
+
+
 class Truth(Observer):
     """What the simulator knows (the true base) beside what the robot believes (its odometry)."""
 
