@@ -27,6 +27,7 @@ from handlebt.behaviours.motions import (
     JointMove,
     MotionState,
     grasp_orientations,
+    hand_carried_to,
     standing_pose,
 )
 from handlebt.behaviours.robot import Robot
@@ -121,15 +122,11 @@ def hand_drawn_in(robot: Robot, base_goal: np.ndarray, grasp: np.ndarray, out: n
     ``base_goal`` carrying it: so that it stops ``DRAWN_BEHIND`` behind the pre-grasp's plane (``pre_grasp`` out
     of the grasp along ``out``) instead of beyond it, in the handle. ``None`` when it is behind already. A base
     that drove up with the ready hand ahead of that plane struck a fridge's bar with 340 N a finger (measured)."""
-    hand, _ = robot.ee_pose()
-    x, y, yaw = robot.base_pose
-    gx, gy, goal_yaw = base_goal
-    in_base = Rotation.from_euler("z", -yaw).apply(hand - np.array([x, y, 0.0]))
-    at_goal = np.array([gx, gy, 0.0]) + Rotation.from_euler("z", goal_yaw).apply(in_base)
-    short = pre_grasp + DRAWN_BEHIND - float((at_goal - grasp) @ out)
+    short = pre_grasp + DRAWN_BEHIND - float((hand_carried_to(robot, base_goal) - grasp) @ out)
     if short <= 0:
         return None
-    return hand - short * np.array([np.cos(yaw), np.sin(yaw), 0.0])
+    yaw = robot.base_pose[2]
+    return robot.ee_pose()[0] - short * np.array([np.cos(yaw), np.sin(yaw), 0.0])
 
 
 @node("approach", category="grasping", params=(

@@ -313,6 +313,12 @@ def base_in_hand(robot: Robot) -> np.ndarray:
     return np.linalg.inv(_pose(hand_pos, Rotation.from_quat(hand_orn).as_matrix())) @ _planar(robot.base_pose)
 
 
+def hand_carried_to(robot, base_pose) -> np.ndarray:
+    """Where the grasp point would be (odometry frame) with the base at ``base_pose`` (x, y, yaw) and the arm as it
+    is now: the hand carried rigidly by the base."""
+    return (_planar(base_pose) @ np.linalg.inv(base_in_hand(robot)))[:3, 3]
+
+
 def base_carrying(robot: Robot, position, rotation, in_hand: np.ndarray) -> np.ndarray:
     """The base pose (x, y, yaw; the yaw the short way from the base's) that puts the hand, the arm as it is
     when ``in_hand`` was taken (``base_in_hand``), at ``position`` with ``rotation``."""
