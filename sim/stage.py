@@ -40,6 +40,11 @@ run to the cap, and there 40 costs half of 80. Chosen on validation scenes again
 reaches through free space end where they did to the micrometre, the scripted grasps and the grasp-offset
 sweep come out as before, the shipped models opened every one of 60 scenes in both, and those episodes took
 ~15 % less CPU (docs: results, "Speed")."""
+STAGE_WORLDS = 50
+"""How many worlds a stage serves before it is disconnected and a new one made. PyBullet frees what a removed body
+held in its renderer and its shape tables only when the client goes (bullet3 issues 2086 and 3285): each world
+would leave ~70 kB behind, 70 MB over a thousand episodes (``handlebt bench soak``). A new stage costs one
+robot load (~0.3 s) per this many episodes, and runs each episode as a reused one does (see above)."""
 WRIST_SENSOR_JOINT = "panda_hand_joint"  # the joint whose reaction force is the wrist's force-torque reading
 
 
@@ -52,6 +57,7 @@ class Stage:
     gui: bool
     ground_shape: int  # the plane's collision shape, made once per client
     ground: int = -1  # this world's ground body (see ``clear``)
+    worlds: int = 0  # how many worlds have used it
 
     def clear(self) -> None:
         """Remove every body but the robot (the last world's scene and ground, and with them every contact
@@ -98,10 +104,12 @@ def acquire_stage(gui: bool = False) -> Stage:
 
 
 def release_stage(stage: Stage) -> None:
-    """Keep a closed world's stage for this process's next world (a GUI stage is disconnected)."""
+    """Keep a closed world's stage for this process's next world (a GUI stage is disconnected, and so is one that
+    has served ``STAGE_WORLDS`` worlds)."""
     if not p.isConnected(stage.client):
         return
-    if stage.gui:
+    stage.worlds += 1
+    if stage.gui or stage.worlds >= STAGE_WORLDS:
         p.disconnect(stage.client)
     else:
         _idle.setdefault(os.getpid(), []).append(stage)

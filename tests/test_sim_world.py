@@ -327,10 +327,32 @@ def test_a_world_on_a_reused_stage_numbers_its_bodies_as_a_new_stage_does(world_
     assert (world.robot.body, world.ground, world.scene.body) == (0, 1, 2)
 
 
-def test_a_reused_stage_hands_its_next_world_no_contact_and_no_effort_of_the_last(world_of):
+def test_a_stage_retires_after_its_share_of_worlds_and_the_next_world_gets_a_new_one(world_of, monkeypatch):
+    """PyBullet frees what a removed body left in its renderer and shape tables only when the client goes
+    (~70 kB a world, 70 MB over a thousand episodes): a stage serves STAGE_WORLDS worlds, then is disconnected."""
+    from handlebt.sim import stage
+    from handlebt.sim.bullet import p
+
+    first = world_of("drawer", seed=0)
+    monkeypatch.setattr(stage, "STAGE_WORLDS", first.stage.worlds + 3)
+    stages = [first.stage]
+    first.close()
+    for seed in range(1, 5):
+        world = world_of("drawer", seed=seed)
+        stages.append(world.stage)
+        world.close()
+    assert stages[0] is stages[1] is stages[2]
+    assert stages[3] is not stages[2] and stages[3] is stages[4]  # a new stage (PyBullet may reuse the client's id)
+    assert p.isConnected(stages[3].client)
+
+
+def test_a_reused_stage_hands_its_next_world_no_contact_and_no_effort_of_the_last(world_of, monkeypatch):
     """Bullet warm-starts each contact from the impulses it kept for the pair: a world on a reused stage must
     begin, as on a new one, with no contact and no measured effort left by the episode before it."""
+    from handlebt.sim import stage
     from handlebt.sim.bullet import p
+
+    monkeypatch.setattr(stage, "STAGE_WORLDS", 10**6)  # this stage is reused, however many worlds it served
 
     last = world_of("drawer", seed=3)
     for _ in range(30):  # the chassis settles on the ground, the motors hold the arm
