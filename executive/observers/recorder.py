@@ -26,6 +26,7 @@ import numpy as np
 import py_trees
 import rerun as rr
 import rerun.blueprint as rrb
+import rerun_bindings
 from py_trees.common import Status
 
 from handlebt.executive.core.observer import Observer, TickInfo
@@ -185,6 +186,7 @@ class Recorder(Observer):
             self.rec.save(path, default_blueprint=blueprint)
         self.tick_offset = 0
         self.time_offset = 0.0
+        self._closed = False
         self._ctx: Any = None
         self._buffer: dict[str, list[Any]] = {}
         self._shown: dict[tuple[str, str], Any] = {}  # what each entity last showed, by path and kind (_changed)
@@ -276,9 +278,17 @@ class Recorder(Observer):
         self._ctx = None
 
     def close(self) -> None:
+        """Write what is buffered, finish the file, and let the stream's threads go."""
+        if self._closed:
+            return
+        self._closed = True
         self._send_columns()
         self.rec.flush(timeout_sec=10.0)  # a live viewer that went away must not hold the run forever
         self.rec.disconnect()
+        # rerun 0.41 keeps a dropped stream's batcher and sender threads until orphaned streams are swept. (The stream
+        # it makes for the default blueprint keeps its two all the same: a process gains two threads per recorded run)
+        del self.rec
+        rerun_bindings.flush_and_cleanup_orphaned_recordings()
 
     # -- the tree ----------------------------------------------------------------------------
 
