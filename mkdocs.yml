@@ -86,6 +86,7 @@ nav:
       - Speed: results/speed.md
       - The handle detector: results/detector.md
       - "Costs: workers, recording": results/costs.md
+      - "Soak: a thousand episodes": results/soak.md
       - "Hand-measured: the paper's table": results/paper-by-hand.md
       - "Hand-measured: perception": results/perception-by-hand.md
       - "Hand-measured: speed": results/speed-by-hand.md

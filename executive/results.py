@@ -138,6 +138,30 @@ def _fault_rows(results: dict[str, Any]) -> list[str]:
     return lines
 
 
+def _soak_rows(results: dict[str, Any]) -> list[str]:
+    lines = ["| soak | episodes | memory after the first 100 | then at the end | growth | open files | threads | "
+             "episodes succeeded |", "|---|---|---|---|---|---|---|---|"]
+    for name, soak in results.items():
+        samples = soak["samples"]
+        first = next(s for s in samples if s["episodes"] >= soak["every"])
+        files = sorted({s["open_files"] for s in samples if s["episodes"] >= soak["every"]})
+        threads = sorted({s["threads"] for s in samples if s["episodes"] >= soak["every"]})
+        succeeded = round(soak["success_rate"] * soak["episodes"])
+        recording = f" ({soak['recording_mb']:.0f} MB recorded)" if soak.get("recording_mb") else ""
+        lines.append(f"| {name}{recording} | {soak['episodes']} | {first['rss_mb']:.0f} MB | "
+                     f"{samples[-1]['rss_mb']:.0f} MB | **{soak['rss_growth_mb']:+.0f} MB** | "
+                     f"{'–'.join(map(str, files))} | "
+                     f"{'–'.join(map(str, threads))} | {rate(succeeded, soak['episodes'])} |")
+    lines += ["", "Memory, open descriptors and threads every 100 episodes:", "",
+              "| soak | " + " | ".join(str(s["episodes"]) for s in max(results.values(),
+                                                                        key=lambda r: len(r["samples"]))["samples"])
+              + " |", "|---|" + "---|" * max(len(r["samples"]) for r in results.values())]
+    for name, soak in results.items():
+        lines.append(f"| {name} | " + " | ".join(f"{s['rss_mb']:.0f} MB, {s['open_files']} files, {s['threads']} "
+                                                 "threads" for s in soak["samples"]) + " |")
+    return lines
+
+
 def _perception_rows(results: dict[str, Any]) -> list[str]:
     lines = []
     for name, data in results.items():
@@ -263,6 +287,20 @@ TABLES = {table.name: table for table in (
         "*agreement* is the share of attempts on which the robot's verdict was the referee's; the *peak force* is "
         "the referee's (the most net contact force between the robot and the furniture in an attempt).",
         (Measurement("faults", ("bench", "faults", "--split", "test", "--json")),), _fault_rows),
+    ResultsTable(
+        "soak", "A thousand episodes in one process",
+        "`open_drawer` on the test scenes from 200 000, one episode after another in one process on the world it "
+        "reuses, the process's resident memory, open file descriptors and threads read every 100 episodes "
+        "(`/proc`); with the recorder (every episode into one rerun file), the Groot2 publisher (no client "
+        "attached) and the lifelong learner (refitting after every episode, from an empty store) each on in a run "
+        "of its own. *Growth* is the memory at the end less the memory after the first 100 episodes, once the "
+        "detector, the renderer and the allocator have warmed up; what a run must keep (each episode's result, "
+        "the learner's attempts) is in it.",
+        (Measurement("drawer, nothing on", ("bench", "soak", "--split", "test", "--json")),
+         Measurement("drawer, recording", ("bench", "soak", "--split", "test", "--episodes", "300", "--record",
+                                            "--json")),
+         Measurement("drawer, Groot2 publisher", ("bench", "soak", "--split", "test", "--groot", "--json")),
+         Measurement("drawer, learning", ("bench", "soak", "--split", "test", "--learn", "--json"))), _soak_rows),
     ResultsTable(
         "perception", "Finding handles: one look on the robot's own scenes",
         "`detect_handle` with the shipped detector, one look from where each test scene (200 000 and up, 20 per "

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -38,16 +39,18 @@ BENCHES = {
     "sweep": "what a scripted grasp offset along each handle axis achieves (no tree)",
     "speed": "a tree episode's wall time beside a scripted rollout of the same task, world set-up, physics share",
     "perception": "how well detect_handle finds and places the handles of the robot's own scenes",
+    "soak": "a thousand episodes in one process: its memory, open files and threads every 100",
 }
 
 
 def register(sub: Any) -> None:
     bench = sub.add_parser("bench", help="benchmarks that print measured figures")
     bench.add_argument("which", choices=tuple(BENCHES), help="; ".join(f"{k}: {v}" for k, v in BENCHES.items()))
-    bench.add_argument("--tree", help="faults: the tree to run (default trees/open_drawer.yaml)")
+    bench.add_argument("--tree", help="faults, soak: the tree to run (default trees/open_drawer.yaml)")
     bench.add_argument("--episodes", type=count, default=None,
                        help="rollouts per row (paper: default 50, the paper's; faults: 20) or per timing "
-                            "(workers: 24, recording: 3, physics: 5, speed: 10, perception: 20 scenes per preset)")
+                            "(workers: 24, recording: 3, physics: 5, speed: 10, perception: 20 scenes per preset); "
+                            "soak: in all (default 1000)")
     bench.add_argument("--split", choices=("validation", "test"), default="test",
                        help="the scenes scored: validation (for choosing settings) or test (what is reported; "
                             "default)")
@@ -60,7 +63,15 @@ def register(sub: Any) -> None:
                        help="paper: a scene to learn on, drawer, fridge, knob_cabinet or lever_door (repeat for "
                             "several; default all four)")
     bench.add_argument("--workers", type=count, default=2, help="processes running episodes (default 2)")
-    bench.add_argument("--out", default="runs/bench-paper", help="folder for the store, models and figures")
+    bench.add_argument("--out", help="paper: the folder for the store, models and figures (default runs/bench-paper); "
+                                     "soak: the folder for its recording or store (default: a temporary one, removed)")
+    bench.add_argument("--every", type=count, default=None,
+                       help="soak: sample the process every this many episodes (default 100)")
+    bench.add_argument("--record", action="store_true", help="soak: record every episode to one rerun recording")
+    bench.add_argument("--groot", type=int, nargs="?", const=1667, default=None, metavar="PORT",
+                       help="soak: serve Groot2's live monitor (on PORT and PORT+1, default 1667), unpaced")
+    bench.add_argument("--learn", action="store_true",
+                       help="soak: learn a grasp model after every episode, from a store it starts empty")
     bench.add_argument("--json", action="store_true", help="print the rows as one JSON object")
     sensors_option(bench)
     bench.set_defaults(handler=bench_command)
@@ -71,11 +82,36 @@ SENSING_BENCHES = ("perception", "faults")
 
 
 def bench_command(args: argparse.Namespace) -> int:
+    if args.which != "soak":
+        for name in SOAK_OPTIONS:
+            if getattr(args, name) not in (None, False):
+                raise option_error(f"--{name}", "applies to bench soak only")
     if args.sensors is not None and args.which not in SENSING_BENCHES:
         raise option_error("--sensors", f"bench {args.which} runs in the default (realistic) world; --sensors "
                                         f"applies to: {', '.join(SENSING_BENCHES)}")
     return {"paper": _paper, "workers": _workers, "recording": _recording, "faults": _faults,
-            "physics": _physics, "sweep": _sweep, "speed": _speed, "perception": _perception}[args.which](args)
+            "physics": _physics, "sweep": _sweep, "speed": _speed, "perception": _perception,
+            "soak": _soak}[args.which](args)
+
+
+SOAK_OPTIONS = ("every", "record", "groot", "learn")
+
+
+def _soak(args: argparse.Namespace) -> int:
+    from handlebt.executive.bench.soak import EVERY, TREE, bench_soak, format_soak
+
+    episodes = args.episodes or 1000
+    tree = tree_path(args.tree) if args.tree else TREE
+    load(str(tree))
+
+    def progress(sample: Any, successes: int) -> None:
+        print(f"soak: {sample.episodes}/{episodes} episodes, {successes} succeeded; {sample.rss_mb:.1f} MB, "
+              f"{sample.open_files} files, {sample.threads} threads", file=sys.stderr, flush=True)
+
+    figures = bench_soak(episodes, _first_seed(args, episodes), every=args.every or EVERY, tree_path=tree,
+                         record=args.record, groot=args.groot, learn=args.learn,
+                         out=Path(args.out) if args.out else None, progress=progress)
+    return _print(args, figures, format_soak(figures))
 
 
 def _perception(args: argparse.Namespace) -> int:
@@ -152,7 +188,7 @@ def _paper(args: argparse.Namespace) -> int:
     from handlebt.executive.bench.paper import HANDLES, bench_paper, format_table
     from handlebt.executive.learning.splits import Split
 
-    out = Path(args.out)
+    out = Path(args.out or "runs/bench-paper")
     if out.exists() and not out.is_dir():
         raise option_error("--out", f"{out} is a file; expected a folder")
     episodes = args.episodes or 50
