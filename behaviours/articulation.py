@@ -45,7 +45,7 @@ from handlebt.behaviours.pushing import (
     push_stance,
     tucked_pose,
 )
-from handlebt.behaviours.sensing import WRIST_TARE, SlipWatch, grip
+from handlebt.behaviours.sensing import WRIST_TARE, SlipWatch, fresh_frame, grip, wrist_reading
 from handlebt.executive.core.behaviour import FailureReason, ParameterError
 from handlebt.executive.core.context import EpisodeContext
 from handlebt.executive.core.params import Param
@@ -131,7 +131,7 @@ class Pull(MotionBehaviour):
             # a force-torque sensor's offset drifts: subtract its reading with the hand free (approach's), or now
             self.tare = self.ctx.sensors.get(WRIST_TARE, None)
             if self.tare is None:
-                self.tare = self.robot.wrist_wrench()
+                self.tare = wrist_reading(self.robot)
             hand_position, hand_orientation = self.robot.ee_pose()
             hand_rotation = Rotation.from_quat(hand_orientation).as_matrix()
             self.start_hand = hand_position
@@ -169,7 +169,7 @@ class Pull(MotionBehaviour):
             return self.fail(FailureReason.COLLISION, f"stopped at {format_opening(opened, self.model.kind)} open: "
                                                       f"{touched.why}")
         # along the hand's approach axis (what a pull or push loads), since the sensor was tared
-        load = abs(float(self.robot.wrist_wrench()[2] - self.tare[2]))
+        load = abs(float(wrist_reading(self.robot)[2] - self.tare[2]))
         starting = quaternions.length(hand - self.start_hand) < STARTING  # a latched handle will not get going
         strained = starting and load > self.param("max_force")
         self.strained_for = self.strained_for + self.robot.control_dt if strained else 0.0
@@ -311,7 +311,7 @@ class PushDoor(MotionBehaviour):
 
         def touch():
             assert self.plan is not None
-            self.tare = self.robot.wrist_wrench()  # the hand free, in the air
+            self.tare = wrist_reading(self.robot)  # the hand free, in the air
             return GuardedMove(self.robot, *self.plan.pose(self.plan.start, -TOUCH_BEYOND), self.tare, speed=0.05)
 
         def push():
@@ -348,7 +348,10 @@ class PushDoor(MotionBehaviour):
         """How far open the door is now: as the camera sees its panel past the doorway (``door_seen``), which also
         corrects the hinge the push goes on about; else by the hand's angle round the hinge as estimated."""
         assert self.push is not None and self.plan is not None
-        frame = self.robot.camera_frame()
+        frame = fresh_frame(self.robot, self.ctx.clock.now)
+        if frame is None:  # dropped, or stale: the hand's angle tells this time
+            self.seen = None
+            return self.push.opened(hand)
         self.seen = door_seen(frame.back_project(frame.valid_depth()), self.plan, hand)
         if self.seen is None:
             return self.push.opened(hand)
@@ -423,7 +426,7 @@ class PressLever(MotionBehaviour):
             angle = np.radians(self.param("angle"))
             tare = self.ctx.sensors.get(WRIST_TARE, None)  # the wrist's reading with the hand free (approach's)
             self.arc = YieldingArc(self.robot, pivot, axis, angle, np.radians(self.param("speed")),
-                                   self.robot.wrist_wrench() if tare is None else tare,
+                                   wrist_reading(self.robot) if tare is None else tare,
                                    timeout=2.0 + 2 * angle / np.radians(self.param("speed")))
             return self.arc
 

@@ -28,6 +28,7 @@ from scipy.spatial.transform import Rotation
 
 from handlebt.behaviours.motions import ArcMove, GripperMove, Motion, MotionState, base_carrying, base_in_hand
 from handlebt.behaviours.robot import Robot
+from handlebt.behaviours.sensing import wrist_reading
 from handlebt.executive.core.behaviour import FailureReason
 from handlebt.models.articulation import ArticulationModel, PathFit, fit_path
 from handlebt.models.task import ArticulationKind
@@ -72,7 +73,7 @@ def contact_force(robot: Robot, tare: np.ndarray) -> np.ndarray:
     """The force the held handle exerts on the hand (N, odometry frame), from the wrist's reading less its
     ``tare`` (the reading with the hand free). The sensor reads the hand's load in the hand's own frame."""
     _, orientation = robot.ee_pose()
-    return -Rotation.from_quat(orientation).as_matrix() @ (robot.wrist_wrench()[:3] - tare[:3])
+    return -Rotation.from_quat(orientation).as_matrix() @ (wrist_reading(robot)[:3] - tare[:3])
 
 
 def horizontal(vector: np.ndarray) -> np.ndarray:

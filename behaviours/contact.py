@@ -26,6 +26,7 @@ import numpy as np
 from handlebt.behaviours.compliance import contact_force, unit
 from handlebt.behaviours.motions import CartesianMove, MotionState
 from handlebt.behaviours.robot import Robot
+from handlebt.behaviours.sensing import wrist_reading
 
 RESIDUAL_LIMIT = 25.0  # N·m on any joint. Measured: a held arm's residual stays within ~5 N·m under a load at the
 # hand; pulling a drawer, up to ~15 N·m on the shoulder that the model does not explain (no contact found); a
@@ -57,7 +58,7 @@ class ContactWatch:
 
     def residual(self) -> np.ndarray:
         """The arm's measured joint efforts less what its model expects now (N·m, one per joint)."""
-        load = self.robot.wrist_wrench() - self.tare
+        load = wrist_reading(self.robot) - self.tare
         return self.robot.arm_efforts() - self.robot.holding_efforts(self.robot.arm_positions, load)
 
     def touched(self) -> Contact | None:

@@ -31,7 +31,7 @@ from handlebt.behaviours.motions import (
     standing_pose,
 )
 from handlebt.behaviours.robot import Robot
-from handlebt.behaviours.sensing import WRIST_TARE, grip
+from handlebt.behaviours.sensing import WRIST_TARE, grip, wrist_reading
 from handlebt.behaviours.skill import Skill
 from handlebt.executive.core.behaviour import FailureReason, ParameterError
 from handlebt.executive.core.context import EpisodeContext
@@ -195,7 +195,7 @@ class Approach(MotionBehaviour):
     def _tare(self) -> np.ndarray:
         """At the pre-grasp, the hand touching nothing: the wrist sensor's reading unloaded, its tare for the
         guarded move in and for the skills that read it once the hand holds something (a pull)."""
-        tare = self.robot.wrist_wrench()
+        tare = wrist_reading(self.robot)
         self.ctx.sensors[WRIST_TARE] = tare
         return tare
 
@@ -217,7 +217,7 @@ class Grasp(MotionBehaviour):
 
         def close() -> CentringClose:
             tare = self.ctx.sensors.get(WRIST_TARE)
-            return CentringClose(self.robot, min(touch, squeeze), self.robot.wrist_wrench() if tare is None else tare)
+            return CentringClose(self.robot, min(touch, squeeze), wrist_reading(self.robot) if tare is None else tare)
 
         return [("close", close),
                 ("squeeze", lambda: GripperMove(self.robot, close=True, force=squeeze) if squeeze > touch else None)]

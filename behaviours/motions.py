@@ -4,7 +4,9 @@ Use a motion by creating it, then calling ``Motion.step`` once per control tick 
 ``state`` is ``done`` or ``failed`` (with a typed ``reason``: ``unreachable``, ``timeout``, and a
 ``detail``). They command the robot only as a real one is commanded (joint and base setpoints, the
 gripper, IK on its kinematic model) and read only its joint states. Behaviours wrap these; scripted
-episodes (benchmarks, sweeps) drive them in a plain loop.
+episodes (benchmarks, sweeps) drive them in a plain loop. A motion streams its setpoints, one a step, so a
+command the driver refuses (``DriverError``) is superseded by the next: it rides through refusals for up to
+``RIDE_THROUGH`` and fails with ``driver_error`` when the driver keeps refusing.
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ from enum import StrEnum
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from handlebt.behaviours.robot import Robot
+from handlebt.behaviours.robot import DriverError, Robot
 from handlebt.executive.core.behaviour import FailureReason
 from handlebt.models import quaternions
 
@@ -24,6 +26,11 @@ class MotionState(StrEnum):
     DONE = "done"
     FAILED = "failed"
 
+
+RIDE_THROUGH = 0.25
+"""s: how long a motion holds on while the driver refuses its setpoints (the robot keeps the last one it took)
+before it fails with ``driver_error``: 15 steps of a 60 Hz stream, long enough for a lost packet or a
+controller's brief refusal, short enough that a driver that is down stops the skill at once."""
 
 TRACKING_LAG = 0.015  # m: a path advances only while the robot is within this of where it should be
 
@@ -38,6 +45,7 @@ class Motion:
         self.detail = ""
         self.elapsed = 0.0
         self.timeout = timeout
+        self.refused_for = 0.0  # s the driver has refused this motion's setpoints without a break
 
     @property
     def finished(self) -> bool:
@@ -53,7 +61,15 @@ class Motion:
         self.elapsed += self.robot.control_dt
         if self.elapsed > self.timeout:
             return self.fail(FailureReason.TIMEOUT, f"not finished after {self.timeout:g} s")
-        return self._step()
+        try:
+            state = self._step()
+        except DriverError as exc:
+            self.refused_for += self.robot.control_dt
+            if self.refused_for > RIDE_THROUGH:
+                return self.fail(FailureReason.DRIVER_ERROR, f"{exc}, for {self.refused_for:.2f} s on end")
+            return self.state
+        self.refused_for = 0.0
+        return state
 
     def _step(self) -> MotionState:
         raise NotImplementedError

@@ -16,6 +16,7 @@ from py_trees.common import Status
 from handlebt.behaviours.handles import lever_frame, perceived_handles
 from handlebt.behaviours.motions import JointMove, MotionState
 from handlebt.behaviours.robot import CameraFrame, Oracle
+from handlebt.behaviours.sensing import FRAME_WAIT, fresh_frame
 from handlebt.behaviours.skill import Skill
 from handlebt.executive.core.behaviour import FailureReason
 from handlebt.executive.core.context import EpisodeContext
@@ -183,9 +184,10 @@ class DetectHandle(Skill):
     def __init__(self, name: str, params: dict[str, Any], ctx: EpisodeContext):
         super().__init__(name, params, ctx)
         self.stowing: JointMove | None = None
+        self.looking_since: float | None = None  # when the look began (the arm stowed): its frame must be newer
 
     def start(self) -> None:
-        self.stowing = None
+        self.stowing, self.looking_since = None, None
         if self.param("stow_arm"):
             stow = self.robot.posture("stow")
             if np.max(np.abs(self.robot.arm_positions - stow)) > 0.02:
@@ -198,7 +200,15 @@ class DetectHandle(Skill):
                 self.feedback_message = "stowing the arm"
                 return Status.RUNNING
             self.stowing = None
-        frame = self.robot.camera_frame()
+        if self.looking_since is None:
+            self.looking_since = self.ctx.clock.now
+        frame = fresh_frame(self.robot, self.looking_since)
+        if frame is None:
+            if self.ctx.clock.now - self.looking_since >= FRAME_WAIT:
+                return self.fail(FailureReason.NO_FRAME, f"no fresh frame came from the head camera in "
+                                                         f"{FRAME_WAIT:g} s (frames dropped, or stale ones)")
+            self.feedback_message = "waiting for a fresh frame from the head camera"
+            return Status.RUNNING
         self.ctx.sensors["head_camera"] = frame
         faults, fault_rng = self.ctx.faults, self.ctx.fault_rng
         found = detector_for(self.params["detector"], self.ctx)(frame)

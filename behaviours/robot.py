@@ -6,6 +6,10 @@ and efforts, finger positions and efforts, a wrist force-torque sensor, the base
 head camera's RGB-D frames posed by the robot's own kinematics), its kinematic model (IK), and its
 commands. Nothing in it is ground truth: poses are in the robot's odometry frame, which may drift.
 
+A driver reports its own failures by raising ``DriverError`` (a command refused) or ``NoFrame`` (a camera
+frame that did not arrive): a skill then fails with a typed reason the tree can recover from, never
+``internal_error``.
+
 ``Oracle`` is apart: the simulator's ground truth for the ``oracle`` detector, an ablation, and
 labelled so wherever it is used.
 """
@@ -16,6 +20,10 @@ from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
+from handlebt.models.driver import DriverError, NoFrame
+
+__all__ = ["CameraFrame", "DriverError", "IKSolution", "NoFrame", "Oracle", "Robot"]
+
 
 class CameraFrame(Protocol):
     """One RGB-D capture of the head camera, posed by the robot's kinematics (odometry frame)."""
@@ -24,6 +32,9 @@ class CameraFrame(Protocol):
     depth: np.ndarray  # (H, W) float32, metres along the optical axis
     intrinsics: np.ndarray  # 3×3 K
     camera_to_world: np.ndarray  # 4×4, OpenCV camera axes (x right, y down, z forward)
+    stamp: float | None
+    """When it was captured, on the skills' clock (s; the episode's time): a frame older than the look that asked
+    for it is stale, and is not used. None: the driver does not say (every frame is taken as fresh)."""
 
     def valid_depth(self) -> np.ndarray:
         """Pixels with a depth reading."""
@@ -85,6 +96,11 @@ class Robot(Protocol):
 
     def wrist_wrench(self) -> np.ndarray:
         """The wrist force-torque sensor (Fx, Fy, Fz in N; Mx, My, Mz in N·m), in the hand's frame; not tared."""
+
+    @property
+    def wrist_range(self) -> tuple[float, float]:
+        """The wrist sensor's range (N for each force axis, N·m for each torque axis), as its datasheet or its
+        calibration states it: a reading at it is clipped, and the true load may be anything beyond."""
 
     @property
     def base_pose(self) -> np.ndarray:

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from handlebt.behaviours.robot import Robot
+from handlebt.behaviours.robot import CameraFrame, NoFrame, Robot
 
 MIN_GAP = 0.004  # m: fingers this close together hold nothing graspable
 PINCHED = 0.4  # fingers closer than this fraction of the handle's thickness pinch its edge: they hold nothing
@@ -24,6 +24,46 @@ WIDER_THAN_HANDLE = 0.002  # m: fingers stopped farther apart than the handle's 
 WRIST_TARE = "wrist_tare"
 """Key of ``EpisodeContext.sensors`` under which ``approach`` keeps the wrist sensor's unloaded reading (taken at
 the pre-grasp, the hand free): a force-torque sensor's offset drifts, so a skill subtracts it."""
+
+
+AT_RANGE = 0.995
+"""A reading this share of the wrist sensor's range, or more, is clipped (the sensor's range is its rated one)."""
+
+
+class WristSaturated(Exception):
+    """The wrist sensor read the end of its range: the load on the hand is that much or more, nobody knows how
+    much. A skill that regulates or guards a force cannot go on blind; it stops with ``ft_saturated``."""
+
+
+def wrist_reading(robot: Robot) -> np.ndarray:
+    """The wrist's force-torque reading (as ``Robot.wrist_wrench``); WristSaturated when an axis reads the end
+    of the sensor's range. Read the wrist through this, never ``wrist_wrench`` alone: a clipped reading looks like
+    a load the guards allow."""
+    reading = robot.wrist_wrench()
+    force_range, torque_range = robot.wrist_range
+    force, torque = float(np.max(np.abs(reading[:3]))), float(np.max(np.abs(reading[3:])))
+    if force >= AT_RANGE * force_range or torque >= AT_RANGE * torque_range:
+        raise WristSaturated(f"the wrist sensor reads the end of its range ({force:.0f} N of {force_range:.0f} N, "
+                             f"{torque:.1f} N·m of {torque_range:.1f} N·m): the load on the hand is unknown")
+    return reading
+
+
+FRESH_WITHIN = 0.1
+"""s: a frame stamped no longer than this before the look that asked for it is fresh (a 30 Hz camera's frames lie
+33 ms apart, and a driver's latency adds tens of ms)."""
+FRAME_WAIT = 1.0
+"""s: how long a look waits for a fresh frame (dropped ones, stale ones) before it gives up with ``no_frame``."""
+
+
+def fresh_frame(robot: Robot, since: float) -> CameraFrame | None:
+    """The head camera's frame, when it arrives and was taken since ``since`` (s, the skills' clock, less
+    ``FRESH_WITHIN``); None when the driver dropped it (``NoFrame``) or handed over a stale one: look again on
+    the next step. A frame that is not stamped is taken as fresh."""
+    try:
+        frame = robot.camera_frame()
+    except NoFrame:
+        return None
+    return frame if frame.stamp is None or frame.stamp >= since - FRESH_WITHIN else None
 
 
 SLIP_CLOSING = 0.003  # m: fingers that close this much further than when the pull began have lost their hold

@@ -4,16 +4,32 @@ Subclass ``Skill`` (or ``MotionBehaviour`` for a skill that
 moves) rather than ``Action`` when a node senses or commands the robot: ``self.robot`` is then the
 ``Robot`` interface, checked by the type checker, and a tree that runs
 it without a robot (``handlebt show``, a tree test) gets a clear failure instead of an attribute error.
+The robot driver's own errors end a skill with a typed reason (``driver_error``, ``ft_saturated``), the robot
+held where it is, never as ``internal_error``.
 """
 
 from __future__ import annotations
 
-from handlebt.behaviours.robot import Robot
-from handlebt.executive.core.behaviour import Action, ParameterError
+from handlebt.behaviours.robot import DriverError, Robot
+from handlebt.behaviours.sensing import WristSaturated
+from handlebt.executive.core.behaviour import Action, FailureReason, ParameterError
 
 
 class Skill(Action):
     """A leaf that senses and acts through the robot interface."""
+
+    expected_errors = ((DriverError, FailureReason.DRIVER_ERROR), (WristSaturated, FailureReason.FT_SATURATED))
+
+    def halt(self) -> None:
+        """Hold the arm at its setpoint and the base where it is (when the driver takes commands at all)."""
+        robot = self.ctx.robot
+        if robot is None:
+            return
+        try:
+            robot.command_arm(robot.arm_setpoint)
+            robot.command_base(robot.base_pose)
+        except DriverError:
+            pass  # it refuses this too: what it last took holds, as a driver's own safety stop would
 
     @property
     def robot(self) -> Robot:

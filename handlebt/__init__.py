@@ -12,7 +12,8 @@ every located problem; ``run`` runs it on the simulated robot and returns a ``Ru
 ``collect`` runs many episodes into an experience store (for ``handlebt train``);
 ``run_tree_tests`` runs a tree test file without physics. To add your own node, decorate an
 ``Action`` with ``node`` and declare its ``Param`` s (register the module under the
-``handlebt.nodes`` entry point); to drive your own robot, implement ``Robot``.
+``handlebt.nodes`` entry point); to drive your own robot, implement ``Robot`` (raising ``DriverError`` when
+your driver refuses a command).
 
 The layers live below: ``handlebt.executive`` (the engine in ``core`` and the programs on it),
 ``handlebt.behaviours`` (the skills), ``handlebt.models`` (learned and estimated models) and
@@ -24,7 +25,7 @@ from __future__ import annotations
 __version__ = "0.3.0.dev0"
 """The package's version: the one place it is written (``pyproject.toml`` reads it from here)."""
 
-from handlebt.behaviours.robot import Robot  # noqa: E402 (after the version, which the build reads)
+from handlebt.behaviours.robot import DriverError, NoFrame, Robot  # noqa: E402 (after the version, which the build reads)
 from handlebt.executive.core.behaviour import Action, FailureReason, ParameterError  # noqa: E402
 from handlebt.executive.core.diagnostics import Diagnostic, InputError, Location  # noqa: E402
 from handlebt.executive.core.params import Param  # noqa: E402
@@ -40,11 +41,13 @@ __all__ = [
     "Action",
     "CollectReport",
     "Diagnostic",
+    "DriverError",
     "EpisodeDone",
     "EpisodeResult",
     "FailureReason",
     "InputError",
     "Location",
+    "NoFrame",
     "Param",
     "ParameterError",
     "PluginError",

@@ -25,6 +25,7 @@ class Frame:
     intrinsics: np.ndarray  # 3×3 K
     camera_to_world: np.ndarray  # 4×4; camera frame x right, y down, z forward (OpenCV)
     far: float = FAR  # m: the far clip; a pixel this deep saw nothing
+    stamp: float | None = None  # s, the episode's time when it was captured (None: not stamped)
 
     def valid_depth(self) -> np.ndarray:
         """Pixels with a depth reading (nearer than the far clip)."""

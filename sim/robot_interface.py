@@ -7,6 +7,8 @@ model (``handlebt.sim.sensors``: noise, holes, offsets; exact in the ``ideal`` p
 faults. Poses are in the robot's odometry frame, which drifts from the world's with the distance driven
 (the base's scale errors and random drift, and an injected ``odometry_noise``); every pose the robot
 senses or commands is in that frame, as on a real robot, and the base's controller closes its loop on it.
+The driver's own faults (``DriverFaults``: stale and dropped frames, refused commands, a clipping wrist sensor)
+reach the skills as a real driver's would: an old frame with its old stamp, ``NoFrame``, ``DriverError``.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from handlebt.models.driver import DriverError, NoFrame
 from handlebt.sim.camera import Frame
 from handlebt.sim.robot import FINGER_OPEN
 from handlebt.sim.robot_model import BASE_SIZE
@@ -49,6 +52,36 @@ class SensorFaults:
     rng: np.random.Generator = field(default_factory=lambda: np.random.default_rng(0))  # the faults' own stream
 
 
+@dataclass
+class DriverFaults:
+    """What goes wrong in the robot's driver on purpose (injected faults), and how often it did."""
+
+    stale_frame: float = 0.0  # share of frames handed over again from the last capture
+    dropped_frame: float = 0.0  # share of frames that never arrive
+    driver_error: float = 0.0  # share of commands refused
+    ft_saturation: float | None = None  # N: where the wrist sensor clips (torques: a tenth, N·m); None: never
+    rng: np.random.Generator = field(default_factory=lambda: np.random.default_rng(0))  # the faults' own stream
+    injected: dict[str, int] = field(default_factory=dict)  # how many of each the episode had
+
+    def happens(self, name: str) -> bool:
+        """Whether the fault ``name`` strikes now (drawn only when it is on, so an episode without it is as ever)."""
+        rate = getattr(self, name)
+        if rate <= 0 or self.rng.random() >= rate:
+            return False
+        self.injected[name] = self.injected.get(name, 0) + 1
+        return True
+
+    def refuse(self, command: str) -> None:
+        """Raise the driver's error for a command, at the fault's rate."""
+        if self.happens("driver_error"):
+            raise DriverError(f"the robot's driver refused the {command} command (an injected driver_error)")
+
+    @property
+    def wrist_range(self) -> tuple[float, float]:
+        limit = self.ft_saturation
+        return (np.inf, np.inf) if limit is None else (limit, limit / 10)
+
+
 class Odometry:
     """The base's pose as the robot estimates it: what its wheels sense of each true step."""
 
@@ -71,10 +104,12 @@ def robot_interface(world: SimWorld) -> Any:
     """The robot interface (``handlebt.behaviours.robot.Robot``) of a simulated world."""
     arm = world.robot
     faults = world.sensor_faults
+    driver = world.driver_faults
     senses = world.sensors
     odometry = world.odometry
     last_wrench_at = [world.sim_time]
     readings: dict[str, tuple[int, np.ndarray]] = {}
+    last_frame: list[Frame] = []  # the last frame handed over (a stale one is it again)
 
     def this_step(name: str, read: Callable[[], np.ndarray]) -> np.ndarray:
         """A sensor's message for this control step: read once, and the same to every skill that asks until the
@@ -89,6 +124,12 @@ def robot_interface(world: SimWorld) -> Any:
         last_wrench_at[0] = world.sim_time
         if faults.ft_noise > 0:
             reading += faults.rng.normal(0.0, faults.ft_noise, 6) * np.array([1, 1, 1, 0.1, 0.1, 0.1])
+        if driver.ft_saturation is not None:
+            force, torque = driver.wrist_range
+            clipped = np.concatenate([np.clip(reading[:3], -force, force), np.clip(reading[3:], -torque, torque)])
+            if np.any(clipped != reading):
+                driver.injected["ft_saturation"] = driver.injected.get("ft_saturation", 0) + 1
+            reading = clipped
         return reading
 
     def drifting() -> bool:
@@ -143,6 +184,10 @@ def robot_interface(world: SimWorld) -> Any:
             return this_step("wrench", read_wrench)
 
         @property
+        def wrist_range(self) -> tuple[float, float]:
+            return driver.wrist_range
+
+        @property
         def base_pose(self) -> np.ndarray:
             return odometry.belief.copy() if drifting() else arm.base_pose
 
@@ -150,11 +195,18 @@ def robot_interface(world: SimWorld) -> Any:
             return pose_in_odom(*arm.ee_pose())
 
         def camera_frame(self) -> Frame:
+            if driver.happens("dropped_frame"):
+                raise NoFrame("no frame came from the head camera within the driver's wait (an injected "
+                              "dropped_frame)")
+            if last_frame and driver.happens("stale_frame"):
+                return last_frame[0]
             frame = world.capture()
             pose = to_odom(frame.camera_to_world) @ senses.camera_error @ faults.camera_pose_error
             rgb = senses.colour(frame.rgb)
             depth = senses.depth(frame.depth, float(frame.intrinsics[1, 1]), frame.far)
-            return Frame(rgb, depth, None, frame.intrinsics, pose, frame.far)  # type: ignore[arg-type]
+            last_frame[:] = [Frame(rgb, depth, None, frame.intrinsics, pose, frame.far,  # type: ignore[arg-type]
+                                   stamp=world.sim_time)]
+            return last_frame[0]
 
         def posture(self, name: str) -> np.ndarray:
             return arm.posture(name)
@@ -166,9 +218,11 @@ def robot_interface(world: SimWorld) -> Any:
             return arm.reachable(position, orientation, self.base_pose if base_pose is None else base_pose)
 
         def command_arm(self, joints: np.ndarray, max_velocity: float = 1.5) -> None:
+            driver.refuse("arm")
             arm.command_arm(joints, max_velocity)
 
         def command_base(self, pose: Any, max_velocity: float = 0.5) -> None:
+            driver.refuse("base")
             if drifting():  # the base's controller servos on its odometry: the goal where odometry puts it now
                 target = pose_of(odometry.world_from_odom @ planar(pose))
                 yaw = arm.base_pose[2]  # the same turn in the world frame, the short way from where it is
@@ -177,6 +231,7 @@ def robot_interface(world: SimWorld) -> Any:
             arm.command_base(pose, max_velocity)
 
         def command_gripper(self, opening: float, force: float) -> None:
+            driver.refuse("gripper")
             arm.command_gripper(opening, force)
 
     return SimRobot()

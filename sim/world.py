@@ -21,7 +21,7 @@ from handlebt.sim.bullet import p
 from handlebt.sim.camera import Frame, HeadCamera
 from handlebt.sim.referee import Referee
 from handlebt.sim.robot import MobileManipulator
-from handlebt.sim.robot_interface import Odometry, SensorFaults, robot_interface
+from handlebt.sim.robot_interface import DriverFaults, Odometry, SensorFaults, robot_interface
 from handlebt.sim.scene_config import scene_from_dict
 from handlebt.sim.scenes import Articulation, build_scene
 from handlebt.sim.sensors import REALISTIC, SensorModel, SensorState, sensor_model, travelled
@@ -93,6 +93,7 @@ class SimWorld:
         self.camera = HeadCamera()
         self.odometry = Odometry(self.robot.base_pose)
         self.sensor_faults = SensorFaults()
+        self.driver_faults = DriverFaults()
         self.sensors = SensorState(sensors, seed)
         self._last_segmentation: np.ndarray | None = None
         self._interface: Any = None
@@ -110,8 +111,9 @@ class SimWorld:
     # -- time --------------------------------------------------------------------------------
 
     def inject_faults(self, faults: dict[str, Any], rng: np.random.Generator) -> None:
-        """Make IK fail for a fraction of reach targets, the controllers freeze now and then, and the
-        robot's senses err (odometry drift, force-torque noise, a camera pose that is off)."""
+        """Make IK fail for a fraction of reach targets, the controllers freeze now and then, the robot's senses
+        err (odometry drift, force-torque noise, a camera pose that is off) and its driver fail (stale and
+        dropped frames, refused commands, a clipping wrist sensor)."""
         self.fault_rng = rng
         self.robot.ik_failure_rate, self.robot.fault_rng = faults.get("ik_failure", 0.0), rng
         self.stall_rate, self.stall_time = faults.get("stall", 0.0), faults.get("stall_time", 1.0)
@@ -122,6 +124,8 @@ class SimWorld:
             camera_error[:3, 3] = rng.normal(0.0, level, 3)
         self.sensor_faults = SensorFaults(faults.get("odometry_noise", 0.0), faults.get("ft_noise", 0.0),
                                           camera_error, rng)
+        self.driver_faults = DriverFaults(faults.get("stale_frame", 0.0), faults.get("dropped_frame", 0.0),
+                                          faults.get("driver_error", 0.0), faults.get("ft_saturation"), rng)
         self._interface = None
 
     def use_sensors(self, model: SensorModel | dict[str, Any]) -> None:

@@ -14,7 +14,8 @@ from handlebt.executive.core.tree_loader import load_tree
 
 TREES = Path(__file__).resolve().parent.parent / "trees"
 OPEN_DRAWER = str(TREES / "open_drawer.yaml")
-TYPED = {"no_detection", "unreachable", "missed", "slipped", "timeout", "not_opened", "collision", "episode_timeout"}
+TYPED = {"no_detection", "unreachable", "missed", "slipped", "timeout", "not_opened", "collision", "episode_timeout",
+         "driver_error", "no_frame", "ft_saturated"}
 
 
 def run(capsys, *args: str) -> dict:

@@ -59,6 +59,10 @@ class MyRobot:
         return np.zeros(6)
 
     @property
+    def wrist_range(self) -> tuple[float, float]:
+        return (290.0, 10.0)  # N, N·m: your sensor's rated range (its datasheet); readings clip there
+
+    @property
     def base_pose(self) -> np.ndarray:
         return self._base.copy()
 
@@ -79,7 +83,7 @@ class MyRobot:
     def reachable(self, position, orientation, base_pose=None):
         raise NotImplementedError("this stand-in robot has no arm model")
 
-    # -- its commands: send them to your driver
+    # -- its commands: send them to your driver; raise handlebt.DriverError when it refuses one
     def command_arm(self, joints: np.ndarray, max_velocity: float = 1.5) -> None:
         self._arm = np.asarray(joints, dtype=float)
 

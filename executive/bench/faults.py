@@ -48,6 +48,11 @@ LEVELS: tuple[FaultLevel, ...] = (
     FaultLevel("ft_noise=2", {"ft_noise": 2.0}),
     FaultLevel("camera_pose_error=0.005", {"camera_pose_error": 0.005}),
     FaultLevel("camera_pose_error=0.01", {"camera_pose_error": 0.01}),
+    # the robot's driver: frames late or missing, commands refused, a wrist sensor with a smaller range
+    FaultLevel("stale_frame=0.3", {"stale_frame": 0.3}),
+    FaultLevel("dropped_frame=0.3", {"dropped_frame": 0.3}),
+    FaultLevel("driver_error=0.01", {"driver_error": 0.01}),
+    FaultLevel("ft_saturation=145", {"ft_saturation": 145.0}),  # an ATI Mini45 calibrated SI-145-5
     # wrong estimates of what the handle is on, each beside the stiff pull that follows the estimate regardless
     FaultLevel("axis_error=10", {"axis_error": 10.0}, tree="open_drawer"),
     FaultLevel("axis_error=10, stiff pull", {"axis_error": 10.0}, tree="open_drawer", set={"control": "stiff"}),

@@ -31,6 +31,9 @@ class FailureReason(StrEnum):
     TIMEOUT = "timeout"
     NOT_OPENED = "not_opened"
     COLLISION = "collision"  # the arm felt unexpected contact (its joints' torque residual) and stopped
+    DRIVER_ERROR = "driver_error"  # the robot's driver refused a command with its own error (not a bug of ours)
+    NO_FRAME = "no_frame"  # no fresh camera frame came in time: the driver dropped them, or handed over stale ones
+    FT_SATURATED = "ft_saturated"  # the wrist sensor read the end of its range: the force on the hand is unknown
     BAD_PARAMETER = "bad_parameter"
     MISSING_INPUT = "missing_input"
     CONDITION_FALSE = "condition_false"
@@ -54,6 +57,9 @@ class Action(LeafTick, py_trees.behaviour.Behaviour):
     """A leaf node built from validated parameters and an ``EpisodeContext``."""
 
     declared_params: ClassVar[dict[str, Param]] = {}
+    expected_errors: ClassVar[tuple[tuple[type[Exception], FailureReason], ...]] = ()
+    """Exceptions that are no bug of the node's (a robot driver's own error, say): raised from ``start()`` or
+    ``step()``, each fails the node with its reason instead of ``internal_error``, after ``halt()``."""
 
     def __init__(self, name: str, params: dict[str, Any], ctx: EpisodeContext):
         super().__init__(name=name)
@@ -92,6 +98,15 @@ class Action(LeafTick, py_trees.behaviour.Behaviour):
     def start(self) -> None:
         """Called when the node starts running; override to read parameters and send commands."""
 
+    def halt(self) -> None:
+        """Called when one of ``expected_errors`` ends the node; override to leave what it drives at rest."""
+
+    def _expected(self, exc: Exception) -> FailureReason | None:
+        reason = next((reason for kind, reason in self.expected_errors if isinstance(exc, kind)), None)
+        if reason is not None:
+            self.halt()
+        return reason
+
     def step(self) -> Status:
         """Called every tick while the node runs; override to return RUNNING, SUCCESS or FAILURE."""
         return Status.SUCCESS
@@ -106,7 +121,9 @@ class Action(LeafTick, py_trees.behaviour.Behaviour):
         except InputError:
             raise
         except Exception as exc:  # a bug, not a bad parameter: named as one, with where it happened
-            self._start_error = (FailureReason.INTERNAL_ERROR, f"{bug(exc)} while starting")
+            reason = self._expected(exc)
+            self._start_error = ((reason, str(exc)) if reason is not None
+                                 else (FailureReason.INTERNAL_ERROR, f"{bug(exc)} while starting"))
 
     def update(self) -> Status:
         if self._start_error is not None:
@@ -118,4 +135,6 @@ class Action(LeafTick, py_trees.behaviour.Behaviour):
         except InputError:
             raise  # bad input (a malformed model file) stops the run with its location
         except Exception as exc:  # a bug must end the episode with a reason, not take the run down
-            return self.fail(FailureReason.INTERNAL_ERROR, bug(exc))
+            reason = self._expected(exc)
+            return self.fail(reason, str(exc)) if reason is not None else self.fail(FailureReason.INTERNAL_ERROR,
+                                                                                     bug(exc))

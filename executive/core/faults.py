@@ -41,6 +41,17 @@ FAULTS = (
     Param("axis_error", "float", "Standard deviation of the error in each estimated drawer axis (turned about the "
                                  "vertical) or door hinge axis (tilted from it), drawn per detection.", 0.0,
           unit="deg", minimum=0.0, maximum=45.0, blackboard=False),
+    Param("stale_frame", "float", "Share of camera frames the driver hands over again from an earlier capture (the "
+                                  "last frame's image, pose and stamp); a look that checks the stamp waits for a fresh "
+                                  "one.", 0.0, minimum=0.0, maximum=0.9, blackboard=False),
+    Param("dropped_frame", "float", "Share of camera frames that never arrive: the driver's wait for one times out "
+                                    "(NoFrame).", 0.0, minimum=0.0, maximum=0.9, blackboard=False),
+    Param("driver_error", "float", "Share of the robot's commands (arm, base, gripper) its driver refuses with its own "
+                                   "error (DriverError), as a controller's reflex or a lost packet would (1: a driver "
+                                   "that is down).", 0.0, minimum=0.0, maximum=1.0, blackboard=False),
+    Param("ft_saturation", "float", "The force at which the wrist sensor clips, on each axis (torques at a tenth of "
+                                    "it, in N·m): its range, as its driver states it (null: the sensor does not clip).",
+          None, unit="N", minimum=1.0, maximum=1000.0, blackboard=False, nullable=True),
     Param("camera_pose_error", "float", "Standard deviation of a fixed error in the head camera's pose, drawn "
                                         "once per episode: metres in each position axis, radians about each axis.",
           0.0, unit="m, rad", minimum=0.0, maximum=0.1, blackboard=False),
