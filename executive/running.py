@@ -288,6 +288,19 @@ def _learner(stack: ExitStack, learn: Path, model: Path, tree: TreeSpec, seed: i
     return learner
 
 
+def _learned(learner: LifelongLearner | None, result: EpisodeResult, tree: TreeSpec, index: int) -> Refit | None:
+    """The learner's refit after an episode (None without one); a store it cannot write stops the run (InputError
+    at ``learn``), the rows it holds kept."""
+    if learner is None:
+        return None
+    from handlebt.models.experience import StoreError
+
+    try:
+        return learner.learn(result, tree, index)
+    except StoreError as exc:
+        raise InputError.at("learn", str(exc), line=0) from None
+
+
 def _closed_by(stack: ExitStack, observer: Observer) -> Observer:
     stack.callback(observer.close)
     return observer
@@ -379,7 +392,7 @@ def run(
         for index, result in enumerate(run_episodes(spec, seed, episodes, world_factory, scene_override=override,
                                                     max_sim_time=limit, observers=observers, faults=chosen_faults)):
             results.append(result)
-            refit = learner.learn(result, spec, index) if learner is not None else None
+            refit = _learned(learner, result, spec, index)
             if on_episode is not None:
                 on_episode(EpisodeDone(index, episodes, result, learner is not None, refit))
     return RunReport(spec.name, results, recording, active(chosen_faults),
@@ -441,8 +454,11 @@ def collect(
         raise InputError.at("store", str(exc), line=0) from None
     with opened:
         before = opened.count()
-        batch, results = collect_episodes(spec, episode_seeds(seed, episodes), opened, workers, override, limit,
-                                          progress=progress, faults=chosen_faults, ray_address=ray)
+        try:
+            batch, results = collect_episodes(spec, episode_seeds(seed, episodes), opened, workers, override, limit,
+                                              progress=progress, faults=chosen_faults, ray_address=ray)
+        except StoreError as exc:  # another process holds the store, or its disk is full: stop, keep what is in it
+            raise InputError.at("store", str(exc), line=0) from None
         after = opened.count()
     return CollectReport(spec.name, Path(store), batch, results, before, after)
 

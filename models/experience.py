@@ -49,7 +49,26 @@ SCHEMA = ("CREATE TABLE IF NOT EXISTS rollouts (" + ", ".join(f"{k} {v}" for k, 
 
 
 class StoreError(ValueError):
-    """The path cannot be, or does not hold, an experience store (the message says which)."""
+    """The path cannot be, or does not hold, an experience store, or the store cannot be written now: locked by
+    another process, or its disk full (the message says which; what it holds already stays)."""
+
+
+LOCK_WAIT = 60.0
+"""Seconds a store waits for another process's lock on it (another collector writing, a long query) before the
+write gives up with a StoreError."""
+
+
+def _unwritable(path: Path, exc: sqlite3.OperationalError, doing: str) -> StoreError:
+    """A StoreError saying why SQLite could not write the store: another process's lock, a full disk, or its
+    own message."""
+    text = str(exc)
+    if "locked" in text or "busy" in text:
+        why = f"it stayed locked by another process for {LOCK_WAIT:g} s (a collector or a reader holds it)"
+    elif "full" in text:
+        why = "its disk is full"
+    else:
+        why = text
+    return StoreError(f"cannot {doing} {path}: {why}; every row it holds already is kept")
 
 
 def project_version() -> str:
@@ -70,11 +89,13 @@ class ExperienceStore:
         if not self.path.parent.exists():
             raise StoreError(f"folder {self.path.parent} does not exist")
         try:
-            self.db = sqlite3.connect(self.path, timeout=60.0, isolation_level=None)
+            self.db = sqlite3.connect(self.path, timeout=LOCK_WAIT, isolation_level=None)
             self.db.execute("PRAGMA journal_mode=WAL")
             self.db.execute("PRAGMA synchronous=FULL")
             self.db.executescript(SCHEMA)
             found = {row[1] for row in self.db.execute("PRAGMA table_info(rollouts)")}
+        except sqlite3.OperationalError as exc:
+            raise _unwritable(self.path, exc, "open") from None
         except sqlite3.DatabaseError as exc:
             raise StoreError(f"{self.path} is not a handlebt experience store ({exc})") from None
         missing = set(COLUMNS) - found
@@ -122,8 +143,11 @@ class ExperienceStore:
         }
         names = ", ".join(row)
         marks = ", ".join("?" for _ in row)
-        with self._transaction() as db:
-            cursor = db.execute(f"INSERT INTO rollouts ({names}) VALUES ({marks})", tuple(row.values()))
+        try:
+            with self._transaction() as db:
+                cursor = db.execute(f"INSERT INTO rollouts ({names}) VALUES ({marks})", tuple(row.values()))
+        except sqlite3.OperationalError as exc:
+            raise _unwritable(self.path, exc, f"add the episode of seed {result.seed} to") from None
         return int(cursor.lastrowid)  # type: ignore[arg-type]
 
     def rows(self, handle_class: str | None = None, batch: str | None = None) -> list[dict[str, Any]]:

@@ -9,7 +9,9 @@ Times are simulation time; the episodes of a run follow one another in one file.
 
 from __future__ import annotations
 
+import contextlib
 import struct
+import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -17,6 +19,7 @@ from typing import BinaryIO
 
 from handlebt.executive.btcpp.instance import StatusTracker, TreeInstance
 from handlebt.executive.btcpp.vocabulary import BtStatus
+from handlebt.executive.core.diagnostics import InputError
 from handlebt.executive.core.observer import Observer, TickInfo
 from handlebt.executive.core.registry import Registry
 from handlebt.executive.core.tree_loader import TreeSpec
@@ -74,10 +77,14 @@ class BtLogWriter(Observer):
         self.path = Path(path)
         self.instance = TreeInstance(tree, registry)
         self.tracker = StatusTracker(self.instance)
-        self._file: BinaryIO | None = self.path.open("wb")
         xml = self.instance.xml.encode("utf-8")
-        self._file.write(MAGIC + bytes((PROTOCOL,)) + struct.pack("<i", len(xml)) + xml
-                         + struct.pack("<q", int(time.time() * 1e6)))
+        try:
+            self._file: BinaryIO | None = self.path.open("wb")
+            self._file.write(MAGIC + bytes((PROTOCOL,)) + struct.pack("<i", len(xml)) + xml
+                             + struct.pack("<q", int(time.time() * 1e6)))
+            self._file.flush()
+        except OSError as exc:
+            raise InputError.at("record", f"cannot write the replay log {self.path}: {exc.strerror}", line=0) from None
         self._episode: int | None = None
         self._offset = 0.0
         self._last = 0.0
@@ -93,12 +100,18 @@ class BtLogWriter(Observer):
         stamp = round(self._last * 1e6).to_bytes(6, "little")
         records = b"".join(stamp + uid.to_bytes(2, "little") + bytes((int(status),))
                            for uid, status in self.tracker.update(info.tree.root))
-        self._file.write(records)
+        try:
+            self._file.write(records)
+        except OSError as exc:  # the disk filled: the log keeps what it holds, the run goes on
+            print(f"handlebt: the replay log {self.path} stopped: {exc.strerror}; it keeps what was written before, "
+                  "and the run goes on", file=sys.stderr, flush=True)
+            self.close()
 
     def close(self) -> None:
         if self._file is not None:
-            self._file.close()
-            self._file = None
+            file, self._file = self._file, None
+            with contextlib.suppress(OSError):  # what it could not flush is what the disk had no room for
+                file.close()
 
 
 def transitions_of(log: BtLog) -> dict[int, list[BtStatus]]:

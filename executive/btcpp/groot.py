@@ -85,7 +85,14 @@ class GrootPublisher(Observer):
                 if not poller.poll(timeout=50):
                     continue
                 frames = self._server.recv_multipart()
-                self._server.send_multipart(self._answer(frames))
+            except zmq.ZMQError:
+                return  # the publisher is closing
+            try:
+                reply = self._answer(frames)
+            except Exception as exc:  # a request it cannot answer must not stop it answering the next client
+                reply = [b"error", f"cannot answer this request: {type(exc).__name__}: {exc}".encode()]
+            try:  # a client that asked and went away is not waiting: ZeroMQ drops its answer
+                self._server.send_multipart(reply)
             except zmq.ZMQError:
                 return
 

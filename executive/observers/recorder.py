@@ -12,11 +12,15 @@ then flushed to the file; the other events (status changes, node colours, what b
 sampled) are logged as they happen. What stays the same across a run's episodes
 (the robot, each lane's style, a scene shape that did not change) is logged once. Recording stays cheap,
 an interrupted run flushes everything, and a killed one leaves a file that reads up to its last flush.
+A disk that fills stops the recording, not the run: with less than ``DISK_RESERVE`` left the recorder
+finishes the file there and says so, and a write rerun could not make is reported when the run ends.
 """
 
 from __future__ import annotations
 
 import json
+import os
+import shutil
 import sys
 import time
 from pathlib import Path
@@ -29,11 +33,15 @@ import rerun.blueprint as rrb
 import rerun_bindings
 from py_trees.common import Status
 
+from handlebt.executive.core.diagnostics import InputError
 from handlebt.executive.core.observer import Observer, TickInfo
 from handlebt.models.handle import json_form
 from handlebt.models.task import Outcome, format_opening
 
 WORLD_EVERY = 4  # the world's state (link transforms, plots) every 4th tick (15 Hz) and whenever a status changes
+DISK_RESERVE = 64 * 2**20
+"""Bytes the recorder leaves free on the recording's disk: below it, it stops recording (the store, the replay log
+and everything else on that disk still have room) and the run goes on."""
 SEND_EVERY = 0.5  # s of wall time between sends of the buffered world state (and flushes to the file)
 STATUS_COLOURS = {Status.SUCCESS: (46, 160, 67), Status.FAILURE: (214, 39, 40), Status.RUNNING: (31, 119, 220),
                   Status.INVALID: (150, 150, 150)}
@@ -183,10 +191,14 @@ class Recorder(Observer):
                       file=sys.stderr)
                 spawn = False
         if not spawn:
-            self.rec.save(path, default_blueprint=blueprint)
+            try:
+                self.rec.save(path, default_blueprint=blueprint)
+            except RuntimeError as exc:  # the file cannot take even its header: a full disk, a file too large
+                raise InputError.at("record", f"cannot write {path}: {_cause(exc)}", line=0) from None
+        self.failure: str | None = None  # why recording stopped before the run ended (None: it has not)
         self.tick_offset = 0
         self.time_offset = 0.0
-        self._closed = False
+        self._closed = self._finished = False
         self._ctx: Any = None
         self._buffer: dict[str, list[Any]] = {}
         self._shown: dict[tuple[str, str], Any] = {}  # what each entity last showed, by path and kind (_changed)
@@ -215,6 +227,8 @@ class Recorder(Observer):
     # -- episode boundaries ------------------------------------------------------------------
 
     def tick(self, info: TickInfo) -> None:
+        if self.failure is not None:
+            return
         ctx = info.ctx
         if ctx is not self._ctx:
             self._begin(info)
@@ -264,7 +278,7 @@ class Recorder(Observer):
 
     def episode_end(self, result: Any) -> None:
         """Close the episode's timeline span: send what is buffered, log the outcome."""
-        if self._ctx is None:
+        if self._ctx is None or self.failure is not None:
             return
         report = result.report
         opened = format_opening(report.opened, report.kind) if report is not None else "unknown"
@@ -283,8 +297,7 @@ class Recorder(Observer):
             return
         self._closed = True
         self._send_columns()
-        self.rec.flush(timeout_sec=10.0)  # a live viewer that went away must not hold the run forever
-        self.rec.disconnect()
+        self._finish()
         # rerun 0.41 keeps a dropped stream's batcher and sender threads until orphaned streams are swept. (The stream
         # it makes for the default blueprint keeps its two all the same: a process gains two threads per recorded run)
         del self.rec
@@ -449,8 +462,40 @@ class Recorder(Observer):
         self._buffer.setdefault("gripper_force", []).append(force)
         self._buffer.setdefault("finger_gap", []).append(1000 * gap)  # mm
 
+    def _stopped(self, why: str) -> None:
+        """Stop recording for the rest of the run, saying why once; what was written stays readable."""
+        if self.failure is None:
+            self.failure = why
+            print(f"handlebt: recording to {self.path} stopped: {why}; the file keeps what was recorded before, "
+                  "and the run goes on", file=sys.stderr, flush=True)
+
+    def _finish(self) -> None:
+        """Write what the stream holds and finish the file (once)."""
+        if self._finished:
+            return
+        self._finished = True
+        try:
+            self.rec.flush(timeout_sec=10.0)  # a live viewer that went away must not hold the run forever
+        except RuntimeError as exc:  # rerun's writer gave up mid-run (the disk filled, the file grew too large)
+            self._stopped(f"rerun could not write all of it ({_cause(exc)}: is the disk full?)")
+        self.rec.disconnect()
+
+    def _disk_full(self) -> bool:
+        try:
+            free = shutil.disk_usage(self.path.parent).free
+        except OSError:
+            return False
+        if free >= DISK_RESERVE:
+            return False
+        self._stopped(f"its disk has {free / 2**20:.0f} MB free, less than the {DISK_RESERVE / 2**20:.0f} MB the "
+                      "recorder leaves")
+        self._finish()
+        return True
+
     def _send_columns(self) -> None:
         self._sent_at = time.perf_counter()
+        if self.failure is not None or self._disk_full():
+            return
         if self._lines:
             ticks, times, episodes, texts, levels = zip(*self._lines, strict=True)
             self.rec.send_columns("log", indexes=[rr.TimeColumn("tick", sequence=ticks),
@@ -528,3 +573,12 @@ def _quaternion(rotation: np.ndarray) -> list[float]:
     from scipy.spatial.transform import Rotation
 
     return Rotation.from_matrix(rotation).as_quat().tolist()
+
+
+def _cause(exc: BaseException) -> str:
+    """The operating system's reason inside one of rerun's errors (``... No space left on device (os error 28)``)."""
+    text = str(exc)
+    for code in (28, 27, 13, 30):  # ENOSPC, EFBIG, EACCES, EROFS
+        if f"(os error {code})" in text:
+            return os.strerror(code)
+    return text
