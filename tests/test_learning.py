@@ -413,33 +413,36 @@ def test_the_shipped_models_are_what_refitting_their_rollouts_gives():
 
 def test_a_robot_learning_on_its_own_refits_after_every_episode_from_its_verdicts(tmp_path, capsys):
     store = tmp_path / "learn.sqlite"
+    # one grasp and one pull, no retry: some of the 14 episodes fail, so the run exits 1 (an episode failed)
     assert main(["run", GRASP_ONCE, "--episodes", "14", "--seed", "0", "--learn", str(store), "--no-record",
-                 "--json", "--set", "detector=oracle"]) in (0, 1)
+                 "--json", "--set", "detector=oracle"]) == 1
     report = json.loads(capsys.readouterr().out)
+    assert 0 < report["success_rate"] < 1
     assert [e["seed"] for e in report["episodes"]] == list(range(14))
     learning = report["learning"]
     assert learning["model"] == str((tmp_path / "learn.model.yaml").resolve()) and learning["labels"] == "judged"
     assert 0.8 <= learning["label_accuracy"] <= 1.0  # 12 of 14 here: the grasp check errs on the cautious side
     judged_successes = [sum(g["judged"] == "grasp+pull" for e in report["episodes"][:i + 1] for g in e["grasps"])
                         for i in range(14)]
+    assert [r["episode"] for r in learning["refits"]] == list(range(9, 14))  # from the tenth attempt on, each
     for refit in learning["refits"]:  # a refit only once enough evidence, on every attempt so far
         assert refit["attempts"] == refit["episode"] + 1 >= 10
         assert refit["successes"] == judged_successes[refit["episode"]] >= 3
     sources = [e["grasps"][0]["source"] for e in report["episodes"] if e["grasps"]]
-    first_refit = learning["refits"][0]["episode"] if learning["refits"] else 14
-    assert set(sources[:first_refit + 1]) == {"uniform"} and set(sources[first_refit + 1:]) <= {"gaussian"}
-    if learning["refits"]:
-        model = load_grasp_model(learning["model"])
-        assert model.provenance["labels"] == "judged" and model.provenance["store"] == str(store)
-        assert model.provenance["detectors"] == ["oracle"] and "detector_files" not in model.provenance
+    first_refit = learning["refits"][0]["episode"]
+    assert set(sources[:first_refit + 1]) == {"uniform"} and set(sources[first_refit + 1:]) == {"gaussian"}
+    model = load_grasp_model(learning["model"])
+    assert model.provenance["labels"] == "judged" and model.provenance["store"] == str(store)
+    assert model.provenance["detectors"] == ["oracle"] and "detector_files" not in model.provenance
     with ExperienceStore(store) as db:
         assert db.count() == 14
     # a second run goes on from what the store holds
-    assert main(["run", GRASP_ONCE, "--episodes", "1", "--seed", "14", "--learn", str(store), "--no-record",
-                 "--json", "--set", "detector=oracle"]) in (0, 1)
+    main(["run", GRASP_ONCE, "--episodes", "1", "--seed", "14", "--learn", str(store), "--no-record", "--json",
+          "--set", "detector=oracle"])
     again = json.loads(capsys.readouterr().out)
-    if learning["refits"]:
-        assert again["episodes"][0]["grasps"][0]["source"] == "gaussian"
+    assert again["episodes"][0]["grasps"][0]["source"] == "gaussian"
+    before, after = again["learning"]["refits"]  # fitted on the stored 14 before it began, then with its own
+    assert (before["episode"], before["attempts"], after["attempts"]) == (-1, 14, 15)
     assert main(["run", GRASP_ONCE, "--learn", str(store), "--set", "model=x.yaml"]) == 2
     assert main(["run", str(TREES / "smoke.yaml"), "--learn", str(tmp_path / "other.sqlite")]) == 2
     assert "has no `model` parameter" in capsys.readouterr().err and not (tmp_path / "other.sqlite").exists()
