@@ -254,7 +254,9 @@ def _speed_rows(results: dict[str, Any]) -> list[str]:
             "", f"The tree's episode takes **{speed['ratio']:.2f}×** the scripted rollout's time, measured side by "
                 f"side in one run ({speed['episodes']} episodes each, after one untimed of each); building a world "
                 f"takes {1000 * speed['world_build_s']:.1f} ms; physics is {100 * speed['physics_share']:.0f} % of "
-                "the tree's episode."]
+                "the tree's episode."
+            + (f" A tree episode takes {speed['tree_cpu_s']:.2f} s of CPU (every thread's): "
+               f"**{speed['rollouts_per_core_hour']:,} rollouts per core-hour**." if "tree_cpu_s" in speed else "")]
 
 
 TABLES = {table.name: table for table in (

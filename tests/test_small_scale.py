@@ -7,8 +7,8 @@ import json
 import re
 from pathlib import Path
 
-from handlebt.executive.cli import main
 from handlebt.behaviours.model_files import load_grasp_model
+from handlebt.executive.cli import main
 
 TREES = Path(__file__).resolve().parent.parent / "trees"
 GRASP_ONCE = str(TREES / "grasp_and_pull.yaml")

@@ -88,11 +88,13 @@ def bench_speed(episodes: int = 10, seed: int = 0) -> dict[str, Any]:
     tree = load_tree(TREE)
     _warm_up(tree, seed)
     tree_worlds, scripted_worlds = _TimedWorlds(), _TimedWorlds()
+    tree_cpu = []
     for episode_seed in range(seed, seed + episodes):
         times = tree_worlds.episode()
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         run_episode(tree, episode_seed, tree_worlds)
         times.wall = time.perf_counter() - start
+        tree_cpu.append(time.process_time() - cpu)  # every thread's: the detector's runtime may use more than one
         times = scripted_worlds.episode()
         start = time.perf_counter()
         _scripted_rollout(scripted_worlds, tree.scene, episode_seed)
@@ -109,4 +111,6 @@ def bench_speed(episodes: int = 10, seed: int = 0) -> dict[str, Any]:
             "physics_share": round(physics_share, 3),
             "tree_physics_s": round(median(tree_worlds, "physics"), 3),
             "tree_render_s": round(median(tree_worlds, "render"), 3),
-            "scripted_physics_s": round(median(scripted_worlds, "physics"), 3)}
+            "scripted_physics_s": round(median(scripted_worlds, "physics"), 3),
+            "tree_cpu_s": round(statistics.median(tree_cpu), 3),
+            "rollouts_per_core_hour": round(3600 * episodes / sum(tree_cpu))}

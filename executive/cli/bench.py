@@ -131,7 +131,8 @@ def _speed(args: argparse.Namespace) -> int:
         f"{figures['scripted_episode_s']} s (ratio {figures['ratio']}); building the world {figures['world_build_s']} "
         f"s; physics {figures['physics_share']:.0%} of the tree episodes' time; a median tree episode's physics "
         f"{figures['tree_physics_s']} s and renders {figures['tree_render_s']} s, a scripted rollout's physics "
-        f"{figures['scripted_physics_s']} s"))
+        f"{figures['scripted_physics_s']} s; {figures['tree_cpu_s']} s of CPU a tree episode: "
+        f"{figures['rollouts_per_core_hour']} rollouts per core-hour"))
 
 
 def _print(args: argparse.Namespace, figures: dict[str, Any], text: str) -> int:
