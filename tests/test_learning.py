@@ -304,6 +304,51 @@ def test_ray_gives_the_same_rows_as_the_process_pool(tmp_path, capsys):
     assert rows(pool) == rows(on_ray) and len(rows(pool)) == 4
 
 
+def _ray_workers_running_an_episode() -> list[int]:
+    """Process ids of Ray workers busy with an episode (Ray titles them by the task they run)."""
+    found = []
+    for entry in Path("/proc").iterdir():
+        try:
+            if entry.name.isdigit() and (entry / "cmdline").read_bytes().startswith(b"ray::_numbered_episode"):
+                found.append(int(entry.name))
+        except OSError:
+            continue
+    return found
+
+
+@pytest.mark.slow
+def test_four_ray_workers_write_the_pools_rows_though_one_is_killed_mid_episode(tmp_path):
+    pytest.importorskip("ray")
+    if not Path("/proc/self/cmdline").exists():
+        pytest.skip("finds Ray's workers through /proc")
+    pool, on_ray = tmp_path / "pool.sqlite", tmp_path / "ray.sqlite"
+    assert main(["collect", GRASP_ONCE, "--episodes", "8", "--seed", "70", "--store", str(pool), "--workers",
+                 "4"]) == 0
+    collecting = subprocess.Popen([sys.executable, "-m", "handlebt", "collect", GRASP_ONCE, "--episodes", "8",
+                                   "--seed", "70", "--store", str(on_ray), "--workers", "4", "--ray"],
+                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    killed = None
+    deadline = time.monotonic() + 600
+    while killed is None and collecting.poll() is None and time.monotonic() < deadline:
+        busy = _ray_workers_running_an_episode()
+        if on_ray.exists() and len(busy) >= 2:  # episodes under way, and some stored: kill one mid-episode
+            with ExperienceStore(on_ray) as store:
+                if store.count() >= 1:
+                    killed = busy[0]
+                    os.kill(killed, signal.SIGKILL)
+        time.sleep(0.2)
+    _, err = collecting.communicate(timeout=600)
+    assert killed is not None, "no Ray worker was caught mid-episode"
+    assert collecting.returncode == 0, err
+    compared = ("seed", "outcome", "gx", "gy", "gz", "opened", "attempts", "ticks")
+
+    def rows(path):
+        with ExperienceStore(path) as store:
+            return sorted(tuple(r[k] for k in compared) for r in store.rows())
+
+    assert rows(on_ray) == rows(pool) and [r[0] for r in rows(on_ray)] == list(range(70, 78))  # none lost, none twice
+
+
 @pytest.mark.slow
 def test_collect_train_and_refine_from_the_command_line(tmp_path, capsys):
     store, model = str(tmp_path / "x.sqlite"), str(tmp_path / "drawer.yaml")

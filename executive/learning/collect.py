@@ -103,6 +103,11 @@ def _close_pools() -> None:
         _discard_pool(key[1])
 
 
+RAY_RETRIES = 3
+"""How many times Ray runs an episode again whose worker died before it finished (an exception inside the
+episode is the episode's own result and is not retried: every failure a tree meets is typed)."""
+
+
 def _on_ray(jobs: list[Job], address: str, workers: int) -> Iterator[tuple[int, EpisodeResult]]:
     """Each episode a Ray task; results come back to this process (which writes the store) as they finish."""
     try:
@@ -120,7 +125,9 @@ def _on_ray(jobs: list[Job], address: str, workers: int) -> Iterator[tuple[int, 
             raise InputError.at("--ray", f"cannot reach a Ray cluster at {address!r}: {exc}", line=0) from None
     pending: list[Any] = []
     try:
-        task = ray.remote(_numbered_episode)
+        # a worker that dies (killed, out of memory, its node lost) has its episode run again elsewhere; the result
+        # comes back once, and only this process writes it: none lost, none twice
+        task = ray.remote(max_retries=RAY_RETRIES, retry_exceptions=False)(_numbered_episode)
         pending = [task.remote(numbered) for numbered in enumerate(jobs)]
         while pending:
             done, pending = ray.wait(pending, num_returns=1)
