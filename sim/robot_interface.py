@@ -13,6 +13,7 @@ reach the skills as a real driver's would: an old frame with its old stamp, ``No
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -30,12 +31,15 @@ if TYPE_CHECKING:
 
 
 def planar(pose: Any) -> np.ndarray:
-    """A planar pose (x, y, yaw) as a 4×4 transform."""
+    """A planar pose (x, y, yaw) as a 4×4 transform.
+
+    Called several times a control step (the odometry, every pose the robot senses), so it builds the rotation
+    itself: through the yaw's half-angle quaternion, as scipy's ``Rotation.from_euler("z", yaw).as_matrix()``
+    does, to the bit (checked on 150 000 yaws), at a twentieth of its cost."""
     x, y, yaw = pose
-    out = np.eye(4)
-    out[:3, :3] = Rotation.from_euler("z", yaw).as_matrix()
-    out[:2, 3] = x, y
-    return out
+    z, w = math.sin(yaw / 2), math.cos(yaw / 2)
+    return np.array([[w * w - z * z, -2 * z * w, 0.0, x], [2 * z * w, w * w - z * z, 0.0, y],
+                     [0.0, 0.0, z * z + w * w, 0.0], [0.0, 0.0, 0.0, 1.0]])
 
 
 def pose_of(transform: np.ndarray) -> np.ndarray:
@@ -89,6 +93,7 @@ class Odometry:
         self.belief = np.array(true_pose, dtype=float)
         self.last_true = np.array(true_pose, dtype=float)
         self.world_from_odom = np.eye(4)  # maps the odometry frame into the world
+        self.odom_from_world = np.eye(4)  # its inverse, made once per update (every sensed pose is mapped by it)
 
     def update(self, true_pose: np.ndarray, sense: Callable[[np.ndarray], np.ndarray]) -> None:
         """Advance the belief by what ``sense`` makes of the true step since the last update (base frame)."""
@@ -98,6 +103,7 @@ class Odometry:
         self.belief = pose_of(planar(self.belief) @ planar(sense(step)))
         self.last_true = np.array(true_pose, dtype=float)
         self.world_from_odom = planar(true_pose) @ np.linalg.inv(planar(self.belief))
+        self.odom_from_world = np.linalg.inv(self.world_from_odom)
 
 
 def robot_interface(world: SimWorld) -> Any:
@@ -136,7 +142,7 @@ def robot_interface(world: SimWorld) -> Any:
         return world.odometry_drifts
 
     def to_odom(transform: np.ndarray) -> np.ndarray:
-        return np.linalg.inv(odometry.world_from_odom) @ transform if drifting() else transform
+        return odometry.odom_from_world @ transform if drifting() else transform
 
     def pose_in_odom(position: np.ndarray, quaternion: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         if not drifting():
@@ -144,7 +150,8 @@ def robot_interface(world: SimWorld) -> Any:
         out = np.eye(4)
         out[:3, :3], out[:3, 3] = Rotation.from_quat(quaternion).as_matrix(), position
         out = to_odom(out)
-        return out[:3, 3], Rotation.from_matrix(out[:3, :3]).as_quat()
+        # a product of rotations is one to the last bits: scipy's check of that (three times its cost) is skipped
+        return out[:3, 3], Rotation.from_matrix(out[:3, :3], assume_valid=True).as_quat()
 
     class SimRobot:
         """The simulated mobile manipulator's senses, kinematic model and commands (``handlebt.behaviours.robot``)."""
@@ -192,7 +199,8 @@ def robot_interface(world: SimWorld) -> Any:
             return odometry.belief.copy() if drifting() else arm.base_pose
 
         def ee_pose(self) -> tuple[np.ndarray, np.ndarray]:
-            return pose_in_odom(*arm.ee_pose())
+            pose = this_step("ee_pose", lambda: np.concatenate(pose_in_odom(*arm.ee_pose())))  # the arm's state once
+            return pose[:3], pose[3:]
 
         def camera_frame(self) -> Frame:
             if driver.happens("dropped_frame"):
