@@ -257,7 +257,8 @@ def tucked_pose(robot: Robot) -> tuple[np.ndarray, np.ndarray] | None:
 class StanceMove(Motion):
     """Drive the base to ``pose`` (x, y, yaw) while the arm keeps the hand where it is (odometry frame), by IK at
     every step: a hand on a door holds it there while the base steps closer. Where the arm can no longer keep
-    the hand there, the base stops (``short``: done, not failed; the hand still holds the door)."""
+    the hand there, the base stops there: done, not failed (the hand still holds the door, and the push goes on
+    from where the base is)."""
 
     def __init__(self, robot: Robot, pose: np.ndarray, speed: float = 0.15, tolerance: float = 0.01,
                  timeout: float = 15.0):
@@ -267,12 +268,11 @@ class StanceMove(Motion):
         self.goal[2] = yaw + (self.goal[2] - yaw + np.pi) % (2 * np.pi) - np.pi  # turn the short way
         self.hand, self.orientation = robot.ee_pose()
         self.speed, self.tolerance = speed, tolerance
-        self.short = False
 
     def _step(self) -> MotionState:
         solution = self.robot.solve_ik(self.hand, self.orientation)
         if not solution.ok:
-            self.short, self.state = True, MotionState.DONE
+            self.state = MotionState.DONE
             self.stop()
             return self.state
         self.robot.command_arm(solution.joints)
