@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from handlebt.models.task import OPEN_ENOUGH, ArticulationKind, EpisodeReport, GraspAttempt, Outcome
+from handlebt.models.task import OPEN_ENOUGH, EpisodeReport, GraspAttempt, Outcome
 
 if TYPE_CHECKING:
     from handlebt.sim.scenes import Articulation
@@ -77,14 +77,14 @@ class Referee:
         if held < HELD_FOR:
             attempt.outcome = Outcome.FAIL
         else:
-            attempt.outcome = Outcome.GRASP_PULL if opened >= OPEN_ENOUGH[ArticulationKind(art.kind)] else Outcome.GRASP
+            attempt.outcome = Outcome.GRASP_PULL if opened >= OPEN_ENOUGH[art.kind] else Outcome.GRASP
 
     def report(self) -> EpisodeReport:
         """The episode's ground truth: the most-opened articulation, whether anything was held, every attempt."""
         self._settle()
         world = self.world
         openings = world.openings()
-        art = max(world.articulations, key=lambda a: openings[a.name] / OPEN_ENOUGH[ArticulationKind(a.kind)])
+        art = max(world.articulations, key=lambda a: openings[a.name] / OPEN_ENOUGH[a.kind])
         return EpisodeReport(grasped=any(world.held_ticks.values()), opened=round(float(openings[art.name]), 6),
                              articulation=art.name, kind=art.kind,
                              openings={name: round(float(v), 6) for name, v in openings.items()},

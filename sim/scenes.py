@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from handlebt.models.task import ArticulationKind
 from handlebt.sim import doors
 from handlebt.sim.bullet import p
 from handlebt.sim.mechanisms import Mechanism
@@ -33,7 +34,7 @@ class Articulation:
     """One thing the robot can open: its joint, its handle link, and what kind it is."""
 
     name: str
-    kind: str  # "drawer" (prismatic, metres) or "door" (revolute, radians)
+    kind: ArticulationKind  # a drawer (prismatic, metres) or a door (revolute, radians)
     body: int
     joint: int
     handle_link: int
@@ -56,7 +57,7 @@ class Articulation:
             resisting = self.friction
         else:
             resisting = self.mechanism.hold(opening) + max(0.0, -self.mechanism.drive(opening, 0.0))
-        if self.kind == "drawer":
+        if self.kind == ArticulationKind.DRAWER:
             return resisting
         assert self.hinge_point_world is not None
         return resisting / float(np.linalg.norm((np.asarray(handle) - self.hinge_point_world)[:2]))
@@ -200,7 +201,7 @@ def _door(cfg, body: int, handle_class: str, handle_half, client: int, handle_jo
     axis = np.array(info[13])  # the joint's axis in its parent's frame: the world's
     mechanism = _door_mechanism(cfg, body, hinge)
     mechanism.start(client)
-    return Articulation("door", "door", body, hinge, handle, handle_class, 2.0, tuple(handle_half),
+    return Articulation("door", ArticulationKind.DOOR, body, hinge, handle, handle_class, 2.0, tuple(handle_half),
                         cfg.handle_friction, axis, hinge_point, tuple(handle_offset), mechanism=mechanism)
 
 
@@ -222,9 +223,10 @@ def _drawers(cfg, client: int) -> tuple[int, list[Articulation]]:
         mechanism = Mechanism(body, joint, cfg.joint_friction, closing=cfg.soft_close,
                               closing_range=cfg.soft_close_range)
         mechanism.start(client)
-        arts.append(Articulation(f"drawer{i}" if len(heights) > 1 else "drawer", "drawer", body, joint, handle,
-                                 "horizontal_bar", cfg.travel, (cfg.bar_radius, cfg.bar_length / 2, cfg.bar_radius),
-                                 cfg.handle_friction, mechanism=mechanism))
+        name = f"drawer{i}" if len(heights) > 1 else "drawer"
+        arts.append(Articulation(name, ArticulationKind.DRAWER, body, joint, handle, "horizontal_bar", cfg.travel,
+                                 (cfg.bar_radius, cfg.bar_length / 2, cfg.bar_radius), cfg.handle_friction,
+                                 mechanism=mechanism))
     return body, arts
 
 
