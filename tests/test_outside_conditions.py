@@ -19,6 +19,7 @@ import zmq
 import handlebt
 from handlebt.executive.btcpp.btlog import read_btlog
 from handlebt.executive.cli import main
+from handlebt.executive.observers.mending import mend_recording
 from tests.test_groot_interop import _publisher, free_port_pair, groot_request
 from tests.test_recording import rows_by_entity
 
@@ -89,9 +90,12 @@ def test_a_recording_folder_that_cannot_be_made_is_refused(tmp_path, capsys):
     assert "--record: cannot write" in capsys.readouterr().err
 
 
-def _file_size_limit() -> None:  # a disk that fills: every file this process writes stops at 3 MB
+LIMIT = 4_500_000  # bytes: past the robot's meshes, into the first episode's data
+
+
+def _file_size_limit() -> None:  # a disk that fills: every file this process writes stops at LIMIT
     signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
-    resource.setrlimit(resource.RLIMIT_FSIZE, (3_000_000, 3_000_000))
+    resource.setrlimit(resource.RLIMIT_FSIZE, (LIMIT, LIMIT))
 
 
 def test_a_disk_that_fills_mid_run_ends_the_recording_not_the_run(tmp_path):
@@ -101,7 +105,9 @@ def test_a_disk_that_fills_mid_run_ends_the_recording_not_the_run(tmp_path):
     assert done.returncode == 0, done.stderr
     assert "3/3 episodes succeeded" in done.stdout and "Traceback" not in done.stderr
     assert f"recording to {path} stopped: rerun could not write all of it" in done.stderr
-    assert path.stat().st_size == 3_000_000  # what fitted stays (rerun's reader refuses the message cut off last)
+    assert path.stat().st_size == LIMIT  # what fitted stays; mended, every whole message in it reads back
+    rows, _ = rows_by_entity(mend_recording(path).out)  # type: ignore[arg-type]
+    assert rows["/tree"] >= 1 and rows["/world/robot/head_camera/shape2"] >= 1  # the tree, the robot, ...
     log = read_btlog(path.with_suffix(".btlog"))  # the replay log, small, is whole: every episode's transitions
     assert len(log.transitions) > 30
 

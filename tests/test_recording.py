@@ -18,6 +18,7 @@ import pytest
 from rerun.chunk import RrdReader
 
 from handlebt.executive.cli import main
+from handlebt.executive.observers.mending import mend_recording
 
 ROOT = Path(__file__).resolve().parent.parent
 OPEN_DRAWER = str(ROOT / "trees" / "open_drawer.yaml")
@@ -120,9 +121,35 @@ def test_an_interrupted_run_leaves_a_readable_recording(tmp_path, how):
     _, err = process.communicate(timeout=60)
     assert process.returncode == {signal.SIGINT: 130, signal.SIGTERM: 143, signal.SIGKILL: -9}[how], err
     assert "Traceback" not in err
+    if how == signal.SIGKILL:  # killed mid-write, the file may end in a cut message, which rerun's reader refuses
+        mended = mend_recording(path)
+        path = mended.out or path
     rows, _ = rows_by_entity(path)
     assert rows["/world/robot/panda_hand"] >= 30 and rows["/plots/opening"] >= 30  # sent before the end
     assert rows["/log"] > 10
+
+
+def test_a_recording_cut_mid_message_is_mended_to_every_whole_message_it_holds(tmp_path, capsys):
+    whole = tmp_path / "whole.rrd"
+    assert main(["run", OPEN_DRAWER, "--record", str(whole)]) == 0
+    data = whole.read_bytes()
+    cut = tmp_path / "cut.rrd"
+    cut.write_bytes(data[:len(data) * 2 // 3])  # the process killed, or the disk full, two thirds of the way
+    with pytest.raises(RuntimeError, match="exceeds file size"):
+        rows_by_entity(cut)
+    capsys.readouterr()
+    assert main(["recording", "mend", str(cut)]) == 0
+    assert f"wrote {tmp_path / 'cut.mended.rrd'}" in capsys.readouterr().out
+    assert cut.read_bytes() == data[:len(data) * 2 // 3]  # the original is left as it was
+    mended_rows, _ = rows_by_entity(tmp_path / "cut.mended.rrd")
+    whole_rows, _ = rows_by_entity(whole)
+    assert mended_rows["/tree"] >= 1  # the robot's meshes and the tree come first; the episode's data after
+    assert 0 < sum(mended_rows.values()) < sum(whole_rows.values())
+    assert main(["recording", "mend", str(whole)]) == 0
+    assert "reads whole; nothing to mend" in capsys.readouterr().out
+    (tmp_path / "junk.rrd").write_bytes(b"not a recording at all")
+    assert main(["recording", "mend", str(tmp_path / "junk.rrd")]) == 2
+    assert "not because its end was cut off" in capsys.readouterr().err
 
 
 def _views(container) -> list:

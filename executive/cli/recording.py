@@ -1,4 +1,5 @@
-"""``handlebt recording stills``: what rerun's viewer shows of a recording, as PNGs."""
+"""``handlebt recording stills``: what rerun's viewer shows of a recording, as PNGs; ``handlebt recording mend``:
+a recording cut off mid-write (a killed run, a full disk) made readable up to its last whole message."""
 
 from __future__ import annotations
 
@@ -11,7 +12,8 @@ from handlebt.executive.cli.arguments import EXIT_OK, option_error
 
 
 def register(sub: Any) -> None:
-    recording = sub.add_parser("recording", help="look at a recording: stills rendered by rerun's viewer")
+    recording = sub.add_parser("recording", help="look at a recording: stills rendered by rerun's viewer; mend one "
+                                                 "cut off mid-write")
     actions = recording.add_subparsers(dest="action", required=True, metavar="ACTION")
     stills = actions.add_parser("stills", help="screenshots of a recording at chosen ticks (or its key moments)")
     stills.add_argument("recording", help="the .rrd file `handlebt run` wrote")
@@ -21,6 +23,29 @@ def register(sub: Any) -> None:
                              "from the .btlog beside the recording)")
     stills.add_argument("--window-size", default="1600x1000", metavar="WxH", help="viewer size (default 1600x1000)")
     stills.set_defaults(handler=stills_command)
+    mend = actions.add_parser("mend", help="a recording cut off mid-write (the run killed, the disk full): a copy "
+                                           "holding every whole message, which rerun reads")
+    mend.add_argument("recording", help="the cut-off .rrd file (left as it is)")
+    mend.add_argument("--out", metavar="FILE", help="the mended copy (default: NAME.mended.rrd beside it)")
+    mend.set_defaults(handler=mend_command)
+
+
+def mend_command(args: argparse.Namespace) -> int:
+    from handlebt.executive.observers.mending import RecordingError, mend_recording
+
+    recording = Path(args.recording)
+    if not recording.is_file():
+        raise option_error("recording", f"no such recording: {recording}")
+    try:
+        mended = mend_recording(recording, Path(args.out) if args.out else None)
+    except RecordingError as exc:
+        raise option_error("recording", str(exc)) from None
+    if mended.out is None:
+        print(f"{recording} reads whole; nothing to mend")
+    else:
+        print(f"wrote {mended.out}: the first {mended.kept} of {mended.size} bytes, every message {recording} holds "
+              "whole")
+    return EXIT_OK
 
 
 def stills_command(args: argparse.Namespace) -> int:

@@ -11,7 +11,8 @@ and the text log's lines are buffered and sent as columns every ``SEND_EVERY`` s
 then flushed to the file; the other events (status changes, node colours, what behaviours perceived or
 sampled) are logged as they happen. What stays the same across a run's episodes
 (the robot, each lane's style, a scene shape that did not change) is logged once. Recording stays cheap,
-an interrupted run flushes everything, and a killed one leaves a file that reads up to its last flush.
+an interrupted run flushes everything, and a killed one leaves a file that reads up to its last flush
+(once ``handlebt recording mend`` drops a message the kill cut in two).
 A disk that fills stops the recording, not the run: with less than ``DISK_RESERVE`` left the recorder
 finishes the file there and says so, and a write rerun could not make is reported when the run ends.
 """
