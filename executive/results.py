@@ -297,7 +297,9 @@ TABLES = {table.name: table for table in (
         "attached) and the lifelong learner (refitting after every episode, from an empty store) each on in a run "
         "of its own. *Growth* is the memory at the end less the memory after the first 100 episodes, once the "
         "detector, the renderer and the allocator have warmed up; what a run must keep (each episode's result, "
-        "the learner's attempts) is in it.",
+        "the learner's attempts) is in it. Resident memory also counts garbage the collector has not reached yet "
+        "and memory the C allocator keeps after a free: what a collected and trimmed reading shows of the Groot2 "
+        "and recorder rows is in [limitations](../limitations.md).",
         (Measurement("drawer, nothing on", ("bench", "soak", "--split", "test", "--json")),
          Measurement("drawer, recording", ("bench", "soak", "--split", "test", "--episodes", "300", "--record",
                                             "--json")),
