@@ -72,8 +72,12 @@ class DriverFaults:
         rate = getattr(self, name)
         if rate <= 0 or self.rng.random() >= rate:
             return False
-        self.injected[name] = self.injected.get(name, 0) + 1
+        self.struck(name)
         return True
+
+    def struck(self, name: str) -> None:
+        """Count one strike of the fault ``name``."""
+        self.injected[name] = self.injected.get(name, 0) + 1
 
     def refuse(self, command: str) -> None:
         """Raise the driver's error for a command, at the fault's rate."""
@@ -134,7 +138,7 @@ def robot_interface(world: SimWorld) -> Any:
             force, torque = driver.wrist_range
             clipped = np.concatenate([np.clip(reading[:3], -force, force), np.clip(reading[3:], -torque, torque)])
             if np.any(clipped != reading):
-                driver.injected["ft_saturation"] = driver.injected.get("ft_saturation", 0) + 1
+                driver.struck("ft_saturation")
             reading = clipped
         return reading
 
