@@ -36,8 +36,9 @@ class MoveBase(MotionBehaviour):
             goal = (x + forward * np.cos(yaw) - left * np.sin(yaw), y + forward * np.sin(yaw) + left * np.cos(yaw),
                     yaw + np.radians(self.param("turn")))
             distance = float(np.hypot(forward, left))
+            turn = abs(np.radians(self.param("turn")))  # the base turns at the same top speed, in rad/s
             return BaseMove(self.robot, goal, speed=self.param("speed"),
-                            timeout=5.0 + 2 * distance / self.param("speed"))
+                            timeout=5.0 + 2 * max(distance, turn) / self.param("speed"))
 
         return [("drive", drive)]
 

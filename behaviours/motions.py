@@ -230,7 +230,8 @@ class BaseMove(Motion):
 
     def _step(self) -> MotionState:
         error = self.robot.base_pose - self.goal
-        if np.hypot(error[0], error[1]) < self.tolerance and abs(error[2]) < 0.01:
+        turn_left = (error[2] + np.pi) % (2 * np.pi) - np.pi  # odometry reads yaw within ±pi; the goal may lie past
+        if np.hypot(error[0], error[1]) < self.tolerance and abs(turn_left) < 0.01:
             self.state = MotionState.DONE
         else:
             self.robot.command_base(self.goal, max_velocity=self.speed)
