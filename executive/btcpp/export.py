@@ -22,6 +22,7 @@ from handlebt.executive.btcpp.vocabulary import (
     TreeInterface,
     btcpp_attributes,
     btcpp_node_for,
+    btcpp_switch,
     port_text,
     port_type,
 )
@@ -90,7 +91,9 @@ class _Exporter:
         values = {p.name: p.default for p in node_type.params if not p.required}
         values.update({k: self.value(v, entry) for k, v in written.items()})
         mapping = btcpp_node_for(type_name, values)
-        if mapping is not None:
+        if type_name == "switch":  # BT.CPP's SwitchN: one port per case
+            element = ET.Element(*btcpp_switch(self.value(written["variable"], entry), values["cases"]))
+        elif mapping is not None:
             element = ET.Element(mapping.btcpp, btcpp_attributes(mapping, node_type, values))
         else:
             self.used[type_name] = node_type

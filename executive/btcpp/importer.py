@@ -9,6 +9,7 @@ node; every problem is reported as ``file:line:col`` like a bad YAML tree, all a
 from __future__ import annotations
 
 import json
+import re
 import xml.parsers.expat
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -35,6 +36,7 @@ from handlebt.executive.core.yaml_source import YNode
 
 MAX_XML_BYTES = 2 * 1024 * 1024
 GENERIC_TAGS = ("Action", "Condition", "Control", "Decorator")
+SWITCH_TAG = re.compile(r"Switch[2-6]")  # BT.CPP's SwitchN, read as `switch`
 SUBTREES_FOLDER = "subtrees"
 
 
@@ -244,6 +246,8 @@ class _Importer:
         if tag == "SubTree":
             return self.include(element, tree)
         attributes = {k: v for k, v in element.attributes.items() if k != "ID" or element.tag not in GENERIC_TAGS}
+        if SWITCH_TAG.fullmatch(tag):
+            return self.switch(element, tree)
         type_name, ports, node_type, implied = self.node_type(tag, attributes, element)
         if node_type is None:
             for child in element.children:  # report what is wrong inside, too
@@ -271,6 +275,35 @@ class _Importer:
             if value is not _BAD:
                 params[name] = value
         return self.children(type_name, node_type, params, element, tree)
+
+    def switch(self, element: XmlElement, tree: _Tree) -> dict[str, Any]:
+        """BT.CPP's SwitchN as handlebt's ``switch``: its ``variable``, its ``case_1`` ... ``case_N``."""
+        count = int(element.tag.removeprefix("Switch"))
+        node_type = self.registry["switch"]
+        attributes = element.attributes
+        params: dict[str, Any] = {}
+        if attributes.get("name") not in (None, "", element.tag):
+            params["name"] = attributes["name"]
+        expected = {"variable", *(f"case_{i + 1}" for i in range(count))}
+        for port in attributes:
+            if port not in expected and port not in RESERVED_ATTRIBUTES:
+                self.error(element.loc, f"unknown port {port!r} of {element.tag}; expected: variable, case_1 ... "
+                                        f"case_{count}")
+        missing = sorted(expected - set(attributes))
+        if missing:
+            self.error(element.loc, f"{element.tag} needs {', '.join(missing)}")
+            return {}
+        variable = self.port(node_type.declared("variable"), attributes["variable"], None, tree, element)
+        if variable is _BAD:
+            return {}
+        params["variable"] = variable
+        params["cases"] = [yaml.safe_load(attributes[f"case_{i + 1}"]) if attributes[f"case_{i + 1}"].strip() else ""
+                           for i in range(count)]
+        if len(element.children) != count + 1:
+            self.error(element.loc, f"{element.tag} needs {count + 1} children (one per case, then the default), "
+                                    f"found {len(element.children)}")
+            return {}
+        return {"switch": {**params, "children": [self.node(k, tree) for k in element.children]}}
 
     def node_type(self, tag: str, attributes: dict[str, str], element: XmlElement
                   ) -> tuple[str, dict[str, Any], NodeType | None, dict[str, Any]]:

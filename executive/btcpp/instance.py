@@ -19,6 +19,7 @@ from handlebt.executive.btcpp.vocabulary import (
     bt_status,
     btcpp_attributes,
     btcpp_node_for,
+    btcpp_switch,
     port_text,
 )
 from handlebt.executive.core.registry import NodeType, Registry, default_registry
@@ -84,6 +85,8 @@ class TreeInstance:
 
     def _node(self, spec: NodeSpec) -> tuple[str, dict[str, str]]:
         node_type = self.registry[spec.type]
+        if spec.type == "switch":
+            return btcpp_switch(spec.params["variable"], spec.params["cases"])
         mapping = btcpp_node_for(spec.type, spec.params)
         if mapping is not None:
             return mapping.btcpp, btcpp_attributes(mapping, node_type, spec.params)

@@ -109,7 +109,6 @@ NOT_EXPRESSIBLE = {
     "WhileDoElse": "use a `selector` over a `sequence` [condition, do] and the else branch",
     "Script": "handlebt has no scripting language; use `set_blackboard`",
     "ScriptCondition": "handlebt has no scripting language; use `condition` (key, op, value)",
-    **{f"Switch{n}": "use a `selector` over `sequence`s each led by a `condition`" for n in range(2, 7)},
     "ParallelAll": "use `parallel` (any failure fails it)",
     "AsyncSequence": "use `sequence`",
     "AsyncFallback": "use `selector`",
@@ -175,7 +174,19 @@ def handlebt_node_for(tag: str, attributes: dict[str, str]) -> BuiltinMapping | 
 
 
 def is_btcpp_builtin(tag: str) -> bool:
-    return any(m.btcpp == tag for m in BUILTINS) or tag in BTCPP_TIME_NODES or tag in NOT_EXPRESSIBLE
+    return (any(m.btcpp == tag for m in BUILTINS) or tag in BTCPP_TIME_NODES or tag in NOT_EXPRESSIBLE
+            or tag in SWITCH_TAGS)
+
+
+SWITCH_TAGS = tuple(f"Switch{n}" for n in range(2, 7))
+"""BT.CPP's switches, handlebt's ``switch`` with two to six cases."""
+
+
+def btcpp_switch(variable: Any, cases: list[Any]) -> tuple[str, dict[str, str]]:
+    """A ``switch`` as BT.CPP's SwitchN: its tag and ports (``variable``, ``case_1`` ... ``case_N``)."""
+    ports = {"variable": port_text(None, variable)}
+    ports.update({f"case_{i + 1}": port_text(None, case) for i, case in enumerate(cases)})
+    return f"Switch{len(cases)}", ports
 
 
 def _single(value: Any) -> bool:

@@ -50,6 +50,91 @@ def parallel(ctx: EpisodeContext, name: str, params: dict[str, Any], children: l
     return py_trees.composites.Parallel(name, policy=policy, children=children)
 
 
+MIN_CASES, MAX_CASES = 2, 6  # BehaviorTree.CPP's Switch2 ... Switch6
+
+
+def switch_case_text(value: Any) -> str:
+    """A value as a switch compares it: its text, as BehaviorTree.CPP's SwitchN compares its ports' strings
+    (1.0 and "1.0" are the same case; numbers are written as YAML writes them)."""
+    if isinstance(value, bool):
+        return str(value).lower()
+    return str(value)
+
+
+def _check_switch(params: dict[str, Any]) -> str | None:
+    cases = params["cases"]
+    if not isinstance(cases, list) or not MIN_CASES <= len(cases) <= MAX_CASES:
+        return (f"cases must be a list of {MIN_CASES} to {MAX_CASES} values (as BehaviorTree.CPP's Switch2 ... "
+                "Switch6; one case is a `selector` over a `condition`)")
+    if any(isinstance(c, dict | list) or c is None for c in cases):
+        return "each case must be a single value (a string, a number or a boolean)"
+    texts = [switch_case_text(c) for c in cases]
+    if len(set(texts)) != len(texts):
+        return f"cases must differ from one another: {', '.join(texts)}"
+    return None
+
+
+def _check_switch_children(params: dict[str, Any], count: int) -> str | None:
+    cases = params["cases"]
+    if count != len(cases) + 1:
+        return (f"needs {len(cases) + 1} children, one per case ({', '.join(map(switch_case_text, cases))}) and "
+                f"the default last; found {count}")
+    return None
+
+
+class Switch(py_trees.composites.Composite):
+    """Run the one child whose case the variable's value is (the last child when it is none); its status is the
+    switch's. The value is read when the switch starts."""
+
+    def __init__(self, name: str, children: list[Behaviour], ctx: EpisodeContext, variable: Any, cases: list[Any]):
+        super().__init__(name, children)
+        self.ctx, self.variable, self.cases = ctx, variable, [switch_case_text(c) for c in cases]
+        self.chosen: Behaviour | None = None
+
+    def _choose(self) -> Behaviour:
+        value = self.variable
+        if isinstance(value, BlackboardRef):
+            value = self.ctx.blackboard.get(value.key, None)
+        text = switch_case_text(value)
+        index = self.cases.index(text) if text in self.cases else len(self.cases)
+        self.feedback_message = (f"case {text!r}" if index < len(self.cases)
+                                 else f"{text!r} is none of the cases: the default")
+        return self.children[index]
+
+    def tick(self) -> Iterator[Behaviour]:
+        if self.status != Status.RUNNING or self.chosen is None:
+            for child in self.children:
+                if child.status != Status.INVALID:
+                    child.stop(Status.INVALID)
+            self.chosen = self._choose()
+        self.current_child = self.chosen
+        yield from self.chosen.tick()
+        status = self.chosen.status
+        if status == Status.RUNNING:
+            self.status = status
+        else:
+            self.stop(status)
+        yield self
+
+    def stop(self, new_status: Status = Status.INVALID) -> None:
+        if new_status == Status.INVALID:
+            self.chosen = None
+        super().stop(new_status)
+
+
+@node("switch", kind="composite", category="composites", check=_check_switch,
+      check_children=_check_switch_children, params=(
+          Param("variable", "any", "The value that chooses the child: a blackboard key (\"{target}\"), read when the "
+                                   "switch starts, or a tree parameter (\"${target}\")."),
+          Param("cases", "any", "The values, in the children's order (2 to 6; compared as text, as "
+                                "BehaviorTree.CPP's SwitchN compares them).", blackboard=False),
+      ))
+def switch(ctx: EpisodeContext, name: str, params: dict[str, Any], children: list[Behaviour]) -> Any:
+    """Run the child of the case the variable's value is, or the last child (the default) when it is none of
+    them; fail or succeed as it does."""
+    return Switch(name, children, ctx, params["variable"], list(params["cases"]))
+
+
 class Retry(DecoratorTick, py_trees.decorators.Retry):
     """py_trees' Retry, ticked leanly (see ``handlebt.executive.core.ticking``)."""
 

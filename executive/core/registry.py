@@ -44,6 +44,8 @@ class NodeType:
     check: Callable[[dict[str, Any]], str | None] | None = None
     writes: tuple[str, ...] = ()
     """Blackboard keys the node writes whatever its parameters (beside its outputs)."""
+    check_children: Callable[[dict[str, Any], int], str | None] | None = None
+    """What is wrong with a composite's number of children, given its parameters (None: nothing)."""
 
     def param(self, name: str) -> Param | None:
         for p in self.all_params:
@@ -75,12 +77,14 @@ def node(
     summary: str | None = None,
     check: Callable[[dict[str, Any]], str | None] | None = None,
     writes: tuple[str, ...] = (),
+    check_children: Callable[[dict[str, Any], int], str | None] | None = None,
 ) -> Callable[[Any], Any]:
     """Declare a node type. Decorate a behaviour class or a factory function.
 
     A class is built as ``cls(name=..., params=..., ctx=...)``; a function (for composites and
     decorators) is called as ``fn(ctx, name, params, children)``. ``check(params)`` says what is
-    wrong with a combination of parameters (each already valid on its own), or returns None.
+    wrong with a combination of parameters (each already valid on its own), or returns None;
+    ``check_children(params, count)`` what is wrong with a composite's number of children.
     ``writes`` names blackboard keys the node writes beyond its ``out`` parameters.
     """
 
@@ -88,13 +92,15 @@ def node(
         doc = summary or " ".join((target.__doc__ or "").strip().split("\n\n")[0].split())
         if isinstance(target, type):
             setattr(target, "declared_params", {p.name: p for p in params})  # noqa: B010 (any class)
+            setattr(target, "node_category", category)  # noqa: B010 (where an episode's time went, by category)
 
             def build(ctx: Any, label: str, values: dict[str, Any], children: list[Any]) -> Any:
                 return target(name=label, params=values, ctx=ctx)
 
         else:
             build = target
-        _declared.append(NodeType(name, kind, tuple(params), build, doc, category, check, tuple(writes)))
+        _declared.append(NodeType(name, kind, tuple(params), build, doc, category, check, tuple(writes),
+                                  check_children))
         return target
 
     return register

@@ -45,9 +45,11 @@ class EpisodeResult:
 
     ``status`` is the root's (``SUCCESS`` or ``FAILURE``), ``failure`` the typed reason when it failed,
     ``events`` each typed failure on the way (``node: reason: message``), recovered or not;
-    ``attempts`` how many attempts the skills began. ``report`` is the world's own account (for the
-    simulator, its referee's ground truth: what was grasped and opened, and every attempt scored); its
-    fields are merged into the JSON.
+    ``attempts`` how many attempts the skills began; ``time_in`` the sim time (s) each category of node was
+    the one running (``perception``: looking; ``base``: turning and stepping; ``navigation``: driving to a
+    handle; ``grasping`` and ``articulation``: opening). ``report`` is the world's own account (for the
+    simulator, its referee's ground truth: what was grasped and opened, and every attempt scored); its fields
+    are merged into the JSON.
     """
 
     seed: int
@@ -59,6 +61,7 @@ class EpisodeResult:
     failure: dict[str, Any] | None = None
     events: list[str] = field(default_factory=list)
     report: Report | None = None
+    time_in: dict[str, float] = field(default_factory=dict)
 
     @property
     def succeeded(self) -> bool:
@@ -67,7 +70,7 @@ class EpisodeResult:
     def to_json(self) -> dict[str, Any]:
         data = {"seed": self.seed, "status": self.status, "attempts": self.attempts, "ticks": self.ticks,
                 "sim_time": self.sim_time, "wall_time": self.wall_time, "failure": self.failure,
-                "events": list(self.events)}
+                "events": list(self.events), "time": {k: round(v, 3) for k, v in sorted(self.time_in.items())}}
         if self.report is not None:
             data.update(self.report.to_json())
         return data
@@ -141,6 +144,7 @@ def run_episode(
         root = behaviour_tree.root
         info = TickInfo(behaviour_tree, ctx, episode, world)
         refereed = 0
+        time_in: dict[str, float] = {}
         while True:
             for _ in root.tick():  # BehaviourTree.tick less its walk over every node for visitors: none here
                 pass
@@ -157,6 +161,9 @@ def run_episode(
                 ctx.blackboard.set("failure", {"reason": str(FailureReason.EPISODE_TIMEOUT), "node": root.name,
                                                "message": f"still running after {max_sim_time:g} s of sim time"})
                 break
+            running = getattr(root.tip(), "node_category", None)
+            if running is not None:
+                time_in[running] = time_in.get(running, 0.0) + world.control_dt
             world.step()
             ctx.clock.advance()
         status = "SUCCESS" if root.status == Status.SUCCESS else "FAILURE"
@@ -170,6 +177,7 @@ def run_episode(
             failure=None if status == "SUCCESS" else ctx.blackboard.get("failure", None),
             events=ctx.record.events,
             report=referee.report() if referee is not None else None,
+            time_in=time_in,
         )
         for observer in observers:
             observer.episode_end(result)

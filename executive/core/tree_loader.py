@@ -271,6 +271,11 @@ class _Loader:
             if problem:
                 self.error(type_loc, f"{type_name}: {problem}")
                 ok = False
+        if ok and children is not None and node_type.check_children is not None:
+            problem = node_type.check_children(params, len(children))
+            if problem:
+                self.error(key_locs.get("children", type_loc), f"{type_name}: {problem}")
+                ok = False
         if not ok or children is None:
             return None
         label = params.pop("name") or type_name
