@@ -59,10 +59,12 @@ def oracle_detector(frame: CameraFrame, truth: Oracle | None) -> list[dict[str, 
 _networks: dict[str, Any] = {}
 
 
-def cnn_detector(frame: CameraFrame) -> list[dict[str, Any]]:
+def cnn_detector(frame: CameraFrame, zoom: bool = False) -> list[dict[str, Any]]:
     """2D detections from the trained CNN (``models/params/handle_detector.pt``, and its second stage
     ``handle_refiner.pt`` where one is trained): boxes, classes, scores,
     one class per handle (the best-scoring where the network gives one handle two). Sees the RGB-D image only.
+    ``zoom`` also looks at each quarter of the frame enlarged (``detector.detect_zoomed``): handles a few metres
+    away.
     """
     from handlebt.models import detector
     from handlebt.models.refiner import OtherDenseWeightsError
@@ -80,8 +82,8 @@ def cnn_detector(frame: CameraFrame) -> list[dict[str, Any]]:
                                               "`handlebt detector train` or use detector: oracle") from None
     net, refiner = _networks["cnn"]
     found = []
-    for d in detector.one_per_handle(detector.detect(net, frame.rgb, frame.depth, threshold=CNN_MIN_SCORE,
-                                                     refiner=refiner)):
+    look = detector.detect_zoomed if zoom else detector.detect
+    for d in detector.one_per_handle(look(net, frame.rgb, frame.depth, threshold=CNN_MIN_SCORE, refiner=refiner)):
         box = detector.pixel_box(d["box2d"], frame.depth.shape)
         if box is not None:
             found.append({"class": detector.CLASSES[d["class"]], "score": d["score"], "mask": None,
@@ -92,12 +94,12 @@ def cnn_detector(frame: CameraFrame) -> list[dict[str, Any]]:
 DETECTORS = ("cnn", "oracle")
 
 
-def detector_for(name: str, ctx: EpisodeContext) -> Detector:
-    """The detector a tree names (``detector: cnn``): the learned one sees the frame alone; only the oracle, an
-    ablation, is handed the world's ground truth."""
+def detector_for(name: str, ctx: EpisodeContext, zoom: bool = False) -> Detector:
+    """The detector a tree names (``detector: cnn``): the learned one sees the frame alone (``zoom``: its
+    quarters enlarged too); only the oracle, an ablation, is handed the world's ground truth."""
     if name == "oracle":
         return functools.partial(oracle_detector, truth=ctx.ground_truth)
-    return cnn_detector
+    return functools.partial(cnn_detector, zoom=zoom)
 
 
 def locate(frame: Any, detection: dict[str, Any], handles_mask: np.ndarray, rng: np.random.Generator) -> Any:
@@ -169,6 +171,9 @@ def false_detections(frame: Any, count: int, rng: np.random.Generator) -> list[t
                              "ablations). 3D boxes come from depth either way.",
           "cnn", choices=DETECTORS, blackboard=False),
     Param("stow_arm", "bool", "Raise the arm back, out of the camera's view, before looking.", True),
+    Param("zoom", "bool", "Also look at each quarter of the frame enlarged twice over (cnn; five times the "
+                          "time): handles two or three metres away, too small for the network in the whole frame, "
+                          "are found. For searching a room.", False, blackboard=False),
     Param("output", "str", "Blackboard key the list of detections is written to.", "detections",
           blackboard=False, direction="out", value_type="detections"),
 ))
@@ -211,7 +216,7 @@ class DetectHandle(Skill):
             return Status.RUNNING
         self.ctx.sensors["head_camera"] = frame
         faults, fault_rng = self.ctx.faults, self.ctx.fault_rng
-        found = detector_for(self.params["detector"], self.ctx)(frame)
+        found = detector_for(self.params["detector"], self.ctx, self.params["zoom"])(frame)
         if faults.get("detector_miss", 0.0) > 0 and fault_rng.random() < faults["detector_miss"]:
             found = []  # an injected fault: the detector misses this frame
         handles_mask = np.zeros(frame.depth.shape, dtype=bool)

@@ -13,7 +13,7 @@ from handlebt.executive.core.diagnostics import Diagnostic, InputError, suggesti
 from handlebt.executive.core.params import Param, check_block, params_of
 from handlebt.executive.core.world import World
 from handlebt.executive.core.yaml_source import YNode
-from handlebt.sim.scene_config import DEFAULT_PRESET, PRESETS
+from handlebt.sim.scene_config import DEFAULT_PRESET, FIXTURE_KINDS, FIXTURE_PLACEMENT, PLACED_AWAY, PRESETS
 
 
 def simulated_world(scene: dict, seed: int, gui: bool = False) -> World:
@@ -57,7 +57,66 @@ def validate_scene(scene: YNode) -> list[Diagnostic]:
         preset = preset_node.value
     _, problems = check_block(scene, scene_params(preset), "parameter", f" for scene {preset!r}",
                               value_prefix="scene parameter ", also=("preset",))
+    fixtures = scene.value.get("fixtures")
+    if preset == "kitchen" and fixtures is not None and fixtures.value is not None:
+        problems += _fixture_problems(fixtures)
     return problems
+
+
+@cache
+def fixture_params(kind: str) -> dict[str, Param]:
+    """The fields a room's fixture of ``kind`` takes: its preset's own, less where the robot starts."""
+    return {name: p for name, p in scene_params(kind).items() if name not in PLACED_AWAY}
+
+
+def _fixture_problems(fixtures: YNode) -> list[Diagnostic]:
+    """Every problem in a kitchen's ``fixtures:`` list, located."""
+    if not fixtures.is_list:
+        return [Diagnostic(fixtures.loc, "`fixtures` must be a list of fixtures, each a mapping with `kind` and `at`")]
+    problems: list[Diagnostic] = []
+    names: set[str] = set()
+    for index, entry in enumerate(fixtures.value):
+        if not entry.is_map:
+            problems.append(Diagnostic(entry.loc, f"fixture {index + 1} must be a mapping with `kind` and `at`"))
+            continue
+        kind_node = entry.value.get("kind")
+        if kind_node is None or kind_node.value not in FIXTURE_KINDS:
+            where = entry.loc if kind_node is None else kind_node.loc
+            written = "no `kind`" if kind_node is None else f"kind {kind_node.value!r}"
+            hint = suggestion(str(kind_node.value), FIXTURE_KINDS) if kind_node is not None else ""
+            problems.append(Diagnostic(where, f"fixture {index + 1} has {written}{hint}; expected one of "
+                                              f"{', '.join(FIXTURE_KINDS)}"))
+            continue
+        kind = kind_node.value
+        at = entry.value.get("at")
+        if at is None:
+            problems.append(Diagnostic(entry.loc, f"fixture {index + 1} ({kind}) needs `at`: [x, y] in metres, the "
+                                                  "middle of its front"))
+        elif not (at.is_list and len(at.value) == 2 and all(_number(v.value) for v in at.value)):
+            problems.append(Diagnostic(at.loc, "`at` must be [x, y]: two numbers, in metres"))
+        facing = entry.value.get("facing")
+        if facing is not None and not _number(facing.value):
+            problems.append(Diagnostic(facing.loc, "`facing` must be a number of degrees (0: +x, 90: +y)"))
+        name = entry.value.get("name")
+        if name is not None:
+            if not isinstance(name.value, str) or not name.value or "/" in name.value:
+                problems.append(Diagnostic(name.loc, "`name` must be a word (no '/')"))
+            elif name.value in names:
+                problems.append(Diagnostic(name.loc, f"two fixtures are named {name.value!r}"))
+            else:
+                names.add(name.value)
+        swing = entry.value.get("swing")
+        if kind == "lever_door" and swing is not None and swing.value == "push":
+            problems.append(Diagnostic(swing.loc, "a kitchen's lever door is a cupboard's (swing: pull): a door that "
+                                                  "opens away needs a doorway in the room's wall"))
+        _, found = check_block(entry, fixture_params(kind), "field", f" for a {kind} fixture",
+                               value_prefix=f"{kind} field ", also=FIXTURE_PLACEMENT)
+        problems += found
+    return problems
+
+
+def _number(value: object) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
 
 
 @cache

@@ -265,6 +265,29 @@ def detect(net: DenseNetwork, rgb: np.ndarray, depth: np.ndarray, threshold: flo
                                         strict=True)]
 
 
+ZOOM_TILES = ((0.0, 0.0), (0.0, 0.5), (0.5, 0.0), (0.5, 0.5), (0.25, 0.25))
+"""Where the tiles of a zoomed look start, as shares of the frame (row, column): its four quarters and its centre."""
+
+
+def detect_zoomed(net: DenseNetwork, rgb: np.ndarray, depth: np.ndarray, threshold: float | None = None,
+                  refiner: Refiner | None = None) -> list[dict]:
+    """``detect`` on the whole frame and on each quarter of it (and its centre) enlarged twice over, the tiles'
+    boxes put back in the frame's pixels: handles too small for the network at a few metres are found in the
+    tiles (the network was trained on handles 0.6-1.5 m away). Five times ``detect``'s time; take
+    ``one_per_handle`` of the result, which also merges a handle found twice."""
+    height, width = depth.shape
+    found = detect(net, rgb, depth, threshold, refiner=refiner)
+    for row, column in ZOOM_TILES:
+        y0, x0 = int(row * height), int(column * width)
+        tile = (slice(y0, y0 + height // 2), slice(x0, x0 + width // 2))
+        grown_rgb = cv2.resize(rgb[tile], (width, height), interpolation=cv2.INTER_LINEAR)
+        grown_depth = cv2.resize(depth[tile], (width, height), interpolation=cv2.INTER_NEAREST)
+        for d in detect(net, grown_rgb, grown_depth, threshold, refiner=refiner):
+            x_0, y_0, x_1, y_1 = d["box2d"]
+            found.append({**d, "box2d": [x0 + x_0 / 2, y0 + y_0 / 2, x0 + x_1 / 2, y0 + y_1 / 2]})
+    return found
+
+
 def one_per_handle(detections: list[dict]) -> list[dict]:
     """The detections with one class per handle: where boxes of different classes overlap by
     ``SAME_OBJECT_IOU`` or more (a lever the network half-believes a short bar too), the best-scoring

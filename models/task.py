@@ -141,7 +141,9 @@ class EpisodeReport:
 
     ``opened`` is how far the most-opened drawer (m) or door (rad) is, ``articulation`` and ``kind``
     say which; ``grasped``: both fingers held a handle at some point; ``openings``: every articulation;
-    ``scene``: every scene parameter the episode ran with, the drawn ones included.
+    ``scene``: every scene parameter the episode ran with, the drawn ones included; ``collisions``: how many
+    times the robot's base and its arm (the hand aside, whose touches are its work) came into contact with the
+    furniture, a wall or the clutter, by part.
     """
 
     grasped: bool = False
@@ -151,6 +153,7 @@ class EpisodeReport:
     openings: dict[str, float] = field(default_factory=dict)
     scene: dict[str, Any] = field(default_factory=dict)
     grasps: list[GraspAttempt] = field(default_factory=list)
+    collisions: dict[str, int] = field(default_factory=dict)
 
     @property
     def outcome(self) -> Outcome:
@@ -170,7 +173,8 @@ class EpisodeReport:
         return {"grasped": self.grasped, "opened": self.opened, "articulation": self.articulation,
                 "kind": self.kind, "openings": dict(self.openings),
                 "scene": {k: list(v) if isinstance(v, tuple) else v for k, v in self.scene.items()},  # JSON's lists
-                "grasps": [a.to_json() for a in self.grasps], "outcome": str(self.outcome)}
+                "grasps": [a.to_json() for a in self.grasps], "outcome": str(self.outcome),
+                "collisions": dict(self.collisions)}
 
     def summary(self) -> str:
         return f"grasped={self.grasped} opened={format_opening(self.opened, self.kind)}"

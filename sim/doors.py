@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from handlebt.sim.bullet import p
+from handlebt.sim.placement import Pose2D, placed
 from handlebt.sim.scene_config import KnobCabinetScene, LeverDoorScene
 from handlebt.sim.urdf_parts import PANEL, box, inertial, materials
 
@@ -168,11 +169,13 @@ def lever_door_urdf(cfg: LeverDoorScene) -> str:
             f'<limit lower="0" upper="{g.press_limit:.4f}" effort="100" velocity="5"/></joint></robot>')
 
 
-def add_keeper(cfg: LeverDoorScene, client: int) -> int:
-    """The keeper the bolt hooks behind: a fixed box in the frame (collision only, hidden in the body)."""
+def add_keeper(cfg: LeverDoorScene, client: int, pose: Pose2D) -> int:
+    """The keeper the bolt hooks behind: a fixed box in the frame (collision only, hidden in the body), the door's
+    own frame at ``pose``."""
     g = LeverGeometry.of(cfg)
     # PyBullet keeps this shape for the client's life (removeCollisionShape frees none: "TODO: dealloc"),
     # so a reused stage holds one small box more per lever-door world; measured, not mended
     shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=[s / 2 for s in g.keeper_size], physicsClientId=client)
-    centre = np.add(g.hinge, g.keeper_centre)
-    return p.createMultiBody(0, shape, -1, centre.tolist(), physicsClientId=client)
+    centre = placed(pose, np.add(g.hinge, g.keeper_centre))
+    orientation = p.getQuaternionFromEuler((0.0, 0.0, pose[2]))
+    return p.createMultiBody(0, shape, -1, centre.tolist(), orientation, physicsClientId=client)

@@ -32,11 +32,20 @@ class Referee:
         self.attempts: list[GraspAttempt] = []
         self._open: tuple[GraspAttempt, Articulation | None, int, float] | None = None
         self._peak = 0.0  # N: the most force between the robot and the furniture since the attempt began
+        self.collisions = {"base": 0, "arm": 0}
+        self._touching: set[tuple[str, int]] = set()  # (part, body) in contact at the last step
 
     def felt(self, force: float) -> None:
         """The net contact force between the robot and the furniture over the last control step (N): the world
         calls this every step."""
         self._peak = max(self._peak, force)
+
+    def touching(self, now: set[tuple[str, int]]) -> None:
+        """What the robot's base and arm (not its hand) touch now, by part and body: the world calls this every
+        step; each contact that begins is a collision."""
+        for part, _ in now - self._touching:
+            self.collisions[part] += 1
+        self._touching = now
 
     def attempt_started(self, attempt: GraspAttempt, true_point: np.ndarray) -> None:
         """``attempt`` began, aimed at ``true_point`` (the world frame: where the robot's odometry-frame point
@@ -88,4 +97,5 @@ class Referee:
         return EpisodeReport(grasped=any(world.held_ticks.values()), opened=round(float(openings[art.name]), 6),
                              articulation=art.name, kind=art.kind,
                              openings={name: round(float(v), 6) for name, v in openings.items()},
-                             scene=dataclasses.asdict(world.config), grasps=list(self.attempts))
+                             scene=dataclasses.asdict(world.config), grasps=list(self.attempts),
+                             collisions=dict(self.collisions))

@@ -20,7 +20,7 @@ from handlebt.models.detector import CLASSES
 from handlebt.sim.bullet import p
 from handlebt.sim.handle_gallery import LabelledFrame, mask_box
 from handlebt.sim.robot import FOLDED_POSE
-from handlebt.sim.scene_config import PRESETS, scene_fields
+from handlebt.sim.scene_config import FIXTURE_PRESETS, scene_fields
 from handlebt.sim.sensors import REALISTIC, SensorModel, sensed
 from handlebt.sim.world import SimWorld, build_world
 
@@ -29,7 +29,7 @@ SIDEWAYS, YAW = 0.2, 15.0  # m and degrees either way
 READY_SHARE, AJAR_SHARE = 0.2, 0.25  # frames with the arm held ready in view; with the target part open
 
 
-def render_robot_views(seeds: Sequence[int], presets: Sequence[str] = tuple(PRESETS),
+def render_robot_views(seeds: Sequence[int], presets: Sequence[str] = FIXTURE_PRESETS,
                        sensors: SensorModel = REALISTIC) -> Iterator[LabelledFrame]:
     """One labelled frame per seed (about 50 ms each), the presets taken in turn, the images as a camera with
     the ``sensors`` model delivers them."""

@@ -19,12 +19,15 @@ import numpy as np
 
 def _f(default: Any, doc: str, *, unit: str = "", lo: float | None = None, hi: float | None = None,
        rand: tuple[float, float] | None = None, pick: tuple[str, ...] | None = None,
-       choices: tuple[str, ...] | None = None) -> Any:
+       choices: tuple[str, ...] | None = None, kind: str | None = None) -> Any:
     """A scene parameter. ``rand`` is the range a seed draws a number from (a draw past the allowed ``lo`` or
     ``hi`` is that bound: a range reaching below 0 puts that share of scenes at 0, "none"); ``pick`` the choices
-    a seed picks among (also the only values allowed); ``choices`` the values allowed, none drawn by a seed."""
-    return field(default=default, metadata={"doc": doc, "unit": unit, "min": lo, "max": hi, "rand": rand,
-                                            "choices": pick or choices, "pick": pick})
+    a seed picks among (also the only values allowed); ``choices`` the values allowed, none drawn by a seed;
+    ``kind`` the declared type where the annotation does not say it (``any``)."""
+    metadata = {"doc": doc, "unit": unit, "min": lo, "max": hi, "rand": rand, "choices": pick or choices, "pick": pick}
+    if kind is not None:
+        metadata["type"] = kind
+    return field(default=default, metadata=metadata)
 
 
 # Parameters several scenes declare alike, written once here. Each call makes a fresh field (a field belongs
@@ -259,9 +262,67 @@ class LeverDoorScene(RobotStart):
     handle_color: tuple[float, float, float] = _colour((0.30, 0.30, 0.33), "the lever")
 
 
+@dataclass
+class KitchenScene:
+    """A room with a counter of drawers and a cupboard, a fridge and a tall cupboard door against its walls, and
+    clutter on the counter and the floor; the robot starts anywhere free in it, turned any way, and is told
+    nothing of where anything is.
+
+    The counter (a ``cabinet`` of three drawers beside a ``knob_cabinet``) stands against the back wall, the
+    fridge against one side wall and the ``lever_door`` cupboard against the other, each where its offset puts it
+    along its wall; the near wall is bare. Each fixture's own fields are drawn as its preset's are (from the
+    scene's seed), the layout and the start from the fields here, the clutter's boxes from the seed.
+    """
+
+    preset: str = "kitchen"
+    randomize: bool = _randomize()
+    room_width: float = _f(4.2, "Width of the room, wall to wall (side to side, as the back wall runs).", unit="m",
+                           lo=3.4, hi=6.0, rand=(3.6, 4.8))
+    room_depth: float = _f(3.8, "Depth of the room, from the back wall to the near wall.", unit="m", lo=3.2, hi=6.0,
+                           rand=(3.4, 4.4))
+    counter_offset: float = _f(0.0, "Where the counter stands along the back wall, as a share of the room it "
+                                    "could move in (-1: at its left end, 1: its right).", lo=-1.0, hi=1.0,
+                               rand=(-1.0, 1.0))
+    cupboard_side: str = _f("right", "Which end of the counter the cupboard stands at.", pick=("left", "right"))
+    fridge_wall: str = _f("right", "Which side wall the fridge stands against (the tall cupboard door stands "
+                                   "against the other).", pick=("left", "right"))
+    fridge_offset: float = _f(0.0, "Where the fridge stands along its wall (-1: by the near wall, 1: by the back "
+                                   "wall).", lo=-1.0, hi=1.0, rand=(-1.0, 1.0))
+    door_offset: float = _f(0.0, "Where the tall cupboard door stands along its wall (-1: near, 1: back).",
+                            lo=-1.0, hi=1.0, rand=(-1.0, 1.0))
+    floor_clutter: int = _f(3, "Boxes standing on the floor (a bin, a crate, a stool), placed by the seed where "
+                               "they block no fixture's front.", lo=0, hi=8, rand=(0.0, 5.99))
+    counter_clutter: int = _f(2, "Objects on the counter's top.", lo=0, hi=6, rand=(0.0, 4.99))
+    start_x: float = _f(0.0, "Where the robot starts across the room's free floor (-1: its left edge, 1: its "
+                             "right).", lo=-1.0, hi=1.0, rand=(-1.0, 1.0))
+    start_y: float = _f(0.0, "Where the robot starts along the room's free floor (-1: by the near wall, 1: by "
+                             "the counter).", lo=-1.0, hi=1.0, rand=(-1.0, 1.0))
+    start_yaw: float = _f(90.0, "Which way the robot faces at the start (0: the room's right; 90: the back "
+                                "wall).", unit="deg", lo=-180.0, hi=180.0, rand=(-180.0, 180.0))
+    wall_color: tuple[float, float, float] = _colour((0.88, 0.86, 0.80), "the walls")
+    fixtures: list | None = _f(None, "Your own room's fixtures instead of the drawn layout: a list, each a mapping "
+                                     "with `kind` (drawer, cabinet, fridge, knob_cabinet or lever_door), `at` "
+                                     "([x, y], m: the middle of its front; the room is centred on the origin, its "
+                                     "back wall at +y), `facing` (deg: which "
+                                     "way its front faces, 0: +x, 90: +y; default -90, out from the back wall), an "
+                                     "optional `name`, and any of its preset's own fields (`handlebt fields "
+                                     "scenes`), the rest drawn by the seed as that preset draws them. The robot "
+                                     "starts where `start_x` and `start_y` put it on the room's floor, or the "
+                                     "nearest free spot the seed finds.", kind="any")
+
+
 PRESETS: dict[str, type] = {"drawer": DrawerScene, "fridge": FridgeScene, "cabinet": CabinetScene,
-                            "knob_cabinet": KnobCabinetScene, "lever_door": LeverDoorScene}
+                            "knob_cabinet": KnobCabinetScene, "lever_door": LeverDoorScene,
+                            "kitchen": KitchenScene}
 DEFAULT_PRESET = "drawer"
+FIXTURE_PRESETS = ("drawer", "fridge", "cabinet", "knob_cabinet", "lever_door")
+"""The presets that are one fixture with the robot in front of it (``kitchen`` is a room of them)."""
+FIXTURE_KINDS = FIXTURE_PRESETS
+"""What a kitchen's ``fixtures:`` entry may be: any one-fixture preset."""
+FIXTURE_PLACEMENT = ("kind", "name", "at", "facing")
+"""The keys of a ``fixtures:`` entry that place it (the rest are its preset's own fields)."""
+PLACED_AWAY = ("randomize", "distance", "start_dx", "start_dy", "start_yaw")
+"""A one-fixture preset's fields that a room's fixture does not take: where the robot starts is the room's."""
 
 
 def scene_fields(preset: str) -> dict[str, dataclasses.Field]:
@@ -289,6 +350,8 @@ def scene_from_dict(block: dict[str, Any], seed: int) -> Any:
             if draw is not None and name not in values:
                 lo, hi = spec.metadata.get("min"), spec.metadata.get("max")
                 values[name] = min(max(draw, lo if lo is not None else draw), hi if hi is not None else draw)
+                if isinstance(spec.default, int) and not isinstance(spec.default, bool):
+                    values[name] = int(values[name])  # a count: its range's whole numbers alike
         for name, spec in fields.items():  # then the choices (after every number, so those draws stay put)
             pick = spec.metadata.get("pick") if spec.metadata else None
             choice = pick[int(rng.integers(len(pick)))] if pick else None

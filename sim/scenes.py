@@ -18,6 +18,7 @@ from handlebt.models.task import ArticulationKind
 from handlebt.sim import doors
 from handlebt.sim.bullet import p
 from handlebt.sim.mechanisms import Mechanism
+from handlebt.sim.placement import ORIGIN, Pose2D, placed, turned
 from handlebt.sim.scene_config import CabinetScene, FridgeScene, KnobCabinetScene, LeverDoorScene
 from handlebt.sim.urdf_cache import cached_urdf
 from handlebt.sim.urdf_parts import PANEL, bar_link, box, inertial, materials, standoffs
@@ -75,18 +76,27 @@ class Latch:
 class Decoy:
     """A visual-only handle (no collision, nothing to open): a round knob or a lever."""
 
+    body: int
     link: int
     handle_class: str  # "knob" or "lever"
 
 
 @dataclass
 class Scene:
+    """What a scene put in the world: its main body, what opens, the decoys, and every other body."""
+
     body: int
     articulations: list[Articulation]
     preset: str
     decoys: list[Decoy]
-    fixtures: tuple[int, ...] = ()  # bodies of the scene besides ``body`` (a latch's keeper)
+    fixtures: tuple[int, ...] = ()  # bodies of the scene besides ``body`` (a latch's keeper, a room's walls)
     mechanisms: tuple[Mechanism, ...] = ()  # every joint's resistance, applied before each physics step
+    drawn: tuple[tuple[str, int], ...] = ()  # the bodies a recording draws, by name (empty: ``body``, as preset)
+
+    def drawn_bodies(self) -> tuple[tuple[str, int], ...]:
+        return self.drawn or ((self.preset, self.body),)
+
+
 
 
 DECOY_SLOTS = ((0.20, -0.22), (-0.20, -0.22), (0.20, -0.40), (-0.20, -0.40))  # (y, z below the top handle)
@@ -192,30 +202,32 @@ def _door_mechanism(cfg, body: int, hinge: int) -> Mechanism:
     return Mechanism(body, hinge, cfg.joint_friction, spring=cfg.closer_torque, damping=cfg.door_damping)
 
 
-def _door(cfg, body: int, handle_class: str, handle_half, client: int, handle_joint: str = "handle0_mount",
-          handle_offset=(0.0, 0.0, 0.0)) -> Articulation:
+def _door(cfg, body: int, handle_class: str, handle_half, client: int, pose: Pose2D,
+          handle_joint: str = "handle0_mount", handle_offset=(0.0, 0.0, 0.0)) -> Articulation:
     hinge = _joint_named(body, "door_hinge", client)
     handle = _joint_named(body, handle_joint, client)
     info = p.getJointInfo(body, hinge, physicsClientId=client)
-    hinge_point = np.array(info[14])  # parent frame position = world (fixed base at the origin)
-    axis = np.array(info[13])  # the joint's axis in its parent's frame: the world's
+    hinge_point = placed(pose, info[14])  # in the parent's frame: the fixture's (its fixed base at ``pose``)
+    axis = turned(pose, info[13])
     mechanism = _door_mechanism(cfg, body, hinge)
     mechanism.start(client)
     return Articulation("door", ArticulationKind.DOOR, body, hinge, handle, handle_class, 2.0, tuple(handle_half),
                         cfg.handle_friction, axis, hinge_point, tuple(handle_offset), mechanism=mechanism)
 
 
-def _load(urdf: str, preset: str, client: int) -> int:
-    return p.loadURDF(cached_urdf(urdf, preset), useFixedBase=True, physicsClientId=client)
+def _load(urdf: str, preset: str, client: int, pose: Pose2D) -> int:
+    orientation = p.getQuaternionFromEuler((0.0, 0.0, pose[2]))
+    return p.loadURDF(cached_urdf(urdf, preset), (pose[0], pose[1], 0.0), orientation, useFixedBase=True,
+                      physicsClientId=client)
 
 
-def _drawers(cfg, client: int) -> tuple[int, list[Articulation]]:
+def _drawers(cfg, client: int, pose: Pose2D) -> tuple[int, list[Articulation]]:
     if isinstance(cfg, CabinetScene):
         n = cfg.drawers
         heights = sorted((cfg.handle_height + (i - (n - 1) / 2) * cfg.drawer_spacing for i in range(n)), reverse=True)
     else:
         heights = [cfg.handle_height]
-    body = _load(_drawer_urdf(cfg, heights), cfg.preset, client)
+    body = _load(_drawer_urdf(cfg, heights), cfg.preset, client, pose)
     arts = []
     for i in range(len(heights)):
         joint = _joint_named(body, f"drawer{i}_slide", client)
@@ -230,34 +242,34 @@ def _drawers(cfg, client: int) -> tuple[int, list[Articulation]]:
     return body, arts
 
 
-def build_scene(cfg, client: int) -> Scene:
-    """Load the scene's bodies into ``client`` and return its articulations."""
+def build_scene(cfg, client: int, pose: Pose2D = ORIGIN) -> Scene:
+    """Load one fixture's bodies into ``client``, its own frame at ``pose``, and return its articulations."""
     fixtures: tuple[int, ...] = ()
     extra: tuple[Mechanism, ...] = ()  # mechanisms of joints that open nothing themselves (a lever's)
     if isinstance(cfg, FridgeScene):
-        body = _load(_fridge_urdf(cfg), cfg.preset, client)
-        arts = [_door(cfg, body, "vertical_bar", (cfg.bar_radius, cfg.bar_length / 2, cfg.bar_radius), client)]
+        body = _load(_fridge_urdf(cfg), cfg.preset, client, pose)
+        arts = [_door(cfg, body, "vertical_bar", (cfg.bar_radius, cfg.bar_length / 2, cfg.bar_radius), client, pose)]
     elif isinstance(cfg, KnobCabinetScene):
-        body = _load(doors.knob_cabinet_urdf(cfg), cfg.preset, client)
-        arts = [_door(cfg, body, "knob", (cfg.knob_radius,) * 3, client)]
+        body = _load(doors.knob_cabinet_urdf(cfg), cfg.preset, client, pose)
+        arts = [_door(cfg, body, "knob", (cfg.knob_radius,) * 3, client, pose)]
     elif isinstance(cfg, LeverDoorScene):
-        body = _load(doors.lever_door_urdf(cfg), cfg.preset, client)
+        body = _load(doors.lever_door_urdf(cfg), cfg.preset, client, pose)
         half = (doors.LEVER_DEPTH / 2, cfg.lever_length / 2, doors.LEVER_THICKNESS / 2)
-        art = _door(cfg, body, "lever", half, client, "lever_shaft", doors.grip_centre(cfg))
+        art = _door(cfg, body, "lever", half, client, pose, "lever_shaft", doors.grip_centre(cfg))
         art.latch = Latch(art.handle_link, float(np.radians(cfg.latch_angle)))
         lever = Mechanism(body, art.handle_link, LEVER_FRICTION, spring=cfg.spring_torque, stiffness=cfg.spring_rate)
         lever.start(client)
         extra = (lever,)
-        fixtures = (doors.add_keeper(cfg, client),)
+        fixtures = (doors.add_keeper(cfg, client, pose),)
         arts = [art]
     else:
-        body, arts = _drawers(cfg, client)
+        body, arts = _drawers(cfg, client, pose)
     for art in arts:
         p.changeDynamics(body, art.handle_link, lateralFriction=art.friction, physicsClientId=client)
     decoys = []
     for j in range(p.getNumJoints(body, physicsClientId=client)):
         link_name = p.getJointInfo(body, j, physicsClientId=client)[12].decode()
         if link_name.startswith(("knob", "lever")):
-            decoys.append(Decoy(j, "knob" if link_name.startswith("knob") else "lever"))
+            decoys.append(Decoy(body, j, "knob" if link_name.startswith("knob") else "lever"))
     mechanisms = tuple(art.mechanism for art in arts if art.mechanism is not None) + extra
     return Scene(body, arts, cfg.preset, decoys, fixtures, tuple(m for m in mechanisms if not m.passive))

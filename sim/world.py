@@ -19,16 +19,19 @@ from handlebt.models.geometry import OrientedBox
 from handlebt.models.task import EpisodeReport, GraspAttempt
 from handlebt.sim.bullet import p
 from handlebt.sim.camera import Frame, HeadCamera
+from handlebt.sim.kitchen import build_kitchen
 from handlebt.sim.referee import Referee
 from handlebt.sim.robot import MobileManipulator
 from handlebt.sim.robot_interface import DriverFaults, Odometry, SensorFaults, robot_interface
-from handlebt.sim.scene_config import scene_from_dict
+from handlebt.sim.scene_config import KitchenScene, scene_from_dict
 from handlebt.sim.scenes import Articulation, build_scene
 from handlebt.sim.sensors import REALISTIC, SensorModel, SensorState, sensor_model, travelled
 from handlebt.sim.stage import PHYSICS_HZ, WRIST_SENSOR_JOINT, acquire_stage, release_stage
 from handlebt.sim.visual_meshes import VisualMesh
 
 SUBSTEPS = 4  # one control step = 1/60 s
+HAND_LINKS = ("panda_link8", "panda_hand", "panda_leftfinger", "panda_rightfinger", "panda_grasptarget")
+BASE_LINKS = ("base_x_link", "base_y_link", "base_link", "head_camera")
 FINGERS_STILL = 0.02  # m/s: fingers slower than this have stopped closing (or opening)
 
 
@@ -84,12 +87,19 @@ class SimWorld:
         self.stage = acquire_stage(gui)
         self.client = self.stage.client
         self.ground = self.stage.ground
-        self.scene = build_scene(config, self.client)
-        self.articulations = self.scene.articulations
-        self.target: Articulation = self.articulations[len(self.articulations) // 2]
-        self.nominal_base = self.nominal_base_pose(self.target)
-        start = self.nominal_base + np.array([config.start_dx, config.start_dy, np.radians(config.start_yaw)])
-        self.robot = MobileManipulator(self.client, self.stage.robot, tuple(start))
+        if isinstance(config, KitchenScene):  # a room: the robot starts where its layout puts it
+            self.scene, start = build_kitchen(config, self.client, seed)
+            self.articulations = self.scene.articulations
+            self.target: Articulation = self.articulations[0]
+            self.nominal_base = np.array(start)
+        else:  # one fixture: the robot starts near where it would stand to open it
+            self.scene = build_scene(config, self.client)
+            self.articulations = self.scene.articulations
+            self.target = self.articulations[len(self.articulations) // 2]
+            self.nominal_base = self.nominal_base_pose(self.target)
+            start = self.nominal_base + np.array([config.start_dx, config.start_dy, np.radians(config.start_yaw)])
+        pose = (float(start[0]), float(start[1]), float(start[2]))
+        self.robot = MobileManipulator(self.client, self.stage.robot, pose)
         self.camera = HeadCamera()
         self.odometry = Odometry(self.robot.base_pose)
         self.sensor_faults = SensorFaults()
@@ -105,6 +115,10 @@ class SimWorld:
         self.fault_rng = np.random.default_rng(0)  # inject_faults replaces it; drawn from at a fault's rate only
         self.wrist_joint = self.robot.joint_index[WRIST_SENSOR_JOINT]
         self.wrist_load = np.zeros(6)  # the wrist's true load over the last control step (none before the first)
+        self._handle_bodies = tuple(sorted({art.body for art in self.articulations}))
+        links = self.robot.link_index
+        self._hand_links = frozenset(links[name] for name in HAND_LINKS)
+        self._base_links = frozenset(links[name] for name in BASE_LINKS)
         self.furniture = tuple(sorted({self.scene.body, *self.scene.fixtures, *(a.body for a in self.articulations)}))
         self.referee = Referee(self)
 
@@ -166,6 +180,7 @@ class SimWorld:
             pushed += self._contact_force()
             load += p.getJointState(self.robot.body, self.wrist_joint, physicsClientId=self.client)[2]
         self.referee.felt(float(np.linalg.norm(pushed)) / SUBSTEPS)
+        self.referee.touching(self._body_contacts())
         # a force-torque sensor low-passes what it measures (its anti-aliasing filter): the control step's mean,
         # not the last substep's reaction, which can swing sign from one substep to the next while a grip sticks
         self.wrist_load = load / SUBSTEPS
@@ -220,14 +235,13 @@ class SimWorld:
         """Every handle link with its class: the oracle detector's ground truth."""
         labels = [HandleLabel(art.body + ((art.handle_link + 1) << 24), art.handle_class, art.name)
                   for art in self.articulations]
-        labels += [HandleLabel(self.scene.body + ((d.link + 1) << 24), d.handle_class, None)
-                   for d in self.scene.decoys]
+        labels += [HandleLabel(d.body + ((d.link + 1) << 24), d.handle_class, None) for d in self.scene.decoys]
         return labels
 
     def visual_shapes(self) -> list[VisualShape]:
         """Every visual shape of the robot and the scene (meshes by file)."""
         shapes = []
-        for body, body_name in ((self.robot.body, "robot"), (self.scene.body, self.scene.preset)):
+        for body_name, body in (("robot", self.robot.body), *self.scene.drawn_bodies()):
             names = {-1: p.getBodyInfo(body, physicsClientId=self.client)[0].decode(errors="replace")}
             for j in range(p.getNumJoints(body, physicsClientId=self.client)):
                 names[j] = p.getJointInfo(body, j, physicsClientId=self.client)[12].decode(errors="replace")
@@ -309,10 +323,11 @@ class SimWorld:
         """The articulation whose handle both fingers touch now (two contact queries for all handles)."""
         if self.robot.finger_gap() <= 0.004:
             return None
-        left, right = ({c[4] for c in finger} for finger in self.robot.contacts_with(self.scene.body))
-        for art in self.articulations:
-            if art.handle_link in left and art.handle_link in right:
-                return art
+        for body in self._handle_bodies:
+            left, right = ({c[4] for c in finger} for finger in self.robot.contacts_with(body))
+            for art in self.articulations:
+                if art.body == body and art.handle_link in left and art.handle_link in right:
+                    return art
         return None
 
     def _contact_force(self) -> np.ndarray:
@@ -323,6 +338,16 @@ class SimWorld:
                 total += (contact[9] * np.asarray(contact[7]) + contact[10] * np.asarray(contact[11])
                           + contact[12] * np.asarray(contact[13]))
         return total
+
+    def _body_contacts(self) -> set[tuple[str, int]]:
+        """What the robot's base and arm touch now besides the floor (its hand's touches are its work), by part and
+        body (ground truth)."""
+        touching = set()
+        for contact in p.getContactPoints(bodyA=self.robot.body, physicsClientId=self.client):
+            body, link = contact[2], contact[3]
+            if body != self.ground and link not in self._hand_links:
+                touching.add(("base" if link in self._base_links else "arm", body))
+        return touching
 
     def openings(self) -> dict[str, float]:
         """How far each articulation is open, by name (metres or radians)."""

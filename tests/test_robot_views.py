@@ -9,7 +9,7 @@ from handlebt.executive.learning.detector_recipe import MAX_ROBOT_VIEWS, ROBOT_V
 from handlebt.executive.learning.splits import Split, seeds, split_of
 from handlebt.models.detector import CLASSES
 from handlebt.sim.robot_views import render_robot_views
-from handlebt.sim.scene_config import PRESETS
+from handlebt.sim.scene_config import FIXTURE_PRESETS
 
 EXPECTED = {"drawer": {"horizontal_bar"}, "fridge": {"vertical_bar"}, "cabinet": {"horizontal_bar"},
             "knob_cabinet": {"knob"}, "lever_door": {"lever"}}  # the handle each preset opens (decoys aside)
@@ -17,7 +17,7 @@ EXPECTED = {"drawer": {"horizontal_bar"}, "fridge": {"vertical_bar"}, "cabinet":
 
 def test_each_preset_is_seen_from_where_the_robot_looks_and_labelled_from_the_mask():
     frames = list(render_robot_views(range(40, 50)))
-    presets = list(PRESETS) * 2
+    presets = list(FIXTURE_PRESETS) * 2
     assert len(frames) == 10
     for preset, frame in zip(presets, frames, strict=True):
         named = {CLASSES[k] for k in frame.classes}

@@ -30,9 +30,10 @@ def schema_command(args: argparse.Namespace) -> int:
 def project_schema() -> dict[str, Any]:
     """The schema of this installation's trees: every registered node, the simulator's scenes and sensors, the
     faults."""
-    from handlebt.executive.core.schema import tree_schema
-    from handlebt.executive.simulation import scene_params, sensor_params
-    from handlebt.sim.scene_config import PRESETS
+    from handlebt.executive.core.schema import fixtures_schema, tree_schema
+    from handlebt.executive.simulation import fixture_params, scene_params, sensor_params
+    from handlebt.sim.scene_config import FIXTURE_KINDS, PRESETS
 
+    fixtures = fixtures_schema({kind: tuple(fixture_params(kind).values()) for kind in FIXTURE_KINDS})
     return tree_schema(scenes={preset: tuple(scene_params(preset).values()) for preset in PRESETS},
-                       sensors=tuple(sensor_params().values()))
+                       sensors=tuple(sensor_params().values()), nested={"kitchen": {"fixtures": fixtures}})

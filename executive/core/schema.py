@@ -41,28 +41,47 @@ def _node_schema(node_type: NodeType) -> dict[str, Any]:
     }
 
 
-def _scene_schema(scenes: dict[str, tuple[Param, ...]] | None) -> dict[str, Any]:
+def _scene_schema(scenes: dict[str, tuple[Param, ...]] | None,
+                  nested: dict[str, dict[str, Any]] | None = None) -> dict[str, Any]:
     """One alternative per scene preset, field by field (the first preset is the one a block without
-    ``preset`` gets)."""
+    ``preset`` gets); ``nested`` gives a preset's field a schema of its own (a room's ``fixtures`` list)."""
     described = {"type": "object", "description": "The world to build, e.g. {preset: drawer}."}
     if not scenes:
         return described
     alternatives = []
     for index, (preset, params) in enumerate(scenes.items()):
         body = {"type": "object", "additionalProperties": False,
-                "properties": {"preset": {"const": preset}, **{p.name: p.json_schema() for p in params}}}
+                "properties": {"preset": {"const": preset},
+                               **{p.name: (nested or {}).get(preset, {}).get(p.name) or p.json_schema()
+                                  for p in params}}}
         if index:
             body["required"] = ["preset"]
         alternatives.append(body)
     return {**described, "anyOf": alternatives}
 
 
+def fixtures_schema(kinds: dict[str, tuple[Param, ...]]) -> dict[str, Any]:
+    """A room's ``fixtures:`` list: each entry one of ``kinds`` (its fields), placed by ``at`` and ``facing``."""
+    entries = []
+    for kind, params in kinds.items():
+        entries.append({"type": "object", "additionalProperties": False, "required": ["kind", "at"],
+                        "properties": {"kind": {"const": kind},
+                                       "name": {"type": "string", "pattern": "^[^/]+$"},
+                                       "at": {"type": "array", "items": {"type": "number"}, "minItems": 2,
+                                              "maxItems": 2, "description": "[x, y] (m): the middle of its front"},
+                                       "facing": {"type": "number", "description": "Which way its front faces "
+                                                                                   "(deg; 0: +x, 90: +y)."},
+                                       **{p.name: p.json_schema() for p in params}}})
+    return {"type": ["array", "null"], "items": {"anyOf": entries}}
+
+
 def tree_schema(registry: Registry | None = None, scenes: dict[str, tuple[Param, ...]] | None = None,
-                sensors: tuple[Param, ...] | None = None) -> dict[str, Any]:
+                sensors: tuple[Param, ...] | None = None,
+                nested: dict[str, dict[str, Any]] | None = None) -> dict[str, Any]:
     """The schema of a tree file (subtree files validate against it too).
 
     ``scenes`` gives each scene preset's parameters, ``sensors`` a ``sensors:`` block's; without them the
-    blocks are any mapping.
+    blocks are any mapping. ``nested`` gives a preset's field its own schema (``fixtures_schema``).
     """
     registry = registry or default_registry()
     include = {
@@ -85,7 +104,7 @@ def tree_schema(registry: Registry | None = None, scenes: dict[str, tuple[Param,
         "properties": {
             "name": {"type": "string", "description": "The tree's name (default: the file name)."},
             "description": {"type": "string"},
-            "scene": _scene_schema(scenes),
+            "scene": _scene_schema(scenes, nested),
             "sensors": ({"type": "object", "description": "The robot's senses (see `handlebt fields sensors`).",
                          "properties": {p.name: p.json_schema() for p in sensors}, "additionalProperties": False}
                         if sensors is not None else {"type": "object"}),
