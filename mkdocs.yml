@@ -80,6 +80,7 @@ nav:
   - Results:
       - results/index.md
       - The shipped trees: results/trees.md
+      - "A kitchen: search, cross, open": results/kitchen.md
       - The paper's table: results/paper.md
       - Injected faults: results/faults.md
       - Finding handles: results/perception.md

@@ -17,11 +17,14 @@ import shlex
 import statistics
 import subprocess
 import sys
+from collections import Counter
 from collections.abc import Callable, Iterable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+from handlebt.models.task import OPEN_ENOUGH, ArticulationKind
 
 DATA = Path("docs") / "results" / "data"
 """Where ``handlebt results measure`` keeps each table's measurements (relative to the checkout)."""
@@ -119,6 +122,71 @@ def _tree_measurements(episodes: int = 50) -> tuple[Measurement, ...]:
     rows += [Measurement("open_lever_door learned (doors that open away)", command("open_lever_door", *pushed)),
              Measurement("open_lever_door learned (doors that open away, stiff pull)",
                          command("open_lever_door", *pushed, "--set", "control=stiff"))]
+    return tuple(rows)
+
+
+KITCHEN_GOALS = {
+    "fridge": (("fridge/",), "door"), "cupboard": (("cupboard/",), "door"), "door": (("pantry/",), "door"),
+    "drawer": (("counter/",), "one drawer"), "every drawer": (("counter/",), "every drawer"),
+}
+"""What each kitchen row asks for: the articulations it is about (by name), and what counts as done."""
+KITCHEN_DRAWER_LEFT_OPEN = 0.20  # m: a drawer of the counter left this far open counts (issue 44's bar)
+
+
+def kitchen_done(episode: dict[str, Any], goal: str) -> bool:
+    """Whether a kitchen episode (as ``run --json`` prints it) left what it was asked to open open, by the referee:
+    a door at least 60°, one drawer ``OPEN_ENOUGH``, or every drawer of the counter ``KITCHEN_DRAWER_LEFT_OPEN``."""
+    prefixes, kind = KITCHEN_GOALS[goal]
+    openings = [v for k, v in episode.get("openings", {}).items() if k.startswith(prefixes)]
+    if not openings:
+        return False
+    if kind == "door":
+        return max(openings) >= OPEN_ENOUGH[ArticulationKind.DOOR]
+    if kind == "one drawer":
+        return max(openings) >= OPEN_ENOUGH[ArticulationKind.DRAWER]
+    return min(openings) >= KITCHEN_DRAWER_LEFT_OPEN
+
+
+def _median(values: list[float]) -> str:
+    return f"{statistics.median(values):.0f} s" if values else "–"
+
+
+def _kitchen_rows(results: dict[str, Any]) -> list[str]:
+    lines = ["| tree | asked for | senses | opened (by the referee) | tree succeeded | no base collision | "
+             "arm collisions (episodes) | time searching, median | driving | opening | how the failures ended | "
+             "wall time per episode |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for row, data in results.items():
+        tree, rest = row.split(" ", 1)
+        goal, _, variant = rest.partition(" (")
+        episodes = data["episodes"]
+        n = len(episodes)
+        done = sum(kitchen_done(e, goal) for e in episodes)
+        succeeded = sum(e["status"] == "SUCCESS" for e in episodes)
+        clear = sum(e.get("collisions", {}).get("base", 0) == 0 for e in episodes)
+        arm = sum(e.get("collisions", {}).get("arm", 0) > 0 for e in episodes)
+        times = {part: [sum(e.get("time", {}).get(c, 0.0) for c in categories) for e in episodes]
+                 for part, categories in (("search", ("base", "perception")), ("drive", ("navigation",)),
+                                          ("open", ("grasping", "articulation")))}
+        reasons = Counter((e.get("failure") or {}).get("reason") for e in episodes if e["status"] != "SUCCESS")
+        failures = ", ".join(f"`{reason}` {count}" for reason, count in reasons.most_common()) or "–"
+        senses = variant.removesuffix(")").removesuffix(" senses") or "realistic"
+        wall = sum(e["wall_time"] for e in episodes) / n
+        lines.append(f"| {tree} | {goal} | {senses} | **{rate(done, n)}** | {rate(succeeded, n)} | {rate(clear, n)} | "
+                     f"{arm} | {_median(times['search'])} | {_median(times['drive'])} | {_median(times['open'])} | "
+                     f"{failures} | {wall:.2f} s |")
+    return lines
+
+
+def _kitchen_measurements(episodes: int = 50) -> tuple[Measurement, ...]:
+    def command(tree: str, *extra: str) -> tuple[str, ...]:
+        return ("run", tree, "--episodes", str(episodes), "--seed", str(TEST_SEEDS), "--json", "--no-record", *extra)
+
+    rows = [Measurement("open_fridge_in_kitchen fridge", command("open_fridge_in_kitchen")),
+            Measurement("open_drawers_in_kitchen every drawer", command("open_drawers_in_kitchen"))]
+    rows += [Measurement(f"open_in_kitchen {target}", command("open_in_kitchen", "--set", f"target={target}"))
+             for target in ("drawer", "cupboard", "door")]
+    rows.append(Measurement("open_fridge_in_kitchen fridge (ideal senses)",
+                            command("open_fridge_in_kitchen", "--sensors", "ideal")))
     return tuple(rows)
 
 
@@ -279,6 +347,20 @@ TABLES = {table.name: table for table in (
         "robot's reach: counted in every rate, never dropped); *agreement* the share of attempts on which the "
         "robot's own verdict was the referee's; the wall time is this machine's.",
         _tree_measurements(), _tree_rows),
+    ResultsTable(
+        "kitchen", "A kitchen: search, cross the room, open",
+        "The kitchen trees on the 50 test kitchens 200 000–200 049 (`scene: {preset: kitchen}`: a counter of "
+        "drawers and a knob cupboard against the back wall, a fridge and a lever cupboard door against the side "
+        "walls, clutter on the floor and the counter, each room's size, layout and fixtures drawn by its seed), "
+        "the robot starting anywhere on the free floor, turned any way, told only what kind of thing to open. "
+        "*Opened* is the referee's verdict on what was asked for, from the true joints at the end: the door "
+        "at least 60°, a drawer 0.25 m, or every drawer of the counter left at least 0.20 m open. *No base "
+        "collision*: the episodes in which the robot's base touched nothing but the floor (the referee counts "
+        "each contact that begins between the base or the arm, not the hand, and the furniture, a wall or the "
+        "clutter). The times are sim seconds by what was running: turning to look (*searching*), driving to a "
+        "handle or to open floor (*driving*), and grasping and opening (*opening*). The ideal senses are an "
+        "ablation.",
+        _kitchen_measurements(), _kitchen_rows),
     ResultsTable(
         "faults", "Recovering from injected faults",
         "`open_drawer` (or the tree a row names) in the realistic world under each injected fault (on top of the "

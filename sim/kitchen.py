@@ -29,10 +29,14 @@ from handlebt.sim.urdf_cache import cached_urdf
 from handlebt.sim.urdf_parts import PANEL, box, inertial, rgba
 
 WALL_THICKNESS, WALL_HEIGHT = 0.10, 2.2  # m
-CORNER_CLEARANCE = 0.70  # m kept between a back-wall fixture and a side wall, and a side fixture and the back wall
-NEAR_CLEARANCE = 0.40  # m between a side fixture and the near wall
+# Room to open a door in: a pulled door's hinge carries the hand round it, and the base follows the hand back and
+# out to that side, some 0.8 m past the hinge (measured on the validation kitchens: closer to a wall, the base
+# met it mid-pull). A kitchen where a door opens against a wall is outside the envelope.
+CORNER_CLEARANCE = 1.10  # m kept between a back-wall fixture and a side wall, and a side fixture and the back wall
+NEAR_CLEARANCE = 0.90  # m between a side fixture and the near wall
 START_CLEARANCE = 0.55  # m between the robot's start (its base's centre) and any fixture's front or wall
-FRONT_KEPT_CLEAR = 1.40  # m in front of each fixture that clutter never stands in (where the robot stands to open it)
+FRONT_KEPT_CLEAR = 1.60  # m in front of each fixture, and ...
+BESIDE_KEPT_CLEAR = 0.50  # m beside it, that clutter never stands in: where the robot stands, and backs, to open it
 CLUTTER_FROM_START = 0.85  # m between floor clutter and the robot's start
 
 
@@ -70,15 +74,15 @@ def _size(kind: str, cfg) -> tuple[float, float]:
     return cfg.door_width + 0.08, PANEL + 0.60  # a lever door's cupboard
 
 
-def _fixture_config(kind: str, seed: int, index: int, fields: dict | None = None):
+def _fixture_config(kind: str, seed: int, index: int, fields: dict | None = None, drawers: dict | None = None):
     """A fixture's config, drawn as its preset draws it alone (``fields`` as written), its own frame's origin at
     its front."""
     cfg = scene_from_dict({"preset": kind, **(fields or {})}, seed * 16 + index + 1)
     overrides: dict[str, object] = {"distance": 0.0, "start_dx": 0.0, "start_dy": 0.0, "start_yaw": 0.0}
     if kind == "lever_door":
         overrides["swing"] = "pull"  # a cupboard's; a door through a wall needs a doorway in the room's wall
-    if kind == "cabinet" and "drawers" not in (fields or {}):
-        overrides["drawers"] = 3
+    if kind == "cabinet" and drawers is not None:  # the kitchen's counter: its own declared drawers
+        overrides.update(drawers)
     return replace(cfg, **overrides)
 
 
@@ -117,11 +121,15 @@ def layout(cfg: KitchenScene, seed: int) -> tuple[list[PlacedFixture], Pose2D]:
         return _composed(cfg, seed)
     half_w, half_d = cfg.room_width / 2, cfg.room_depth / 2
     kinds = {"counter": "cabinet", "cupboard": "knob_cabinet", "fridge": "fridge", "pantry": "lever_door"}
-    configs = {name: _fixture_config(kind, seed, i) for i, (name, kind) in enumerate(kinds.items())}
+    drawers = {"drawers": cfg.counter_drawers, "handle_height": cfg.drawer_height,
+               "drawer_spacing": cfg.drawer_spacing}
+    configs = {name: _fixture_config(kind, seed, i, drawers=drawers) for i, (name, kind) in enumerate(kinds.items())}
     sizes = {name: _size(kinds[name], configs[name]) for name in kinds}
     fixtures = []
-    # the counter and the cupboard side by side against the back wall (local +x into the wall: yaw 90 deg)
+    # the counter and the cupboard side by side against the back wall (local +x into the wall: yaw 90 deg), their
+    # fronts in one line (a shallower carcass stands off the wall), as a kitchen's run of units stands
     group = sizes["counter"][0] + sizes["cupboard"][0]
+    front = half_d - max(sizes["counter"][1], sizes["cupboard"][1])
     slack = max(0.0, half_w - CORNER_CLEARANCE - group / 2)
     centre = cfg.counter_offset * slack
     order = ["counter", "cupboard"] if cfg.cupboard_side == "right" else ["cupboard", "counter"]
@@ -129,7 +137,7 @@ def layout(cfg: KitchenScene, seed: int) -> tuple[list[PlacedFixture], Pose2D]:
     for name in order:
         width, depth = sizes[name]
         x += width / 2
-        fixtures.append(PlacedFixture(name, configs[name], (x, half_d - depth, np.pi / 2), width, depth))
+        fixtures.append(PlacedFixture(name, configs[name], (x, front, np.pi / 2), width, depth))
         x += width / 2
     for name, wall, offset in (("fridge", cfg.fridge_wall, cfg.fridge_offset),
                                ("pantry", "left" if cfg.fridge_wall == "right" else "right", cfg.door_offset)):
@@ -156,7 +164,10 @@ def _room_urdf(cfg: KitchenScene, fixtures: list[PlacedFixture], start: Pose2D, 
         box((-half_w - t / 2, 0, WALL_HEIGHT / 2), (t, cfg.room_depth, WALL_HEIGHT), "wall"),
     ]
     rng = np.random.default_rng([seed, 6007])
-    kept_clear = [f.front_zone(FRONT_KEPT_CLEAR) for f in fixtures] + [f.footprint() for f in fixtures]
+    swing = [getattr(f.config, "door_width", 0.0) for f in fixtures]  # a door's base goes out as far beside it
+    kept_clear = [f.front_zone(FRONT_KEPT_CLEAR + s, BESIDE_KEPT_CLEAR + s)
+                  for f, s in zip(fixtures, swing, strict=True)]
+    kept_clear += [f.footprint() for f in fixtures]
     placed_boxes: list[tuple[np.ndarray, np.ndarray]] = []
     tries = 0
     while len(placed_boxes) < cfg.floor_clutter and tries < 200:

@@ -268,7 +268,8 @@ class KitchenScene:
     clutter on the counter and the floor; the robot starts anywhere free in it, turned any way, and is told
     nothing of where anything is.
 
-    The counter (a ``cabinet`` of three drawers beside a ``knob_cabinet``) stands against the back wall, the
+    The counter (a ``cabinet`` of ``counter_drawers`` drawers beside a ``knob_cabinet``, their fronts in line)
+    stands against the back wall, the
     fridge against one side wall and the ``lever_door`` cupboard against the other, each where its offset puts it
     along its wall; the near wall is bare. Each fixture's own fields are drawn as its preset's are (from the
     scene's seed), the layout and the start from the fields here, the clutter's boxes from the seed.
@@ -284,6 +285,12 @@ class KitchenScene:
                                     "could move in (-1: at its left end, 1: its right).", lo=-1.0, hi=1.0,
                                rand=(-1.0, 1.0))
     cupboard_side: str = _f("right", "Which end of the counter the cupboard stands at.", pick=("left", "right"))
+    counter_drawers: int = _f(2, "Drawers in the counter, stacked.", lo=1, hi=3)
+    drawer_height: float = _f(1.0, "Height of the middle of the counter's drawer handles (each within the "
+                                   "robot's reach, REACH_HEIGHTS).", unit="m", lo=0.80, hi=1.20, rand=(0.95, 1.05))
+    drawer_spacing: float = _f(0.24, "Vertical distance between the counter's drawer handles (closer than 0.22 m, "
+                                     "the hand on a lower bar meets the open drawer above it).", unit="m", lo=0.17,
+                               hi=0.25, rand=(0.22, 0.25))
     fridge_wall: str = _f("right", "Which side wall the fridge stands against (the tall cupboard door stands "
                                    "against the other).", pick=("left", "right"))
     fridge_offset: float = _f(0.0, "Where the fridge stands along its wall (-1: by the near wall, 1: by the back "

@@ -44,8 +44,7 @@ def test_the_kitchen_preset_puts_its_fixtures_against_the_walls_and_the_robot_on
         world = build_world({"preset": "kitchen"}, seed)
         try:
             names = sorted(art.name for art in world.articulations)
-            assert names == ["counter/drawer0", "counter/drawer1", "counter/drawer2", "cupboard/door", "fridge/door",
-                             "pantry/door"]
+            assert names == ["counter/drawer0", "counter/drawer1", "cupboard/door", "fridge/door", "pantry/door"]
             for art in world.articulations:  # every handle in the room, within the reach envelope's heights
                 centre = world.handle_box(art).centre
                 assert _inside(world, centre) and 0.7 < centre[2] < 1.25, (art.name, centre)
