@@ -27,6 +27,7 @@ from handlebt.executive.core.registry import node
 from handlebt.models.occupancy import OccupancyGrid
 
 MAP_STRIDE = 3  # map every third pixel of every third row: ~8 000 points a look at 320×240
+PATH_KEY = "base_path"  # where the way the base will drive is written (x, y waypoints, odometry frame)
 FOOTPRINT_MARGIN = 0.08  # m kept between the base's sides and anything the map holds
 
 
@@ -99,7 +100,7 @@ def standing_pose_before(handle: Any, distance: float) -> np.ndarray | None:
     return np.array([centre[0] + distance * out[0], centre[1] + distance * out[1], np.arctan2(-out[1], -out[0])])
 
 
-@node("go_to_handle", category="navigation", params=(
+@node("go_to_handle", category="navigation", writes=(PATH_KEY,), params=(
     Param("handle", "mapping", "The handle to go to (a detection).", "{handle}", value_type="handle"),
     Param("map", "any", "The occupancy grid update_map built.", "{room_map}", value_type="room_map"),
     Param("distance", "float", "How far in front of the handle the base stops (from its centre; the opening "
@@ -118,17 +119,22 @@ class GoToHandle(MotionBehaviour):
         grid = _grid(self)
         goal = standing_pose_before(perceived_handle(self), self.param("distance"))
         footprint = _footprint(robot)
-        path = grid.path(robot.base_pose, goal, footprint) if goal is not None else None
+        turnable = goal is not None and grid.turn_clear(goal[:2], footprint)
+        path = grid.path(robot.base_pose, goal, footprint) if goal is not None and turnable else None
 
         def plan():
             if goal is None:
                 raise PhaseFailure(FailureReason.NO_PATH, "the handle's box does not say which way its panel faces")
+            if not turnable:
+                raise PhaseFailure(FailureReason.NO_PATH, f"the base could not turn at the standing pose "
+                                                          f"({goal[0]:.2f}, {goal[1]:.2f}): something mapped is "
+                                                          "within its corners' reach")
             if path is None:
                 why = (f"the base would not fit at the standing pose ({goal[0]:.2f}, {goal[1]:.2f})"
                        if not grid.footprint_clear(goal, footprint) else "every way there is blocked")
                 raise PhaseFailure(FailureReason.NO_PATH, f"no way keeps the base {FOOTPRINT_MARGIN:.2f} m clear of "
                                                           f"everything mapped: {why}")
-            self.ctx.blackboard.set("base_path", [list(w) for w in path.waypoints])
+            self.ctx.blackboard.set(PATH_KEY, [list(w) for w in path.waypoints])
             return None
 
         yield "plan", plan
@@ -136,7 +142,7 @@ class GoToHandle(MotionBehaviour):
         yield from _drive_along(robot, path, float(goal[2]), self.param("speed"))
 
 
-@node("go_to_open_floor", category="navigation", params=(
+@node("go_to_open_floor", category="navigation", writes=(PATH_KEY,), params=(
     Param("map", "any", "The occupancy grid update_map built.", "{room_map}", value_type="room_map"),
     Param("least_move", "float", "The least distance to go: somewhere else to look from.", 0.5, unit="m",
           minimum=0.0, maximum=10.0),
@@ -163,7 +169,7 @@ class GoToOpenFloor(MotionBehaviour):
                                                           f"{self.param('least_move'):.2f} m or more away")
             if path is None:
                 raise PhaseFailure(FailureReason.NO_PATH, f"no way to the open floor at ({spot[0]:.2f}, {spot[1]:.2f})")
-            self.ctx.blackboard.set("base_path", [list(w) for w in path.waypoints])
+            self.ctx.blackboard.set(PATH_KEY, [list(w) for w in path.waypoints])
             return None
 
         yield "plan", plan

@@ -142,15 +142,22 @@ def scene_override(written: Mapping[str, Any], preset: str | None, assignments: 
     when neither is given. An unknown preset, parameter or a bad value is an InputError at the labels."""
     if not preset and not assignments:
         return None
-    from handlebt.executive.simulation import DEFAULT_PRESET, check_preset, moved_scene, scene_params
+    from handlebt.executive.simulation import (
+        DEFAULT_PRESET,
+        check_nested_assignments,
+        check_preset,
+        moved_scene,
+        scene_params,
+    )
 
     if preset:
         check_preset(preset, preset_label)
         scene = moved_scene(dict(written), preset)
     else:
         scene = {"preset": written.get("preset", DEFAULT_PRESET), **written}
-    return {**scene, **check_assignments(assignments, scene_params(scene["preset"]), label,
-                                         f"{scene['preset']} scene parameter")}
+    values = check_assignments(assignments, scene_params(scene["preset"]), label, f"{scene['preset']} scene parameter")
+    check_nested_assignments(scene["preset"], assignments, label)
+    return {**scene, **values}
 
 
 def _check_whole(value: object, label: str, lowest: int, below: int | None = None) -> int:

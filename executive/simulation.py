@@ -12,7 +12,7 @@ from functools import cache
 from handlebt.executive.core.diagnostics import Diagnostic, InputError, suggestion
 from handlebt.executive.core.params import Param, check_block, params_of
 from handlebt.executive.core.world import World
-from handlebt.executive.core.yaml_source import YNode
+from handlebt.executive.core.yaml_source import YNode, load_yaml_text
 from handlebt.sim.scene_config import DEFAULT_PRESET, FIXTURE_KINDS, FIXTURE_PLACEMENT, PLACED_AWAY, PRESETS
 
 
@@ -113,6 +113,18 @@ def _fixture_problems(fixtures: YNode) -> list[Diagnostic]:
                                value_prefix=f"{kind} field ", also=FIXTURE_PLACEMENT)
         problems += found
     return problems
+
+
+def check_nested_assignments(preset: str, assignments: list[tuple[str, str]], option: str) -> None:
+    """Check what a ``--scene-set`` (or ``run(scene=...)``) gives a block-valued scene field, as a tree's block is
+    checked (a kitchen's ``fixtures``); InputError with every problem, at ``OPTION NAME:line:col``."""
+    for name, text in assignments:
+        if preset == "kitchen" and name == "fixtures" and text.strip():
+            node = load_yaml_text(text, f"{option} {name}")
+            if node is not None and node.value is not None:
+                problems = _fixture_problems(node)
+                if problems:
+                    raise InputError(problems)
 
 
 def _number(value: object) -> bool:

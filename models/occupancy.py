@@ -66,6 +66,11 @@ class OccupancyGrid:
         self.looks += 1
         return counted
 
+    def occupied_centres(self) -> np.ndarray:
+        """The occupied cells' centres (N×2, m): what a recording draws of the map."""
+        cells = np.argwhere(self.occupied)
+        return (cells + 0.5) * CELL - self.half_extent
+
     @property
     def occupied(self) -> np.ndarray:
         return self.hits >= HITS_TO_OCCUPY
@@ -99,6 +104,19 @@ class OccupancyGrid:
                      else np.zeros(occupied.shape))
         best = np.unravel_index(int(np.argmax(np.where(seen, clearance, -1.0))), seen.shape)
         return self.centre_of(int(best[0]), int(best[1]))
+
+    def turn_clear(self, xy, half_extents: tuple[float, float]) -> bool:
+        """Whether the footprint may turn on the spot at ``xy``: nothing mapped within the circle its corners
+        sweep."""
+        radius = float(np.hypot(*half_extents))
+        ix, iy = self.cell_of(xy)
+        r = int(np.ceil(radius / CELL))
+        n = self.hits.shape[0]
+        window = self.occupied[max(0, ix - r): ix + r + 1, max(0, iy - r): iy + r + 1]
+        cells = np.argwhere(window) + np.array([max(0, ix - r), max(0, iy - r)])
+        if not len(cells) or not (0 <= ix < n and 0 <= iy < n):
+            return True
+        return bool(np.min(np.hypot(cells[:, 0] - ix, cells[:, 1] - iy)) * CELL > radius)
 
     def footprint_clear(self, pose, half_extents: tuple[float, float]) -> bool:
         """Whether the footprint at ``pose`` (x, y, yaw) overlaps nothing mapped (off the grid: unknown, clear)."""

@@ -129,7 +129,8 @@ def layout(cfg: KitchenScene, seed: int) -> tuple[list[PlacedFixture], Pose2D]:
     # the counter and the cupboard side by side against the back wall (local +x into the wall: yaw 90 deg), their
     # fronts in one line (a shallower carcass stands off the wall), as a kitchen's run of units stands
     group = sizes["counter"][0] + sizes["cupboard"][0]
-    front = half_d - max(sizes["counter"][1], sizes["cupboard"][1])
+    front_depth = max(sizes["counter"][1], sizes["cupboard"][1])
+    front = half_d - front_depth
     slack = max(0.0, half_w - CORNER_CLEARANCE - group / 2)
     centre = cfg.counter_offset * slack
     order = ["counter", "cupboard"] if cfg.cupboard_side == "right" else ["cupboard", "counter"]
@@ -142,7 +143,8 @@ def layout(cfg: KitchenScene, seed: int) -> tuple[list[PlacedFixture], Pose2D]:
     for name, wall, offset in (("fridge", cfg.fridge_wall, cfg.fridge_offset),
                                ("pantry", "left" if cfg.fridge_wall == "right" else "right", cfg.door_offset)):
         width, depth = sizes[name]
-        lo, hi = -half_d + NEAR_CLEARANCE + width / 2, half_d - CORNER_CLEARANCE - width / 2
+        # clear of the counter's front too: the base pulling a side door open toward the back meets the counter
+        lo, hi = -half_d + NEAR_CLEARANCE + width / 2, half_d - front_depth - CORNER_CLEARANCE - width / 2
         y = (lo + hi) / 2 + offset * max(0.0, hi - lo) / 2
         pose = (half_w - depth, y, 0.0) if wall == "right" else (-half_w + depth, y, np.pi)
         fixtures.append(PlacedFixture(name, configs[name], pose, width, depth))

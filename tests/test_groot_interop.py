@@ -20,6 +20,7 @@ import msgpack
 import pytest
 import zmq
 
+import handlebt as handlebt_api
 from handlebt.executive.btcpp.btlog import MAGIC, BtLogWriter, read_btlog
 from handlebt.executive.btcpp.export import export_tree
 from handlebt.executive.btcpp.importer import import_tree
@@ -269,6 +270,12 @@ def test_a_tree_drawn_in_groot2_imports_validates_and_runs(tmp_path, capsys):
      "forward"),
     ("<root BTCPP_format=\"4\"><BehaviorTree ID=\"T\"><Inverter/></BehaviorTree></root>", ":1:45:",
      "needs exactly one child"),
+    ("<root BTCPP_format=\"4\"><BehaviorTree ID=\"T\"><Switch2 variable=\"{x}\" case_1=\"a\" case_2=\"b\">"
+     "<AlwaysSuccess/><AlwaysSuccess/></Switch2></BehaviorTree></root>", ":1:45:",
+     "Switch2 needs 3 children (one per case, then the default), found 2"),
+    ("<root BTCPP_format=\"4\"><BehaviorTree ID=\"T\"><Switch3 variable=\"{x}\" case_1=\"a\" case_2=\"b\">"
+     "<AlwaysSuccess/><AlwaysSuccess/><AlwaysSuccess/><AlwaysSuccess/></Switch3></BehaviorTree></root>", ":1:45:",
+     "Switch3 needs case_3"),
     ("<root BTCPP_format=\"4\" main_tree_to_execute=\"A\"><BehaviorTree ID=\"A\"><SubTree ID=\"B\"/></BehaviorTree>"
      "<BehaviorTree ID=\"B\"><SubTree ID=\"A\"/></BehaviorTree></root>", ":1:", "SubTree cycle: A → B → A"),
     ("<root BTCPP_format=\"4\"><handlebt><scene>{\"preset\": \"spaceship\"}</scene></handlebt>"
@@ -384,6 +391,36 @@ def test_every_built_in_that_has_a_btcpp_twin_goes_there_and_back(write_tree, tm
     original, back = load_tree(path), load_tree(imported.main)
     assert _nodes(back.root) == _nodes(original.root)
     assert back.blackboard == {"count": 0}
+
+
+def test_a_switch_written_for_behaviortree_cpp_imports_and_chooses_as_it_would(tmp_path):
+    xml = ("<root BTCPP_format=\"4\"><BehaviorTree ID=\"T\"><Sequence>"
+           "<SetBlackboard output_key=\"target\" value=\"door\"/>"
+           "<Switch3 variable=\"{target}\" case_1=\"fridge\" case_2=\"door\" case_3=\"drawer\">"
+           "<AlwaysFailure name=\"fridge\"/><AlwaysSuccess name=\"door\"/><AlwaysFailure name=\"drawer\"/>"
+           "<AlwaysFailure name=\"other\"/></Switch3></Sequence></BehaviorTree></root>")
+    (tmp_path / "switch.xml").write_text(xml)
+    imported = import_tree(tmp_path / "switch.xml", tmp_path / "switch.yaml")
+    imported.main.write_text(imported.files[imported.main])
+    tree = load_tree(imported.main)
+    switch = tree.root.children[1]
+    assert (switch.type, switch.params["cases"]) == ("switch", ["fridge", "door", "drawer"])
+    factory = btcpp_factory(export_tree(imported.main))  # and BT.CPP's own factory loads it back
+    factory.register_behavior_tree_from_text(export_tree(imported.main))
+    report = handlebt_api.run(imported.main, world=lambda scene, seed: _Still())
+    assert report.episodes[0].status == "SUCCESS"  # the door's child ran: the others fail
+
+
+class _Still:
+    """A world with nothing in it: the switch's children need no robot."""
+
+    control_dt = 1 / 60
+
+    def step(self) -> None:
+        pass
+
+    def close(self) -> None:
+        pass
 
 
 def test_what_btcpp_ports_cannot_say_is_refused_at_its_place(write_tree, capsys):

@@ -136,3 +136,16 @@ def test_the_robot_finds_what_it_is_asked_to_open_from_where_it_starts_and_opens
     assert max(openings.values()) >= enough  # the referee's verdict, from the true joint
     assert episode["time"]["navigation"] > 1.0 and episode["time"]["articulation"] > 1.0  # it drove, then opened
     assert set(episode["collisions"]) == {"base", "arm"}
+
+
+def test_a_kitchen_run_records_the_room_the_robots_map_and_its_way(tmp_path):
+    from tests.test_recording import rows_by_entity
+
+    path = tmp_path / "kitchen.rrd"
+    report = handlebt.run("open_in_kitchen", seed=100002, set={"target": "drawer"}, record=path)
+    assert report.episodes[0].status == "SUCCESS"
+    rows, _ = rows_by_entity(path)
+    for fixture in ("room", "counter", "cupboard", "fridge", "pantry"):  # the whole room is drawn
+        assert any(name.startswith(f"/world/{fixture}/") for name in rows), fixture
+    assert rows["/world/robot_map"] >= 2  # the map as it grew, look by look
+    assert rows["/world/robot_path"] >= 1  # the way the base drove

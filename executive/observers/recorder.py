@@ -37,6 +37,7 @@ from py_trees.common import Status
 from handlebt.executive.core.diagnostics import InputError
 from handlebt.executive.core.observer import Observer, TickInfo
 from handlebt.models.handle import json_form
+from handlebt.models.occupancy import OccupancyGrid
 from handlebt.models.task import Outcome, format_opening
 
 WORLD_EVERY = 4  # the world's state (link transforms, plots) every 4th tick (15 Hz) and whenever a status changes
@@ -48,6 +49,7 @@ STATUS_COLOURS = {Status.SUCCESS: (46, 160, 67), Status.FAILURE: (214, 39, 40), 
                   Status.INVALID: (150, 150, 150)}
 OUTCOME_COLOURS = {Outcome.GRASP_PULL: (30, 200, 60), Outcome.GRASP: (240, 170, 20), Outcome.FAIL: (220, 40, 40)}
 WATCHED_KEYS = ("handle", "grasp", "failure")  # blackboard values shown as text when they change
+MAP_KEY, PATH_KEY = "room_map", "base_path"  # the robot's map of the floor and its planned way, drawn on the floor
 
 
 MAST = "world/robot/head_camera"  # the link the head camera is mounted on
@@ -240,6 +242,7 @@ class Recorder(Observer):
         if changed:  # behaviours write the blackboard and perceive on the tick they finish
             self._log_blackboard(ctx)
             self._log_perception(ctx, info.world)
+            self._log_navigation(ctx)
         if changed or ctx.clock.ticks % WORLD_EVERY == 0:
             self._ticks.append(tick)
             self._times.append(self.time_offset + ctx.clock.now)
@@ -395,6 +398,21 @@ class Recorder(Observer):
             self._log(f"blackboard/{key}", rr.TextDocument(json.dumps(shown, indent=1, default=str)))
             if key == "grasp":
                 self._log_grasp(value, ctx.record.attempts)
+
+    def _log_navigation(self, ctx: Any) -> None:
+        """The robot's own map of the floor (occupied cells, in its odometry frame) and the way it planned across
+        it, when they change."""
+        grid = ctx.blackboard.get(MAP_KEY, None)
+        if isinstance(grid, OccupancyGrid) and self._seen.get(MAP_KEY) != grid.looks:
+            self._seen[MAP_KEY] = grid.looks
+            cells = grid.occupied_centres()
+            self._log("world/robot_map", rr.Points3D(np.column_stack([cells, np.full(len(cells), 0.01)]),
+                                                     radii=0.02, colors=[(90, 120, 200)]))
+        path = ctx.blackboard.get(PATH_KEY, None)
+        if isinstance(path, list) and path and path is not self._seen.get(PATH_KEY):
+            self._seen[PATH_KEY] = path
+            self._log("world/robot_path", rr.LineStrips3D([[(x, y, 0.03) for x, y in path]], radii=0.01,
+                                                          colors=[(255, 160, 40)]))
 
     def _log_grasp(self, grasp: dict[str, Any], attempts: list[Any]) -> None:
         # unlabelled: the look's box label is beside it (the source is in the blackboard view)
