@@ -59,8 +59,24 @@ def validate_scene(scene: YNode) -> list[Diagnostic]:
                               value_prefix="scene parameter ", also=("preset",))
     fixtures = scene.value.get("fixtures")
     if preset == "kitchen" and fixtures is not None and fixtures.value is not None:
-        problems += _fixture_problems(fixtures)
+        problems += _fixture_problems(fixtures, _room_size(scene))
     return problems
+
+
+def _room_size(scene: YNode) -> tuple[float, float, bool]:
+    """A kitchen block's room width and depth (m) as written, else the smallest a seed draws; and whether both
+    were written."""
+    declared = scene_params("kitchen")
+    sizes, written = [], True
+    for name in ("room_width", "room_depth"):
+        node = scene.value.get(name)
+        if node is not None and _number(node.value):
+            sizes.append(float(node.value))
+        else:
+            drawn = declared[name].drawn
+            sizes.append(float(drawn[0]) if drawn else float(declared[name].default))
+            written = False
+    return sizes[0], sizes[1], written
 
 
 @cache
@@ -69,10 +85,12 @@ def fixture_params(kind: str) -> dict[str, Param]:
     return {name: p for name, p in scene_params(kind).items() if name not in PLACED_AWAY}
 
 
-def _fixture_problems(fixtures: YNode) -> list[Diagnostic]:
-    """Every problem in a kitchen's ``fixtures:`` list, located."""
-    if not fixtures.is_list:
-        return [Diagnostic(fixtures.loc, "`fixtures` must be a list of fixtures, each a mapping with `kind` and `at`")]
+def _fixture_problems(fixtures: YNode, room: tuple[float, float, bool] | None = None) -> list[Diagnostic]:
+    """Every problem in a kitchen's ``fixtures:`` list, located (``room``: its width, depth, and whether both were
+    written, to check each fixture stands inside it)."""
+    if not fixtures.is_list or not fixtures.value:
+        return [Diagnostic(fixtures.loc, "`fixtures` must be a list of one or more fixtures, each a mapping with "
+                                         "`kind` and `at` (leave it out for the kitchen the seed lays out)")]
     problems: list[Diagnostic] = []
     names: set[str] = set()
     for index, entry in enumerate(fixtures.value):
@@ -94,6 +112,15 @@ def _fixture_problems(fixtures: YNode) -> list[Diagnostic]:
                                                   "middle of its front"))
         elif not (at.is_list and len(at.value) == 2 and all(_number(v.value) for v in at.value)):
             problems.append(Diagnostic(at.loc, "`at` must be [x, y]: two numbers, in metres"))
+        elif room is not None:
+            width, depth, written = room
+            x, y = (float(v.value) for v in at.value)
+            if abs(x) >= width / 2 or abs(y) >= depth / 2:
+                size = (f"the room is {width:g} m wide and {depth:g} m deep" if written else
+                        f"the seed may draw a room as small as {width:g} by {depth:g} m: write room_width and "
+                        "room_depth")
+                problems.append(Diagnostic(at.loc, f"fixture {index + 1} ({kind}) stands outside the room at "
+                                                   f"[{x:g}, {y:g}]: {size}, centred on the origin"))
         facing = entry.value.get("facing")
         if facing is not None and not _number(facing.value):
             problems.append(Diagnostic(facing.loc, "`facing` must be a number of degrees (0: +x, 90: +y)"))

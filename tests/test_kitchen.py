@@ -149,3 +149,19 @@ def test_a_kitchen_run_records_the_room_the_robots_map_and_its_way(tmp_path):
         assert any(name.startswith(f"/world/{fixture}/") for name in rows), fixture
     assert rows["/world/robot_map"] >= 2  # the map as it grew, look by look
     assert rows["/world/robot_path"] >= 1  # the way the base drove
+
+
+@pytest.mark.parametrize("fixtures, message", [
+    ("[]", "`fixtures` must be a list of one or more fixtures"),
+    ("[{kind: fridge, at: [9.0, 1.0]}]", "fixture 1 (fridge) stands outside the room at [9, 1]: the room is 4 m wide"),
+    ("[{kind: lever_door, at: [0, 1], swing: push}]", "a kitchen's lever door is a cupboard's (swing: pull)"),
+    ("[{kind: drawer, at: [0, 1], name: a}, {kind: drawer, at: [1, 1], name: a}]", "two fixtures are named 'a'"),
+    ("[{kind: fridge, at: [0, 1], facing: north}]", "`facing` must be a number of degrees"),
+])
+def test_a_room_that_cannot_be_built_is_refused_before_anything_runs(tmp_path, fixtures, message):
+    path = tmp_path / "room.yaml"
+    path.write_text(f"scene:\n  preset: kitchen\n  room_width: 4.0\n  room_depth: 3.6\n  fixtures: {fixtures}\n"
+                    "root: {wait: {duration: 0.1}}\n")
+    with pytest.raises(handlebt.InputError) as refused:
+        handlebt.load_tree(path)
+    assert message in str(refused.value) and f"{path}:5:" in str(refused.value)
