@@ -113,10 +113,10 @@ def _fixture_problems(fixtures: YNode, room: tuple[float, float, bool] | None = 
         elif not (at.is_list and len(at.value) == 2 and all(_number(v.value) for v in at.value)):
             problems.append(Diagnostic(at.loc, "`at` must be [x, y]: two numbers, in metres"))
         elif room is not None:
-            width, depth, written = room
+            width, depth, sized = room
             x, y = (float(v.value) for v in at.value)
             if abs(x) >= width / 2 or abs(y) >= depth / 2:
-                size = (f"the room is {width:g} m wide and {depth:g} m deep" if written else
+                size = (f"the room is {width:g} m wide and {depth:g} m deep" if sized else
                         f"the seed may draw a room as small as {width:g} by {depth:g} m: write room_width and "
                         "room_depth")
                 problems.append(Diagnostic(at.loc, f"fixture {index + 1} ({kind}) stands outside the room at "
