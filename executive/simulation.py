@@ -7,13 +7,23 @@ the schema. The parameters are declared once, beside the scenes (``sim/scene_con
 
 from __future__ import annotations
 
+import math
 from functools import cache
 
 from handlebt.executive.core.diagnostics import Diagnostic, InputError, suggestion
 from handlebt.executive.core.params import Param, check_block, params_of
 from handlebt.executive.core.world import World
 from handlebt.executive.core.yaml_source import YNode, load_yaml_text
-from handlebt.sim.scene_config import DEFAULT_PRESET, FIXTURE_KINDS, FIXTURE_PLACEMENT, PLACED_AWAY, PRESETS
+from handlebt.sim.scene_config import (
+    CARCASS_DEPTH,
+    DEFAULT_FACING,
+    DEFAULT_PRESET,
+    FIXTURE_KINDS,
+    FIXTURE_PLACEMENT,
+    PLACED_AWAY,
+    PRESETS,
+)
+from handlebt.sim.urdf_parts import PANEL
 
 
 def simulated_world(scene: dict, seed: int, gui: bool = False) -> World:
@@ -106,6 +116,7 @@ def _fixture_problems(fixtures: YNode, room: tuple[float, float, bool] | None = 
                                               f"{', '.join(FIXTURE_KINDS)}"))
             continue
         kind = kind_node.value
+        facing = entry.value.get("facing")
         at = entry.value.get("at")
         if at is None:
             problems.append(Diagnostic(entry.loc, f"fixture {index + 1} ({kind}) needs `at`: [x, y] in metres, the "
@@ -115,13 +126,21 @@ def _fixture_problems(fixtures: YNode, room: tuple[float, float, bool] | None = 
         elif room is not None:
             width, depth, sized = room
             x, y = (float(v.value) for v in at.value)
+            facing_deg = float(facing.value) if facing is not None and _number(facing.value) else DEFAULT_FACING
+            behind = PANEL + CARCASS_DEPTH[kind]  # its back, behind its front: what the room must hold
+            back_x = x - behind * math.cos(math.radians(facing_deg))
+            back_y = y - behind * math.sin(math.radians(facing_deg))
+            size = (f"the room is {width:g} m wide and {depth:g} m deep" if sized else
+                    f"the seed may draw a room as small as {width:g} by {depth:g} m: write room_width and "
+                    "room_depth")
             if abs(x) >= width / 2 or abs(y) >= depth / 2:
-                size = (f"the room is {width:g} m wide and {depth:g} m deep" if sized else
-                        f"the seed may draw a room as small as {width:g} by {depth:g} m: write room_width and "
-                        "room_depth")
                 problems.append(Diagnostic(at.loc, f"fixture {index + 1} ({kind}) stands outside the room at "
                                                    f"[{x:g}, {y:g}]: {size}, centred on the origin"))
-        facing = entry.value.get("facing")
+            elif max(abs(back_x) - width / 2, abs(back_y) - depth / 2) > WALL_TOLERANCE:
+                problems.append(Diagnostic(at.loc, f"fixture {index + 1} ({kind}) at [{x:g}, {y:g}] facing "
+                                                   f"{facing_deg:g}° reaches into a wall: its back stands "
+                                                   f"{behind:.2f} m behind its front, at [{back_x:.2f}, "
+                                                   f"{back_y:.2f}] ({size})"))
         if facing is not None and not _number(facing.value):
             problems.append(Diagnostic(facing.loc, "`facing` must be a number of degrees (0: +x, 90: +y)"))
         name = entry.value.get("name")
@@ -152,6 +171,9 @@ def check_nested_assignments(preset: str, assignments: list[tuple[str, str]], op
                 problems = _fixture_problems(node)
                 if problems:
                     raise InputError(problems)
+
+
+WALL_TOLERANCE = 0.005  # m a fixture's back may stand past a wall's face (it is the wall's thickness's business)
 
 
 def _number(value: object) -> bool:

@@ -19,7 +19,7 @@ import numpy as np
 
 from handlebt.sim.bullet import p
 from handlebt.sim.placement import Pose2D, placed
-from handlebt.sim.scene_config import KnobCabinetScene, LeverDoorScene
+from handlebt.sim.scene_config import CARCASS_DEPTH, KnobCabinetScene, LeverDoorScene
 from handlebt.sim.urdf_parts import PANEL, box, inertial, materials
 
 KNOB_DOOR_BOTTOM, KNOB_CABINET_TOP = 0.45, 1.05  # m: the wall cabinet's door spans these heights
@@ -44,7 +44,7 @@ BOLT_RIDE = 0.0035  # m a pulled bolt rides up the keeper's edge before it slips
 
 def knob_cabinet_urdf(cfg: KnobCabinetScene) -> str:
     """A body with a hinged door; the knob (a sphere on its stem: one part, the handle link) near the free edge."""
-    width, depth, height = cfg.door_width + 0.02, 0.35, KNOB_CABINET_TOP
+    width, depth, height = cfg.door_width + 0.02, CARCASS_DEPTH[cfg.preset], KNOB_CABINET_TOP
     side = 1.0 if cfg.hinge_side == "left" else -1.0  # the robot faces +x: its left is +y
     hinge_y = side * (width / 2 - 0.01)
     door_h = KNOB_CABINET_TOP - KNOB_DOOR_BOTTOM
@@ -123,7 +123,7 @@ def grip_centre(cfg: LeverDoorScene) -> tuple[float, float, float]:
 def _frame(cfg: LeverDoorScene, g: LeverGeometry) -> str:
     """What the door is hung in: a cupboard's body behind it (pulled), or a wall with a doorway (pushed)."""
     if not g.push:
-        width, depth, height = cfg.door_width + 2 * FRAME_MARGIN, 0.60, LEVER_DOOR_TOP + 0.05
+        width, depth, height = cfg.door_width + 2 * FRAME_MARGIN, CARCASS_DEPTH[cfg.preset], LEVER_DOOR_TOP + 0.05
         front = cfg.distance + PANEL
         return box((front + depth / 2, 0, height / 2), (depth, width, height), "panel")
     x = cfg.distance + PANEL + WALL_DEPTH / 2  # the wall's face behind the door's: the door hangs on its face

@@ -17,6 +17,8 @@ from handlebt.sim.doors import KNOB_CABINET_TOP
 from handlebt.sim.mechanisms import Mechanism
 from handlebt.sim.placement import Pose2D, placed
 from handlebt.sim.scene_config import (
+    CARCASS_DEPTH,
+    DEFAULT_FACING,
     FIXTURE_PLACEMENT,
     CabinetScene,
     DrawerScene,
@@ -65,13 +67,12 @@ class PlacedFixture:
 
 def _size(kind: str, cfg) -> tuple[float, float]:
     """A fixture's width along its front and its depth back from its front (m), as its scene builds it."""
+    depth = PANEL + CARCASS_DEPTH[kind]
     if kind in ("cabinet", "drawer"):
-        return 0.60, PANEL + 0.50
-    if kind == "knob_cabinet":
-        return cfg.door_width + 0.02, PANEL + 0.35
-    if kind == "fridge":
-        return cfg.door_width + 0.02, PANEL + 0.60
-    return cfg.door_width + 0.08, PANEL + 0.60  # a lever door's cupboard
+        return 0.60, depth
+    if kind in ("knob_cabinet", "fridge"):
+        return cfg.door_width + 0.02, depth
+    return cfg.door_width + 0.08, depth  # a lever door's cupboard
 
 
 def _fixture_config(kind: str, seed: int, index: int, fields: dict | None = None, drawers: dict | None = None):
@@ -94,7 +95,7 @@ def _composed(cfg: KitchenScene, seed: int) -> tuple[list[PlacedFixture], Pose2D
         fields = {k: v for k, v in entry.items() if k not in FIXTURE_PLACEMENT}
         config = _fixture_config(kind, seed, index, fields)
         width, depth = _size(kind, config)
-        facing = float(np.radians(entry.get("facing", -90.0)))
+        facing = float(np.radians(entry.get("facing", DEFAULT_FACING)))
         x, y = (float(v) for v in entry["at"])
         fixtures.append(PlacedFixture(entry.get("name") or f"{kind}{index}", config, (x, y, facing + np.pi), width,
                                       depth))

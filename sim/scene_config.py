@@ -324,9 +324,15 @@ PRESETS: dict[str, type] = {"drawer": DrawerScene, "fridge": FridgeScene, "cabin
 DEFAULT_PRESET = "drawer"
 FIXTURE_PRESETS = ("drawer", "fridge", "cabinet", "knob_cabinet", "lever_door")
 """The presets that are one fixture with the robot in front of it (``kitchen`` is a room of them)."""
+CARCASS_DEPTH = {"drawer": 0.50, "cabinet": 0.50, "knob_cabinet": 0.35, "fridge": 0.60, "lever_door": 0.60}
+"""m: how deep each fixture's body stands behind its front (its doors and drawer fronts, ``PANEL`` thick, before
+it): the scenes build it so, and a room must leave it behind each fixture. (A lever door that opens away hangs on
+a wall instead.)"""
 FIXTURE_KINDS = FIXTURE_PRESETS
 """What a kitchen's ``fixtures:`` entry may be: any one-fixture preset."""
 FIXTURE_PLACEMENT = ("kind", "name", "at", "facing")
+DEFAULT_FACING = -90.0
+"""deg: the way a ``fixtures:`` entry's front faces unless written: out from the back wall, into the room."""
 """The keys of a ``fixtures:`` entry that place it (the rest are its preset's own fields)."""
 PLACED_AWAY = ("randomize", "distance", "start_dx", "start_dy", "start_yaw")
 """A one-fixture preset's fields that a room's fixture does not take: where the robot starts is the room's."""

@@ -19,7 +19,7 @@ from handlebt.sim import doors
 from handlebt.sim.bullet import p
 from handlebt.sim.mechanisms import Mechanism
 from handlebt.sim.placement import ORIGIN, Pose2D, placed, turned
-from handlebt.sim.scene_config import CabinetScene, FridgeScene, KnobCabinetScene, LeverDoorScene
+from handlebt.sim.scene_config import CARCASS_DEPTH, CabinetScene, FridgeScene, KnobCabinetScene, LeverDoorScene
 from handlebt.sim.urdf_cache import cached_urdf
 from handlebt.sim.urdf_parts import PANEL, bar_link, box, inertial, materials, standoffs
 
@@ -122,7 +122,7 @@ def _decoy_links(count: int, front: float, top_handle: float) -> tuple[str, str]
 
 
 def _drawer_urdf(cfg, heights: list[float]) -> str:
-    width, depth = 0.60, 0.50
+    width, depth = 0.60, CARCASS_DEPTH[cfg.preset]
     top = max(heights) + DRAWER_FACE_HEIGHT / 2 + 0.04
     front = cfg.distance + PANEL  # cabinet carcass front; drawer faces stand PANEL proud of it
     links = [f'<link name="cabinet">{inertial(0)}'
@@ -152,7 +152,7 @@ def _drawer_urdf(cfg, heights: list[float]) -> str:
 
 
 def _fridge_urdf(cfg: FridgeScene) -> str:
-    width, depth, height = cfg.door_width + 0.02, 0.60, 1.70
+    width, depth, height = cfg.door_width + 0.02, CARCASS_DEPTH[cfg.preset], 1.70
     front = cfg.distance + PANEL
     side = 1.0 if cfg.hinge_side == "left" else -1.0  # the robot faces +x: its left is +y
     hinge_y = side * (width / 2 - 0.01)

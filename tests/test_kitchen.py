@@ -25,9 +25,9 @@ scene:
   room_width: 4.0
   room_depth: 3.6
   fixtures:
-    - {kind: fridge, name: fridge, at: [1.0, 1.2], hinge_side: right, door_width: 0.6}
-    - {kind: drawer, name: chest, at: [-0.6, 1.3]}
-    - {kind: lever_door, name: pantry, at: [-1.4, -0.2], facing: 0}
+    - {kind: fridge, name: fridge, at: [1.38, -0.2], facing: 180, hinge_side: right, door_width: 0.6}
+    - {kind: drawer, name: chest, at: [-0.3, 1.28]}
+    - {kind: lever_door, name: pantry, at: [-1.38, -0.2], facing: 0}
 root:
   wait: {duration: 0.1}
 """
@@ -76,11 +76,12 @@ def test_a_user_composes_their_own_room_from_fixtures_in_yaml(tmp_path):
         assert sorted(boxes) == ["chest/drawer", "fridge/door", "pantry/door"]
         fridge = config.fixtures[0]
         assert fridge["door_width"] == 0.6  # a field written is kept
-        # the fridge's front faces the room (-y, the default facing), its handle near the free edge, to the
-        # robot's left of the middle as it faces a right-hinged door
-        assert boxes["fridge/door"][1] == pytest.approx(1.2 - 0.05, abs=0.04)
-        assert boxes["fridge/door"][0] < 1.0
-        assert boxes["pantry/door"][0] == pytest.approx(-1.4 + 0.05, abs=0.04)  # facing +x, from the left wall
+        # the fridge faces -x from the right wall, its handle near the free edge: on the robot's left of the
+        # door's middle as it faces a right-hinged door (facing +x, its left is +y)
+        assert boxes["fridge/door"][0] == pytest.approx(1.38 - 0.05, abs=0.04)
+        assert boxes["fridge/door"][1] > -0.2
+        assert boxes["chest/drawer"][1] == pytest.approx(1.28 - 0.05, abs=0.04)  # out from the back wall (default)
+        assert boxes["pantry/door"][0] == pytest.approx(-1.38 + 0.05, abs=0.04)  # facing +x, from the left wall
         assert _inside(world, world.robot.base_pose, margin=0.5)
     finally:
         world.close()
@@ -89,7 +90,7 @@ def test_a_user_composes_their_own_room_from_fixtures_in_yaml(tmp_path):
 def test_mistakes_in_a_room_are_reported_where_they_are_written(tmp_path):
     path = tmp_path / "room.yaml"
     text = (ROOM.replace("door_width: 0.6", "door_widht: 0.6").replace("kind: drawer", "kind: sink")
-            .replace("at: [-1.4, -0.2]", "at: [-1.4]"))
+            .replace("at: [-1.38, -0.2]", "at: [-1.4]"))
     path.write_text(text)
     lines = text.splitlines()
 
@@ -157,6 +158,8 @@ def test_a_kitchen_run_records_the_room_the_robots_map_and_its_way(tmp_path):
     ("[{kind: lever_door, at: [0, 1], swing: push}]", "a kitchen's lever door is a cupboard's (swing: pull)"),
     ("[{kind: drawer, at: [0, 1], name: a}, {kind: drawer, at: [1, 1], name: a}]", "two fixtures are named 'a'"),
     ("[{kind: fridge, at: [0, 1], facing: north}]", "`facing` must be a number of degrees"),
+    ("[{kind: fridge, at: [1.0, 1.5]}]", "fixture 1 (fridge) at [1, 1.5] facing -90° reaches into a wall: its back "
+                                         "stands 0.62 m behind its front"),
 ])
 def test_a_room_that_cannot_be_built_is_refused_before_anything_runs(tmp_path, fixtures, message):
     path = tmp_path / "room.yaml"
