@@ -58,6 +58,7 @@ nav:
       - Testing a tree without physics: tutorials/tree-tests.md
       - Your own node: tutorials/your-own-node.md
       - Your own robot: tutorials/your-own-robot.md
+      - Your own kitchen: tutorials/kitchen.md
       - Learning where to grasp: tutorials/learning.md
       - Groot2 and BehaviorTree.CPP: tutorials/groot-and-btcpp.md
   - Concepts:

@@ -138,8 +138,10 @@ class RunReport(_Tally):
 def scene_override(written: Mapping[str, Any], preset: str | None, assignments: list[tuple[str, str]],
                    preset_label: str = "scene", label: str = "scene") -> dict[str, Any] | None:
     """The scene an episode runs on instead of the tree's ``written`` block: another ``preset`` (keeping what of
-    the block that preset also declares) and scene parameters set (``(name, text)``, text read as YAML); None
-    when neither is given. An unknown preset, parameter or a bad value is an InputError at the labels."""
+    the block that preset also declares), or a YAML file's scene (``preset`` ends in ``.yaml``: the file's
+    ``scene:`` block, or the whole file when it has none, checked as a tree's block is), and scene parameters
+    set (``(name, text)``, text read as YAML); None when neither is given. An unknown preset, parameter or a bad
+    value is an InputError at the labels (or the file's lines)."""
     if not preset and not assignments:
         return None
     from handlebt.executive.simulation import (
@@ -147,10 +149,13 @@ def scene_override(written: Mapping[str, Any], preset: str | None, assignments: 
         check_nested_assignments,
         check_preset,
         moved_scene,
+        scene_file,
         scene_params,
     )
 
-    if preset:
+    if preset and preset.endswith((".yaml", ".yml")):
+        scene = scene_file(preset)
+    elif preset:
         check_preset(preset, preset_label)
         scene = moved_scene(dict(written), preset)
     else:

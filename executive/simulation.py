@@ -161,6 +161,25 @@ def _fixture_problems(fixtures: YNode, room: tuple[float, float, bool] | None = 
     return problems
 
 
+def scene_file(path: str) -> dict:
+    """The scene a YAML file describes: its ``scene:`` block (a tree's, say), or the whole file when it has none;
+    checked as a tree's block is. InputError, located in the file, when it is not one."""
+    from handlebt.executive.core.yaml_source import load_yaml_file
+
+    doc = load_yaml_file(path)
+    if doc is None or not doc.is_map:
+        raise InputError.at(path, "a scene file is a mapping: a scene block ({preset: kitchen, ...}), or a tree "
+                                  "whose `scene:` is one", line=1)
+    block = doc.value.get("scene", doc)
+    if not block.is_map:
+        raise InputError.at(path, "`scene:` must be a mapping", line=block.loc.line)
+    problems = validate_scene(block)
+    if problems:
+        raise InputError(problems)
+    plain = block.plain()
+    return {"preset": plain.get("preset", DEFAULT_PRESET), **plain}
+
+
 def check_nested_assignments(preset: str, assignments: list[tuple[str, str]], option: str) -> None:
     """Check what a ``--scene-set`` (or ``run(scene=...)``) gives a block-valued scene field, as a tree's block is
     checked (a kitchen's ``fixtures``); InputError with every problem, at ``OPTION NAME:line:col``."""

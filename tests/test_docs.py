@@ -96,7 +96,7 @@ def written_files(page: Path) -> dict[str, str]:
 
 
 TUTORIALS = ["getting-started.md", "tutorials/first-tree.md", "tutorials/tree-tests.md", "tutorials/learning.md",
-             "tutorials/groot-and-btcpp.md", "tutorials/your-own-robot.md"]
+             "tutorials/groot-and-btcpp.md", "tutorials/your-own-robot.md", "tutorials/kitchen.md"]
 
 
 @pytest.mark.slow

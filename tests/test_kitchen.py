@@ -168,3 +168,16 @@ def test_a_room_that_cannot_be_built_is_refused_before_anything_runs(tmp_path, f
     with pytest.raises(handlebt.InputError) as refused:
         handlebt.load_tree(path)
     assert message in str(refused.value) and f"{path}:5:" in str(refused.value)
+
+
+def test_the_shipped_trees_run_in_a_kitchen_described_in_a_file_of_its_own(tmp_path):
+    room = tmp_path / "room.yaml"
+    room.write_text(ROOM.split("scene:\n", 1)[1].split("root:")[0].replace("\n  ", "\n").strip() + "\n")
+    report = handlebt.run("open_in_kitchen", scene=str(room), seed=100003, set={"target": "door"})
+    (episode,) = report.to_json()["episodes"]
+    assert sorted(episode["openings"]) == ["chest/drawer", "fridge/door", "pantry/door"]  # the file's room
+    assert episode["scene"]["room_width"] == 4.0
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("preset: kitchen\nfixtures: [{kind: fridge, at: [9, 0]}]\n")
+    with pytest.raises(handlebt.InputError, match=r"bad.yaml:2:\d+: fixture 1 \(fridge\) stands outside the room"):
+        handlebt.run("open_in_kitchen", scene=str(bad))

@@ -85,8 +85,10 @@ def episode_options(command: argparse.ArgumentParser) -> None:
     """The options of every command that runs episodes of a tree."""
     command.add_argument("tree", help="the tree file (YAML), or a shipped tree's name (open_drawer, open_fridge, ...)")
     command.add_argument("--seed", type=seed, default=0, help="seed of the first episode (default 0)")
-    command.add_argument("--scene", metavar="PRESET", help="run on this scene preset instead (the tree's scene: "
-                                                           "block is kept when it names the same preset)")
+    command.add_argument("--scene", metavar="PRESET|FILE", help="run on this scene preset instead (the tree's scene: "
+                                                                "block is kept when it names the same preset), or on "
+                                                                "the scene a YAML file describes (its scene: block, "
+                                                                "or the whole file: your own kitchen)")
     command.add_argument("--scene-set", type=assignment, action="append", default=[], metavar="NAME=VALUE",
                          help="set one of the scene's parameters (repeatable; `handlebt fields scenes` lists them), "
                               "e.g. --scene lever_door --scene-set swing=push")
