@@ -1,10 +1,10 @@
 """Finding the way across a room: a map of the floor from the robot's own depth, and driving to a handle.
 
 Use ``update_map`` at every look while the robot searches (it folds the head camera's depth into the occupancy
-grid on the blackboard, ``room_map``), and ``go_to_handle`` to drive the base from wherever it stands to a
-standing pose in front of a handle it has seen, round everything the map holds; the opening subtrees take over
-from there. The robot is never told where anything is: the map and the handle are its own perception, in its
-odometry frame.
+grid on the blackboard, ``room_map``), ``go_to_handle`` to drive the base from wherever it stands to a standing
+pose in front of a handle it has seen, round everything the map holds (the opening subtrees take over from
+there), and ``go_to_open_floor`` to look again from the middle of the floor it has seen. The robot is never told
+where anything is: the map and the handle are its own perception, in its odometry frame.
 """
 
 from __future__ import annotations
@@ -19,12 +19,14 @@ from py_trees.common import Status
 from handlebt.behaviours.handles import perceived_handle
 from handlebt.behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
 from handlebt.behaviours.motions import BaseMove
+from handlebt.behaviours.robot import Robot
 from handlebt.behaviours.sensing import FRAME_WAIT, fresh_frame
 from handlebt.behaviours.skill import Skill
 from handlebt.executive.core.behaviour import FailureReason, ParameterError
 from handlebt.executive.core.params import Param
 from handlebt.executive.core.registry import node
-from handlebt.models.occupancy import OccupancyGrid
+from handlebt.models.handle import Handle
+from handlebt.models.occupancy import OccupancyGrid, Path
 
 MAP_STRIDE = 3  # map every third pixel of every third row: ~8 000 points a look at 320×240
 PATH_KEY = "base_path"  # where the way the base will drive is written (x, y waypoints, odometry frame)
@@ -62,12 +64,12 @@ class UpdateMap(Skill):
         return Status.SUCCESS
 
 
-def _footprint(robot: Any) -> tuple[float, float]:
+def _footprint(robot: Robot) -> tuple[float, float]:
     half_length, half_width = robot.base_footprint
     return half_length + FOOTPRINT_MARGIN, half_width + FOOTPRINT_MARGIN
 
 
-def _drive_along(robot: Any, path: Any, yaw: float, speed: float) -> Iterator[Phase]:
+def _drive_along(robot: Robot, path: Path, yaw: float, speed: float) -> Iterator[Phase]:
     """The phases that drive a path: turn to ``yaw`` where the base stands, then each straight leg at it."""
     start = robot.base_pose
     turn = abs((yaw - start[2] + np.pi) % (2 * np.pi) - np.pi)
@@ -89,7 +91,7 @@ def _grid(behaviour: Any) -> OccupancyGrid:
     return grid
 
 
-def standing_pose_before(handle: Any, distance: float) -> np.ndarray | None:
+def standing_pose_before(handle: Handle, distance: float) -> np.ndarray | None:
     """The base pose ``distance`` m in front of a perceived handle, facing it (None when its box does not say
     which way its panel faces)."""
     out = np.asarray(handle.box.rotation, dtype=float)[:2, 0]
@@ -111,7 +113,8 @@ class GoToHandle(MotionBehaviour):
     """Drive the base to stand in front of a handle, on the shortest way round everything its map holds.
 
     It turns to face the handle's panel where it stands, then drives the way's straight legs. Fails with
-    ``no_path`` when the map leaves no way (or the standing pose is blocked).
+    ``no_path`` when the standing pose is blocked, the base could not turn on the spot there (the search turns
+    there next when the handle proves to be something else), or the map leaves no way.
     """
 
     def phases(self) -> Iterator[Phase]:

@@ -57,14 +57,15 @@ class OccupancyGrid:
         points = np.asarray(points, dtype=float).reshape(-1, 3)
         heights = points[:, 2]
         standing = (heights > OBSTACLE_HEIGHTS[0]) & (heights < OBSTACLE_HEIGHTS[1])
-        counted = 0
-        for grid, chosen in ((self.hits, standing), (self.floor, np.abs(heights) <= OBSTACLE_HEIGHTS[0])):
+        counted = {}
+        for name, grid, chosen in (("standing", self.hits, standing),
+                                   ("floor", self.floor, np.abs(heights) <= OBSTACLE_HEIGHTS[0])):
             cells = np.floor((points[chosen, :2] + self.half_extent) / CELL).astype(int)
             inside = np.all((cells >= 0) & (cells < grid.shape[0]), axis=1)
             np.add.at(grid, (cells[inside, 0], cells[inside, 1]), 1)
-            counted = counted or int(inside.sum())
+            counted[name] = int(inside.sum())
         self.looks += 1
-        return counted
+        return counted["standing"]
 
     def occupied_centres(self) -> np.ndarray:
         """The occupied cells' centres (N×2, m): what a recording draws of the map."""

@@ -393,7 +393,7 @@ def test_every_built_in_that_has_a_btcpp_twin_goes_there_and_back(write_tree, tm
     assert back.blackboard == {"count": 0}
 
 
-def test_a_switch_written_for_behaviortree_cpp_imports_and_chooses_as_it_would(tmp_path):
+def test_a_switch_written_for_behaviortree_cpp_imports_and_chooses_as_it_would(tmp_path, fake_world):
     xml = ("<root BTCPP_format=\"4\"><BehaviorTree ID=\"T\"><Sequence>"
            "<SetBlackboard output_key=\"target\" value=\"door\"/>"
            "<Switch3 variable=\"{target}\" case_1=\"fridge\" case_2=\"door\" case_3=\"drawer\">"
@@ -407,20 +407,8 @@ def test_a_switch_written_for_behaviortree_cpp_imports_and_chooses_as_it_would(t
     assert (switch.type, switch.params["cases"]) == ("switch", ["fridge", "door", "drawer"])
     factory = btcpp_factory(export_tree(imported.main))  # and BT.CPP's own factory loads it back
     factory.register_behavior_tree_from_text(export_tree(imported.main))
-    report = handlebt_api.run(imported.main, world=lambda scene, seed: _Still())
+    report = handlebt_api.run(imported.main, world=fake_world)
     assert report.episodes[0].status == "SUCCESS"  # the door's child ran: the others fail
-
-
-class _Still:
-    """A world with nothing in it: the switch's children need no robot."""
-
-    control_dt = 1 / 60
-
-    def step(self) -> None:
-        pass
-
-    def close(self) -> None:
-        pass
 
 
 def test_what_btcpp_ports_cannot_say_is_refused_at_its_place(write_tree, capsys):

@@ -181,3 +181,27 @@ def test_the_shipped_trees_run_in_a_kitchen_described_in_a_file_of_its_own(tmp_p
     bad.write_text("preset: kitchen\nfixtures: [{kind: fridge, at: [9, 0]}]\n")
     with pytest.raises(handlebt.InputError, match=r"bad.yaml:2:\d+: fixture 1 \(fridge\) stands outside the room"):
         handlebt.run("open_in_kitchen", scene=str(bad))
+
+
+def test_a_robot_turning_round_on_the_spot_finishes_every_turn_past_half_a_circle(write_tree):
+    # odometry reads yaw within ±180°; a turn whose goal lies past it once never counted as done
+    path = write_tree("""
+        scene: {preset: kitchen, start_x: 0.0, start_y: 0.0, start_yaw: 150.0, floor_clutter: 0}
+        root:
+          repeat:
+            times: 4
+            child: {move_base: {turn: 45.0}}
+        """)
+    report = handlebt.run(path, seed=100000)
+    assert report.episodes[0].status == "SUCCESS", report.episodes[0].failure
+    assert report.episodes[0].sim_time < 4 * 5.0  # each turn done, none run out to its timeout
+
+
+def test_the_referee_counts_the_base_driving_into_a_wall(write_tree):
+    path = write_tree("""
+        scene: {preset: kitchen, start_x: 0.0, start_y: -1.0, start_yaw: -90.0, floor_clutter: 0}
+        root: {move_base: {forward: 2.5}}
+        """)
+    (episode,) = handlebt.run(path, seed=100000).to_json()["episodes"]
+    assert episode["status"] == "FAILURE" and episode["failure"]["reason"] == "timeout"  # held up by the wall
+    assert episode["collisions"]["base"] >= 1 and episode["collisions"]["arm"] == 0
