@@ -70,6 +70,71 @@ def validate_scene(scene: YNode) -> list[Diagnostic]:
     fixtures = scene.value.get("fixtures")
     if preset == "kitchen" and fixtures is not None and fixtures.value is not None:
         problems += _fixture_problems(fixtures, _room_size(scene))
+    if preset == "urdf" and not problems:
+        problems += urdf_problems(scene)
+    return problems
+
+
+def urdf_problems(block: YNode) -> list[Diagnostic]:
+    """What is wrong with a ``urdf`` fixture's file, joint and handle link, each at where it is written: the
+    file must be a URDF, the joint in it prismatic or revolute with an upper limit above 0 (it opens toward it),
+    and the handle's link moved by it."""
+    import xml.etree.ElementTree as ET
+    from pathlib import Path
+
+    file, joint, link = (block.value.get(key) for key in ("file", "joint", "handle_link"))
+    if file is None or joint is None or link is None or not all(isinstance(n.value, str)
+                                                                for n in (file, joint, link)):
+        return []  # check_block says what is missing
+    path = Path(file.value)
+    if not path.is_file():
+        return [Diagnostic(file.loc, f"no URDF file at {file.value} (looked for {path.resolve()})")]
+    try:
+        robot = ET.parse(path).getroot()
+    except ET.ParseError as exc:
+        return [Diagnostic(file.loc, f"{file.value} is not well-formed XML: {exc}")]
+    if robot.tag != "robot":
+        return [Diagnostic(file.loc, f"{file.value} is not a URDF (its root element is <{robot.tag}>, not <robot>)")]
+    joints = {j.get("name"): j for j in robot.findall("joint")}
+    links = {item.get("name") for item in robot.findall("link")}
+    problems = []
+    found = joints.get(joint.value)
+    if found is None:
+        problems.append(Diagnostic(joint.loc, f"{file.value} has no joint {joint.value!r}"
+                                              f"{suggestion(joint.value, [n for n in joints if n])}; its joints: "
+                                              f"{', '.join(n for n in joints if n) or 'none'}"))
+    elif found.get("type") not in ("prismatic", "revolute"):
+        problems.append(Diagnostic(joint.loc, f"joint {joint.value!r} is {found.get('type')}: the joint that opens "
+                                              "it must be prismatic (a drawer) or revolute (a door), with limits"))
+    else:
+        limit = found.find("limit")
+        try:
+            upper = float(limit.get("upper", "0")) if limit is not None else 0.0
+        except ValueError:
+            upper = 0.0
+        if upper <= 0:
+            problems.append(Diagnostic(joint.loc, f"joint {joint.value!r} must open toward a positive upper limit "
+                                                  "(<limit upper=...> above 0: how far it opens)"))
+    if link.value not in links:
+        problems.append(Diagnostic(link.loc, f"{file.value} has no link {link.value!r}"
+                                             f"{suggestion(link.value, [n for n in links if n])}"))
+    elif found is not None:
+        children: dict[str | None, list[str | None]] = {}
+        for j in joints.values():
+            parent, child = j.find("parent"), j.find("child")
+            if parent is not None and child is not None:
+                children.setdefault(parent.get("link"), []).append(child.get("link"))
+        opened = found.find("child")
+        moved: set[str | None] = set()
+        todo = [opened.get("link")] if opened is not None else []
+        while todo:
+            name = todo.pop()
+            if name not in moved:
+                moved.add(name)
+                todo += children.get(name, [])
+        if link.value not in moved:
+            problems.append(Diagnostic(link.loc, f"link {link.value!r} does not move with joint {joint.value!r}: "
+                                                 "the handle must be on what the joint opens"))
     return problems
 
 
@@ -127,7 +192,10 @@ def _fixture_problems(fixtures: YNode, room: tuple[float, float, bool] | None = 
             width, depth, sized = room
             x, y = (float(v.value) for v in at.value)
             facing_deg = float(facing.value) if facing is not None and _number(facing.value) else DEFAULT_FACING
-            behind = PANEL + CARCASS_DEPTH[kind]  # its back, behind its front: what the room must hold
+            depth_node = entry.value.get("depth")
+            behind = (PANEL + CARCASS_DEPTH[kind] if kind in CARCASS_DEPTH else  # its back, behind its front
+                      float(depth_node.value) if depth_node is not None and _number(depth_node.value) else
+                      float(fixture_params(kind)["depth"].default))
             back_x = x - behind * math.cos(math.radians(facing_deg))
             back_y = y - behind * math.sin(math.radians(facing_deg))
             size = (f"the room is {width:g} m wide and {depth:g} m deep" if sized else
@@ -158,6 +226,8 @@ def _fixture_problems(fixtures: YNode, room: tuple[float, float, bool] | None = 
         _, found = check_block(entry, fixture_params(kind), "field", f" for a {kind} fixture",
                                value_prefix=f"{kind} field ", also=FIXTURE_PLACEMENT)
         problems += found
+        if kind == "urdf" and not found:
+            problems += urdf_problems(entry)
     return problems
 
 

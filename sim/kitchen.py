@@ -24,6 +24,7 @@ from handlebt.sim.scene_config import (
     DrawerScene,
     KitchenScene,
     KnobCabinetScene,
+    UrdfScene,
     scene_from_dict,
 )
 from handlebt.sim.scenes import DRAWER_FACE_HEIGHT, Articulation, Decoy, Scene, build_scene
@@ -67,6 +68,8 @@ class PlacedFixture:
 
 def _size(kind: str, cfg) -> tuple[float, float]:
     """A fixture's width along its front and its depth back from its front (m), as its scene builds it."""
+    if isinstance(cfg, UrdfScene):
+        return cfg.width, cfg.depth  # as its file's author states them
     depth = PANEL + CARCASS_DEPTH[kind]
     if kind in ("cabinet", "drawer"):
         return 0.60, depth

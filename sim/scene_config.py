@@ -318,9 +318,46 @@ class KitchenScene:
                                      "nearest free spot the seed finds.", kind="any")
 
 
+HANDLE_CLASSES = ("horizontal_bar", "vertical_bar", "knob", "lever")
+
+
+@dataclass
+class UrdfScene(RobotStart):
+    """Furniture of your own, read from a URDF file: the robot is told nothing of it; the joint that opens it and
+    its handle's link are named for the referee alone.
+
+    The file's root frame is the middle of the fixture's front at floor level, its front facing -x (toward the
+    robot), z up: the robot stands in front of it as it does before the shipped fixtures, and a kitchen's
+    ``fixtures:`` entry (``kind: urdf``) places that frame by ``at`` and ``facing``. Its opening joint is
+    prismatic (a drawer, opening toward -x) or revolute (a door); the handle's link is what the fingers must hold
+    (its box, for the referee, is its collision shapes' extent in its own frame). The joint's own friction and
+    limits are the file's; ``joint_friction`` is added at the joint, as the shipped mechanisms add theirs.
+    """
+
+    file: str = field(kw_only=True, metadata={"doc": "The URDF file (relative to the working folder, or "
+                                                     "absolute)."})
+    joint: str = field(kw_only=True, metadata={"doc": "The name of the joint that opens it (prismatic: a drawer; "
+                                                      "revolute: a door; either opening toward its upper limit), "
+                                                      "for the referee."})
+    handle_link: str = field(kw_only=True, metadata={"doc": "The name of the handle's link (moved by the joint), "
+                                                            "for the referee and the oracle detector's label."})
+    preset: str = "urdf"
+    randomize: bool = _randomize()
+    handle_class: str = _f("horizontal_bar", "What kind of handle it is (the oracle detector's label; the CNN "
+                                             "sees for itself).", choices=HANDLE_CLASSES)
+    distance: float = _distance("its front")
+    joint_friction: float = _f(3.0, "Force (prismatic, N) or torque (revolute, N·m) resisting the joint.",
+                               lo=0.0, hi=100.0)
+    handle_friction: float = _handle_friction("the handle")
+    width: float = _f(0.6, "Its width along its front, for a room's layout (clutter and the robot's start keep "
+                           "clear of it).", unit="m", lo=0.1, hi=3.0)
+    depth: float = _f(0.6, "How far its body reaches behind its front, for a room's layout.", unit="m", lo=0.05,
+                      hi=2.0)
+
+
 PRESETS: dict[str, type] = {"drawer": DrawerScene, "fridge": FridgeScene, "cabinet": CabinetScene,
                             "knob_cabinet": KnobCabinetScene, "lever_door": LeverDoorScene,
-                            "kitchen": KitchenScene}
+                            "kitchen": KitchenScene, "urdf": UrdfScene}
 DEFAULT_PRESET = "drawer"
 FIXTURE_PRESETS = ("drawer", "fridge", "cabinet", "knob_cabinet", "lever_door")
 """The presets that are one fixture with the robot in front of it (``kitchen`` is a room of them)."""
@@ -328,8 +365,8 @@ CARCASS_DEPTH = {"drawer": 0.50, "cabinet": 0.50, "knob_cabinet": 0.35, "fridge"
 """m: how deep each fixture's body stands behind its front (its doors and drawer fronts, ``PANEL`` thick, before
 it): the scenes build it so, and a room must leave it behind each fixture. (A lever door that opens away hangs on
 a wall instead.)"""
-FIXTURE_KINDS = FIXTURE_PRESETS
-"""What a kitchen's ``fixtures:`` entry may be: any one-fixture preset."""
+FIXTURE_KINDS = (*FIXTURE_PRESETS, "urdf")
+"""What a kitchen's ``fixtures:`` entry may be: any one-fixture preset, or furniture of your own (``urdf``)."""
 FIXTURE_PLACEMENT = ("kind", "name", "at", "facing")
 DEFAULT_FACING = -90.0
 """deg: the way a ``fixtures:`` entry's front faces unless written: out from the back wall, into the room."""

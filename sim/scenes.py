@@ -10,6 +10,7 @@ expressed in that frame so they transfer wherever the robot stands.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -19,7 +20,14 @@ from handlebt.sim import doors
 from handlebt.sim.bullet import p
 from handlebt.sim.mechanisms import Mechanism
 from handlebt.sim.placement import ORIGIN, Pose2D, placed, turned
-from handlebt.sim.scene_config import CARCASS_DEPTH, CabinetScene, FridgeScene, KnobCabinetScene, LeverDoorScene
+from handlebt.sim.scene_config import (
+    CARCASS_DEPTH,
+    CabinetScene,
+    FridgeScene,
+    KnobCabinetScene,
+    LeverDoorScene,
+    UrdfScene,
+)
 from handlebt.sim.urdf_cache import cached_urdf
 from handlebt.sim.urdf_parts import PANEL, bar_link, box, inertial, materials, standoffs
 
@@ -242,6 +250,43 @@ def _drawers(cfg, client: int, pose: Pose2D) -> tuple[int, list[Articulation]]:
     return body, arts
 
 
+def _link_named(body: int, name: str, client: int) -> int:
+    for j in range(p.getNumJoints(body, physicsClientId=client)):
+        if p.getJointInfo(body, j, physicsClientId=client)[12].decode() == name:
+            return j
+    raise KeyError(name)
+
+
+def _urdf_fixture(cfg: UrdfScene, client: int, pose: Pose2D) -> tuple[int, Articulation]:
+    """A user's own furniture: its file loaded with its root frame at ``distance`` ahead of ``pose``, its named
+    joint and handle link found (the file was checked before the run)."""
+    position = placed(pose, (cfg.distance, 0.0, 0.0))
+    body = p.loadURDF(str(Path(cfg.file).resolve()), position.tolist(), p.getQuaternionFromEuler((0.0, 0.0, pose[2])),
+                      useFixedBase=True, physicsClientId=client)
+    joint, link = _joint_named(body, cfg.joint, client), _link_named(body, cfg.handle_link, client)
+    info = p.getJointInfo(body, joint, physicsClientId=client)
+    door = info[2] == p.JOINT_REVOLUTE
+    # the handle's extent (PyBullet's bounding box, its contact margin of a few millimetres on), into its own frame
+    lower, upper = p.getAABB(body, link, physicsClientId=client)
+    state = p.getLinkState(body, link, computeForwardKinematics=True, physicsClientId=client)
+    rotation = Rotation.from_quat(state[5]).as_matrix()
+    corners = np.array([[x, y, z] for x in (lower[0], upper[0]) for y in (lower[1], upper[1])
+                        for z in (lower[2], upper[2])])
+    local = (corners - np.array(state[4])) @ rotation
+    low, high = local.min(axis=0), local.max(axis=0)
+    mechanism = Mechanism(body, joint, cfg.joint_friction)
+    mechanism.start(client)
+    hinge_point = axis = None
+    if door:  # the joint's frame is its child link's: where the hinge is, and its axis, in the world
+        moved = p.getLinkState(body, joint, computeForwardKinematics=True, physicsClientId=client)
+        hinge_point = np.array(moved[4])
+        axis = Rotation.from_quat(moved[5]).apply(np.array(info[13]))
+    art = Articulation(cfg.joint, ArticulationKind.DOOR if door else ArticulationKind.DRAWER, body, joint, link,
+                       cfg.handle_class, float(info[9]), tuple((high - low) / 2), cfg.handle_friction, axis,
+                       hinge_point, tuple((high + low) / 2), mechanism=mechanism)
+    return body, art
+
+
 def build_scene(cfg, client: int, pose: Pose2D = ORIGIN) -> Scene:
     """Load one fixture's bodies into ``client``, its own frame at ``pose``, and return its articulations."""
     fixtures: tuple[int, ...] = ()
@@ -252,6 +297,9 @@ def build_scene(cfg, client: int, pose: Pose2D = ORIGIN) -> Scene:
     elif isinstance(cfg, KnobCabinetScene):
         body = _load(doors.knob_cabinet_urdf(cfg), cfg.preset, client, pose)
         arts = [_door(cfg, body, "knob", (cfg.knob_radius,) * 3, client, pose)]
+    elif isinstance(cfg, UrdfScene):
+        body, art = _urdf_fixture(cfg, client, pose)
+        arts = [art]
     elif isinstance(cfg, LeverDoorScene):
         body = _load(doors.lever_door_urdf(cfg), cfg.preset, client, pose)
         half = (doors.LEVER_DEPTH / 2, cfg.lever_length / 2, doors.LEVER_THICKNESS / 2)
@@ -267,7 +315,7 @@ def build_scene(cfg, client: int, pose: Pose2D = ORIGIN) -> Scene:
     for art in arts:
         p.changeDynamics(body, art.handle_link, lateralFriction=art.friction, physicsClientId=client)
     decoys = []
-    for j in range(p.getNumJoints(body, physicsClientId=client)):
+    for j in range(p.getNumJoints(body, physicsClientId=client) if not isinstance(cfg, UrdfScene) else 0):
         link_name = p.getJointInfo(body, j, physicsClientId=client)[12].decode()
         if link_name.startswith(("knob", "lever")):
             decoys.append(Decoy(body, j, "knob" if link_name.startswith("knob") else "lever"))
