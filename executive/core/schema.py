@@ -55,7 +55,7 @@ def _scene_schema(scenes: dict[str, tuple[Param, ...]] | None,
                                **{p.name: (nested or {}).get(preset, {}).get(p.name) or p.json_schema()
                                   for p in params}}}
         if index:
-            body["required"] = ["preset"]
+            body["required"] = ["preset", *(p.name for p in params if p.required)]
         alternatives.append(body)
     return {**described, "anyOf": alternatives}
 
@@ -64,7 +64,8 @@ def fixtures_schema(kinds: dict[str, tuple[Param, ...]]) -> dict[str, Any]:
     """A room's ``fixtures:`` list: each entry one of ``kinds`` (its fields), placed by ``at`` and ``facing``."""
     entries = []
     for kind, params in kinds.items():
-        entries.append({"type": "object", "additionalProperties": False, "required": ["kind", "at"],
+        required = ["kind", "at", *(p.name for p in params if p.required)]
+        entries.append({"type": "object", "additionalProperties": False, "required": required,
                         "properties": {"kind": {"const": kind},
                                        "name": {"type": "string", "pattern": "^[^/]+$"},
                                        "at": {"type": "array", "items": {"type": "number"}, "minItems": 2,
