@@ -26,16 +26,15 @@ from handlebt.executive.core.behaviour import FailureReason, ParameterError
 from handlebt.executive.core.params import Param
 from handlebt.executive.core.registry import node
 from handlebt.models.handle import Handle
-from handlebt.models.occupancy import OccupancyGrid, Path
+from handlebt.models.occupancy import MAP_KEY, PATH_KEY, OccupancyGrid, Path
 
 MAP_STRIDE = 3  # map every third pixel of every third row: ~8 000 points a look at 320×240
-PATH_KEY = "base_path"  # where the way the base will drive is written (x, y waypoints, odometry frame)
 FOOTPRINT_MARGIN = 0.08  # m kept between the base's sides and anything the map holds
 
 
 @node("update_map", category="navigation", params=(
     Param("map", "str", "Blackboard key of the occupancy grid, made at the first look and added to at each.",
-          "room_map", blackboard=False, direction="out", value_type="room_map"),
+          MAP_KEY, blackboard=False, direction="out", value_type="room_map"),
     Param("extent", "float", "How far the grid reaches from the odometry frame's origin, each way.", 8.0, unit="m",
           minimum=2.0, maximum=50.0),
 ))
@@ -104,7 +103,7 @@ def standing_pose_before(handle: Handle, distance: float) -> np.ndarray | None:
 
 @node("go_to_handle", category="navigation", writes=(PATH_KEY,), params=(
     Param("handle", "mapping", "The handle to go to (a detection).", "{handle}", value_type="handle"),
-    Param("map", "any", "The occupancy grid update_map built.", "{room_map}", value_type="room_map"),
+    Param("map", "any", "The occupancy grid update_map built.", f"{{{MAP_KEY}}}", value_type="room_map"),
     Param("distance", "float", "How far in front of the handle the base stops (from its centre; the opening "
                                "skills start from 0.6-1.2 m).", 0.80, unit="m", minimum=0.4, maximum=2.0),
     Param("speed", "float", "Top speed of the base.", 0.4, unit="m/s", minimum=0.05, maximum=1.0),
@@ -146,7 +145,7 @@ class GoToHandle(MotionBehaviour):
 
 
 @node("go_to_open_floor", category="navigation", writes=(PATH_KEY,), params=(
-    Param("map", "any", "The occupancy grid update_map built.", "{room_map}", value_type="room_map"),
+    Param("map", "any", "The occupancy grid update_map built.", f"{{{MAP_KEY}}}", value_type="room_map"),
     Param("least_move", "float", "The least distance to go: somewhere else to look from.", 0.5, unit="m",
           minimum=0.0, maximum=10.0),
     Param("speed", "float", "Top speed of the base.", 0.4, unit="m/s", minimum=0.05, maximum=1.0),

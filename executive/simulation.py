@@ -13,7 +13,7 @@ from functools import cache
 from handlebt.executive.core.diagnostics import Diagnostic, InputError, suggestion
 from handlebt.executive.core.params import Param, check_block, params_of
 from handlebt.executive.core.world import World
-from handlebt.executive.core.yaml_source import YNode, load_yaml_text
+from handlebt.executive.core.yaml_source import YNode, load_yaml_file, load_yaml_text
 from handlebt.sim.scene_config import (
     CARCASS_DEPTH,
     DEFAULT_FACING,
@@ -234,8 +234,6 @@ def _fixture_problems(fixtures: YNode, room: tuple[float, float, bool] | None = 
 def scene_file(path: str) -> dict:
     """The scene a YAML file describes: its ``scene:`` block (a tree's, say), or the whole file when it has none;
     checked as a tree's block is. InputError, located in the file, when it is not one."""
-    from handlebt.executive.core.yaml_source import load_yaml_file
-
     doc = load_yaml_file(path)
     if doc is None or not doc.is_map:
         raise InputError.at(path, "a scene file is a mapping: a scene block ({preset: kitchen, ...}), or a tree "

@@ -23,6 +23,8 @@ from scipy.sparse.csgraph import dijkstra
 CELL = 0.05  # m: a grid cell's side
 OBSTACLE_HEIGHTS = (0.06, 2.0)  # m: a depth point between these heights stands on the floor in the base's way
 HITS_TO_OCCUPY = 2  # points in a cell before it counts as occupied (a lone noisy reading does not)
+MAP_KEY = "room_map"  # the blackboard key update_map writes the grid to by default (the recorder draws it)
+PATH_KEY = "base_path"  # where the navigation skills write the way the base will drive (x, y, odometry frame)
 PLAN_CELL = 2  # plan on cells this many grid cells wide (0.1 m): the search stays quick
 
 

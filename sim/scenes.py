@@ -185,9 +185,14 @@ def _fridge_urdf(cfg: FridgeScene) -> str:
             f'rpy="{rpy[0]:.6f} {rpy[1]:.6f} {rpy[2]:.6f}"/></joint></robot>')
 
 
-def _joint_named(body: int, name: str, client: int) -> int:
+JOINT_NAME, CHILD_LINK_NAME = 1, 12  # where getJointInfo gives a joint's name and its child link's
+
+
+def _joint_named(body: int, name: str, client: int, field: int = JOINT_NAME) -> int:
+    """The index of the joint named ``name`` (``field=CHILD_LINK_NAME``: of the link named so, a link's index
+    being its parent joint's)."""
     for j in range(p.getNumJoints(body, physicsClientId=client)):
-        if p.getJointInfo(body, j, physicsClientId=client)[1].decode() == name:
+        if p.getJointInfo(body, j, physicsClientId=client)[field].decode() == name:
             return j
     raise KeyError(name)
 
@@ -250,20 +255,13 @@ def _drawers(cfg, client: int, pose: Pose2D) -> tuple[int, list[Articulation]]:
     return body, arts
 
 
-def _link_named(body: int, name: str, client: int) -> int:
-    for j in range(p.getNumJoints(body, physicsClientId=client)):
-        if p.getJointInfo(body, j, physicsClientId=client)[12].decode() == name:
-            return j
-    raise KeyError(name)
-
-
 def _urdf_fixture(cfg: UrdfScene, client: int, pose: Pose2D) -> tuple[int, Articulation]:
     """A user's own furniture: its file loaded with its root frame at ``distance`` ahead of ``pose``, its named
     joint and handle link found (the file was checked before the run)."""
     position = placed(pose, (cfg.distance, 0.0, 0.0))
     body = p.loadURDF(str(Path(cfg.file).resolve()), position.tolist(), p.getQuaternionFromEuler((0.0, 0.0, pose[2])),
                       useFixedBase=True, physicsClientId=client)
-    joint, link = _joint_named(body, cfg.joint, client), _link_named(body, cfg.handle_link, client)
+    joint, link = _joint_named(body, cfg.joint, client), _joint_named(body, cfg.handle_link, client, CHILD_LINK_NAME)
     info = p.getJointInfo(body, joint, physicsClientId=client)
     door = info[2] == p.JOINT_REVOLUTE
     # the handle's extent (PyBullet's bounding box, its contact margin of a few millimetres on), into its own frame

@@ -21,9 +21,10 @@ from handlebt.executive.running import with_sensors
 from handlebt.executive.shipped import SHIPPED_TREES
 from handlebt.executive.simulation import simulated_world
 from handlebt.models.handle import json_form
+from handlebt.sim.scene_config import FIXTURE_PRESETS
 
 LOOK = SHIPPED_TREES / "subtrees" / "look.yaml"
-PRESETS = ("drawer", "fridge", "cabinet", "knob_cabinet", "lever_door")
+PRESETS = FIXTURE_PRESETS
 MATCH_WITHIN = 0.03  # m: a detection this close to a true handle's centre is that handle's
 
 

@@ -37,7 +37,7 @@ from py_trees.common import Status
 from handlebt.executive.core.diagnostics import InputError
 from handlebt.executive.core.observer import Observer, TickInfo
 from handlebt.models.handle import json_form
-from handlebt.models.occupancy import OccupancyGrid
+from handlebt.models.occupancy import MAP_KEY, PATH_KEY, OccupancyGrid  # drawn on the floor
 from handlebt.models.task import Outcome, format_opening
 
 WORLD_EVERY = 4  # the world's state (link transforms, plots) every 4th tick (15 Hz) and whenever a status changes
@@ -49,7 +49,6 @@ STATUS_COLOURS = {Status.SUCCESS: (46, 160, 67), Status.FAILURE: (214, 39, 40), 
                   Status.INVALID: (150, 150, 150)}
 OUTCOME_COLOURS = {Outcome.GRASP_PULL: (30, 200, 60), Outcome.GRASP: (240, 170, 20), Outcome.FAIL: (220, 40, 40)}
 WATCHED_KEYS = ("handle", "grasp", "failure")  # blackboard values shown as text when they change
-MAP_KEY, PATH_KEY = "room_map", "base_path"  # the robot's map of the floor and its planned way, drawn on the floor
 
 
 MAST = "world/robot/head_camera"  # the link the head camera is mounted on
