@@ -276,11 +276,14 @@ def _recording_path(record: str | os.PathLike[str] | bool | None, tree: TreeSpec
     return path
 
 
-def _world_factory(gui: bool) -> WorldFactory:
-    from handlebt.executive.simulation import simulated_world
+def _world_factory(gui: bool, engine: str) -> WorldFactory:
+    from handlebt.executive.simulation import check_engine, engine_world, simulated_world
 
+    engine = check_engine(engine)
     if not gui:
-        return simulated_world
+        return engine_world(engine)
+    if engine != "pybullet":
+        raise InputError.at("gui", f"the window is PyBullet's; the {engine} engine runs headless", line=0)
     if sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
         raise InputError.at("gui", "no display (DISPLAY is not set); run without gui for headless mode", line=0)
     factory: Callable[[dict[str, Any], int], World] = functools.partial(simulated_world, gui=True)
@@ -360,6 +363,7 @@ def run(
     spawn: bool = False,
     on_episode: Callable[[EpisodeDone], None] | None = None,
     world: WorldFactory | None = None,
+    engine: str = "pybullet",
     **scene_and_faults: object,
 ) -> RunReport:
     """Run ``episodes`` episodes of a tree on the simulated robot (seeds ``seed``, ``seed + 1``, ...).
@@ -373,7 +377,9 @@ def run(
     ``record`` writes a rerun recording and its BT.CPP replay log (``True``: ``runs/TREE-SEED.rrd``);
     ``learn`` names an experience store to learn from after every episode (the model beside it);
     ``groot`` serves Groot2's live monitor on that port (paced to real time unless ``pace`` says otherwise).
-    ``world`` runs the episodes on your own world instead of the PyBullet simulation (a real robot's driver,
+    ``engine`` is the simulation's physics engine: ``"pybullet"`` (the default) or ``"mujoco"`` (the same scenes,
+    robot and referee on MuJoCo; ``pip install 'handlebt[mujoco]'``).
+    ``world`` runs the episodes on your own world instead of the simulation (a real robot's driver,
     another simulator): a callable ``(scene, seed) -> World`` (see ``World``;
     the skills act through its ``robot_interface()``). Returns a ``RunReport``; raises ``InputError`` on
     any bad input, before anything runs.
@@ -393,7 +399,7 @@ def run(
         model = model_beside(Path(learn))
     spec, override, chosen_faults = _episode_settings(tree, set, scene, faults, scene_and_faults, model)
     spec = with_sensors(spec, sensors)
-    world_factory = world if world is not None else _world_factory(gui)
+    world_factory = world if world is not None else _world_factory(gui, engine)
     recording = _recording_path(record, spec, seed)
     results: list[EpisodeResult] = []
     learner: LifelongLearner | None = None
@@ -444,12 +450,16 @@ def collect(
     max_sim_time: float | None = None,
     ray: str | None = None,
     progress: bool = True,
+    engine: str = "pybullet",
     **scene_and_faults: object,
 ) -> CollectReport:
     """Run ``episodes`` episodes of a tree (seeds ``seed``, ...) on ``workers`` processes (or Ray tasks: ``ray``
     is ``"local"`` or a cluster's address) and append each to the experience store at ``store`` (created if
-    new) as it finishes, for ``handlebt train``. The tree, scene, faults and sensors are given as to ``run``;
-    ``progress`` shows a progress line on stderr. Raises ``InputError`` on any bad input."""
+    new) as it finishes, for ``handlebt train``. The tree, scene, faults, sensors and engine are given as to
+    ``run``; ``progress`` shows a progress line on stderr. Raises ``InputError`` on any bad input."""
+    from handlebt.executive.simulation import check_engine
+
+    engine = check_engine(engine)
     episodes = _check_whole(episodes, "episodes", 1)
     seed = _check_whole(seed, "seed", 0, MAX_SEED)
     workers = _check_whole(workers, "workers", 1)
@@ -468,7 +478,8 @@ def collect(
         before = opened.count()
         try:
             batch, results = collect_episodes(spec, episode_seeds(seed, episodes), opened, workers, override, limit,
-                                              progress=progress, faults=chosen_faults, ray_address=ray)
+                                              progress=progress, faults=chosen_faults, ray_address=ray,
+                                              engine=engine)
         except StoreError as exc:  # another process holds the store, or its disk is full: stop, keep what is in it
             raise InputError.at("store", str(exc), line=0) from None
         after = opened.count()

@@ -7,7 +7,9 @@ the schema. The parameters are declared once, beside the scenes (``sim/scene_con
 
 from __future__ import annotations
 
+import functools
 import math
+from collections.abc import Callable
 from functools import cache
 
 from handlebt.executive.core.diagnostics import Diagnostic, InputError, suggestion
@@ -25,12 +27,40 @@ from handlebt.sim.scene_config import (
 )
 from handlebt.sim.urdf_parts import PANEL
 
+ENGINES = ("pybullet", "mujoco")
+"""The physics engines a simulated world runs on; PyBullet unless told (``--engine``, ``engine=``)."""
+DEFAULT_ENGINE = "pybullet"
 
-def simulated_world(scene: dict, seed: int, gui: bool = False) -> World:
-    """Build the PyBullet world a tree's (validated) ``scene:`` block describes, for one episode."""
+
+def check_engine(engine: object) -> str:
+    """``engine`` when it names an engine this installation can run; InputError (at ``engine``) saying what
+    was expected, or what to install, when not."""
+    if engine not in ENGINES:
+        raise InputError.at("engine", f"unknown engine {engine!r}{suggestion(str(engine), ENGINES)}; expected one of "
+                                      f"{', '.join(ENGINES)}", line=0)
+    if engine == "mujoco":
+        try:
+            import handlebt.sim.mujoco_world  # noqa: F401  (it picks MuJoCo's headless OpenGL, then imports it)
+        except ImportError:
+            raise InputError.at("engine", "the mujoco engine needs MuJoCo's Python package: pip install "
+                                          "'handlebt[mujoco]'", line=0) from None
+    return str(engine)
+
+
+def simulated_world(scene: dict, seed: int, gui: bool = False, engine: str = DEFAULT_ENGINE) -> World:
+    """Build the world a tree's (validated) ``scene:`` block describes, for one episode, on ``engine``."""
+    if engine == "mujoco":
+        from handlebt.sim.mujoco_world import build_mujoco_world
+
+        return build_mujoco_world(scene, seed, gui=gui)
     from handlebt.sim.world import build_world
 
     return build_world(scene, seed, gui=gui)
+
+
+def engine_world(engine: str = DEFAULT_ENGINE) -> Callable[[dict, int], World]:
+    """The world factory of an engine (picklable: a process pool's workers build their worlds with it)."""
+    return simulated_world if engine == DEFAULT_ENGINE else functools.partial(simulated_world, engine=engine)
 
 
 @cache

@@ -99,7 +99,7 @@ class SimWorld:
             self.nominal_base = self.nominal_base_pose(self.target)
             start = self.nominal_base + np.array([config.start_dx, config.start_dy, np.radians(config.start_yaw)])
         pose = (float(start[0]), float(start[1]), float(start[2]))
-        self.robot = MobileManipulator(self.client, self.stage.robot, pose)
+        self.robot = self._robot(pose)
         self.camera = HeadCamera()
         self.odometry = Odometry(self.robot.base_pose)
         self.sensor_faults = SensorFaults()
@@ -168,22 +168,31 @@ class SimWorld:
         """The simulator's truth about the last camera frame, for the oracle detector (an ablation)."""
         return GroundTruth(self)
 
-    def step(self) -> None:
-        if self.stall_rate > 0:
-            self._maybe_stall()
-        mechanisms = self.scene.mechanisms
+    def _robot(self, pose: tuple[float, float, float]) -> MobileManipulator:
+        """The robot, reset to stand at ``pose`` (the scene is built)."""
+        return MobileManipulator(self.client, self.stage.robot, pose)
+
+    def _advance(self) -> tuple[np.ndarray, np.ndarray]:
+        """Step physics through one control step: the mean net force (N, world) the furniture exerted on the robot,
+        and the wrist's mean true load (its joint's reaction, N and N·m)."""
         pushed, load = np.zeros(3), np.zeros(6)
         for _ in range(SUBSTEPS):
-            for mechanism in mechanisms:  # what holds and springs the doors and drawers, as they are now
+            for mechanism in self.scene.mechanisms:  # what holds and springs the doors and drawers, as they are now
                 mechanism.apply(self.client)
             p.stepSimulation(physicsClientId=self.client)
             pushed += self._contact_force()
             load += p.getJointState(self.robot.body, self.wrist_joint, physicsClientId=self.client)[2]
-        self.referee.felt(float(np.linalg.norm(pushed)) / SUBSTEPS)
+        return pushed / SUBSTEPS, load / SUBSTEPS
+
+    def step(self) -> None:
+        if self.stall_rate > 0:
+            self._maybe_stall()
+        pushed, load = self._advance()
+        self.referee.felt(float(np.linalg.norm(pushed)))
         self.referee.touching(self._body_contacts())
         # a force-torque sensor low-passes what it measures (its anti-aliasing filter): the control step's mean,
         # not the last substep's reaction, which can swing sign from one substep to the next while a grip sticks
-        self.wrist_load = load / SUBSTEPS
+        self.wrist_load = load
         self.robot.after_physics_step()
         self.steps += SUBSTEPS
         self.sim_time += self.control_dt

@@ -98,8 +98,18 @@ def episode_options(command: argparse.ArgumentParser) -> None:
                          help="inject a fault (repeatable), e.g. --inject detector_miss=0.3; `handlebt fields faults` "
                               "lists them")
     sensors_option(command)
+    engine_option(command)
     command.add_argument("--max-sim-time", type=seconds, default=None, metavar="S",
                          help="sim-time limit per episode in seconds (default 120)")
+
+
+def engine_option(command: argparse.ArgumentParser) -> None:
+    """``--engine pybullet|mujoco``: the physics engine the simulated world runs on."""
+    from handlebt.executive.simulation import DEFAULT_ENGINE, ENGINES
+
+    command.add_argument("--engine", choices=ENGINES, default=DEFAULT_ENGINE,
+                         help="the physics engine: pybullet (the default) or mujoco (the same scenes, robot and "
+                              "referee on MuJoCo; pip install 'handlebt[mujoco]')")
 
 
 def sensors_option(command: argparse.ArgumentParser) -> None:

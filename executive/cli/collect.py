@@ -27,11 +27,11 @@ def collect_command(args: argparse.Namespace) -> int:
         tree = load(args.tree, dict(args.set))
         report = collect(tree, episodes=args.episodes, store=args.store, seed=args.seed, workers=args.workers,
                          scene=scene_of(args), faults=dict(args.inject), sensors=args.sensors,
-                         max_sim_time=args.max_sim_time, ray=args.ray)
+                         max_sim_time=args.max_sim_time, ray=args.ray, engine=args.engine)
     print(report.summary())
     return EXIT_OK
 
 
 COLLECT_OPTIONS = {"episodes": "--episodes", "store": "--store", "seed": "--seed", "workers": "--workers",
-                   "scene": "--scene", "max_sim_time": "--max-sim-time"}
+                   "scene": "--scene", "max_sim_time": "--max-sim-time", "engine": "--engine"}
 """The keywords of ``handlebt.collect`` that ``handlebt collect``'s options give, for its error messages."""

@@ -62,7 +62,7 @@ def run_command(args: argparse.Namespace) -> int:
             report = run(tree, episodes=args.episodes, seed=args.seed, scene=scene_of(args),
                          faults=dict(args.inject), sensors=args.sensors, record=record, learn=args.learn,
                          groot=args.groot, pace=args.pace,
-                         max_sim_time=args.max_sim_time, gui=args.gui, spawn=args.spawn,
+                         max_sim_time=args.max_sim_time, gui=args.gui, spawn=args.spawn, engine=args.engine,
                          on_episode=None if args.json else _print_episode)
         except InputError:
             raise  # nothing was recorded
@@ -81,7 +81,7 @@ def run_command(args: argparse.Namespace) -> int:
 
 RUN_OPTIONS = {"episodes": "--episodes", "seed": "--seed", "scene": "--scene", "record": "--record",
                "learn": "--learn", "groot": "--groot", "pace": "--pace", "max_sim_time": "--max-sim-time",
-               "gui": "--gui", "spawn": "--spawn"}
+               "gui": "--gui", "spawn": "--spawn", "engine": "--engine"}
 RUN_NAMED_OPTIONS = {"set": "--set", "scene": "--scene-set", "faults": "--inject"}
 """The keywords of ``handlebt.run`` that ``handlebt run``'s options give (alone, and with a name after them:
 ``faults detector_miss``), so that its errors name the options a person typed."""

@@ -22,14 +22,15 @@ from handlebt.executive.core.diagnostics import InputError
 from handlebt.executive.core.runner import DEFAULT_MAX_SIM_TIME, EpisodeResult, run_episode
 from handlebt.executive.core.tree_loader import TreeSpec
 from handlebt.executive.observers.progress import Progress
-from handlebt.executive.simulation import simulated_world
+from handlebt.executive.simulation import DEFAULT_ENGINE, engine_world
 
-Job = tuple[TreeSpec, int, "dict[str, Any] | None", float, "dict[str, Any] | None"]
+Job = tuple[TreeSpec, int, "dict[str, Any] | None", float, "dict[str, Any] | None", str]
+"""One episode to run: the tree, its seed, the scene override, the sim-time limit, the faults, the engine."""
 
 
 def _episode(job: Job) -> EpisodeResult:
-    tree, seed, scene_override, max_sim_time, faults = job
-    return run_episode(tree, seed, simulated_world, scene_override=scene_override, max_sim_time=max_sim_time,
+    tree, seed, scene_override, max_sim_time, faults, engine = job
+    return run_episode(tree, seed, engine_world(engine), scene_override=scene_override, max_sim_time=max_sim_time,
                        faults=faults)
 
 
@@ -47,13 +48,13 @@ def start_worker() -> None:
 
 def run_many(tree: TreeSpec, seeds: list[int], workers: int = 1, scene_override: dict[str, Any] | None = None,
              max_sim_time: float = DEFAULT_MAX_SIM_TIME, faults: dict[str, Any] | None = None,
-             ray_address: str | None = None) -> Iterator[EpisodeResult]:
+             ray_address: str | None = None, engine: str = DEFAULT_ENGINE) -> Iterator[EpisodeResult]:
     """Episodes for ``seeds``: in order with one worker, as they finish with several or on Ray.
 
     ``ray_address`` runs each episode as a Ray task: ``"local"`` starts a Ray instance on this machine
     (``workers`` CPUs), anything else is the address of a running cluster (``"auto"``, ``"ray://host:10001"``).
     """
-    jobs = [(tree, seed, scene_override, max_sim_time, faults) for seed in seeds]
+    jobs = [(tree, seed, scene_override, max_sim_time, faults, engine) for seed in seeds]
     for _, result in _run_jobs(jobs, workers, ray_address):
         yield result
 
@@ -153,25 +154,26 @@ def collect(tree: TreeSpec, seeds: list[int], store: Any, workers: int = 1,
             scene_override: dict[str, Any] | None = None, max_sim_time: float = DEFAULT_MAX_SIM_TIME,
             batch: str | None = None, progress: bool = True,
             on_result: Callable[[EpisodeResult], None] | None = None,
-            faults: dict[str, Any] | None = None, ray_address: str | None = None) -> tuple[str, list[EpisodeResult]]:
+            faults: dict[str, Any] | None = None, ray_address: str | None = None,
+            engine: str = DEFAULT_ENGINE) -> tuple[str, list[EpisodeResult]]:
     """Run the episodes and store each; return the batch id and the results (in the order they finished)."""
     name = batch or f"{tree.name}-{uuid.uuid4().hex[:10]}"
     results = collect_batches([Batch(tree, seeds, name, scene_override)], store, workers, max_sim_time, progress,
-                              on_result, faults, ray_address)
+                              on_result, faults, ray_address, engine)
     return name, results[name]
 
 
 def collect_batches(batches: list[Batch], store: Any, workers: int = 1, max_sim_time: float = DEFAULT_MAX_SIM_TIME,
                     progress: bool = True, on_result: Callable[[EpisodeResult], None] | None = None,
                     faults: dict[str, Any] | None = None,
-                    ray_address: str | None = None) -> dict[str, list[EpisodeResult]]:
+                    ray_address: str | None = None, engine: str = DEFAULT_ENGINE) -> dict[str, list[EpisodeResult]]:
     """Run several batches' episodes in one pass and store each under its batch; each batch's results (in
     the order they finished), by batch id. Use it for batches that do not wait on one another: the workers
     stay busy to the end of all of them, not idle at the end of each."""
     names = [b.name for b in batches]
     if len(set(names)) != len(names):
         raise ValueError(f"batch ids must differ: {names}")
-    jobs = [(b.tree, seed, b.scene_override, max_sim_time, faults) for b in batches for seed in b.seeds]
+    jobs = [(b.tree, seed, b.scene_override, max_sim_time, faults, engine) for b in batches for seed in b.seeds]
     owners = [b for b in batches for _ in b.seeds]
     label = names[0] if len(names) == 1 else f"{names[0]} and {len(names) - 1} more batches"
     bar = Progress(len(jobs), f"collect {label}") if progress else None

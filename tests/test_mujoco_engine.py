@@ -1,0 +1,98 @@
+"""A second physics engine: the same trees, scenes, robot interface and referee on MuJoCo (``--engine mujoco``).
+
+A user who has the skills working on PyBullet runs them unchanged on MuJoCo, to see that they depend on the robot
+interface and not on one engine's contacts, solver and renderer.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import handlebt
+
+pytest.importorskip("handlebt.sim.mujoco_world")  # it, not mujoco, first: it picks MuJoCo's headless OpenGL
+
+from handlebt.behaviours.robot import Robot
+from handlebt.sim.mujoco_world import build_mujoco_world
+from handlebt.sim.world import build_world
+
+CHEST = Path(__file__).parent / "furniture" / "chest.urdf"
+
+
+def test_a_shipped_tree_opens_a_drawer_on_mujoco_from_the_cli():
+    done = subprocess.run([sys.executable, "-m", "handlebt", "run", "open_drawer", "--engine", "mujoco", "--seed",
+                           "100000", "--no-record", "--json"], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    (episode,) = json.loads(done.stdout)["episodes"]  # stdout is JSON alone: MuJoCo's own warnings are kept off it
+    assert episode["status"] == "SUCCESS" and episode["opened"] >= 0.2
+    assert episode["grasps"][-1]["outcome"] == "grasp+pull"
+
+
+def test_the_same_tree_scene_and_seed_give_the_same_episode_on_mujoco():
+    first, second = (handlebt.run("open_drawer", seed=100001, engine="mujoco").to_json()["episodes"][0]
+                     for _ in range(2))
+    for episode in (first, second):
+        episode.pop("wall_time")
+    assert first == second
+
+
+def test_both_engines_build_the_same_scene_and_robot_from_one_declaration():
+    scene = {"preset": "fridge"}
+    bullet, mujoco = build_world(scene, 100002), build_mujoco_world(scene, 100002)
+    try:
+        assert isinstance(mujoco.robot_interface(), Robot)
+        assert [a.name for a in mujoco.articulations] == [a.name for a in bullet.articulations]
+        for art_b, art_m in zip(bullet.articulations, mujoco.articulations, strict=True):
+            assert np.allclose(bullet.handle_box(art_b).centre, mujoco.handle_box(art_m).centre, atol=1e-6)
+        assert np.allclose(bullet.robot.ee_pose()[0], mujoco.robot.ee_pose()[0], atol=1e-6)
+        for world in (bullet, mujoco):  # the arm raised to hold the hand level ahead, and held there
+            world.robot.command_arm(world.robot.posture("ready"))
+            for _ in range(150):
+                world.step()
+        assert np.allclose(bullet.robot.ee_pose()[0], mujoco.robot.ee_pose()[0], atol=0.003)
+        # the wrist reads the hand's weight alike (forces, in the hand's frame), and the joints' efforts alike
+        assert np.allclose(bullet.wrist_load[:3], mujoco.wrist_load[:3], atol=0.3)
+        efforts = [np.array([s[3] for s in w.robot.joint_feedback(w.robot.arm)]) for w in (bullet, mujoco)]
+        assert np.allclose(*efforts, atol=0.5)
+    finally:
+        bullet.close()
+        mujoco.close()
+
+
+def test_mujoco_renders_what_the_robot_sees_depth_in_metres_and_the_handles_labelled():
+    world = build_mujoco_world({"preset": "drawer"}, 100003)
+    try:
+        frame = world.robot_interface().camera_frame()
+        truth = world.capture()
+        (label,) = world.handle_labels()
+        handle = truth.segmentation == label.segment
+        assert handle.sum() > 30  # the drawer's bar is in view and labelled for the referee's oracle
+        points = truth.back_project(handle)
+        box = world.handle_box(world.target)
+        local = (points - box.centre) @ box.rotation
+        assert np.all(np.abs(local) <= np.array(box.half_extents) + 0.004)  # depth puts its pixels on the bar
+        assert frame.rgb.shape == (240, 320, 3) and frame.depth.dtype == np.float32
+        assert not np.array_equal(frame.depth, truth.depth)  # the robot's frame went through the sensor model
+    finally:
+        world.close()
+
+
+def test_furniture_from_your_own_urdf_opens_on_mujoco(tmp_path):
+    path = tmp_path / "chest.yaml"
+    path.write_text(f"preset: urdf\nfile: {CHEST}\njoint: slide\nhandle_link: pull\n")
+    (episode,) = handlebt.run("open_drawer", scene=str(path), seed=100000, engine="mujoco").to_json()["episodes"]
+    assert episode["status"] == "SUCCESS", episode["failure"]
+    assert episode["openings"]["slide"] >= 0.25
+
+
+def test_a_bad_engine_is_refused_with_what_was_expected():
+    with pytest.raises(handlebt.InputError, match=r"unknown engine 'mujocco' \(did you mean 'mujoco'\?\)"):
+        handlebt.run("open_drawer", engine="mujocco")
+    with pytest.raises(handlebt.InputError, match="the mujoco engine runs headless"):
+        handlebt.run("open_drawer", engine="mujoco", gui=True)
