@@ -26,6 +26,7 @@ from handlebt.behaviours.motions import (
     GripperMove,
     JointMove,
     MotionState,
+    Settle,
     grasp_orientations,
     hand_carried_to,
     standing_pose,
@@ -188,6 +189,7 @@ class Approach(MotionBehaviour):
             ("draw in", draw_in),
             ("reposition base", reposition),
             ("pre-grasp", lambda: CartesianMove(self.robot, pre_grasp, chosen[0], speed=0.4)),
+            ("settle", lambda: Settle(self.robot)),  # the tare is read on a still arm
             ("approach", lambda: GuardedMove(self.robot, target, chosen[0], self._tare(), speed=self.param("speed"),
                                              timeout=0.5 + 2 * self.param("pre_grasp") / self.param("speed"))),
         ]

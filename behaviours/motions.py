@@ -266,6 +266,38 @@ FINGERS_STILL = 2e-4  # m the gap may change in a control step while the fingers
 # and noise: closing fingers move ~3 mm a step)
 
 
+ARM_STILL = 0.02  # rad/s: an arm whose every joint is slower than this has stopped
+STILL_FOR = 3  # control steps the arm stays still before it counts as settled
+
+
+class Settle(Motion):
+    """Hold the arm at its setpoint until it has stopped (every joint slower than ``ARM_STILL`` for ``STILL_FOR``
+    steps), or ``timeout`` has passed: use it before reading the wrist's tare, which an arm still stopping
+    puts off by the hand's inertia (a kilogram decelerating at 10 m/s² reads 10 N). Running out of time is not
+    a failure: the arm holds, and the tare is read as it is."""
+
+    def __init__(self, robot: Robot, timeout: float = 0.5):
+        super().__init__(robot, timeout)
+        self.robot.command_arm(self.robot.arm_setpoint)
+        self.still = 0
+
+    def step(self) -> MotionState:
+        if self.state == MotionState.RUNNING and self.elapsed + self.robot.control_dt > self.timeout:
+            self.state = MotionState.DONE
+            return self.state
+        return super().step()
+
+    def _step(self) -> MotionState:
+        moving = float(np.max(np.abs(self.robot.arm_velocities())))
+        self.still = self.still + 1 if moving < ARM_STILL else 0
+        if self.still >= STILL_FOR:
+            self.state = MotionState.DONE
+        return self.state
+
+    def stop(self) -> None:
+        self.robot.command_arm(self.robot.arm_setpoint)
+
+
 class GripperMove(Motion):
     """Open or close the fingers with a force limit; done when the fingers stop moving."""
 

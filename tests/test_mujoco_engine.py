@@ -18,6 +18,7 @@ import handlebt
 
 pytest.importorskip("handlebt.sim.mujoco_world")  # it, not mujoco, first: it picks MuJoCo's headless OpenGL
 
+from handlebt.behaviours.motions import ARM_STILL, CartesianMove, Settle
 from handlebt.behaviours.robot import Robot
 from handlebt.sim.mujoco_world import build_mujoco_world
 from handlebt.sim.world import build_world
@@ -96,3 +97,32 @@ def test_a_bad_engine_is_refused_with_what_was_expected():
         handlebt.run("open_drawer", engine="mujocco")
     with pytest.raises(handlebt.InputError, match="the mujoco engine runs headless"):
         handlebt.run("open_drawer", engine="mujoco", gui=True)
+
+
+def test_the_wrist_is_tared_on_a_settled_arm_not_one_still_stopping():
+    """MuJoCo's arm stops harder than PyBullet's: a tare read the moment a move ends was 11 N off there (the hand's
+    inertia), and every grasp's centring then pushed the hand off the bar. ``Settle`` waits for a still arm."""
+    world = build_mujoco_world({"preset": "drawer"}, 100009)
+    try:
+        robot = world.robot_interface()
+        robot.command_arm(robot.posture("ready"))
+        for _ in range(150):
+            world.step()
+        position, orientation = robot.ee_pose()
+        move = CartesianMove(robot, position + np.array([0.0, 0.15, -0.10]), orientation, speed=0.4)
+        while not move.finished:
+            move.step()
+            world.step()
+        stopping = world.wrist_load[:3].copy()
+        settle = Settle(robot)
+        while not settle.finished:
+            settle.step()
+            world.step()
+        settled = world.wrist_load[:3].copy()
+        for _ in range(60):
+            world.step()
+        at_rest = world.wrist_load[:3]
+        assert np.linalg.norm(stopping - at_rest) > 2.0  # the move ends with the hand still decelerating
+        assert np.linalg.norm(settled - at_rest) < 0.3 and np.max(np.abs(robot.arm_velocities())) < ARM_STILL
+    finally:
+        world.close()
