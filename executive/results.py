@@ -24,6 +24,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from handlebt.executive.simulation import ENGINES
 from handlebt.models.task import OPEN_ENOUGH, ArticulationKind
 
 DATA = Path("docs") / "results" / "data"
@@ -188,6 +189,35 @@ def _kitchen_measurements(episodes: int = 50) -> tuple[Measurement, ...]:
     rows.append(Measurement("open_fridge_in_kitchen fridge (ideal senses)",
                             command("open_fridge_in_kitchen", "--sensors", "ideal")))
     return tuple(rows)
+
+
+def _engine_rows(results: dict[str, Any]) -> list[str]:
+    lines = ["| tree | engine | opened by the 1st attempt | ≤ 6 attempts | tree succeeded | unreachable | "
+             "attempts per episode | agreement | peak force, median | maximum | how the failures ended | "
+             "wall time per episode |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for row, data in results.items():
+        tree, engine = row.split(" ", 1)
+        episodes = data["episodes"]
+        n = len(episodes)
+        within = {k: sum(opened_within(e, k) for e in episodes) for k in (1, 6)}
+        succeeded = sum(e["status"] == "SUCCESS" for e in episodes)
+        reasons = Counter((e.get("failure") or {}).get("reason") for e in episodes if e["status"] != "SUCCESS")
+        unreachable = reasons.get("unreachable", 0)
+        failures = ", ".join(f"`{reason}` {count}" for reason, count in reasons.most_common()) or "–"
+        peaks = [g["peak_force"] for e in episodes for g in e.get("grasps", []) if g.get("peak_force") is not None]
+        force = f"{statistics.median(peaks):.0f} N | {max(peaks):.0f} N" if peaks else "– | –"
+        agreement = "–" if data.get("agreement") is None else f"{data['agreement']:.2f}"
+        wall = sum(e["wall_time"] for e in episodes) / n
+        lines.append(f"| {tree} | {engine} | {rate(within[1], n)} | **{rate(within[6], n)}** | {rate(succeeded, n)} | "
+                     f"{unreachable} | {data['mean_attempts']:.1f} | {agreement} | {force} | {failures} | "
+                     f"{wall:.2f} s |")
+    return lines
+
+
+def _engine_measurements(episodes: int = 50) -> tuple[Measurement, ...]:
+    return tuple(Measurement(f"{tree} {engine}", ("run", tree, "--engine", engine, "--episodes", str(episodes),
+                                                  "--seed", str(TEST_SEEDS), "--json", "--no-record"))
+                 for tree in TREES for engine in ENGINES)
 
 
 def _fault_rows(results: dict[str, Any]) -> list[str]:
@@ -361,6 +391,16 @@ TABLES = {table.name: table for table in (
         "handle or to open floor (*driving*), and grasping and opening (*opening*). The ideal senses are an "
         "ablation.",
         _kitchen_measurements(), _kitchen_rows),
+    ResultsTable(
+        "engines", "Two physics engines: the same trees on MuJoCo",
+        "Each shipped tree, unchanged, with the shipped grasp models and detector, on the 50 test scenes "
+        "200 000–200 049 in the default (realistic) world, on each engine (`--engine`): PyBullet, where everything "
+        "shipped was chosen, and MuJoCo, where nothing was (the same scenes, robot interface and referee, built "
+        "from the same declarations; MuJoCo's own contacts, solver, servos and renderer). *Opened* is the "
+        "referee's verdict from each engine's ground truth; the *peak force* is the referee's (the most net "
+        "contact force between the robot and the furniture in an attempt). What differs between the engines, and "
+        "why, is on the [simulated world](../simulated-world.md#two-physics-engines) page.",
+        _engine_measurements(), _engine_rows),
     ResultsTable(
         "faults", "Recovering from injected faults",
         "`open_drawer` (or the tree a row names) in the realistic world under each injected fault (on top of the "

@@ -17,6 +17,7 @@ from handlebt.executive.learning.collect import run_many
 from handlebt.executive.loading import load_tree
 from handlebt.executive.running import with_sensors
 from handlebt.executive.shipped import SHIPPED_TREES
+from handlebt.executive.simulation import DEFAULT_ENGINE
 from handlebt.models.task import agreement, peak_forces
 
 TREE = SHIPPED_TREES / "open_drawer.yaml"
@@ -62,14 +63,14 @@ LEVELS: tuple[FaultLevel, ...] = (
 
 
 def bench_faults(episodes: int = 20, seed: int = 0, workers: int = 2, tree_path: Path = TREE,
-                 sensors: str | None = None) -> dict[str, Any]:
+                 sensors: str | None = None, engine: str = DEFAULT_ENGINE) -> dict[str, Any]:
     """The tree under each fault of ``LEVELS`` (rows naming their own tree run on it), the robot's senses as
-    ``sensors`` says (default: realistic)."""
+    ``sensors`` says (default: realistic), on ``engine``."""
     rows = []
     for level in LEVELS:
         tree = with_sensors(load_tree(level.tree or tree_path, set=level.set), sensors)
         faults = {**no_faults(), **level.faults}
-        results = list(run_many(tree, [seed + i for i in range(episodes)], workers, faults=faults))
+        results = list(run_many(tree, [seed + i for i in range(episodes)], workers, faults=faults, engine=engine))
         reasons = collections.Counter((r.failure or {}).get("reason", "?") for r in results if not r.succeeded)
         rows.append({"fault": level.label, "tree": tree.name, "episodes": len(results),
                      "success_rate": round(sum(r.succeeded for r in results) / len(results), 4),

@@ -39,7 +39,7 @@ from handlebt.executive.learning.lifelong import LifelongLearner
 from handlebt.executive.learning.provenance import provenance
 from handlebt.executive.learning.splits import Split, seeds
 from handlebt.executive.shipped import SHIPPED_TREES
-from handlebt.executive.simulation import simulated_world
+from handlebt.executive.simulation import DEFAULT_ENGINE, engine_world
 from handlebt.models import grasp_model
 from handlebt.models.experience import ExperienceStore
 from handlebt.models.grasp_model import WEIGHTINGS, GraspModel
@@ -119,10 +119,10 @@ class _HandleBench:
     next batches together, so that no worker waits at the end of one method's batch for another's."""
 
     def __init__(self, handle: str, store: ExperienceStore, out: Path, episodes: int, replicate: int,
-                 split: Split, workers: int, progress: bool):
+                 split: Split, workers: int, progress: bool, engine: str = DEFAULT_ENGINE):
         self.handle, self.handle_class = handle, HANDLES[handle]
         self.store, self.out, self.episodes, self.replicate = store, out, episodes, replicate
-        self.split, self.workers, self.progress = split, workers, progress
+        self.split, self.workers, self.progress, self.engine = split, workers, progress, engine
         self.quarter = max(1, episodes // 2)
         self.budget = 2 * episodes
         self.evaluation = seeds(split, episodes, replicate)
@@ -159,7 +159,7 @@ class _HandleBench:
             if not waiting:
                 continue
             done = collect_batches([b for _, batches in waiting for b in batches], self.store, self.workers,
-                                   progress=self.progress)
+                                   progress=self.progress, engine=self.engine)
             waiting = [(m, after) for m, batches in waiting
                        if (after := _advance(m, [done[b.name] for b in batches])) is not None]
         self.rows.sort(key=lambda row: METHODS.index(row.method))
@@ -208,7 +208,7 @@ class _HandleBench:
 
         With a pool (one process), the lifelong robot, whose rollouts must run one after another, trains
         there beside the other methods' batches (it would otherwise leave a core idle)."""
-        job = (self.handle, self.replicate, self.out, self.training_seeds(0, self.budget))
+        job = (self.handle, self.replicate, self.out, self.training_seeds(0, self.budget), self.engine)
         if lifelong_pool is None:
             trained, ready = (lambda: _lifelong_training(*job)), (lambda: False)
         else:
@@ -330,8 +330,8 @@ def _advance(method: Method, results: list[list[Any]] | None) -> list[Batch] | N
         return None
 
 
-def _lifelong_training(handle: str, replicate: int, out: Path,
-                       training_seeds: list[int]) -> tuple[list[bool], Path | None, float | None]:
+def _lifelong_training(handle: str, replicate: int, out: Path, training_seeds: list[int],
+                       engine: str = DEFAULT_ENGINE) -> tuple[list[bool], Path | None, float | None]:
     """The robot learning on its own: one rollout after another, refitted after each from its verdicts.
     Which rollouts opened the handle, the last model (None before any refit), how often its verdicts were right."""
     store_path = out / f"lifelong-{handle}-{replicate}.sqlite"
@@ -343,7 +343,7 @@ def _lifelong_training(handle: str, replicate: int, out: Path,
         tree = load_tree(TREE, overrides={**learner.overrides, "detector": DETECTOR, "spread": str(EXPLOIT_SPREAD)})
         opened = []
         for index, episode_seed in enumerate(training_seeds):
-            result = run_episode(tree, episode_seed, simulated_world,
+            result = run_episode(tree, episode_seed, engine_world(engine),
                                  scene_override={"preset": handle, **TRAINING_POSE})
             learner.learn(result, tree, index)
             opened.append(result.report.outcome == Outcome.GRASP_PULL)  # type: ignore[union-attr]
@@ -352,9 +352,10 @@ def _lifelong_training(handle: str, replicate: int, out: Path,
 
 def bench_paper(episodes: int = 50, replicate: int = 0, split: Split = Split.TEST, workers: int = 2,
                 out: Path = Path("runs/bench-paper"), progress: bool = True,
-                ship: Path | None = None, handles: tuple[str, ...] = tuple(HANDLES)) -> dict[str, Any]:
-    """Run every method on each of ``handles`` (scenes of ``HANDLES``); return the rows, curves, and
-    where figures and models were written.
+                ship: Path | None = None, handles: tuple[str, ...] = tuple(HANDLES),
+                engine: str = DEFAULT_ENGINE) -> dict[str, Any]:
+    """Run every method on each of ``handles`` (scenes of ``HANDLES``), on ``engine``; return the rows, curves,
+    and where figures and models were written.
 
     ``ship``: a folder (``models/params``) to write the shipped models to, each with the rollouts it was
     fitted on (``<class>.rollouts.json``) so that refitting them reproduces it.
@@ -375,7 +376,7 @@ def bench_paper(episodes: int = 50, replicate: int = 0, split: Split = Split.TES
     try:
         with ExperienceStore(store_path) as store:
             for handle in handles:
-                bench = _HandleBench(handle, store, out, episodes, replicate, split, workers, progress)
+                bench = _HandleBench(handle, store, out, episodes, replicate, split, workers, progress, engine)
                 final = bench.all_methods(lifelong)
                 rows += bench.rows
                 curves += bench.curves

@@ -19,7 +19,7 @@ from handlebt.executive.core.runner import run_episode
 from handlebt.executive.core.tree_loader import load_tree
 from handlebt.executive.running import with_sensors
 from handlebt.executive.shipped import SHIPPED_TREES
-from handlebt.executive.simulation import simulated_world
+from handlebt.executive.simulation import DEFAULT_ENGINE, engine_world
 from handlebt.models.handle import json_form
 from handlebt.sim.scene_config import FIXTURE_PRESETS
 
@@ -61,16 +61,17 @@ class PresetFigures:
 
 
 def bench_perception(episodes: int = 20, seed: int = 0, presets: tuple[str, ...] = PRESETS,
-                     sensors: str | None = None) -> list[dict[str, Any]]:
+                     sensors: str | None = None, engine: str = DEFAULT_ENGINE) -> list[dict[str, Any]]:
     """Look once in each of ``episodes`` scenes of every preset (seeds ``seed``…), the robot's senses as
-    ``sensors`` says (default: realistic); one row per preset."""
+    ``sensors`` says (default: realistic), on ``engine``; one row per preset."""
     tree = with_sensors(load_tree(LOOK), sensors)
     rows = []
     for preset in presets:
         figures = PresetFigures(preset)
         for episode_seed in range(seed, seed + episodes):
             seen = _Seen()
-            run_episode(tree, episode_seed, simulated_world, scene_override={"preset": preset}, observers=(seen,))
+            run_episode(tree, episode_seed, engine_world(engine), scene_override={"preset": preset},
+                        observers=(seen,))
             for handle_class, centre in seen.truth:
                 figures.handles += 1
                 near = [(float(np.linalg.norm(np.asarray(d["box"]["centre"]) - centre)), d)

@@ -8,7 +8,15 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from handlebt.executive.cli.arguments import EXIT_OK, count, load, option_error, sensors_option
+from handlebt.executive.cli.arguments import (
+    EXIT_OK,
+    cli_options,
+    count,
+    engine_option,
+    load,
+    option_error,
+    sensors_option,
+)
 from handlebt.executive.loading import tree_path
 
 
@@ -74,11 +82,14 @@ def register(sub: Any) -> None:
                        help="soak: learn a grasp model after every episode, from a store it starts empty")
     bench.add_argument("--json", action="store_true", help="print the rows as one JSON object")
     sensors_option(bench)
+    engine_option(bench)
     bench.set_defaults(handler=bench_command)
 
 
 SENSING_BENCHES = ("perception", "faults")
 """The benches ``--sensors`` applies to (the others run in the default, realistic world)."""
+ENGINE_BENCHES = ("paper", "faults", "perception")
+"""The benches ``--engine`` applies to (the others measure PyBullet's world: its speed, its costs, a soak)."""
 
 
 def bench_command(args: argparse.Namespace) -> int:
@@ -89,6 +100,14 @@ def bench_command(args: argparse.Namespace) -> int:
     if args.sensors is not None and args.which not in SENSING_BENCHES:
         raise option_error("--sensors", f"bench {args.which} runs in the default (realistic) world; --sensors "
                                         f"applies to: {', '.join(SENSING_BENCHES)}")
+    if args.engine != "pybullet" and args.which not in ENGINE_BENCHES:
+        raise option_error("--engine", f"bench {args.which} measures the PyBullet world; --engine applies to: "
+                                       f"{', '.join(ENGINE_BENCHES)}")
+    if args.engine != "pybullet":
+        from handlebt.executive.simulation import check_engine
+
+        with cli_options({"engine": "--engine"}, {}):
+            check_engine(args.engine)
     return {"paper": _paper, "workers": _workers, "recording": _recording, "faults": _faults,
             "physics": _physics, "sweep": _sweep, "speed": _speed, "perception": _perception,
             "soak": _soak}[args.which](args)
@@ -118,7 +137,7 @@ def _perception(args: argparse.Namespace) -> int:
     from handlebt.executive.bench.perception import bench_perception, format_table
 
     episodes = args.episodes or 20
-    rows = bench_perception(episodes, _first_seed(args, episodes), sensors=args.sensors)
+    rows = bench_perception(episodes, _first_seed(args, episodes), sensors=args.sensors, engine=args.engine)
     return _print(args, {"rows": rows}, format_table(rows))
 
 
@@ -146,7 +165,7 @@ def _faults(args: argparse.Namespace) -> int:
     tree = tree_path(args.tree) if args.tree else TREE
     load(str(tree))
     report = bench_faults(args.episodes or 20, _first_seed(args, args.episodes or 20), args.workers, tree,
-                          sensors=args.sensors)
+                          sensors=args.sensors, engine=args.engine)
     return _print(args, report, format_table(report))
 
 
@@ -201,7 +220,10 @@ def _paper(args: argparse.Namespace) -> int:
     for handle in handles:
         if handle not in HANDLES:
             raise option_error("--handle", f"no bench for {handle!r}; expected one of {', '.join(HANDLES)}")
-    report = bench_paper(episodes, args.replicate, Split(args.split), args.workers, out, ship=ship, handles=handles)
+    if args.ship and args.engine != "pybullet":
+        raise option_error("--ship", "the shipped grasp models are learned on PyBullet; --ship applies to it alone")
+    report = bench_paper(episodes, args.replicate, Split(args.split), args.workers, out, ship=ship, handles=handles,
+                         engine=args.engine)
     summary = {"rows": [r.to_json() for r in report["rows"]], "curves": [c.to_json() for c in report["curves"]],
                "figures": report["figures"], "models": report["models"], "store": report["store"],
                "shipped": report["shipped"]}
