@@ -82,6 +82,7 @@ nav:
       - results/index.md
       - The shipped trees: results/trees.md
       - "A kitchen: search, cross, open": results/kitchen.md
+      - "Two engines: PyBullet and MuJoCo": results/engines.md
       - The paper's table: results/paper.md
       - Injected faults: results/faults.md
       - Finding handles: results/perception.md

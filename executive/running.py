@@ -398,6 +398,10 @@ def run(
 
         model = model_beside(Path(learn))
     spec, override, chosen_faults = _episode_settings(tree, set, scene, faults, scene_and_faults, model)
+    if world is None:
+        from handlebt.executive.simulation import check_scene_engine
+
+        check_scene_engine(override or spec.scene, engine)
     spec = with_sensors(spec, sensors)
     world_factory = world if world is not None else _world_factory(gui, engine)
     recording = _recording_path(record, spec, seed)
@@ -465,6 +469,9 @@ def collect(
     workers = _check_whole(workers, "workers", 1)
     limit = DEFAULT_MAX_SIM_TIME if max_sim_time is None else _check_positive(max_sim_time, "max_sim_time")
     spec, override, chosen_faults = _episode_settings(tree, set, scene, faults, scene_and_faults, None)
+    from handlebt.executive.simulation import check_scene_engine
+
+    check_scene_engine(override or spec.scene, engine)
     spec = with_sensors(spec, sensors)
     from handlebt.executive.core.runner import episode_seeds
     from handlebt.executive.learning.collect import collect as collect_episodes

@@ -102,6 +102,79 @@ def validate_scene(scene: YNode) -> list[Diagnostic]:
         problems += _fixture_problems(fixtures, _room_size(scene))
     if preset == "urdf" and not problems:
         problems += urdf_problems(scene)
+    if preset == "mjcf" and not problems:
+        problems += mjcf_problems(scene)
+    return problems
+
+
+def check_scene_engine(scene: dict, engine: str) -> None:
+    """InputError (at ``engine``) when a scene cannot be built on ``engine``: an MJCF file is MuJoCo's alone."""
+    if scene.get("preset") == "mjcf" and engine != "mujoco":
+        raise InputError.at("engine", f"scene preset 'mjcf' is MuJoCo's own file; run it with the mujoco engine "
+                                      f"(--engine mujoco, engine='mujoco'), not {engine}", line=0)
+
+
+def mjcf_problems(block: YNode) -> list[Diagnostic]:
+    """What is wrong with an ``mjcf`` fixture's file, joint and handle body, each at where it is written: the file
+    must be MJCF that MuJoCo compiles, the joint in it a slide or a hinge whose range's upper end is above 0, and
+    the handle's body moved by it."""
+    from pathlib import Path
+
+    file, joint, body = (block.value.get(key) for key in ("file", "joint", "handle_body"))
+    if file is None or joint is None or body is None or not all(isinstance(n.value, str) for n in (file, joint, body)):
+        return []  # check_block says what is missing
+    path = Path(file.value)
+    if not path.is_file():
+        return [Diagnostic(file.loc, f"no MJCF file at {file.value} (looked for {path.resolve()})")]
+    import xml.etree.ElementTree as ET
+
+    try:
+        root = ET.parse(path).getroot()
+    except ET.ParseError as exc:
+        return [Diagnostic(file.loc, f"{file.value} is not well-formed XML: {exc}")]
+    if root.tag != "mujoco":
+        return [Diagnostic(file.loc, f"{file.value} is not an MJCF file (its root element is <{root.tag}>, not "
+                                     "<mujoco>)" + ("; a URDF is preset urdf's" if root.tag == "robot" else ""))]
+    try:  # MuJoCo as the engine imports it, its headless OpenGL chosen first
+        from handlebt.sim.mujoco_world import mujoco
+    except ImportError:
+        return [Diagnostic(file.loc, "reading an MJCF file needs MuJoCo's Python package: pip install "
+                                     "'handlebt[mujoco]'")]
+    try:
+        model = mujoco.MjModel.from_xml_path(str(path))
+    except ValueError as exc:
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else "MuJoCo could not read it"
+        return [Diagnostic(file.loc, f"{file.value} is not an MJCF file MuJoCo compiles: {first}")]
+    joints = [model.joint(j).name for j in range(model.njnt)]
+    bodies = [model.body(b).name for b in range(1, model.nbody)]
+    problems = []
+    opening = None
+    if joint.value not in joints:
+        problems.append(Diagnostic(joint.loc, f"{file.value} has no joint {joint.value!r}"
+                                              f"{suggestion(joint.value, [n for n in joints if n])}; its joints: "
+                                              f"{', '.join(n for n in joints if n) or 'none'}"))
+    else:
+        index = joints.index(joint.value)
+        kind = int(model.jnt_type[index])
+        if kind not in (int(mujoco.mjtJoint.mjJNT_SLIDE), int(mujoco.mjtJoint.mjJNT_HINGE)):
+            problems.append(Diagnostic(joint.loc, f"joint {joint.value!r} is a {mujoco.mjtJoint(kind).name[6:].lower()}"
+                                                  " joint: the joint that opens it must be a slide (a drawer) or a "
+                                                  "hinge (a door)"))
+        elif not model.jnt_limited[index] or model.jnt_range[index][1] <= 0:
+            problems.append(Diagnostic(joint.loc, f"joint {joint.value!r} must open toward the upper end of its range "
+                                                  "(range=\"0 UPPER\", UPPER above 0: how far it opens)"))
+        else:
+            opening = int(model.jnt_bodyid[index])
+    if body.value not in bodies:
+        problems.append(Diagnostic(body.loc, f"{file.value} has no body {body.value!r}"
+                                             f"{suggestion(body.value, [n for n in bodies if n])}"))
+    elif opening is not None:
+        moved = bodies.index(body.value) + 1
+        while moved > 0 and moved != opening:
+            moved = int(model.body_parentid[moved])
+        if moved != opening:
+            problems.append(Diagnostic(body.loc, f"body {body.value!r} does not move with joint {joint.value!r}: the "
+                                                 "handle must be on what the joint opens"))
     return problems
 
 

@@ -176,7 +176,7 @@ def mirror_body(writer: _Writer, body: int, group: int, free: bool = False, insi
                 continue
             where = _frame(position, quaternion)
             out += (f"<geom name=\"{body_name(body, link)}g{index}\" {shape} {_pose_attrs(where)} "
-                    f'group="{COLLISION}" contype="{group}" conaffinity="{_affinity(group)}" '
+                    f'group="{COLLISION}" contype="{group}" conaffinity="{affinity(group)}" '
                     f'friction="{friction:.6g} 0.005 0.0001" priority="{priority}" rgba="0 0 0 0"/>')
         for index, data in enumerate(visual.get(link, [])):
             shape = writer.shape(data[2], data[3], data[4].decode(errors="replace"), "")
@@ -192,7 +192,8 @@ def mirror_body(writer: _Writer, body: int, group: int, free: bool = False, insi
     return link_xml(-1, np.eye(4))
 
 
-def _affinity(group: int) -> int:
+def affinity(group: int) -> int:
+    """The collision bits a group's geoms touch (see ``ROBOT_GROUP``)."""
     if group == ROBOT_GROUP:
         return WORLD_GROUP
     if group == WORLD_GROUP:

@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import os
 import sys
+import warnings
+from pathlib import Path
 from typing import Any
 
 if "mujoco" not in sys.modules:
@@ -26,15 +28,28 @@ import mujoco
 import numpy as np
 
 from handlebt.models.geometry import OrientedBox
+from handlebt.models.task import ArticulationKind
 from handlebt.sim.bullet import p
 from handlebt.sim.camera import FAR, NEAR, Frame, HeadCamera
-from handlebt.sim.mujoco_model import GeomOwner, body_name, mjcf_model, owner_of, quaternion_xyzw
+from handlebt.sim.mechanisms import Mechanism
+from handlebt.sim.mujoco_model import (
+    CONTACT_SOLIMP,
+    CONTACT_SOLREF,
+    WORLD_GROUP,
+    GeomOwner,
+    affinity,
+    body_name,
+    mjcf_model,
+    owner_of,
+    quaternion_xyzw,
+)
+from handlebt.sim.placement import Pose2D
 from handlebt.sim.robot import ARM_FORCES, FINGER_OPEN, MobileManipulator
-from handlebt.sim.scene_config import scene_from_dict
-from handlebt.sim.scenes import Articulation
+from handlebt.sim.scene_config import MjcfScene, scene_from_dict
+from handlebt.sim.scenes import Articulation, Scene
 from handlebt.sim.sensors import REALISTIC, SensorModel
 from handlebt.sim.stage import WRIST_SENSOR_JOINT
-from handlebt.sim.world import FINGERS_STILL, SUBSTEPS, SimWorld
+from handlebt.sim.world import FINGERS_STILL, SUBSTEPS, SimWorld, VisualShape
 
 MUJOCO_SUBSTEPS = 8
 """MuJoCo steps per control step (1/480 s each): its position servos are explicit springs, stable at the gains
@@ -60,21 +75,50 @@ if mujoco.get_mju_user_warning() is None:  # the program's own handler, where it
 UNDECLARED_FRICTION = 1.0  # N or N·m: what holds a moving joint no mechanism declares (PyBullet's idle motor)
 
 
-class MujocoEngine:
-    """One MuJoCo model and its data, and the maps from the robot's and the scene's joints and links to them."""
+MJCF_BODY = 1 << 20
+"""The body number an MJCF fixture's parts go by (its root -1, then its bodies in order), where PyBullet's bodies
+go by theirs: the referee, the segmentation and the recorder name every part by (body, link)."""
+MJCF_PREFIX = "fixture/"
 
-    def __init__(self, xml: str):
-        self.model = mujoco.MjModel.from_xml_string(xml)
-        self.data = mujoco.MjData(self.model)
-        self.owners: list[GeomOwner | None] = [owner_of(self.model.geom(g).name) for g in range(self.model.ngeom)]
+
+class MujocoEngine:
+    """One MuJoCo model and its data, and the maps from the robot's and the scene's (body, link) to its bodies,
+    joints and geoms."""
+
+    def __init__(self, model: Any):
+        self.model = model
+        self.data = mujoco.MjData(model)
+        self.bodies: dict[tuple[int, int], int] = {}
+        self.joints: dict[tuple[int, int], int] = {}
+        for b in range(model.nbody):
+            owner = owner_of(model.body(b).name + "g")
+            if owner is not None:
+                self.bodies[(owner.body, owner.link)] = b
+        for j in range(model.njnt):
+            name = model.joint(j).name
+            owner = owner_of(name[:-1] + "g") if name.endswith("j") else None
+            if owner is not None:
+                self.joints[(owner.body, owner.link)] = j
+        self.owners: list[GeomOwner | None] = [owner_of(model.geom(g).name) for g in range(model.ngeom)]
+        attached = [b for b in range(model.nbody) if model.body(b).name.startswith(MJCF_PREFIX)]
+        self.attached = {b: index - 1 for index, b in enumerate(attached)}  # an MJCF fixture's bodies: their links
+        for b, link in self.attached.items():
+            self.bodies[(MJCF_BODY, link)] = b
+        for j in range(model.njnt):
+            if int(model.jnt_bodyid[j]) in self.attached:
+                self.joints[(MJCF_BODY, self.attached[int(model.jnt_bodyid[j])])] = j
+        for g in range(model.ngeom):
+            part = self.attached.get(int(model.geom_bodyid[g]))
+            if part is not None:
+                self.owners[g] = GeomOwner(MJCF_BODY, part, not (model.geom_contype[g] or model.geom_conaffinity[g]))
         self.renderer: Any = None
 
     def body(self, body: int, link: int) -> int:
-        return mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, body_name(body, link))
+        return self.bodies[(body, link)]
 
     def joint(self, body: int, link: int) -> int:
         """MuJoCo's joint of the PyBullet joint ``link`` of ``body`` (-1 where that joint is fixed)."""
-        return mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_JOINT, f"{body_name(body, link)}j")
+        return self.joints.get((body, link), -1)
 
     def address(self, body: int, link: int) -> tuple[int, int]:
         """Where MuJoCo keeps the position and the velocity of the PyBullet joint ``link`` of ``body``."""
@@ -85,6 +129,29 @@ class MujocoEngine:
         if self.renderer is not None:
             self.renderer.close()
             self.renderer = None
+
+
+def _with_fixture(xml: str, cfg: MjcfScene) -> Any:
+    """The compiled model of ``xml`` with an MJCF fixture's bodies in it, its world frame ``distance`` ahead of the
+    origin: its geoms touch the robot, not each other (as a shipped fixture's parts), and the handle's friction
+    is the scene's and takes precedence, as every scene surface's does."""
+    spec = mujoco.MjSpec.from_string(xml)
+    fixture = mujoco.MjSpec.from_file(str(Path(cfg.file).resolve()))
+    spec.attach(fixture, frame=spec.worldbody.add_frame(pos=[cfg.distance, 0.0, 0.0]), prefix=MJCF_PREFIX)
+    handle = MJCF_PREFIX + cfg.handle_body
+    for geom in spec.geoms:
+        if not geom.parent.name.startswith(MJCF_PREFIX):
+            continue
+        if geom.contype or geom.conaffinity:
+            geom.contype, geom.conaffinity = WORLD_GROUP, affinity(WORLD_GROUP)
+            geom.priority = 1
+            if geom.parent.name == handle:
+                geom.friction = [cfg.handle_friction, geom.friction[1], geom.friction[2]]
+        geom.solref, geom.solimp = [float(v) for v in CONTACT_SOLREF.split()], [float(v) for v in
+                                                                                 CONTACT_SOLIMP.split()] + [0.5, 2.0]
+    with warnings.catch_warnings():  # the Panda's meshes lack texture coordinates, which nothing uses
+        warnings.filterwarnings("ignore", message=".*texture coordinate")
+        return spec.compile()
 
 
 class MujocoManipulator(MobileManipulator):
@@ -225,30 +292,72 @@ class MujocoWorld(SimWorld):
                                        *self.scene.mechanisms)}
         self._mechanisms = [(m, *engine.address(m.body, m.joint)) for m in declared.values()]
         held = {(m.body, m.joint) for m in declared.values()}
-        for body in self.furniture:  # a joint nothing declares: held as PyBullet's idle motor holds it
-            for j in range(p.getNumJoints(body, physicsClientId=self.client)):
-                if engine.joint(body, j) >= 0 and (body, j) not in held:
-                    engine.model.dof_frictionloss[engine.address(body, j)[1]] = UNDECLARED_FRICTION
+        for (body, link), joint in engine.joints.items():  # a joint nothing declares: held as PyBullet's idle motor
+            if body != self.robot.body and (body, link) not in held:
+                engine.model.dof_frictionloss[int(engine.model.jnt_dofadr[joint])] = UNDECLARED_FRICTION
         self._openings = {(art.body, art.joint): engine.address(art.body, art.joint)[0] for art in self.articulations}
 
     def _engine(self) -> MujocoEngine:
         assert self.engine is not None
         return self.engine
 
-    def _robot(self, pose: tuple[float, float, float]) -> MobileManipulator:
-        """Write the loaded scene and the robot as one MuJoCo model, and the robot in it at ``pose``."""
+    def _load_scene(self, config: Any, seed: int) -> tuple[Scene, Pose2D | None]:
+        """Load the scene's URDF onto the stage (an MJCF fixture: nothing), then write it and the robot as one
+        MuJoCo model, the MJCF fixture's bodies added as MuJoCo reads them."""
+        if isinstance(config, MjcfScene):
+            scene, start = Scene(MJCF_BODY, [], config.preset, []), None
+        else:
+            scene, start = super()._load_scene(config, seed)
         client, robot = self.client, self.stage.robot
         for j in range(p.getNumJoints(robot, physicsClientId=client)):  # the model's robot at its joints' zero
             p.resetJointState(robot, j, 0.0, physicsClientId=client)
         inside, parts = _robot_parts(client, robot)
-        scene = [body for body in (p.getBodyUniqueId(i, physicsClientId=client)
-                                   for i in range(p.getNumBodies(physicsClientId=client)))
-                 if body not in (robot, self.ground)]
-        xml = mjcf_model(client, robot, scene, self.control_dt / MUJOCO_SUBSTEPS, inside, parts, robot_gravcomp=True)
-        self.engine = MujocoEngine(xml)
-        robot_model = MujocoManipulator(client, robot, pose, self.engine)
+        loaded = [body for body in (p.getBodyUniqueId(i, physicsClientId=client)
+                                    for i in range(p.getNumBodies(physicsClientId=client)))
+                  if body not in (robot, self.ground)]
+        xml = mjcf_model(client, robot, loaded, self.control_dt / MUJOCO_SUBSTEPS, inside, parts, robot_gravcomp=True)
+        self.engine = MujocoEngine(_with_fixture(xml, config) if isinstance(config, MjcfScene)
+                                   else mujoco.MjModel.from_xml_string(xml))
+        mujoco.mj_forward(self.engine.model, self.engine.data)
+        if isinstance(config, MjcfScene):
+            scene.articulations.append(self._mjcf_articulation(config))
+        return scene, start
+
+    def _mjcf_articulation(self, cfg: MjcfScene) -> Articulation:
+        """What opens an MJCF fixture, from MuJoCo's reading of the file (checked before the run): its joint, its
+        handle's body and the box of that body's collision geoms in its own frame."""
+        engine = self._engine()
+        model, data = engine.model, engine.data
+        joint = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, MJCF_PREFIX + cfg.joint)
+        handle = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, MJCF_PREFIX + cfg.handle_body)
+        corners = []
+        for g in range(model.ngeom):
+            if int(model.geom_bodyid[g]) == handle and (model.geom_contype[g] or model.geom_conaffinity[g]):
+                centre, half = model.geom_aabb[g][:3], model.geom_aabb[g][3:]
+                box = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]) * half + centre
+                rotation = np.empty(9)
+                mujoco.mju_quat2Mat(rotation, model.geom_quat[g])
+                corners.append(box @ rotation.reshape(3, 3).T + model.geom_pos[g])
+        if not corners:
+            raise ValueError(f"the handle body {cfg.handle_body!r} has no geom that collides: the fingers could not "
+                             "hold it")
+        points = np.vstack(corners)
+        low, high = points.min(axis=0), points.max(axis=0)
+        door = int(model.jnt_type[joint]) == int(mujoco.mjtJoint.mjJNT_HINGE)
+        link = engine.attached[int(model.jnt_bodyid[joint])]
+        mechanism = Mechanism(MJCF_BODY, link, cfg.joint_friction)
+        return Articulation(cfg.joint, ArticulationKind.DOOR if door else ArticulationKind.DRAWER, MJCF_BODY, link,
+                            engine.attached[handle], cfg.handle_class, float(model.jnt_range[joint][1]),
+                            tuple((high - low) / 2), cfg.handle_friction,
+                            data.xaxis[joint].copy() if door else None, data.xanchor[joint].copy() if door else None,
+                            tuple((high + low) / 2), mechanism=mechanism)
+
+    def _robot(self, pose: tuple[float, float, float]) -> MobileManipulator:
+        """The robot in the MuJoCo model, at ``pose``."""
+        engine = self._engine()
+        robot_model = MujocoManipulator(self.client, self.stage.robot, pose, engine)
         for joint in robot_model.arm:
-            self.engine.model.dof_armature[robot_model.dof(joint)] = ARMATURE
+            engine.model.dof_armature[robot_model.dof(joint)] = ARMATURE
         return robot_model
 
     # -- time --------------------------------------------------------------------------------
@@ -333,13 +442,34 @@ class MujocoWorld(SimWorld):
         return float(self._engine().data.qpos[self._openings[(art.body, art.joint)]])
 
     def handle_box(self, art: Articulation) -> OrientedBox:
-        engine = self.engine
-        if engine is None:  # while the world is being built: as loaded, the same
-            return super().handle_box(art)
+        engine = self._engine()
         body = engine.body(art.body, art.handle_link)
         rotation = engine.data.xmat[body].reshape(3, 3).copy()
         return OrientedBox(engine.data.xpos[body] + rotation @ np.array(art.handle_offset), rotation,
                            np.array(art.handle_half))
+
+    def _visual_shapes_of(self, body_name: str, body: int) -> list[VisualShape]:
+        if body != MJCF_BODY:
+            return super()._visual_shapes_of(body_name, body)
+        model = self._engine().model  # an MJCF fixture's shapes, as MuJoCo reads them
+        kinds = {int(mujoco.mjtGeom.mjGEOM_BOX): "box", int(mujoco.mjtGeom.mjGEOM_CYLINDER): "cylinder",
+                 int(mujoco.mjtGeom.mjGEOM_SPHERE): "sphere"}
+        shapes = []
+        for g, owner in enumerate(self._engine().owners):
+            kind = kinds.get(int(model.geom_type[g]))
+            if owner is None or owner.body != MJCF_BODY or kind is None:
+                continue
+            half = model.geom_size[g]
+            size = {"box": tuple(2 * float(v) for v in half), "cylinder": (2 * float(half[1]), float(half[0])),
+                    "sphere": (float(half[0]),)}[kind]
+            name = model.body(int(model.geom_bodyid[g])).name.removeprefix(MJCF_PREFIX)
+            x, y, z = (float(v) for v in model.geom_pos[g])
+            qx, qy, qz, qw = (float(v) for v in quaternion_xyzw(model.geom_quat[g]))
+            r, gr, b, a = (float(v) for v in (model.mat_rgba[model.geom_matid[g]] if model.geom_matid[g] >= 0
+                                              else model.geom_rgba[g]))
+            shapes.append(VisualShape(MJCF_BODY, owner.link, f"{body_name}/{name}", kind, size, "", (x, y, z),
+                                      (qx, qy, qz, qw), (r, gr, b, a)))
+        return shapes
 
     def link_poses(self, links: list[tuple[int, int]]) -> tuple[np.ndarray, np.ndarray]:
         engine = self._engine()
@@ -395,4 +525,4 @@ def build_mujoco_world(scene: dict[str, Any], seed: int, gui: bool = False,
     return MujocoWorld(scene_from_dict(scene, seed), seed, gui=gui, sensors=sensors)
 
 
-__all__ = ["MUJOCO_SUBSTEPS", "SUBSTEPS", "MujocoWorld", "build_mujoco_world"]
+__all__ = ["MUJOCO_SUBSTEPS", "SUBSTEPS", "MujocoWorld", "build_mujoco_world", "mujoco"]

@@ -322,9 +322,27 @@ HANDLE_CLASSES = ("horizontal_bar", "vertical_bar", "knob", "lever")
 
 
 @dataclass
-class UrdfScene(RobotStart):
-    """Furniture of your own, read from a URDF file: the robot is told nothing of it; the joint that opens it and
-    its handle's link are named for the referee alone.
+class OwnFurniture(RobotStart):
+    """What furniture read from a file of your own shares, whatever its format: how it stands before the robot,
+    its joint's friction, its handle's, and its size for a room's layout."""
+
+    randomize: bool = _randomize()
+    handle_class: str = _f("horizontal_bar", "What kind of handle it is (the oracle detector's label; the CNN "
+                                             "sees for itself).", choices=HANDLE_CLASSES)
+    distance: float = _distance("its front")
+    joint_friction: float = _f(3.0, "Force (prismatic, N) or torque (revolute, N·m) resisting the joint.",
+                               lo=0.0, hi=100.0)
+    handle_friction: float = _handle_friction("the handle")
+    width: float = _f(0.6, "Its width along its front, for a room's layout (clutter and the robot's start keep "
+                           "clear of it).", unit="m", lo=0.1, hi=3.0)
+    depth: float = _f(0.6, "How far its body reaches behind its front, for a room's layout.", unit="m", lo=0.05,
+                      hi=2.0)
+
+
+@dataclass
+class UrdfScene(OwnFurniture):
+    """Furniture of your own, read from a URDF file (either engine): the robot is told nothing of it; the joint
+    that opens it and its handle's link are named for the referee alone.
 
     The file's root frame is the middle of the fixture's front at floor level, its front facing -x (toward the
     robot), z up: the robot stands in front of it as it does before the shipped fixtures, and a kitchen's
@@ -342,22 +360,33 @@ class UrdfScene(RobotStart):
     handle_link: str = field(kw_only=True, metadata={"doc": "The name of the handle's link (moved by the joint), "
                                                             "for the referee and the oracle detector's label."})
     preset: str = "urdf"
-    randomize: bool = _randomize()
-    handle_class: str = _f("horizontal_bar", "What kind of handle it is (the oracle detector's label; the CNN "
-                                             "sees for itself).", choices=HANDLE_CLASSES)
-    distance: float = _distance("its front")
-    joint_friction: float = _f(3.0, "Force (prismatic, N) or torque (revolute, N·m) resisting the joint.",
-                               lo=0.0, hi=100.0)
-    handle_friction: float = _handle_friction("the handle")
-    width: float = _f(0.6, "Its width along its front, for a room's layout (clutter and the robot's start keep "
-                           "clear of it).", unit="m", lo=0.1, hi=3.0)
-    depth: float = _f(0.6, "How far its body reaches behind its front, for a room's layout.", unit="m", lo=0.05,
-                      hi=2.0)
+
+
+@dataclass
+class MjcfScene(OwnFurniture):
+    """Furniture of your own, read from a MuJoCo file (MJCF; ``--engine mujoco`` alone): as ``urdf``, its joint
+    and its handle's body named for the referee alone.
+
+    The file's bodies are placed with its world frame at the middle of the fixture's front at floor level, its
+    front facing -x (toward the robot), z up; MuJoCo reads it with its own parser (its geoms, joints, inertias
+    and materials as written). The opening joint is a ``slide`` (a drawer) or a ``hinge`` (a door) with a range
+    whose upper end is above 0 (it opens toward it); the handle's body is what the fingers must hold. Its geoms
+    touch the robot and not each other, as a shipped fixture's parts do.
+    """
+
+    file: str = field(kw_only=True, metadata={"doc": "The MJCF file (relative to the working folder, or "
+                                                     "absolute)."})
+    joint: str = field(kw_only=True, metadata={"doc": "The name of the joint that opens it (slide: a drawer; "
+                                                      "hinge: a door; either opening toward the upper end of its "
+                                                      "range), for the referee."})
+    handle_body: str = field(kw_only=True, metadata={"doc": "The name of the handle's body (moved by the joint), "
+                                                            "for the referee and the oracle detector's label."})
+    preset: str = "mjcf"
 
 
 PRESETS: dict[str, type] = {"drawer": DrawerScene, "fridge": FridgeScene, "cabinet": CabinetScene,
                             "knob_cabinet": KnobCabinetScene, "lever_door": LeverDoorScene,
-                            "kitchen": KitchenScene, "urdf": UrdfScene}
+                            "kitchen": KitchenScene, "urdf": UrdfScene, "mjcf": MjcfScene}
 DEFAULT_PRESET = "drawer"
 FIXTURE_PRESETS = ("drawer", "fridge", "cabinet", "knob_cabinet", "lever_door")
 """The presets that are one fixture with the robot in front of it (``kitchen`` is a room of them)."""

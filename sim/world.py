@@ -20,11 +20,12 @@ from handlebt.models.task import EpisodeReport, GraspAttempt
 from handlebt.sim.bullet import p
 from handlebt.sim.camera import Frame, HeadCamera
 from handlebt.sim.kitchen import build_kitchen
+from handlebt.sim.placement import Pose2D
 from handlebt.sim.referee import Referee
 from handlebt.sim.robot import MobileManipulator
 from handlebt.sim.robot_interface import DriverFaults, Odometry, SensorFaults, robot_interface
 from handlebt.sim.scene_config import KitchenScene, scene_from_dict
-from handlebt.sim.scenes import Articulation, build_scene
+from handlebt.sim.scenes import Articulation, Scene, build_scene
 from handlebt.sim.sensors import REALISTIC, SensorModel, SensorState, sensor_model, travelled
 from handlebt.sim.stage import PHYSICS_HZ, WRIST_SENSOR_JOINT, acquire_stage, release_stage
 from handlebt.sim.visual_meshes import VisualMesh
@@ -87,14 +88,13 @@ class SimWorld:
         self.stage = acquire_stage(gui)
         self.client = self.stage.client
         self.ground = self.stage.ground
-        if isinstance(config, KitchenScene):  # a room: the robot starts where its layout puts it
-            self.scene, start = build_kitchen(config, self.client, seed)
-            self.articulations = self.scene.articulations
+        self.scene, room_start = self._load_scene(config, seed)
+        self.articulations = self.scene.articulations
+        if room_start is not None:  # a room: the robot starts where its layout puts it
             self.target: Articulation = self.articulations[0]
-            self.nominal_base = np.array(start)
+            self.nominal_base = np.array(room_start)
+            start = self.nominal_base
         else:  # one fixture: the robot starts near where it would stand to open it
-            self.scene = build_scene(config, self.client)
-            self.articulations = self.scene.articulations
             self.target = self.articulations[len(self.articulations) // 2]
             self.nominal_base = self.nominal_base_pose(self.target)
             start = self.nominal_base + np.array([config.start_dx, config.start_dy, np.radians(config.start_yaw)])
@@ -167,6 +167,13 @@ class SimWorld:
     def ground_truth(self) -> GroundTruth:
         """The simulator's truth about the last camera frame, for the oracle detector (an ablation)."""
         return GroundTruth(self)
+
+    def _load_scene(self, config: Any, seed: int) -> tuple[Scene, Pose2D | None]:
+        """Load the scene onto the stage: the scene, and where the robot starts in a room (None for one fixture,
+        whose start is drawn beside it)."""
+        if isinstance(config, KitchenScene):
+            return build_kitchen(config, self.client, seed)
+        return build_scene(config, self.client), None
 
     def _robot(self, pose: tuple[float, float, float]) -> MobileManipulator:
         """The robot, reset to stand at ``pose`` (the scene is built)."""
@@ -251,22 +258,27 @@ class SimWorld:
         """Every visual shape of the robot and the scene (meshes by file)."""
         shapes = []
         for body_name, body in (("robot", self.robot.body), *self.scene.drawn_bodies()):
-            names = {-1: p.getBodyInfo(body, physicsClientId=self.client)[0].decode(errors="replace")}
-            for j in range(p.getNumJoints(body, physicsClientId=self.client)):
-                names[j] = p.getJointInfo(body, j, physicsClientId=self.client)[12].decode(errors="replace")
-            for data in p.getVisualShapeData(body, physicsClientId=self.client):
-                geometry = GEOMETRY.get(data[2])
-                if geometry is None:
-                    continue
-                size = tuple(float(v) for v in data[3])
-                if geometry == "cylinder":
-                    size = size[:2]
-                elif geometry == "sphere":
-                    size = size[:1]
-                link = int(data[1])
-                shapes.append(VisualShape(body, link, f"{body_name}/{names[link]}", geometry, size,
-                                          data[4].decode(errors="replace"),
-                                          tuple(data[5]), tuple(data[6]), tuple(data[7])))
+            shapes += self._visual_shapes_of(body_name, body)
+        return shapes
+
+    def _visual_shapes_of(self, body_name: str, body: int) -> list[VisualShape]:
+        names = {-1: p.getBodyInfo(body, physicsClientId=self.client)[0].decode(errors="replace")}
+        for j in range(p.getNumJoints(body, physicsClientId=self.client)):
+            names[j] = p.getJointInfo(body, j, physicsClientId=self.client)[12].decode(errors="replace")
+        shapes = []
+        for data in p.getVisualShapeData(body, physicsClientId=self.client):
+            geometry = GEOMETRY.get(data[2])
+            if geometry is None:
+                continue
+            size = tuple(float(v) for v in data[3])
+            if geometry == "cylinder":
+                size = size[:2]
+            elif geometry == "sphere":
+                size = size[:1]
+            link = int(data[1])
+            shapes.append(VisualShape(body, link, f"{body_name}/{names[link]}", geometry, size,
+                                      data[4].decode(errors="replace"), tuple(data[5]), tuple(data[6]),
+                                      tuple(data[7])))
         return shapes
 
     def link_poses(self, links: list[tuple[int, int]]) -> tuple[np.ndarray, np.ndarray]:

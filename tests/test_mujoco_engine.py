@@ -126,3 +126,42 @@ def test_the_wrist_is_tared_on_a_settled_arm_not_one_still_stopping():
         assert np.linalg.norm(settled - at_rest) < 0.3 and np.max(np.abs(robot.arm_velocities())) < ARM_STILL
     finally:
         world.close()
+
+
+CHEST_MJCF = Path(__file__).parent / "furniture" / "chest.xml"
+
+
+def _mjcf_scene(tmp_path: Path, **changes: str) -> Path:
+    fields = {"preset": "mjcf", "file": str(CHEST_MJCF), "joint": "slide", "handle_body": "pull", **changes}
+    path = tmp_path / "chest.yaml"
+    path.write_text("".join(f"{key}: {value}\n" for key, value in fields.items()))
+    return path
+
+
+def test_furniture_from_your_own_mjcf_opens_on_mujoco_the_robot_told_nothing(tmp_path):
+    report = handlebt.run("open_drawer", scene=str(_mjcf_scene(tmp_path)), episodes=2, seed=100000, engine="mujoco",
+                          record=tmp_path / "chest.rrd")  # the recorder draws the file's own shapes
+    for episode in report.to_json()["episodes"]:
+        assert episode["status"] == "SUCCESS", episode["failure"]
+        assert episode["openings"] == {"slide": pytest.approx(episode["opened"])}  # the referee reads its joint
+        assert episode["opened"] >= 0.25 and episode["grasps"][-1]["articulation"] == "slide"
+
+
+def test_an_mjcf_file_is_mujocos_alone(tmp_path):
+    with pytest.raises(handlebt.InputError, match="scene preset 'mjcf' is MuJoCo's own file"):
+        handlebt.run("open_drawer", scene=str(_mjcf_scene(tmp_path)))
+
+
+@pytest.mark.parametrize("changes, where, message", [
+    ({"joint": "slid"}, "3:8", "has no joint 'slid' (did you mean 'slide'?); its joints: slide"),
+    ({"handle_body": "pul"}, "4:14", "has no body 'pul' (did you mean 'pull'?)"),
+    ({"handle_body": "carcass"}, "4:14", "body 'carcass' does not move with joint 'slide'"),
+    ({"file": "nowhere.xml"}, "2:7", "no MJCF file at nowhere.xml"),
+    ({"file": str(CHEST)}, "2:7", "is not an MJCF file (its root element is <robot>, not <mujoco>); a URDF is "
+                                  "preset urdf's"),
+])
+def test_an_mjcf_file_that_does_not_say_what_opens_is_refused_where_it_is_named(tmp_path, changes, where, message):
+    path = _mjcf_scene(tmp_path, **changes)
+    with pytest.raises(handlebt.InputError) as caught:
+        handlebt.run("open_drawer", scene=str(path), engine="mujoco")
+    assert f"{path}:{where}: " in str(caught.value) and message in str(caught.value)
