@@ -59,6 +59,7 @@ nav:
       - Your own node: tutorials/your-own-node.md
       - Your own robot: tutorials/your-own-robot.md
       - Your own kitchen: tutorials/kitchen.md
+      - Your own furniture: tutorials/your-own-furniture.md
       - Learning where to grasp: tutorials/learning.md
       - Groot2 and BehaviorTree.CPP: tutorials/groot-and-btcpp.md
   - Concepts:

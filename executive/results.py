@@ -399,7 +399,7 @@ TABLES = {table.name: table for table in (
         "from the same declarations; MuJoCo's own contacts, solver, servos and renderer). *Opened* is the "
         "referee's verdict from each engine's ground truth; the *peak force* is the referee's (the most net "
         "contact force between the robot and the furniture in an attempt). What differs between the engines, and "
-        "why, is on the [simulated world](../simulated-world.md#two-physics-engines) page.",
+        "why, is on the [simulated world](../concepts/simulated-world.md#two-physics-engines) page.",
         _engine_measurements(), _engine_rows),
     ResultsTable(
         "faults", "Recovering from injected faults",

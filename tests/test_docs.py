@@ -90,13 +90,15 @@ def tutorial_commands(page: Path) -> list[list[str]]:
 
 
 def written_files(page: Path) -> dict[str, str]:
-    """The files a page asks its reader to write: code blocks whose first line is ``# file: NAME``."""
-    return {match.group(1): body for _, body in BLOCK.findall(page.read_text(encoding="utf-8"))
-            if (match := re.match(r"# file: (\S+)\n", body))}
+    """The files a page asks its reader to write: code blocks whose first line is ``# file: NAME`` (in XML,
+    ``<!-- file: NAME -->``)."""
+    return {match.group(1) or match.group(2): body for _, body in BLOCK.findall(page.read_text(encoding="utf-8"))
+            if (match := re.match(r"(?:# file: (\S+)|<!-- file: (\S+) -->)\n", body))}
 
 
 TUTORIALS = ["getting-started.md", "tutorials/first-tree.md", "tutorials/tree-tests.md", "tutorials/learning.md",
-             "tutorials/groot-and-btcpp.md", "tutorials/your-own-robot.md", "tutorials/kitchen.md"]
+             "tutorials/groot-and-btcpp.md", "tutorials/your-own-robot.md", "tutorials/kitchen.md",
+             "tutorials/your-own-furniture.md"]
 
 
 @pytest.mark.slow
