@@ -143,7 +143,7 @@ class EpisodeReport:
     say which; ``grasped``: both fingers held a handle at some point; ``openings``: every articulation;
     ``scene``: every scene parameter the episode ran with, the drawn ones included; ``collisions``: how many
     times the robot's base and its arm (the hand aside, whose touches are its work) came into contact with the
-    furniture, a wall or the clutter, by part.
+    furniture, a wall or the clutter, by part; ``engine``: the physics engine that ran it.
     """
 
     grasped: bool = False
@@ -154,6 +154,7 @@ class EpisodeReport:
     scene: dict[str, Any] = field(default_factory=dict)
     grasps: list[GraspAttempt] = field(default_factory=list)
     collisions: dict[str, int] = field(default_factory=dict)
+    engine: str = "pybullet"
 
     @property
     def outcome(self) -> Outcome:
@@ -174,7 +175,7 @@ class EpisodeReport:
                 "kind": self.kind, "openings": dict(self.openings),
                 "scene": {k: list(v) if isinstance(v, tuple) else v for k, v in self.scene.items()},  # JSON's lists
                 "grasps": [a.to_json() for a in self.grasps], "outcome": str(self.outcome),
-                "collisions": dict(self.collisions)}
+                "collisions": dict(self.collisions), "engine": self.engine}
 
     def summary(self) -> str:
         return f"grasped={self.grasped} opened={format_opening(self.opened, self.kind)}"

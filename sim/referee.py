@@ -98,4 +98,4 @@ class Referee:
                              articulation=art.name, kind=art.kind,
                              openings={name: round(float(v), 6) for name, v in openings.items()},
                              scene=dataclasses.asdict(world.config), grasps=list(self.attempts),
-                             collisions=dict(self.collisions))
+                             collisions=dict(self.collisions), engine=world.engine_name)

@@ -80,6 +80,7 @@ class SimWorld:
     """One PyBullet world in DIRECT mode (or GUI), advanced one control step at a time."""
 
     control_dt = SUBSTEPS / PHYSICS_HZ
+    engine_name = "pybullet"
 
     def __init__(self, config: Any, seed: int, gui: bool = False, sensors: SensorModel = REALISTIC):
         self.config = config

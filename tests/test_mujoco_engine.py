@@ -31,7 +31,7 @@ def test_a_shipped_tree_opens_a_drawer_on_mujoco_from_the_cli():
                            "100000", "--no-record", "--json"], capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     (episode,) = json.loads(done.stdout)["episodes"]  # stdout is JSON alone: MuJoCo's own warnings are kept off it
-    assert episode["status"] == "SUCCESS" and episode["opened"] >= 0.2
+    assert episode["status"] == "SUCCESS" and episode["opened"] >= 0.2 and episode["engine"] == "mujoco"
     assert episode["grasps"][-1]["outcome"] == "grasp+pull"
 
 
