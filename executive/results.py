@@ -192,6 +192,21 @@ def _kitchen_measurements(episodes: int = 50) -> tuple[Measurement, ...]:
 
 
 def _engine_rows(results: dict[str, Any]) -> list[str]:
+    trees = {row: data for row, data in results.items() if not row.startswith("paper ")}
+    lines = _engine_tree_rows(trees)
+    for row, data in results.items():
+        if row.startswith("paper "):
+            lines += ["", f"The paper's experiment learned on {row.removeprefix('paper ')} (`bench paper`, as on the "
+                          "[paper's page](paper.md): each method trains on its own budget of training-split rollouts, "
+                          "then is scored on the test scenes by one grasp attempt and one pull each):", "",
+                      "| handle | method | training rollouts | grasped | grasped and opened |", "|---|---|---|---|---|"]
+            lines += [f"| {r['handle']} | {r['method']} | {r['training_rollouts']} | "
+                      f"{rate(r['grasps'], r['episodes'])} | **{rate(r['pulls'], r['episodes'])}** |"
+                      for r in data["rows"]]
+    return lines
+
+
+def _engine_tree_rows(results: dict[str, Any]) -> list[str]:
     lines = ["| tree | engine | opened by the 1st attempt | ≤ 6 attempts | tree succeeded | unreachable | "
              "attempts per episode | agreement | peak force, median | maximum | how the failures ended | "
              "wall time per episode |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -215,9 +230,13 @@ def _engine_rows(results: dict[str, Any]) -> list[str]:
 
 
 def _engine_measurements(episodes: int = 50) -> tuple[Measurement, ...]:
-    return tuple(Measurement(f"{tree} {engine}", ("run", tree, "--engine", engine, "--episodes", str(episodes),
-                                                  "--seed", str(TEST_SEEDS), "--json", "--no-record"))
-                 for tree in TREES for engine in ENGINES)
+    rows = [Measurement(f"{tree} {engine}", ("run", tree, "--engine", engine, "--episodes", str(episodes),
+                                             "--seed", str(TEST_SEEDS), "--json", "--no-record"))
+            for tree in TREES for engine in ENGINES]
+    rows.append(Measurement("paper mujoco", ("bench", "paper", "--engine", "mujoco", "--split", "test", "--handle",
+                                             "drawer", "--handle", "fridge", "--episodes", "20", "--workers", "2",
+                                             "--out", "runs/bench-paper-mujoco", "--json")))
+    return tuple(rows)
 
 
 def _fault_rows(results: dict[str, Any]) -> list[str]:
