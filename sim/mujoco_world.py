@@ -57,7 +57,11 @@ that hold the arm within a millimetre only at this step."""
 BASE_SERVO = (2.0e5, 1.2e4, 5000.0)  # kp (N/m, N·m/rad), kv, force limit of each base joint
 ARM_SERVO = ((6000.0, 120.0), (6000.0, 120.0), (6000.0, 120.0), (6000.0, 120.0), (1500.0, 25.0), (1500.0, 25.0),
              (1500.0, 25.0))  # kp (N·m/rad), kv (N·m·s/rad) of each arm joint; force limits: the Panda's
-FINGER_SERVO = (3000.0, 30.0)  # kp (N/m), kv (N·s/m); the force limit is the gripper's commanded force
+FINGER_SERVO = (20.0, 2000.0)
+"""Each finger's velocity servo, as PyBullet's (and a gripper's) motor is: its speed set to ``gain`` (1/s) times
+how far it is from its target, within the commanded speed, driven with ``kv`` (N·s/m) up to the commanded force.
+A finger stopped on a handle short of its target so squeezes with the whole commanded force, where a position
+servo would squeeze with its stiffness times the shortfall (half of it on a 12 mm bar, measured)."""
 ARMATURE = 0.1  # kg·m²: each arm joint's reflected rotor inertia (the Panda's are ~0.1-0.3)
 FINGER_LINKS = ("panda_leftfinger", "panda_rightfinger")
 
@@ -184,9 +188,17 @@ class MujocoManipulator(MobileManipulator):
             self._target[joint], self._speed[joint] = float(target), float(speed)
 
     def before_substep(self, dt: float) -> None:
-        """Move each servo's setpoint toward its target, no faster than its commanded speed."""
-        ctrl = self.engine.data.ctrl
+        """Move each position servo's setpoint toward its target, no faster than its commanded speed; set each
+        finger's speed toward its target."""
+        ctrl, qpos = self.engine.data.ctrl, self.engine.data.qpos
+        gain = FINGER_SERVO[0]
+        for joint in self.fingers:
+            speed = self._speed[joint]
+            toward = gain * (self._target[joint] - qpos[self._qpos[joint]])
+            ctrl[self._actuator[joint]] = min(max(toward, -speed), speed)
         for joint, target in self._target.items():
+            if joint in self.fingers:
+                continue
             now = self._reference[joint]
             step = self._speed[joint] * dt
             now = min(max(target, now - step), now + step)
@@ -262,10 +274,11 @@ def _robot_parts(client: int, robot: int) -> tuple[dict[int, str], str]:
         servos.append((joints[name], kp, kv, force))
     for i, ((kp, kv), force) in enumerate(zip(ARM_SERVO, ARM_FORCES, strict=True)):
         servos.append((joints[f"panda_joint{i + 1}"], kp, kv, force))
-    for name in ("panda_finger_joint1", "panda_finger_joint2"):
-        servos.append((joints[name], *FINGER_SERVO, 20.0))
     actuators = "".join(f'<position name="servo{j}" joint="{body_name(robot, j)}j" kp="{kp:g}" kv="{kv:g}" '
                         f'forcerange="{-force:g} {force:g}"/>' for j, kp, kv, force in servos)
+    actuators += "".join(f'<velocity name="servo{joints[name]}" joint="{body_name(robot, joints[name])}j" '
+                         f'kv="{FINGER_SERVO[1]:g}" forcerange="-20 20"/>'
+                         for name in ("panda_finger_joint1", "panda_finger_joint2"))
     sensors = '<force name="wrist_force" site="wrist"/><torque name="wrist_torque" site="wrist"/>'
     return inside, f"<actuator>{actuators}</actuator><sensor>{sensors}</sensor>"
 

@@ -20,6 +20,7 @@ pytest.importorskip("handlebt.sim.mujoco_world")  # it, not mujoco, first: it pi
 
 from handlebt.behaviours.motions import ARM_STILL, CartesianMove, Settle
 from handlebt.behaviours.robot import Robot
+from handlebt.executive.bench.scripted import scripted_open
 from handlebt.sim.mujoco_world import build_mujoco_world
 from handlebt.sim.world import build_world
 
@@ -165,3 +166,18 @@ def test_an_mjcf_file_that_does_not_say_what_opens_is_refused_where_it_is_named(
     with pytest.raises(handlebt.InputError) as caught:
         handlebt.run("open_drawer", scene=str(path), engine="mujoco")
     assert f"{path}:{where}: " in str(caught.value) and message in str(caught.value)
+
+
+def test_fingers_stopped_on_a_handle_squeeze_it_with_the_force_commanded():
+    """A gripper's motor drives its fingers toward their target with up to the commanded force: stopped on a bar,
+    they squeeze with all of it. (The first MuJoCo fingers were position servos, which squeezed a 12 mm bar with
+    their stiffness times the shortfall, about half; the grips slipped twice as often as PyBullet's.)"""
+    world = build_mujoco_world({"preset": "drawer", "randomize": False, "bar_radius": 0.005}, 100004)
+    try:
+        result = scripted_open(world, pull=0.0, grip_force=30.0)
+        assert result.grasped, result.failed_at
+        squeeze = world.robot_interface().finger_efforts()
+        assert squeeze == pytest.approx([30.0, 30.0], abs=1.5)
+        assert world.robot_interface().finger_gap() > 0.008  # on the 10 mm bar, not closed past it
+    finally:
+        world.close()
