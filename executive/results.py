@@ -192,8 +192,14 @@ def _kitchen_measurements(episodes: int = 50) -> tuple[Measurement, ...]:
 
 
 def _engine_rows(results: dict[str, Any]) -> list[str]:
-    trees = {row: data for row, data in results.items() if not row.startswith("paper ")}
+    trees = {row: data for row, data in results.items() if not row.startswith(("paper ", "perception "))}
     lines = _engine_tree_rows(trees)
+    looks = {row.removeprefix("perception "): data for row, data in results.items() if row.startswith("perception ")}
+    if looks:
+        lines += ["", "One look with the shipped detector (trained on PyBullet's renders alone) from where each test "
+                      "scene puts the robot (`bench perception`, as on [its page](perception.md)), on each engine's "
+                      "renders:", ""]
+        lines += _perception_rows(looks)
     for row, data in results.items():
         if row.startswith("paper "):
             lines += ["", f"The paper's experiment learned on {row.removeprefix('paper ')} (`bench paper`, as on the "
@@ -233,6 +239,8 @@ def _engine_measurements(episodes: int = 50) -> tuple[Measurement, ...]:
     rows = [Measurement(f"{tree} {engine}", ("run", tree, "--engine", engine, "--episodes", str(episodes),
                                              "--seed", str(TEST_SEEDS), "--json", "--no-record"))
             for tree in TREES for engine in ENGINES]
+    rows += [Measurement(f"perception {engine}", ("bench", "perception", "--engine", engine, "--split", "test",
+                                                  "--json")) for engine in ENGINES]
     rows.append(Measurement("paper mujoco", ("bench", "paper", "--engine", "mujoco", "--split", "test", "--handle",
                                              "drawer", "--handle", "fridge", "--episodes", "20", "--workers", "2",
                                              "--out", "runs/bench-paper-mujoco", "--json")))
