@@ -27,8 +27,8 @@ ROBOT_GROUP, WORLD_GROUP, FLOOR_GROUP = 2, 4, 1
 self-collision); a scene's links touch the robot, not each other's (a drawer slides within its carcass, as in
 PyBullet); the floor touches the scene, not the robot's base, which the virtual joints carry above it."""
 COLLISION, VISUAL = 3, 1  # geom groups: MuJoCo's renderer draws groups 0-2 only, so collision shapes stay unseen
-CONTACT_SOLREF = "0.005 1"
-CONTACT_SOLIMP = "0.95 0.99 0.001"
+CONTACT_SOLREF = (0.005, 1.0)
+CONTACT_SOLIMP = (0.95, 0.99, 0.001, 0.5, 2.0)
 """MuJoCo's contacts are soft; at its default (a 20 ms time constant) a 40 N grip sinks millimetres into a bar and
 rolls off it. These make them as stiff as the step allows (a time constant of two steps), rigid within 1 mm."""
 JOINT_TYPES = {p.JOINT_REVOLUTE: "hinge", p.JOINT_PRISMATIC: "slide"}
@@ -75,7 +75,7 @@ def _numbers(values) -> str:
 
 
 class _Writer:
-    """Collects the MJCF of bodies, their mesh assets and their excluded pairs."""
+    """Collects the mesh assets the bodies' shapes use, each file and scale once."""
 
     def __init__(self, client: int):
         self.client = client
@@ -91,7 +91,7 @@ class _Writer:
         return "".join(f"<mesh name={quoteattr(name)} file={quoteattr(file)} scale=\"{_numbers(scale)}\"/>"
                        for (file, scale), name in self.meshes.items())
 
-    def shape(self, kind: int, dims, filename: str, name: str) -> str | None:
+    def shape(self, kind: int, dims, filename: str) -> str | None:
         """The MJCF type and size of a PyBullet shape; None for a shape MuJoCo is not given (a plane)."""
         if kind == p.GEOM_BOX:
             return f'type="box" size="{_numbers(np.asarray(dims[:3]) / 2)}"'
@@ -171,7 +171,7 @@ def mirror_body(writer: _Writer, body: int, group: int, free: bool = False, insi
                 where = inertial_frame @ _frame(data[5], data[6])
                 shapes.append((data[2], data[3], data[4], where[:3, 3], Rotation.from_matrix(where[:3, :3]).as_quat()))
         for index, (kind, dims, filename, position, quaternion) in enumerate(shapes):
-            shape = writer.shape(kind, dims, filename.decode(errors="replace"), "")
+            shape = writer.shape(kind, dims, filename.decode(errors="replace"))
             if shape is None:
                 continue
             where = _frame(position, quaternion)
@@ -179,7 +179,7 @@ def mirror_body(writer: _Writer, body: int, group: int, free: bool = False, insi
                     f'group="{COLLISION}" contype="{group}" conaffinity="{affinity(group)}" '
                     f'friction="{friction:.6g} 0.005 0.0001" priority="{priority}" rgba="0 0 0 0"/>')
         for index, data in enumerate(visual.get(link, [])):
-            shape = writer.shape(data[2], data[3], data[4].decode(errors="replace"), "")
+            shape = writer.shape(data[2], data[3], data[4].decode(errors="replace"))
             if shape is None:
                 continue
             out += (f"<geom name=\"{body_name(body, link)}v{index}\" {shape} {_pose_attrs(_frame(data[5], data[6]))} "
@@ -216,7 +216,7 @@ def mjcf_model(client: int, robot: int, scene_bodies: list[int], timestep: float
     return ('<mujoco model="handlebt"><compiler angle="radian" autolimits="true" inertiafromgeom="false" '
             'boundmass="1e-4" boundinertia="1e-7"/>'
             f'<option timestep="{timestep:.8g}" integrator="implicitfast" cone="elliptic" impratio="10"/>'
-            f'<default><geom solref="{CONTACT_SOLREF}" solimp="{CONTACT_SOLIMP}"/></default>'
+            f'<default><geom solref="{_numbers(CONTACT_SOLREF)}" solimp="{_numbers(CONTACT_SOLIMP)}"/></default>'
             '<statistic extent="1" center="0 0 1"/>'
             '<visual><map znear="0.05" zfar="6"/><quality shadowsize="0"/>'
             '<headlight ambient="0.35 0.35 0.35" diffuse="0.55 0.55 0.55" specular="0 0 0"/></visual>'

@@ -4,7 +4,8 @@ Use ``build_mujoco_world`` (``--engine mujoco``) where ``handlebt.sim.world.buil
 the same ``scene:`` block and seed, builds the same scene from the same declarations, gives the skills the same
 robot interface (``handlebt.behaviours.robot``), and the referee scores from MuJoCo's ground truth. Everything
 that moves is MuJoCo's own: contacts (soft, with elliptic friction cones), the solver, the joints' motors
-(position servos, velocity-limited as the robot's driver limits them), the mechanisms' friction and springs
+(the arm's and the base's position servos, velocity-limited as the robot's driver limits them; the fingers'
+velocity servos, up to the commanded force), the mechanisms' friction and springs
 (each joint's ``frictionloss`` and an applied force, from the same ``Mechanism``), and the camera's renderer
 (OpenGL through EGL, headless). What is shared is what a real robot would share: the robot's own kinematic
 model (its IK and the efforts it expects), the sensor model and the faults.
@@ -151,8 +152,7 @@ def _with_fixture(xml: str, cfg: MjcfScene) -> Any:
             geom.priority = 1
             if geom.parent.name == handle:
                 geom.friction = [cfg.handle_friction, geom.friction[1], geom.friction[2]]
-        geom.solref, geom.solimp = [float(v) for v in CONTACT_SOLREF.split()], [float(v) for v in
-                                                                                 CONTACT_SOLIMP.split()] + [0.5, 2.0]
+        geom.solref, geom.solimp = list(CONTACT_SOLREF), list(CONTACT_SOLIMP)
     with warnings.catch_warnings():  # the Panda's meshes lack texture coordinates, which nothing uses
         warnings.filterwarnings("ignore", message=".*texture coordinate")
         return spec.compile()
@@ -295,8 +295,6 @@ class MujocoWorld(SimWorld):
         self.engine: MujocoEngine | None = None
         super().__init__(config, seed, gui=False, sensors=sensors)
         engine = self._engine()
-        self._robot_geoms = {g for g, owner in enumerate(engine.owners)
-                             if owner is not None and not owner.visual and owner.body == self.robot.body}
         links = self.robot.link_index
         self._finger_links = tuple(links[name] for name in FINGER_LINKS)
         self._furniture = frozenset(self.furniture)
