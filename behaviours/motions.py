@@ -55,8 +55,15 @@ class Motion:
         self.state, self.reason, self.detail = MotionState.FAILED, reason, detail
         return self.state
 
+    ends_at_timeout = False
+    """Whether running out of time ends the motion as done rather than failed (one that waits for something that
+    may not quite happen, and whose result is checked after it)."""
+
     def step(self) -> MotionState:
         if self.state != MotionState.RUNNING:
+            return self.state
+        if self.ends_at_timeout and self.elapsed + self.robot.control_dt > self.timeout:
+            self.state = MotionState.DONE
             return self.state
         self.elapsed += self.robot.control_dt
         if self.elapsed > self.timeout:
@@ -281,11 +288,7 @@ class Settle(Motion):
         self.robot.command_arm(self.robot.arm_setpoint)
         self.still = 0
 
-    def step(self) -> MotionState:
-        if self.state == MotionState.RUNNING and self.elapsed + self.robot.control_dt > self.timeout:
-            self.state = MotionState.DONE
-            return self.state
-        return super().step()
+    ends_at_timeout = True
 
     def _step(self) -> MotionState:
         moving = float(np.max(np.abs(self.robot.arm_velocities())))
@@ -307,13 +310,9 @@ class GripperMove(Motion):
         self.last_gap = self.robot.finger_gap()
         self.still = 0
 
-    def step(self) -> MotionState:
-        # Fingers still creeping after the timeout have closed as far as they will: whether they
-        # hold is for the grasp check to say, so running out of time is not a failure here.
-        if self.state == MotionState.RUNNING and self.elapsed + self.robot.control_dt > self.timeout:
-            self.state = MotionState.DONE
-            return self.state
-        return super().step()
+    # Fingers still creeping after the timeout have closed as far as they will: whether they
+    # hold is for the grasp check to say, so running out of time is not a failure here.
+    ends_at_timeout = True
 
     def _step(self) -> MotionState:
         gap = self.robot.finger_gap()

@@ -11,6 +11,8 @@ import functools
 import math
 from collections.abc import Callable
 from functools import cache
+from pathlib import Path
+from typing import Any
 
 from handlebt.executive.core.diagnostics import Diagnostic, InputError, suggestion
 from handlebt.executive.core.params import Param, check_block, params_of
@@ -118,23 +120,11 @@ def mjcf_problems(block: YNode) -> list[Diagnostic]:
     """What is wrong with an ``mjcf`` fixture's file, joint and handle body, each at where it is written: the file
     must be MJCF that MuJoCo compiles, the joint in it a slide or a hinge whose range's upper end is above 0, and
     the handle's body moved by it."""
-    from pathlib import Path
-
     file, joint, body = (block.value.get(key) for key in ("file", "joint", "handle_body"))
-    if file is None or joint is None or body is None or not all(isinstance(n.value, str) for n in (file, joint, body)):
-        return []  # check_block says what is missing
-    path = Path(file.value)
-    if not path.is_file():
-        return [Diagnostic(file.loc, f"no MJCF file at {file.value} (looked for {path.resolve()})")]
-    import xml.etree.ElementTree as ET
-
-    try:
-        root = ET.parse(path).getroot()
-    except ET.ParseError as exc:
-        return [Diagnostic(file.loc, f"{file.value} is not well-formed XML: {exc}")]
-    if root.tag != "mujoco":
-        return [Diagnostic(file.loc, f"{file.value} is not an MJCF file (its root element is <{root.tag}>, not "
-                                     "<mujoco>)" + ("; a URDF is preset urdf's" if root.tag == "robot" else ""))]
+    read = _fixture_file(file, joint, body, "mujoco", "an MJCF file")
+    if isinstance(read, list):
+        return read
+    path = read[1]
     try:  # MuJoCo as the engine imports it, its headless OpenGL chosen first
         from handlebt.sim.mujoco_world import mujoco
     except ImportError:
@@ -178,26 +168,40 @@ def mjcf_problems(block: YNode) -> list[Diagnostic]:
     return problems
 
 
+def _fixture_file(file: YNode | None, joint: YNode | None, handle: YNode | None, root: str,
+                  what: str) -> list[Diagnostic] | tuple[Any, Path]:
+    """A fixture file's XML root and path, once its scene names the file, the joint and the handle as text (else
+    no problem: check_block says what is missing); the problem, at the file's line, when the file is not there,
+    not XML, or its root element is not ``root``."""
+    import xml.etree.ElementTree as ET
+
+    if file is None or joint is None or handle is None or not all(isinstance(n.value, str)
+                                                                  for n in (file, joint, handle)):
+        return []
+    path = Path(file.value)
+    kind = "URDF" if root == "robot" else "MJCF"
+    if not path.is_file():
+        return [Diagnostic(file.loc, f"no {kind} file at {file.value} (looked for {path.resolve()})")]
+    try:
+        element = ET.parse(path).getroot()
+    except ET.ParseError as exc:
+        return [Diagnostic(file.loc, f"{file.value} is not well-formed XML: {exc}")]
+    if element.tag != root:
+        other = {"robot": "; a URDF is preset urdf's", "mujoco": "; an MJCF file is preset mjcf's"}.get(element.tag, "")
+        return [Diagnostic(file.loc, f"{file.value} is not {what} (its root element is <{element.tag}>, not "
+                                     f"<{root}>){other}")]
+    return element, path
+
+
 def urdf_problems(block: YNode) -> list[Diagnostic]:
     """What is wrong with a ``urdf`` fixture's file, joint and handle link, each at where it is written: the
     file must be a URDF, the joint in it prismatic or revolute with an upper limit above 0 (it opens toward it),
     and the handle's link moved by it."""
-    import xml.etree.ElementTree as ET
-    from pathlib import Path
-
     file, joint, link = (block.value.get(key) for key in ("file", "joint", "handle_link"))
-    if file is None or joint is None or link is None or not all(isinstance(n.value, str)
-                                                                for n in (file, joint, link)):
-        return []  # check_block says what is missing
-    path = Path(file.value)
-    if not path.is_file():
-        return [Diagnostic(file.loc, f"no URDF file at {file.value} (looked for {path.resolve()})")]
-    try:
-        robot = ET.parse(path).getroot()
-    except ET.ParseError as exc:
-        return [Diagnostic(file.loc, f"{file.value} is not well-formed XML: {exc}")]
-    if robot.tag != "robot":
-        return [Diagnostic(file.loc, f"{file.value} is not a URDF (its root element is <{robot.tag}>, not <robot>)")]
+    read = _fixture_file(file, joint, link, "robot", "a URDF")
+    if isinstance(read, list):
+        return read
+    robot = read[0]
     joints = {j.get("name"): j for j in robot.findall("joint")}
     links = {item.get("name") for item in robot.findall("link")}
     problems = []
