@@ -192,8 +192,13 @@ def _kitchen_measurements(episodes: int = 50) -> tuple[Measurement, ...]:
 
 
 def _engine_rows(results: dict[str, Any]) -> list[str]:
-    trees = {row: data for row, data in results.items() if not row.startswith(("paper ", "perception "))}
+    trees = {row: data for row, data in results.items() if not row.startswith(("paper ", "perception ", "kitchen "))}
     lines = _engine_tree_rows(trees)
+    rooms = {row.removeprefix("kitchen "): data for row, data in results.items() if row.startswith("kitchen ")}
+    if rooms:
+        lines += ["", "The kitchen trees on MuJoCo, on the 50 test kitchens (as on [the kitchen page](kitchen.md), "
+                      "where PyBullet's are):", ""]
+        lines += _kitchen_rows(rooms)
     looks = {row.removeprefix("perception "): data for row, data in results.items() if row.startswith("perception ")}
     if looks:
         lines += ["", "One look with the shipped detector (trained on PyBullet's renders alone) from where each test "
@@ -239,6 +244,9 @@ def _engine_measurements(episodes: int = 50) -> tuple[Measurement, ...]:
     rows = [Measurement(f"{tree} {engine}", ("run", tree, "--engine", engine, "--episodes", str(episodes),
                                              "--seed", str(TEST_SEEDS), "--json", "--no-record"))
             for tree in TREES for engine in ENGINES]
+    rows += [Measurement(f"kitchen {tree} {goal}", ("run", tree, "--engine", "mujoco", "--episodes", str(episodes),
+                                                    "--seed", str(TEST_SEEDS), "--json", "--no-record"))
+             for tree, goal in (("open_fridge_in_kitchen", "fridge"), ("open_drawers_in_kitchen", "every drawer"))]
     rows += [Measurement(f"perception {engine}", ("bench", "perception", "--engine", engine, "--split", "test",
                                                   "--json")) for engine in ENGINES]
     rows.append(Measurement("paper mujoco", ("bench", "paper", "--engine", "mujoco", "--split", "test", "--handle",
