@@ -249,9 +249,8 @@ def _engine_measurements(episodes: int = 50) -> tuple[Measurement, ...]:
              for tree, goal in (("open_fridge_in_kitchen", "fridge"), ("open_drawers_in_kitchen", "every drawer"))]
     rows += [Measurement(f"perception {engine}", ("bench", "perception", "--engine", engine, "--split", "test",
                                                   "--json")) for engine in ENGINES]
-    rows.append(Measurement("paper mujoco", ("bench", "paper", "--engine", "mujoco", "--split", "test", "--handle",
-                                             "drawer", "--handle", "fridge", "--episodes", "20", "--workers", "2",
-                                             "--out", "runs/bench-paper-mujoco", "--json")))
+    rows.append(Measurement("paper mujoco", ("bench", "paper", "--engine", "mujoco", "--split", "test", "--replicate",
+                                             "0", "--workers", "2", "--out", "runs/bench-paper-mujoco", "--json")))
     return tuple(rows)
 
 
