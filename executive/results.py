@@ -78,6 +78,26 @@ def opened_within(episode: dict[str, Any], attempts: int) -> bool:
     return any(g.get("outcome") == "grasp+pull" for g in episode.get("grasps", [])[:attempts])
 
 
+def _run_command(tree: str, episodes: int, *extra: str, engine: str | None = None) -> tuple[str, ...]:
+    """``handlebt run TREE`` on the test scenes, its result as JSON (a tree row's measurement)."""
+    return ("run", tree, *(("--engine", engine) if engine else ()), "--episodes", str(episodes), "--seed",
+            str(TEST_SEEDS), "--json", "--no-record", *extra)
+
+
+def _peak_force_cells(episodes: list[dict[str, Any]]) -> str:
+    """The median and the maximum of the episodes' attempts' peak forces, as two cells."""
+    peaks = [g["peak_force"] for e in episodes for g in e.get("grasps", []) if g.get("peak_force") is not None]
+    return f"{statistics.median(peaks):.0f} N | {max(peaks):.0f} N" if peaks else "– | –"
+
+
+def _failure_reasons(episodes: list[dict[str, Any]]) -> Counter[str | None]:
+    return Counter((e.get("failure") or {}).get("reason") for e in episodes if e["status"] != "SUCCESS")
+
+
+def _failure_cell(reasons: Counter[str | None]) -> str:
+    return ", ".join(f"`{reason}` {count}" for reason, count in reasons.most_common()) or "–"
+
+
 def _tree_rows(results: dict[str, Any]) -> list[str]:
     lines = ["| tree | sampling | scenes | senses | pull | opened by the 1st attempt | ≤ 3 attempts | "
              "≤ 6 (after looking again) | tree succeeded | unreachable | attempts per episode | agreement | "
@@ -98,8 +118,7 @@ def _tree_rows(results: dict[str, Any]) -> list[str]:
         senses = next((c.removesuffix(" senses") for c in changes if c.endswith(" senses")), "realistic")
         pull = next((c.removesuffix(" pull") for c in changes if c.endswith(" pull")), "compliant")
         scenes = ", ".join(c for c in changes if not c.endswith((" senses", " pull"))) or "default"
-        peaks = [g["peak_force"] for e in episodes for g in e.get("grasps", []) if g.get("peak_force") is not None]
-        force = f"{statistics.median(peaks):.0f} N | {max(peaks):.0f} N" if peaks else "– | –"
+        force = _peak_force_cells(episodes)
         needs = [g["needed_force"] for e in episodes for g in e.get("grasps", []) if g.get("needed_force") is not None]
         force += f" | {statistics.median(needs):.0f} N" if needs else " | –"
         lines.append(f"| {tree} | {sampling} | {scenes} | {senses} | {pull} | {rate(within[1], n)} | "
@@ -113,7 +132,7 @@ TREES = ("open_drawer", "open_fridge", "open_lever_door", "open_knob_cabinet")
 
 def _tree_measurements(episodes: int = 50) -> tuple[Measurement, ...]:
     def command(tree: str, *extra: str) -> tuple[str, ...]:
-        return ("run", tree, "--episodes", str(episodes), "--seed", str(TEST_SEEDS), "--json", "--no-record", *extra)
+        return _run_command(tree, episodes, *extra)
 
     rows = [Measurement(f"{tree} {sampling}", command(tree, *extra))
             for tree in TREES for sampling, extra in (("learned", ()), ("uniform", ("--set", "model=null")))]
@@ -168,8 +187,7 @@ def _kitchen_rows(results: dict[str, Any]) -> list[str]:
         times = {part: [sum(e.get("time", {}).get(c, 0.0) for c in categories) for e in episodes]
                  for part, categories in (("search", ("base", "perception")), ("drive", ("navigation",)),
                                           ("open", ("grasping", "articulation")))}
-        reasons = Counter((e.get("failure") or {}).get("reason") for e in episodes if e["status"] != "SUCCESS")
-        failures = ", ".join(f"`{reason}` {count}" for reason, count in reasons.most_common()) or "–"
+        failures = _failure_cell(_failure_reasons(episodes))
         senses = variant.removesuffix(")").removesuffix(" senses") or "realistic"
         wall = sum(e["wall_time"] for e in episodes) / n
         lines.append(f"| {tree} | {goal} | {senses} | **{rate(done, n)}** | {rate(succeeded, n)} | {rate(clear, n)} | "
@@ -180,7 +198,7 @@ def _kitchen_rows(results: dict[str, Any]) -> list[str]:
 
 def _kitchen_measurements(episodes: int = 50) -> tuple[Measurement, ...]:
     def command(tree: str, *extra: str) -> tuple[str, ...]:
-        return ("run", tree, "--episodes", str(episodes), "--seed", str(TEST_SEEDS), "--json", "--no-record", *extra)
+        return _run_command(tree, episodes, *extra)
 
     rows = [Measurement("open_fridge_in_kitchen fridge", command("open_fridge_in_kitchen")),
             Measurement("open_drawers_in_kitchen every drawer", command("open_drawers_in_kitchen"))]
@@ -227,11 +245,9 @@ def _engine_tree_rows(results: dict[str, Any]) -> list[str]:
         n = len(episodes)
         within = {k: sum(opened_within(e, k) for e in episodes) for k in (1, 6)}
         succeeded = sum(e["status"] == "SUCCESS" for e in episodes)
-        reasons = Counter((e.get("failure") or {}).get("reason") for e in episodes if e["status"] != "SUCCESS")
-        unreachable = reasons.get("unreachable", 0)
-        failures = ", ".join(f"`{reason}` {count}" for reason, count in reasons.most_common()) or "–"
-        peaks = [g["peak_force"] for e in episodes for g in e.get("grasps", []) if g.get("peak_force") is not None]
-        force = f"{statistics.median(peaks):.0f} N | {max(peaks):.0f} N" if peaks else "– | –"
+        reasons = _failure_reasons(episodes)
+        unreachable, failures, force = reasons.get("unreachable", 0), _failure_cell(reasons), _peak_force_cells(
+            episodes)
         agreement = "–" if data.get("agreement") is None else f"{data['agreement']:.2f}"
         wall = sum(e["wall_time"] for e in episodes) / n
         lines.append(f"| {tree} | {engine} | {rate(within[1], n)} | **{rate(within[6], n)}** | {rate(succeeded, n)} | "
@@ -241,11 +257,9 @@ def _engine_tree_rows(results: dict[str, Any]) -> list[str]:
 
 
 def _engine_measurements(episodes: int = 50) -> tuple[Measurement, ...]:
-    rows = [Measurement(f"{tree} {engine}", ("run", tree, "--engine", engine, "--episodes", str(episodes),
-                                             "--seed", str(TEST_SEEDS), "--json", "--no-record"))
+    rows = [Measurement(f"{tree} {engine}", _run_command(tree, episodes, engine=engine))
             for tree in TREES for engine in ENGINES]
-    rows += [Measurement(f"kitchen {tree} {goal}", ("run", tree, "--engine", "mujoco", "--episodes", str(episodes),
-                                                    "--seed", str(TEST_SEEDS), "--json", "--no-record"))
+    rows += [Measurement(f"kitchen {tree} {goal}", _run_command(tree, episodes, engine="mujoco"))
              for tree, goal in (("open_fridge_in_kitchen", "fridge"), ("open_drawers_in_kitchen", "every drawer"))]
     rows += [Measurement(f"perception {engine}", ("bench", "perception", "--engine", engine, "--split", "test",
                                                   "--json")) for engine in ENGINES]
