@@ -116,6 +116,11 @@ class MujocoEngine:
             part = self.attached.get(int(model.geom_bodyid[g]))
             if part is not None:
                 self.owners[g] = GeomOwner(MJCF_BODY, part, not (model.geom_contype[g] or model.geom_conaffinity[g]))
+        self.segments = np.full(model.ngeom + 1, -1, dtype=np.int64)
+        """Each geom's segmentation label, as PyBullet's (body + ((link + 1) << 24); -1: none, the last: no geom)."""
+        for g, owner in enumerate(self.owners):
+            if owner is not None:
+                self.segments[g] = owner.body + ((owner.link + 1) << 24)
         self.renderer: Any = None
 
     def body(self, body: int, link: int) -> int:
@@ -512,13 +517,9 @@ class MujocoWorld(SimWorld):
         segmentation = renderer.render()
         renderer.disable_segmentation_rendering()
         depth = np.where((depth <= NEAR) | (depth >= FAR), FAR, depth).astype(np.float32)
-        codes = np.full(engine.model.ngeom + 1, -1, dtype=np.int64)
-        for g, owner in enumerate(engine.owners):
-            if owner is not None:
-                codes[g] = owner.body + ((owner.link + 1) << 24)
         geoms = segmentation[:, :, 0]
         is_geom = (segmentation[:, :, 1] == int(mujoco.mjtObj.mjOBJ_GEOM)) & (geoms >= 0)
-        labels = np.where(is_geom, codes[np.clip(geoms, 0, engine.model.ngeom)], -1)
+        labels = np.where(is_geom, engine.segments[np.clip(geoms, 0, engine.model.ngeom)], -1)
         position, orientation = self.robot.link_pose(self.robot.camera_link)
         rotation = np.array(p.getMatrixFromQuaternion(orientation.tolist())).reshape(3, 3)
         forward, left, up = rotation[:, 0], rotation[:, 1], rotation[:, 2]
