@@ -285,12 +285,15 @@ class Settle(Motion):
 
     def __init__(self, robot: Robot, timeout: float = 0.5):
         super().__init__(robot, timeout)
-        self.robot.command_arm(self.robot.arm_setpoint)
+        self.held = False  # commanded at the first step, so a refused command rides through like any other
         self.still = 0
 
     ends_at_timeout = True
 
     def _step(self) -> MotionState:
+        if not self.held:
+            self.robot.command_arm(self.robot.arm_setpoint)
+            self.held = True
         moving = float(np.max(np.abs(self.robot.arm_velocities())))
         self.still = self.still + 1 if moving < ARM_STILL else 0
         if self.still >= STILL_FOR:

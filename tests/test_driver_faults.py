@@ -6,7 +6,10 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
+
 import handlebt
+from handlebt.behaviours.motions import MotionState, Settle
 from handlebt.behaviours.sensing import FRESH_WITHIN, fresh_frame
 from handlebt.executive.cli import main
 from handlebt.executive.simulation import simulated_world
@@ -123,3 +126,29 @@ def test_a_sensor_with_room_to_spare_changes_nothing():
     assert worlds[0].driver_faults.injected == {}
     assert [g.position for g in roomy.episodes[0].report.grasps] == [g.position for g in calm.episodes[0].report.grasps]
     assert roomy.episodes[0].sim_time == calm.episodes[0].sim_time
+
+
+class _RefusingOnce:
+    """A still arm whose driver refuses the first command it is sent."""
+
+    control_dt = 1 / 60
+    arm_setpoint = np.zeros(7)
+
+    def __init__(self):
+        self.commands = 0
+
+    def command_arm(self, joints, max_velocity=1.5):
+        self.commands += 1
+        if self.commands == 1:
+            raise handlebt.DriverError("the robot's driver refused the arm command")
+
+    def arm_velocities(self):
+        return np.zeros(7)
+
+
+def test_a_settle_whose_first_command_is_refused_rides_through_it():
+    robot = _RefusingOnce()
+    settle = Settle(robot)
+    while not settle.finished:
+        settle.step()
+    assert settle.state == MotionState.DONE and robot.commands == 2  # refused, then taken at the next step
