@@ -100,7 +100,8 @@ class Robot(Protocol):
     @property
     def wrist_range(self) -> tuple[float, float]:
         """The wrist sensor's range (N for each force axis, N·m for each torque axis), as its datasheet or its
-        calibration states it: a reading at it is clipped, and the true load may be anything beyond."""
+        calibration states it: a reading at it is clipped, and the true load may be anything beyond. A robot that
+        does not have it (written for 0.2) is read as one whose sensor never clips."""
 
     @property
     def base_pose(self) -> np.ndarray:

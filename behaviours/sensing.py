@@ -30,6 +30,11 @@ AT_RANGE = 0.995
 """A reading this share of the wrist sensor's range, or more, is clipped (the sensor's range is its rated one)."""
 
 
+UNRATED = (float("inf"), float("inf"))
+"""The range of a robot that does not declare ``wrist_range`` (one written against 0.2's ``Robot``): its readings
+are taken as they come, never as clipped."""
+
+
 class WristSaturated(Exception):
     """The wrist sensor read the end of its range: the load on the hand is that much or more, nobody knows how
     much. A skill that regulates or guards a force cannot go on blind; it stops with ``ft_saturated``."""
@@ -40,7 +45,7 @@ def wrist_reading(robot: Robot) -> np.ndarray:
     of the sensor's range. Read the wrist through this, never ``wrist_wrench`` alone: a clipped reading looks like
     a load the guards allow."""
     reading = robot.wrist_wrench()
-    force_range, torque_range = robot.wrist_range
+    force_range, torque_range = getattr(robot, "wrist_range", UNRATED)
     force, torque = float(np.max(np.abs(reading[:3]))), float(np.max(np.abs(reading[3:])))
     if force >= AT_RANGE * force_range or torque >= AT_RANGE * torque_range:
         raise WristSaturated(f"the wrist sensor reads the end of its range ({force:.0f} N of {force_range:.0f} N, "

@@ -110,6 +110,12 @@ class Odometry:
         self.odom_from_world = np.linalg.inv(self.world_from_odom)
 
 
+def clip_wrench(reading: np.ndarray, wrist_range: tuple[float, float]) -> np.ndarray:
+    """A wrist reading as a sensor of this range (N on each force axis, N·m on each torque axis) gives it."""
+    force, torque = wrist_range
+    return np.concatenate([np.clip(reading[:3], -force, force), np.clip(reading[3:], -torque, torque)])
+
+
 def robot_interface(world: SimWorld) -> Any:
     """The robot interface (``handlebt.behaviours.robot.Robot``) of a simulated world."""
     arm = world.robot
@@ -134,9 +140,9 @@ def robot_interface(world: SimWorld) -> Any:
         last_wrench_at[0] = world.sim_time
         if faults.ft_noise > 0:
             reading += faults.rng.normal(0.0, faults.ft_noise, 6) * np.array([1, 1, 1, 0.1, 0.1, 0.1])
+        reading = clip_wrench(reading, senses.wrist_range)  # the sensor's rated range
         if driver.ft_saturation is not None:
-            force, torque = driver.wrist_range
-            clipped = np.concatenate([np.clip(reading[:3], -force, force), np.clip(reading[3:], -torque, torque)])
+            clipped = clip_wrench(reading, driver.wrist_range)
             if np.any(clipped != reading):
                 driver.struck("ft_saturation")
             reading = clipped
@@ -196,7 +202,8 @@ def robot_interface(world: SimWorld) -> Any:
 
         @property
         def wrist_range(self) -> tuple[float, float]:
-            return driver.wrist_range
+            (rated_force, rated_torque), (fault_force, fault_torque) = senses.wrist_range, driver.wrist_range
+            return min(rated_force, fault_force), min(rated_torque, fault_torque)
 
         @property
         def base_pose(self) -> np.ndarray:

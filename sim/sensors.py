@@ -79,6 +79,11 @@ class SensorModel:
                                   "skill that uses it tares it first).", unit="N", lo=0.0, hi=20.0)
     ft_drift: float = _f(0.05, 0.0, "How fast the wrist sensor's offset wanders (a random walk).", unit="N/√s",
                          lo=0.0, hi=2.0)
+    ft_range: float = _f(580.0, 0.0, "The wrist sensor's rated force range on each axis: a larger load reads as "
+                                     "this (an ATI Mini45 in its SI-580-20 calibration; 0: it never clips).",
+                         unit="N", lo=0.0, hi=10000.0)
+    ft_torque_range: float = _f(20.0, 0.0, "The wrist sensor's rated torque range on each axis (the SI-580-20's "
+                                           "20 N·m; 0: it never clips).", unit="N·m", lo=0.0, hi=1000.0)
     base_scale_error: float = _f(0.03, 0.0, "Standard deviation of the base's scale error (wheel radii, slip): "
                                             "it travels this fraction more or less than its odometry says, drawn "
                                             "once per episode.", lo=0.0, hi=0.2)
@@ -193,6 +198,11 @@ class SensorState:
                 [1, 1, 1, 0.01, 0.01, 0.01])
         noise = self.rng.normal(0.0, m.ft_noise, 6) * np.array([1, 1, 1, 0.01, 0.01, 0.01]) if m.ft_noise else 0.0
         return reading + self.ft_offset + noise
+
+    @property
+    def wrist_range(self) -> tuple[float, float]:
+        """The wrist sensor's rated range (N on each force axis, N·m on each torque axis; infinite: it never clips)."""
+        return (self.model.ft_range or np.inf, self.model.ft_torque_range or np.inf)
 
     def odometry_step(self, true_step: np.ndarray) -> np.ndarray:
         """What the odometry senses of a true planar step (dx, dy, dyaw in the base's frame): the base

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import handlebt
+from handlebt.behaviours.sensing import WristSaturated, wrist_reading
 from handlebt.executive.cli import main
 from handlebt.sim.bullet import p
 from handlebt.sim.sensors import IDEAL, REALISTIC, SensorState, sensor_model
@@ -77,6 +78,27 @@ def test_the_wrist_sensor_has_an_offset_that_wanders_so_skills_tare_it():
         later = wrist.wrench(unloaded, 1 / 60)
     assert 0.02 < np.linalg.norm(later[:3] - first[:3]) < 1.5  # ~0.05 N/√s: a tare holds for a pull, not all day
     assert not SensorState(IDEAL, 0).wrench(unloaded, 1.0).any()
+
+
+def test_the_wrist_sensor_reads_no_more_than_its_rated_range_and_the_skills_know_it():
+    world = build_world({"preset": "drawer", "randomize": False}, 0)
+    try:
+        robot = world.robot_interface()
+        assert robot.wrist_range == (580.0, 20.0)  # a Mini45 calibrated SI-580-20
+        world.wrist_load = np.array([900.0, -30.0, 0.0, 0.0, 35.0, 1.0])  # more than it can read, on two axes
+        world.steps += 1  # a new control step: a new reading
+        reading = robot.wrist_wrench()
+        assert reading[0] == 580.0 and reading[4] == 20.0 and abs(reading[1] + 30.0) < 5.0
+        with pytest.raises(WristSaturated, match="end of its range"):
+            wrist_reading(robot)
+        assert world.driver_faults.injected == {}  # the sensor's own range, not an injected fault
+    finally:
+        world.close()
+    ideal = build_world({"preset": "drawer", "randomize": False}, 0, sensors=IDEAL)
+    try:
+        assert ideal.robot_interface().wrist_range == (np.inf, np.inf)
+    finally:
+        ideal.close()
 
 
 def test_the_referee_scores_where_the_robot_truly_reached_whatever_its_odometry_believes():
