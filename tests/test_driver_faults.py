@@ -10,7 +10,7 @@ import numpy as np
 
 import handlebt
 from handlebt.behaviours.motions import MotionState, Settle
-from handlebt.behaviours.sensing import FRESH_WITHIN, fresh_frame
+from handlebt.behaviours.sensing import FRESH_WITHIN, fresh_frame, wrist_reading
 from handlebt.executive.cli import main
 from handlebt.executive.simulation import simulated_world
 
@@ -152,3 +152,14 @@ def test_a_settle_whose_first_command_is_refused_rides_through_it():
     while not settle.finished:
         settle.step()
     assert settle.state == MotionState.DONE and robot.commands == 2  # refused, then taken at the next step
+
+
+class _RobotOfVersion02:
+    """A robot written against 0.2's ``Robot``: its wrist sensor states no range."""
+
+    def wrist_wrench(self):
+        return np.array([900.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+
+
+def test_a_robot_that_states_no_wrist_range_is_read_as_one_that_never_clips():
+    assert wrist_reading(_RobotOfVersion02())[0] == 900.0
