@@ -285,8 +285,8 @@ def _fault_rows(results: dict[str, Any]) -> list[str]:
 
 
 def _soak_rows(results: dict[str, Any]) -> list[str]:
-    lines = ["| soak | episodes | memory after the first 100 | then at the end | growth | open files | threads | "
-             "episodes succeeded |", "|---|---|---|---|---|---|---|---|"]
+    lines = ["| soak | episodes | memory after the first 100 | then at the end | growth | settled growth | "
+             "open files | threads | episodes succeeded |", "|---|---|---|---|---|---|---|---|---|"]
     for name, soak in results.items():
         samples = soak["samples"]
         first = next(s for s in samples if s["episodes"] >= soak["every"])
@@ -294,8 +294,9 @@ def _soak_rows(results: dict[str, Any]) -> list[str]:
         threads = sorted({s["threads"] for s in samples if s["episodes"] >= soak["every"]})
         succeeded = round(soak["success_rate"] * soak["episodes"])
         recording = f" ({soak['recording_mb']:.0f} MB recorded)" if soak.get("recording_mb") else ""
+        settled = f"{soak['settled_growth_mb']:+.0f} MB" if "settled_growth_mb" in soak else "–"
         lines.append(f"| {name}{recording} | {soak['episodes']} | {first['rss_mb']:.0f} MB | "
-                     f"{samples[-1]['rss_mb']:.0f} MB | **{soak['rss_growth_mb']:+.0f} MB** | "
+                     f"{samples[-1]['rss_mb']:.0f} MB | **{soak['rss_growth_mb']:+.0f} MB** | {settled} | "
                      f"{'–'.join(map(str, files))} | "
                      f"{'–'.join(map(str, threads))} | {rate(succeeded, soak['episodes'])} |")
     lines += ["", "Memory, open descriptors and threads every 100 episodes:", "",
@@ -468,8 +469,9 @@ TABLES = {table.name: table for table in (
         "of its own. *Growth* is the memory at the end less the memory after the first 100 episodes, once the "
         "detector, the renderer and the allocator have warmed up; what a run must keep (each episode's result, "
         "the learner's attempts) is in it. Resident memory also counts garbage the collector has not reached yet "
-        "and memory the C allocator keeps after a free: what a collected and trimmed reading shows of the Groot2 "
-        "and recorder rows is in [limitations](../limitations.md).",
+        "and memory the C allocator keeps after a free; *settled growth* is the same of a second reading at each "
+        "sample, taken once garbage is collected and the allocator has handed its free pages back (glibc's "
+        "`malloc_trim`), so slack does not show in it and a leak does.",
         (Measurement("drawer, nothing on", ("bench", "soak", "--split", "test", "--json")),
          Measurement("drawer, recording", ("bench", "soak", "--split", "test", "--episodes", "300", "--record",
                                             "--json")),

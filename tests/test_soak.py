@@ -3,6 +3,7 @@ its memory, open files and threads read as they go, with the recorder, Groot2 an
 
 from __future__ import annotations
 
+import gc
 import json
 import threading
 
@@ -24,11 +25,30 @@ def test_the_sampler_sees_a_file_and_a_thread_the_process_opens(tmp_path):
     assert during.rss_mb > 0
 
 
+class _Garbage:
+    """An object that keeps itself alive through a reference cycle: only the garbage collector frees it."""
+
+    def __init__(self):
+        self.itself, self.payload = self, bytearray(200)
+
+
+def test_the_settled_reading_leaves_out_garbage_the_collector_had_not_reached():
+    gc.disable()
+    try:
+        garbage = [_Garbage() for _ in range(300_000)]  # ~100 MB of small objects, held only by their cycles
+        del garbage
+        sample = sample_process(0)
+    finally:
+        gc.enable()
+    assert sample.rss_mb - sample.settled_rss_mb > 40  # counted as it was, gone once collected and trimmed
+
+
 def test_a_small_soak_samples_before_the_first_episode_and_after_every_few(capsys):
     assert main(["bench", "soak", "--episodes", "3", "--every", "2", "--split", "validation", "--json"]) == 0
     captured = capsys.readouterr()
     figures = json.loads(captured.out)
     assert [s["episodes"] for s in figures["samples"]] == [0, 2, 3]  # before, every 2, and the last
+    assert all(s["settled_rss_mb"] <= s["rss_mb"] + 1 for s in figures["samples"])
     assert figures["episodes"] == 3 and figures["first_seed"] == 100_000
     assert 0 <= figures["success_interval"][0] <= figures["success_rate"] <= figures["success_interval"][1] <= 1
     assert "soak: 2/3 episodes" in captured.err  # progress as it goes

@@ -2,7 +2,8 @@
 
 Use it before leaving a robot (or a collection) running all day: it runs the episodes one after the other in
 one process, on the world the process reuses between episodes, and every ``every`` episodes reads the
-process's resident memory, its open file descriptors and its threads (from ``/proc``: Linux). What a run
+process's resident memory (as it is, and settled: garbage collected, the allocator's free pages given back),
+its open file descriptors and its threads (from ``/proc``: Linux). What a run
 must keep (its episodes' results, a learner's attempts) grows by kilobytes; anything growing by megabytes, or
 a file or thread per episode, is a leak. ``record``, ``groot`` and ``learn`` soak with the recorder, the
 Groot2 publisher or the lifelong learner on, each writing under ``out``.
@@ -10,6 +11,9 @@ Groot2 publisher or the lifelong learner on, each writing under ``out``.
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
+import gc
 import os
 import sys
 import tempfile
@@ -32,21 +36,36 @@ class ProcessSample:
     """What the process held after ``episodes`` episodes."""
 
     episodes: int
-    rss_mb: float  # resident memory
+    rss_mb: float  # resident memory, as it is
+    settled_rss_mb: float  # resident memory once garbage is collected and the allocator gives back its free pages
     open_files: int  # file descriptors: files, sockets, pipes
     threads: int  # the operating system's threads (rerun's and ZeroMQ's native ones too, not only Python's)
 
 
+def _resident_mb(proc: Path) -> float:
+    return round(int((proc / "statm").read_text().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20, 1)
+
+
+def _release_free_memory() -> None:
+    """Collect Python's garbage and hand the C allocator's free pages back to the system (glibc's
+    ``malloc_trim``; elsewhere, the collection alone): what resident memory is left is held, not slack."""
+    gc.collect()
+    with contextlib.suppress(OSError, AttributeError):  # not glibc: the collection alone
+        ctypes.CDLL("libc.so.6").malloc_trim(0)
+
+
 def sample_process(episodes: int) -> ProcessSample:
-    """Read this process's resident memory, open descriptors and threads from ``/proc``."""
+    """Read this process's resident memory (as it is, then settled), open descriptors and threads from
+    ``/proc``. Resident memory as it is counts what the allocators keep free for later; a leak shows in the
+    settled figure, slack does not."""
     proc = Path("/proc/self")
     if not (proc / "statm").exists():
         raise InputError.at("bench soak", f"reads the process's memory, files and threads from /proc, which "
                                           f"{sys.platform} does not have; run it on Linux", line=0)
-    resident_pages = int((proc / "statm").read_text().split()[1])
+    resident = _resident_mb(proc)
+    _release_free_memory()
     descriptors = len(os.listdir(proc / "fd")) - 1  # listing the folder opens one itself
-    return ProcessSample(episodes, round(resident_pages * os.sysconf("SC_PAGE_SIZE") / 2**20, 1), descriptors,
-                         len(os.listdir(proc / "task")))
+    return ProcessSample(episodes, resident, _resident_mb(proc), descriptors, len(os.listdir(proc / "task")))
 
 
 def bench_soak(episodes: int = 1000, seed: int = 0, *, every: int = EVERY, tree_path: Path = TREE,
@@ -88,6 +107,7 @@ def bench_soak(episodes: int = 1000, seed: int = 0, *, every: int = EVERY, tree_
             "samples": [asdict(s) for s in samples],
             "success_rate": round(report.success_rate, 4), "success_interval": [round(low, 4), round(high, 4)],
             "rss_growth_mb": round(last.rss_mb - after_first.rss_mb, 1),
+            "settled_growth_mb": round(last.settled_rss_mb - after_first.settled_rss_mb, 1),
             "open_files_growth": last.open_files - after_first.open_files,
             "threads_growth": last.threads - after_first.threads,
             "recording_mb": recording_mb, "out": str(out) if out is not None else None}
@@ -97,11 +117,12 @@ def format_soak(figures: dict[str, Any]) -> str:
     on = [name for name in ("record", "groot", "learn") if figures[name]] or ["nothing"]
     lines = [f"{figures['tree']}: {figures['episodes']} episodes in one process (seeds {figures['first_seed']}…), "
              f"{', '.join(on)} on",
-             f"{'episodes':>8} {'RSS MB':>8} {'files':>6} {'threads':>8}"]
-    lines += [f"{s['episodes']:>8} {s['rss_mb']:>8.1f} {s['open_files']:>6} {s['threads']:>8}"
-              for s in figures["samples"]]
+             f"{'episodes':>8} {'RSS MB':>8} {'settled':>8} {'files':>6} {'threads':>8}"]
+    lines += [f"{s['episodes']:>8} {s['rss_mb']:>8.1f} {s['settled_rss_mb']:>8.1f} {s['open_files']:>6} "
+              f"{s['threads']:>8}" for s in figures["samples"]]
     low, high = figures["success_interval"]
-    lines.append(f"after the first {figures['every']}: memory {figures['rss_growth_mb']:+.1f} MB, files "
+    lines.append(f"after the first {figures['every']}: memory {figures['rss_growth_mb']:+.1f} MB (settled "
+                 f"{figures['settled_growth_mb']:+.1f} MB), files "
                  f"{figures['open_files_growth']:+d}, threads {figures['threads_growth']:+d}; success "
                  f"{figures['success_rate']:.1%} [{low:.1%}, {high:.1%}]")
     return "\n".join(lines)

@@ -124,7 +124,8 @@ def _soak(args: argparse.Namespace) -> int:
     load(str(tree))
 
     def progress(sample: Any, successes: int) -> None:
-        print(f"soak: {sample.episodes}/{episodes} episodes, {successes} succeeded; {sample.rss_mb:.1f} MB, "
+        print(f"soak: {sample.episodes}/{episodes} episodes, {successes} succeeded; {sample.rss_mb:.1f} MB "
+              f"({sample.settled_rss_mb:.1f} MB settled), "
               f"{sample.open_files} files, {sample.threads} threads", file=sys.stderr, flush=True)
 
     figures = bench_soak(episodes, _first_seed(args, episodes), every=args.every or EVERY, tree_path=tree,
