@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: horizontal_bar
 frame: handle
-mean: [-0.00962, 0.025381, 0.002005]
+mean: [-0.01227, 0.021931, 0.000922]
 covariance:
-- [4.0113e-05, 0.000152845, 3.904e-06]
-- [0.000152845, 0.003589754, 0.000122852]
-- [3.904e-06, 0.000122852, 1.1296e-05]
+- [3.8608e-05, 3.508e-05, -1.6793e-05]
+- [3.508e-05, 0.00321241, 0.00031555]
+- [-1.6793e-05, 0.00031555, 0.000110071]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 18, grasp: 2, fail: 5}
+outcomes: {grasp+pull: 21, grasp: 2, fail: 2}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-22T07:15:06+00:00'
+fitted_at: '2026-12-24T18:43:53+00:00'
 provenance:
   handlebt: 0.3.0.dev0
-  commit: 7e82cc6fe8a0c22edf7fe2bea925949b417403de-dirty
+  commit: 1121aa15da5e99c97844927afb0b580685b51e8c
   command: handlebt bench paper --split test --replicate 0 --workers 2 --out runs/bench-paper-0
     --json --ship
   replicate: 0

@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: knob
 frame: handle
-mean: [-0.01496, -0.001301, 0.00138]
+mean: [-0.017036, -0.00062, -0.0027]
 covariance:
-- [1.2763e-05, 1.0152e-05, -1.5551e-05]
-- [1.0152e-05, 1.5762e-05, -1.8016e-05]
-- [-1.5551e-05, -1.8016e-05, 3.1598e-05]
+- [9.8307e-05, -2.3945e-05, 5.5647e-05]
+- [-2.3945e-05, 4.1512e-05, -1.1825e-05]
+- [5.5647e-05, -1.1825e-05, 0.000115929]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 19, grasp: 2, fail: 4}
+outcomes: {grasp+pull: 21, grasp: 0, fail: 4}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-22T07:24:14+00:00'
+fitted_at: '2026-12-24T18:55:02+00:00'
 provenance:
   handlebt: 0.3.0.dev0
-  commit: 7e82cc6fe8a0c22edf7fe2bea925949b417403de-dirty
+  commit: 1121aa15da5e99c97844927afb0b580685b51e8c
   command: handlebt bench paper --split test --replicate 0 --workers 2 --out runs/bench-paper-0
     --json --ship
   replicate: 0

@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: lever
 frame: handle
-mean: [-0.006404, 0.008701, 0.001722]
+mean: [-0.012103, 0.000416, -0.000793]
 covariance:
-- [5.0624e-05, 5.153e-05, 1.8974e-05]
-- [5.153e-05, 0.000398639, 4.5723e-05]
-- [1.8974e-05, 4.5723e-05, 1.6056e-05]
+- [6.2515e-05, -1.9539e-05, 6.517e-06]
+- [-1.9539e-05, 0.000457617, 0.000129714]
+- [6.517e-06, 0.000129714, 9.4077e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 18, grasp: 2, fail: 5}
+outcomes: {grasp+pull: 22, grasp: 2, fail: 1}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-22T07:29:04+00:00'
+fitted_at: '2026-12-24T19:02:42+00:00'
 provenance:
   handlebt: 0.3.0.dev0
-  commit: 7e82cc6fe8a0c22edf7fe2bea925949b417403de-dirty
+  commit: 1121aa15da5e99c97844927afb0b580685b51e8c
   command: handlebt bench paper --split test --replicate 0 --workers 2 --out runs/bench-paper-0
     --json --ship
   replicate: 0

@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: vertical_bar
 frame: handle
-mean: [-0.011878, -0.007726, 3.6e-05]
+mean: [-0.010923, 0.028901, 0.001297]
 covariance:
-- [2.0453e-05, 0.000170797, 2.041e-06]
-- [0.000170797, 0.004731254, 0.0001529]
-- [2.041e-06, 0.0001529, 1.6605e-05]
+- [3.7358e-05, -0.000153112, 1.644e-06]
+- [-0.000153112, 0.003837576, 0.000254201]
+- [1.644e-06, 0.000254201, 5.0569e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 16, grasp: 5, fail: 4}
+outcomes: {grasp+pull: 20, grasp: 2, fail: 3}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-22T07:19:39+00:00'
+fitted_at: '2026-12-24T18:49:22+00:00'
 provenance:
   handlebt: 0.3.0.dev0
-  commit: 7e82cc6fe8a0c22edf7fe2bea925949b417403de-dirty
+  commit: 1121aa15da5e99c97844927afb0b580685b51e8c
   command: handlebt bench paper --split test --replicate 0 --workers 2 --out runs/bench-paper-0
     --json --ship
   replicate: 0
