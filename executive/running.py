@@ -86,7 +86,8 @@ class _Tally:
 class RunReport(_Tally):
     """The result of ``run``: every episode, and the run's rates.
 
-    ``episodes`` are in seed order; ``recording`` is the rerun file written (None: none); ``faults`` the
+    ``episodes`` are in seed order; ``recording`` is the rerun file written (None: none), and
+    ``recording_parts`` every file of it, ``recording`` first (a long run is recorded in parts); ``faults`` the
     faults set away from their defaults; ``learning`` the lifelong learner's account (``learn=``).
     """
 
@@ -95,6 +96,7 @@ class RunReport(_Tally):
     recording: Path | None = None
     faults: dict[str, Any] = field(default_factory=dict)
     learning: dict[str, Any] | None = None
+    recording_parts: list[Path] = field(default_factory=list)
 
     @property
     def first_attempt_rate(self) -> float:
@@ -123,7 +125,8 @@ class RunReport(_Tally):
         return {"tree": self.tree, "episodes": [r.to_json() for r in self.episodes],
                 "success_rate": self.success_rate, "first_attempt_rate": self.first_attempt_rate,
                 "mean_attempts": self.mean_attempts, "agreement": self.agreement,
-                "recording": str(self.recording) if self.recording else None, "faults": self.faults,
+                "recording": str(self.recording) if self.recording else None,
+                "recording_parts": [str(part) for part in self.recording_parts], "faults": self.faults,
                 **({"learning": self.learning} if self.learning is not None else {})}
 
     def summary(self) -> str:
@@ -418,7 +421,17 @@ def run(
             if on_episode is not None:
                 on_episode(EpisodeDone(index, episodes, result, learner is not None, refit))
     return RunReport(spec.name, results, recording, active(chosen_faults),
-                     learner.to_json() if learner is not None else None)
+                     learner.to_json() if learner is not None else None,
+                     _recording_parts(recording))
+
+
+def _recording_parts(recording: Path | None) -> list[Path]:
+    """The files of the run's recording (none when it did not record)."""
+    if recording is None:
+        return []
+    from handlebt.executive.observers.recorder import recording_parts
+
+    return recording_parts(recording)
 
 
 @dataclass

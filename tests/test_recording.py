@@ -17,6 +17,7 @@ from pathlib import Path
 import pytest
 from rerun.chunk import RrdReader
 
+import handlebt
 from handlebt.executive.cli import main
 from handlebt.executive.observers.mending import mend_recording
 
@@ -70,6 +71,33 @@ def test_a_run_records_the_tree_the_world_and_the_camera(tmp_path, capsys):
     # what is the same in every episode and look is logged once: the legend, the camera's intrinsics
     camera_looks = rows["/world/robot/head_camera/camera/rgb"]
     assert rows["/tree/legend"] == 1 and rows["/world/robot/head_camera/camera"] <= 1 + camera_looks
+
+
+def test_a_long_run_is_recorded_in_parts_each_a_whole_recording(tmp_path, monkeypatch, capsys):
+    """rerun's file writer holds memory for all it has written to an open file, so a long run goes on in a new file
+    once a part is big enough; each part reads on its own, the robot and the tree in it."""
+    from handlebt.executive.observers import recorder
+
+    monkeypatch.setattr(recorder, "PART_BYTES", 1)  # a new part at every episode
+    path = tmp_path / "long.rrd"
+    (tmp_path / "long.part7.rrd").write_bytes(b"an earlier recording's part")
+    (tmp_path / "long.party.rrd").write_bytes(b"not a part: kept")
+    assert main(["run", OPEN_DRAWER, "--episodes", "3", "--seed", "3", "--record", str(path)]) == 0
+    out = capsys.readouterr().out
+    parts = [path, tmp_path / "long.part2.rrd", tmp_path / "long.part3.rrd"]
+    assert f"recording: {path} and 2 more part(s) to long.part3.rrd" in out
+    assert not (tmp_path / "long.part7.rrd").exists() and (tmp_path / "long.party.rrd").exists()
+    episodes_seen = []
+    for part in parts:
+        rows, _ = rows_by_entity(part)
+        assert rows["/tree"] >= 1 and rows["/tree/legend"] == 1  # the tree and its legend, again in each part
+        assert any(name.startswith("/world/robot/panda_link3/shape") for name in rows)  # the robot's meshes too
+        assert rows["/plots/opening"] > 30  # its episode's world
+        episodes_seen.append(rows["/log"])
+    assert all(lines >= 2 for lines in episodes_seen)  # each begins and ends an episode
+    report = handlebt.run("open_drawer", episodes=2, record=path)
+    assert report.recording_parts == parts[:2]  # a later recording to the same name drops the earlier's parts
+    assert not parts[2].exists()
 
 
 def test_recording_is_on_by_default_and_can_be_turned_off(tmp_path, monkeypatch, capsys):

@@ -98,7 +98,7 @@ def bench_soak(episodes: int = 1000, seed: int = 0, *, every: int = EVERY, tree_
                      record=folder / "soak.rrd" if record else None, groot=groot,
                      pace=UNPACED if groot is not None else None,
                      learn=folder / "soak.sqlite" if learn else None)
-        recording_mb = round((folder / "soak.rrd").stat().st_size / 1e6, 1) if record else None
+        recording_mb = round(sum(part.stat().st_size for part in report.recording_parts) / 1e6, 1) if record else None
     after_first = next(s for s in samples if s.episodes >= min(every, episodes))
     last = samples[-1]
     low, high = wilson(report.succeeded, len(report.episodes))
@@ -110,7 +110,8 @@ def bench_soak(episodes: int = 1000, seed: int = 0, *, every: int = EVERY, tree_
             "settled_growth_mb": round(last.settled_rss_mb - after_first.settled_rss_mb, 1),
             "open_files_growth": last.open_files - after_first.open_files,
             "threads_growth": last.threads - after_first.threads,
-            "recording_mb": recording_mb, "out": str(out) if out is not None else None}
+            "recording_mb": recording_mb, "recording_parts": len(report.recording_parts) if record else None,
+            "out": str(out) if out is not None else None}
 
 
 def format_soak(figures: dict[str, Any]) -> str:

@@ -88,8 +88,15 @@ RUN_NAMED_OPTIONS = {"set": "--set", "scene": "--scene-set", "faults": "--inject
 
 
 def _print_recording(record: Path) -> None:
-    print(f"recording: {record} (open it with: rerun {record}); replay log: {record.with_suffix('.btlog')} "
-          "(Groot2's log replay)", flush=True)
+    from handlebt.executive.observers.recorder import recording_parts
+
+    parts = recording_parts(record)
+    if len(parts) > 1:
+        files = (f"{record} and {len(parts) - 1} more part(s) to {parts[-1].name} (open them together with: rerun "
+                 f"{record} {record.with_name(record.stem + '.part*' + record.suffix)})")
+    else:
+        files = f"{record} (open it with: rerun {record})"
+    print(f"recording: {files}; replay log: {record.with_suffix('.btlog')} (Groot2's log replay)", flush=True)
 
 
 def _print_episode(done: EpisodeDone) -> None:

@@ -13,14 +13,18 @@ sampled) are logged as they happen. What stays the same across a run's episodes
 (the robot, each lane's style, a scene shape that did not change) is logged once. Recording stays cheap,
 an interrupted run flushes everything, and a killed one leaves a file that reads up to its last flush
 (once ``handlebt recording mend`` drops a message the kill cut in two).
+A long run is recorded in parts of about ``PART_BYTES`` (``NAME.rrd``, ``NAME.part2.rrd``, ...), so the memory
+rerun's file writer holds stays bounded.
 A disk that fills stops the recording, not the run: with less than ``DISK_RESERVE`` left the recorder
 finishes the file there and says so, and a write rerun could not make is reported when the run ends.
 """
 
 from __future__ import annotations
 
+import glob
 import json
 import os
+import re
 import shutil
 import sys
 import time
@@ -45,6 +49,12 @@ DISK_RESERVE = 64 * 2**20
 """Bytes the recorder leaves free on the recording's disk: below it, it stops recording (the store, the replay log
 and everything else on that disk still have room) and the run goes on."""
 SEND_EVERY = 0.5  # s of wall time between sends of the buffered world state (and flushes to the file)
+PART_BYTES = 32 * 2**20
+"""Bytes of a recording's file after which the recorder goes on in a new part at the next episode. rerun's file
+writer holds memory for what it has written to a file until the file is closed (about as much again as the file's
+size, measured with rerun 0.41), so a long run recorded in one file grows by a megabyte an episode; in parts it
+holds one part's worth. Each part is a whole recording rerun opens on its own, and, sharing the recording id,
+rerun opens them together as one."""
 STATUS_COLOURS = {Status.SUCCESS: (46, 160, 67), Status.FAILURE: (214, 39, 40), Status.RUNNING: (31, 119, 220),
                   Status.INVALID: (150, 150, 150)}
 OUTCOME_COLOURS = {Outcome.GRASP_PULL: (30, 200, 60), Outcome.GRASP: (240, 170, 20), Outcome.FAIL: (220, 40, 40)}
@@ -175,15 +185,35 @@ class DrawableWorld(Protocol):
     def opening(self) -> float: ...
 
 
+def part_path(path: Path, number: int) -> Path:
+    """The file of a recording's ``number``-th part (from 1): ``path`` itself, then ``NAME.part2.rrd``, ..."""
+    return path if number == 1 else path.with_name(f"{path.stem}.part{number}{path.suffix}")
+
+
+def recording_parts(path: Path) -> list[Path]:
+    """Every file of the recording ``path`` on disk, in order: ``path``, then its parts (none when it was not
+    written)."""
+    parts: list[Path] = []
+    while part_path(path, len(parts) + 1).exists():
+        parts.append(part_path(path, len(parts) + 1))
+    return parts
+
+
 class Recorder(Observer):
-    """An observer writing every episode of a run to one ``.rrd`` file (or a live viewer too)."""
+    """An observer writing every episode of a run to an ``.rrd`` file (or a live viewer too); a run longer than
+    ``PART_BYTES`` of recording goes on in parts (``parts``), begun at episode boundaries."""
 
     def __init__(self, path: Path, application: str = "handlebt", spawn: bool = False):
         self.path = path
+        self.parts = [path]  # the files written, in order
+        a_part = re.compile(rf"{re.escape(path.stem)}\.part\d+{re.escape(path.suffix)}")
+        for stale in path.parent.glob(f"{glob.escape(path.stem)}.part*"):  # an earlier recording's, overwritten
+            if a_part.fullmatch(stale.name):
+                stale.unlink()
         # the batcher writes what was logged every 0.2 s: fewer, larger chunks than its 8 ms default
         batcher = rr.ChunkBatcherConfig(flush_tick=0.2, flush_num_bytes=8 * 1024 * 1024)
         self.rec = rr.RecordingStream(application, recording_id=f"{application}-{path.stem}", batcher_config=batcher)
-        blueprint = default_blueprint()
+        blueprint = self._blueprint = default_blueprint()
         if spawn:
             try:
                 self.rec.spawn(connect=False, default_blueprint=blueprint)
@@ -192,6 +222,7 @@ class Recorder(Observer):
                 print(f"handlebt: could not start a rerun viewer ({exc}); recording to {path} only",
                       file=sys.stderr)
                 spawn = False
+        self._live = spawn  # a live viewer's stream is not cut in parts
         if not spawn:
             try:
                 self.rec.save(path, default_blueprint=blueprint)
@@ -206,6 +237,7 @@ class Recorder(Observer):
         self._shown: dict[tuple[str, str], Any] = {}  # what each entity last showed, by path and kind (_changed)
         self._lines: list[tuple[int, float, int, str, str]] = []  # text log lines not yet sent
         self._episode = 0
+        self._episode_ended = False  # whether an episode has ended in this part (a new part begins only after one)
         self._sent_at = time.perf_counter()
         # the episode in progress (reset by _begin)
         self._statuses: list[Status] = []  # each node's status at the last tick, in tree order
@@ -251,6 +283,8 @@ class Recorder(Observer):
 
     def _begin(self, info: TickInfo) -> None:
         self._send_columns()
+        if self._episode_ended and not self._live and self.failure is None and self._part_size() >= PART_BYTES:
+            self._next_part()
         ctx, world = info.ctx, info.world
         self._ctx = ctx
         self._statuses = []
@@ -290,9 +324,30 @@ class Recorder(Observer):
         self._say(f"episode (seed {result.seed}) {result.status}: opened {opened}, {result.attempts} attempt(s)"
                   f"{reason}", level)
         self._send_columns()
+        self._episode_ended = True
         self.tick_offset += result.ticks
         self.time_offset += result.sim_time + self._ctx.clock.dt
         self._ctx = None
+
+    def _part_size(self) -> int:
+        try:
+            return self.parts[-1].stat().st_size
+        except OSError:
+            return 0
+
+    def _next_part(self) -> None:
+        """Finish this part's file and go on in the next; what the viewer showed on from earlier episodes (the
+        robot, the tree, unchanged shapes) is logged again in it, so each part reads on its own."""
+        path = part_path(self.path, len(self.parts) + 1)
+        try:
+            self.rec.flush(timeout_sec=10.0)
+            self.rec.set_sinks(rr.FileSink(str(path)), default_blueprint=self._blueprint)
+        except RuntimeError as exc:  # the part cannot be begun: a full disk, a folder gone
+            self._stopped(f"cannot begin its part {path}: {_cause(exc)}")
+            return
+        self.parts.append(path)
+        self._shown = {}
+        self._episode_ended = False
 
     def close(self) -> None:
         """Write what is buffered, finish the file, and let the stream's threads go."""
