@@ -4,9 +4,10 @@ labelled from the mask, reproducible, and drawn from training seeds only."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
-from handlebt.executive.learning.detector_recipe import MAX_ROBOT_VIEWS, ROBOT_VIEW_OFFSET
-from handlebt.executive.learning.splits import Split, seeds, split_of
+from handlebt.executive.learning.detector_recipe import MAX_REFINER_ROBOT_VIEWS, MAX_ROBOT_VIEWS, robot_view_seeds
+from handlebt.executive.learning.splits import Split, split_of
 from handlebt.models.detector import CLASSES
 from handlebt.sim.robot_views import render_robot_views
 from handlebt.sim.scene_config import FIXTURE_PRESETS
@@ -29,9 +30,12 @@ def test_each_preset_is_seen_from_where_the_robot_looks_and_labelled_from_the_ma
     assert np.array_equal(again.rgb, frames[0].rgb) and np.array_equal(again.boxes, frames[0].boxes)
 
 
-def test_the_recipe_takes_robot_views_from_training_scenes_only():
-    chosen = seeds(Split.TRAINING, MAX_ROBOT_VIEWS, offset=ROBOT_VIEW_OFFSET)
-    assert {split_of(s) for s in chosen} == {Split.TRAINING}
+def test_the_recipe_takes_robot_views_from_training_scenes_only_and_the_refiner_from_ones_the_network_never_saw():
+    dense, second = robot_view_seeds(MAX_ROBOT_VIEWS), robot_view_seeds(MAX_REFINER_ROBOT_VIEWS, refiner=True)
+    assert {split_of(s) for s in dense + second} == {Split.TRAINING}
+    assert not set(dense) & set(second)
+    with pytest.raises(ValueError, match="at most"):
+        robot_view_seeds(MAX_ROBOT_VIEWS + 1)
 
 
 def test_the_views_show_the_robots_own_arm_folded_low_so_the_detector_learns_to_look_past_it():

@@ -19,20 +19,16 @@ import torch
 
 from handlebt.executive.learning.detector_recipe import (
     FRAMES,
-    MAX_REFINER_ROBOT_VIEWS,
-    MAX_ROBOT_VIEWS,
     REFINER_FRAMES,
-    REFINER_ROBOT_VIEW_OFFSET,
     REFINER_ROBOT_VIEWS,
     REFINER_SEED,
     REFINER_STEPS,
-    ROBOT_VIEW_OFFSET,
     ROBOT_VIEWS,
     STEPS,
     TRAIN_SEED,
     WIDTH,
+    robot_view_seeds,
 )
-from handlebt.executive.learning.splits import Split, seeds
 from handlebt.models import detector, refiner
 from handlebt.models.detection_metrics import false_detections, iou, mean_average_precision, misses
 
@@ -50,15 +46,13 @@ def train_detector(frames: int = FRAMES, steps: int = STEPS, seed: int = TRAIN_S
     from handlebt.sim.robot_views import render_robot_views
     from handlebt.sim.sensors import sensor_model
 
-    if robot_views > MAX_ROBOT_VIEWS:
-        raise ValueError(f"at most {MAX_ROBOT_VIEWS} robot views (the training block's seeds left), got {robot_views}")
+    scenes = robot_view_seeds(robot_views)
     torch.set_num_threads(2)
     start = time.perf_counter()
     total = frames + robot_views
     rendered = []
     model = sensor_model(profile=sensors)
-    sources = itertools.chain(render_frames(seed, frames, sensors=model), render_robot_views(
-        seeds(Split.TRAINING, robot_views, offset=ROBOT_VIEW_OFFSET), sensors=model))
+    sources = itertools.chain(render_frames(seed, frames, sensors=model), render_robot_views(scenes, sensors=model))
     for i, frame in enumerate(sources):
         rendered.append(detector.training_frame(frame))  # only what training reads: a tenth of the memory
         if progress and (i + 1) % max(1, total // 10) == 0:
@@ -93,8 +87,7 @@ def train_refiner(weights: Path = detector.WEIGHTS, out: Path = detector.REFINER
     from handlebt.sim.robot_views import render_robot_views
     from handlebt.sim.sensors import sensor_model
 
-    if robot_views > MAX_REFINER_ROBOT_VIEWS:
-        raise ValueError(f"at most {MAX_REFINER_ROBOT_VIEWS} robot views for the refiner, got {robot_views}")
+    scenes = robot_view_seeds(robot_views, refiner=True)
     dense = detector.load_weights(weights)  # its robot views end where the refiner's begin (the recipe)
     torch.set_num_threads(2)
     start = time.perf_counter()
@@ -105,8 +98,7 @@ def train_refiner(weights: Path = detector.WEIGHTS, out: Path = detector.REFINER
 
     total = frames + robot_views
     model = sensor_model(profile=sensors)
-    sources = itertools.chain(render_frames(seed, frames, sensors=model), render_robot_views(
-        seeds(Split.TRAINING, robot_views, offset=REFINER_ROBOT_VIEW_OFFSET), sensors=model))
+    sources = itertools.chain(render_frames(seed, frames, sensors=model), render_robot_views(scenes, sensors=model))
 
     def looked_at() -> Iterator[tuple[torch.Tensor, refiner.Candidates, np.ndarray, np.ndarray]]:
         """Each frame with the dense network's candidates in it, as inference finds them (one at a time: a
