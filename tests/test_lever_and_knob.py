@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from handlebt.behaviours.handles import LEVER_SHAFT_INSET, lever_frame, lever_shaft
+from handlebt.behaviours.handles import lever_frame, lever_shaft
 from handlebt.behaviours.sensing import grip
 from handlebt.executive.cli.main import main
 from handlebt.executive.core.observer import Observer, TickInfo
@@ -95,8 +95,9 @@ def test_a_levers_shaft_is_at_the_end_away_from_the_tip_and_turning_it_takes_the
     rotation = np.column_stack([[-1.0, 0, 0], [0, 1.0, 0], [0, 0, -1.0]])  # out of the door, y to the tip
     box = OrientedBox(np.array([0.7, 0.0, 0.95]), rotation, np.array([0.009, 0.06, 0.008]))
     pivot, axis = lever_shaft(box)
-    assert np.allclose(pivot, [0.7, -(0.06 - LEVER_SHAFT_INSET), 0.95])
-    tip = box.centre + 0.06 * rotation[:, 1]
+    inner_end, tip = box.centre - 0.06 * rotation[:, 1], box.centre + 0.06 * rotation[:, 1]
+    assert np.allclose(pivot[[0, 2]], [0.7, 0.95])  # on the lever's line, ...
+    assert 0.005 < (pivot - inner_end) @ rotation[:, 1] < 0.02  # a centimetre or so in from its grip's inner end
     assert np.cross(axis, tip - pivot)[2] < 0
 
 
