@@ -11,7 +11,12 @@ parameters:
   press: 45.0       # deg the lever is turned down (latches free at about 25-35)
   angle: 75.0       # deg the door is swung
   min_angle: 60.0   # deg it must be open to succeed
-  crack: 10.0       # deg a door that opens away is pushed holding the lever, before the hand lets go and pushes
+  repress: 10.0     # deg the lever is pressed again before a door is pushed: the pull toward a door that opens
+                    # away levers it back up a few degrees in the fingers (measured: from 39 to 32, under a 34 deg
+                    # latch), and the bolt falls back into its keeper
+  crack: 5.0        # deg a door that opens away is pushed holding the lever, before the hand lets go and pushes:
+                    # no further, or the hand meets the doorway's jamb (at 5 deg the widest door's lever moves
+                    # 7 cm back, short of the 7.5 cm from the hand's front to the wall at the least standoff)
   push_angle: 80.0  # deg it is then pushed open by its panel (the camera checks how far: the hand's own
                     # estimate can be 10-20 deg off where the hinge was out of the camera's view)
   control: compliant  # compliant: the hand yields to the door; stiff: along the first estimate (the baseline)
@@ -29,6 +34,7 @@ root:
       - sequence:
           name: it will not come toward the robot, push it
           children:
+            - press_lever: {angle: "${repress}"}   # the pull that would not come let the lever turn back up
             - pull: {angle: "${crack}", speed: 0.10, swing: away, control: "${control}"}
             - release: {}
             - retreat: {distance: 0.08, lift: 0.03}   # clear of the lever as it springs up
