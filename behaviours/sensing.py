@@ -18,8 +18,11 @@ PINCHED = 0.4  # fingers closer than this fraction of the handle's thickness pin
 AT_LIMIT = 0.001  # m: a finger this close to the hand's centre is at its joint limit, blocked by nothing
 WIDER_THAN_HANDLE = 0.002  # m: fingers stopped farther apart than the handle's thickness plus this hold
 # something else: one finger presses the handle against nothing (it hooks the handle, it does not hold it).
-# The perceived thickness is within 1 mm of the truth (p10-p90, validation scenes of the drawer, fridge and
-# lever door); at 5 mm, hooks 3-5 mm wider than the bar passed for holds and taught run --learn to hook
+# At 5 mm, hooks 3-5 mm wider than the bar passed for holds and taught run --learn to hook. The perceived
+# thickness (``bar_thickness``) reads wide: +4.5 mm median, +0.8 to +10.5 mm p5-p95, on 38 validation drawers
+# (100000-100039, the shipped CNN, realistic senses; its width across is the 2D box's, ~13 mm wider than the
+# bar), so this check errs toward holds; its depth alone reads -1 mm median but misses by up to 5 mm, and
+# judged 11 of 67 validation grasps wrong here (agreement 0.81 against 0.96)
 
 WRIST_TARE = "wrist_tare"
 """Key of ``EpisodeContext.sensors`` under which ``approach`` keeps the wrist sensor's unloaded reading (taken at
