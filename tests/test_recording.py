@@ -95,8 +95,12 @@ def test_a_long_run_is_recorded_in_parts_each_a_whole_recording(tmp_path, monkey
         assert rows["/plots/opening"] > 30  # its episode's world
         episodes_seen.append(rows["/log"])
     assert all(lines >= 2 for lines in episodes_seen)  # each begins and ends an episode
-    report = handlebt.run("open_drawer", episodes=2, record=path)
-    assert report.recording_parts == parts[:2]  # a later recording to the same name drops the earlier's parts
+    threads = []
+    report = handlebt.run("open_drawer", episodes=3, record=path,
+                          on_episode=lambda done: threads.append(len(os.listdir("/proc/self/task"))))
+    assert report.recording_parts == parts  # a later recording to the same name drops the earlier's parts ...
+    assert threads[1] == threads[2]  # ... and a new part holds no thread more than the last
+    handlebt.run("open_drawer", episodes=2, record=path)
     assert not parts[2].exists()
 
 

@@ -213,7 +213,7 @@ class Recorder(Observer):
         # the batcher writes what was logged every 0.2 s: fewer, larger chunks than its 8 ms default
         batcher = rr.ChunkBatcherConfig(flush_tick=0.2, flush_num_bytes=8 * 1024 * 1024)
         self.rec = rr.RecordingStream(application, recording_id=f"{application}-{path.stem}", batcher_config=batcher)
-        blueprint = self._blueprint = default_blueprint()
+        blueprint = default_blueprint()
         if spawn:
             try:
                 self.rec.spawn(connect=False, default_blueprint=blueprint)
@@ -337,11 +337,13 @@ class Recorder(Observer):
 
     def _next_part(self) -> None:
         """Finish this part's file and go on in the next; what the viewer showed on from earlier episodes (the
-        robot, the tree, unchanged shapes) is logged again in it, so each part reads on its own."""
+        robot, the tree, unchanged shapes) is logged again in it, so each part's data reads on its own."""
         path = part_path(self.path, len(self.parts) + 1)
         try:
             self.rec.flush(timeout_sec=10.0)
-            self.rec.set_sinks(rr.FileSink(str(path)), default_blueprint=self._blueprint)
+            # the layout (default blueprint) is the first part's alone: rerun 0.41 keeps two threads for every
+            # stream it makes to send one, and the parts are opened together (alone, the viewer lays one out itself)
+            self.rec.set_sinks(rr.FileSink(str(path)))
         except RuntimeError as exc:  # the part cannot be begun: a full disk, a folder gone
             self._stopped(f"cannot begin its part {path}: {_cause(exc)}")
             return
