@@ -31,8 +31,11 @@ from handlebt.behaviours.motions import (
     CartesianMove,
     FollowWithBase,
     GripperMove,
+    JointMove,
+    MotionState,
     door_path,
     drawer_path,
+    straight_line_reachable,
 )
 from handlebt.behaviours.pushing import (
     PUSH_HINGE_PRIOR,
@@ -307,7 +310,13 @@ class PushDoor(MotionBehaviour):
 
         def reach():
             assert self.plan is not None
-            return CartesianMove(self.robot, *self.plan.pose(self.plan.start, STANDOFF), speed=0.2)
+            start = self.plan.pose(self.plan.start, STANDOFF)
+            move = CartesianMove(self.robot, *start, speed=0.2)
+            if move.state == MotionState.FAILED or straight_line_reachable(self.robot, *start):
+                return move
+            # the straight line from where the retreat left the hand passes poses the arm cannot take from its
+            # posture: go by the joints instead, to a posture that reaches the start
+            return JointMove(self.robot, self.robot.reachable(*start).joints)
 
         def touch():
             assert self.plan is not None

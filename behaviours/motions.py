@@ -170,6 +170,23 @@ class CartesianMove(PathMove):
                                                                                    fraction)
 
 
+def straight_line_reachable(robot: Robot, position: np.ndarray, orientation: np.ndarray, samples: int = 6) -> bool:
+    """Whether the arm can carry the grasp point in a straight line from where it is to this pose, as
+    ``CartesianMove`` does (IK at points along the way, each from the last one's posture): a goal the arm reaches
+    may still lie past poses it cannot take from its posture on the way (a wrist at its limit)."""
+    start, start_orn = robot.ee_pose()
+    seed = robot.arm_positions
+    for fraction in np.linspace(0.0, 1.0, samples + 1)[1:]:
+        solution = robot.solve_ik(start + fraction * (np.asarray(position) - start),
+                                  quaternions.slerp(start_orn / np.linalg.norm(start_orn),
+                                                    np.asarray(orientation) / np.linalg.norm(orientation), fraction),
+                                  seed=seed)
+        if not solution.ok:
+            return False
+        seed = solution.joints
+    return True
+
+
 class ArcMove(PathMove):
     """Turn the hand about an axis through ``pivot`` by ``angle`` (rad) at ``speed`` rad/s, the arm alone
     (the base still): the hand's position swings round the pivot and its orientation turns with it, as
