@@ -192,22 +192,40 @@ def _refused_look_with_the_cnn(write_tree, monkeypatch, capsys) -> str:
     return capsys.readouterr().err
 
 
-def test_the_shipped_weights_are_what_a_plain_detector_train_writes():
-    """The docs say a plain `handlebt detector train` on ideal frames, `--init` on realistic ones for
-    ``ADAPT_STEPS``, then `--stage refiner`, wrote the shipped files: their recorded settings are the recipe's
-    defaults, and the refiner names the shipped dense network."""
+def test_the_shipped_weights_are_what_the_training_commands_write_by_default(monkeypatch, tmp_path):
+    """The shipped dense network is `handlebt detector train` on ideal frames, then `--init` those weights for
+    ``ADAPT_STEPS`` on realistic ones, and its refiner `detector train --stage refiner`. Run as a user types them
+    (the training itself stood in for), the commands pass the settings the shipped files record."""
     from handlebt.executive.learning import detector_recipe as recipe
+    from handlebt.executive.learning import detector_training
 
-    dense = torch.load(detector.WEIGHTS, weights_only=False)
-    assert dense["width"] == recipe.WIDTH
-    assert {key: dense["meta"][key] for key in ("frames", "robot_views", "steps", "seed", "sensors", "init")} == {
-        "frames": recipe.FRAMES, "robot_views": recipe.ROBOT_VIEWS, "steps": recipe.ADAPT_STEPS,
-        "seed": recipe.TRAIN_SEED, "sensors": "realistic", "init": "handle_detector.pt"}
+    asked: dict[str, dict] = {}
+
+    def dense(frames, steps, seed, out, robot_views, *, width, sensors, init):
+        asked["dense"] = {"frames": frames, "robot_views": robot_views, "steps": steps, "seed": seed,
+                          "sensors": sensors, "init": None if init is None else init.name, "width": width}
+        return {"width": width, "frames": frames, "robot_views": robot_views, "steps": steps, "loss": [0.0],
+                "seconds": 0.0, "weights": str(out)}
+
+    def second(weights, out, frames, robot_views, steps, seed, *, sensors):
+        asked["refiner"] = {"frames": frames, "robot_views": robot_views, "steps": steps, "seed": seed,
+                            "over": weights}
+        return {"weights": str(weights), "candidates": 0, "frames": frames, "robot_views": robot_views,
+                "steps": steps, "seconds": 0.0, "loss": [0.0], "refiner": str(out)}
+
+    monkeypatch.setattr(detector_training, "train_detector", dense)
+    monkeypatch.setattr(detector_training, "train_refiner", second)
+    assert main(["detector", "train", "--init", str(detector.WEIGHTS), "--steps", str(recipe.ADAPT_STEPS),
+                 "--weights", str(tmp_path / "adapted.pt")]) == 0
+    assert main(["detector", "train", "--stage", "refiner", "--refiner", str(tmp_path / "refiner.pt")]) == 0
+    shipped = torch.load(detector.WEIGHTS, weights_only=False)
+    assert asked["dense"] == {**{key: shipped["meta"][key] for key in ("frames", "robot_views", "steps", "seed",
+                                                                        "sensors", "init")},
+                              "width": shipped["width"]}
     refiner = torch.load(detector.REFINER_WEIGHTS, weights_only=False)
-    assert {key: refiner["meta"][key] for key in ("frames", "robot_views", "steps", "seed")} == {
-        "frames": recipe.REFINER_FRAMES, "robot_views": recipe.REFINER_ROBOT_VIEWS, "steps": recipe.REFINER_STEPS,
-        "seed": recipe.REFINER_SEED}
-    assert refiner["dense_sha256"] == detector.file_digest(detector.WEIGHTS)
+    assert asked["refiner"] == {**{key: refiner["meta"][key] for key in ("frames", "robot_views", "steps", "seed")},
+                                "over": detector.WEIGHTS}
+    assert refiner["dense_sha256"] == detector.file_digest(detector.WEIGHTS)  # over the shipped dense network
 
 
 def test_a_tree_asking_for_the_cnn_without_trained_weights_is_told_how_to_get_them(write_tree, monkeypatch,
