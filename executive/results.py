@@ -396,7 +396,8 @@ def _speed_rows(results: dict[str, Any]) -> list[str]:
     return ["| | median wall time per episode | physics | rendering the head camera |", "|---|---|---|---|",
             f"| `open_drawer`, the tree | {speed['tree_episode_s']:.3f} s | {speed['tree_physics_s']:.3f} s | "
             f"{speed['tree_render_s']:.3f} s |",
-            f"| the same task, scripted (no tree) | {speed['scripted_episode_s']:.3f} s | "
+            f"| the same skills' motions, scripted (no tree; {speed.get('scripted_opened', '?')} of "
+            f"{speed['episodes']} opened) | {speed['scripted_episode_s']:.3f} s | "
             f"{speed['scripted_physics_s']:.3f} s | – |",
             "", f"The tree's episode takes **{speed['ratio']:.2f}×** the scripted rollout's time, measured side by "
                 f"side in one run ({speed['episodes']} episodes each, after one untimed of each); building a world "
@@ -516,8 +517,10 @@ TABLES = {table.name: table for table in (
         _detector_rows),
     ResultsTable(
         "speed", "Speed: a tree's episode beside a scripted rollout",
-        "Where `open_drawer`'s time goes, beside a scripted rollout of the same task on the same scenes (no tree, "
-        "no perception: the grasp placed from ground truth), both in one run so that the ratio does not depend on "
+        "Where `open_drawer`'s time goes, beside a scripted rollout of the same task on the same scenes: the "
+        "skills' own motions in the tree's order and with their declared settings, with no tree and no perception "
+        "(the grasp placed from ground truth; `handlebt.executive.bench.scripted.scripted_skills`), both in one run "
+        "so that the ratio does not depend on "
         "the machine's speed that hour. Wall times move by a third on this shared 2-core machine; the ratio is "
         "the figure to compare.",
         (Measurement("speed", ("bench", "speed", "--split", "test", "--json")),), _speed_rows),

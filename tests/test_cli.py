@@ -110,7 +110,8 @@ def test_the_shipped_schema_matches_the_registry(capsys):
 def test_bench_speed_prints_its_figures_as_json(capsys):
     assert main(["bench", "speed", "--episodes", "1", "--json"]) == 0
     figures = json.loads(capsys.readouterr().out)
-    assert set(figures) == {"episodes", "tree_episode_s", "scripted_episode_s", "ratio", "world_build_s",
+    assert set(figures) == {"episodes", "tree_episode_s", "scripted_episode_s", "ratio", "scripted_opened",
+                            "world_build_s",
                             "physics_share", "tree_physics_s", "tree_render_s", "scripted_physics_s", "tree_cpu_s",
                             "rollouts_per_core_hour"}
     assert figures["tree_cpu_s"] > 0.8 * figures["tree_physics_s"] and figures["rollouts_per_core_hour"] > 0
@@ -120,3 +121,4 @@ def test_bench_speed_prints_its_figures_as_json(capsys):
     assert figures["tree_render_s"] > 0
     assert figures["tree_physics_s"] + figures["tree_render_s"] < figures["tree_episode_s"]
     assert 0 < figures["scripted_physics_s"] < figures["scripted_episode_s"]
+    assert figures["scripted_opened"] == 1  # the baseline opens the drawer the tree opens, or it is no baseline

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from handlebt.executive.bench.scripted import scripted_open
+from handlebt.executive.bench.scripted import scripted_open, scripted_skills
 from handlebt.sim.scene_config import scene_from_dict
 from handlebt.sim.sensors import IDEAL
 from handlebt.sim.world import build_world
@@ -233,7 +233,7 @@ handlebt.sim.world.SimWorld.step = _traced
 
 _TRACE = _STEP_TRACE + """
 import sys
-from handlebt.executive.bench.scripted import scripted_open
+from handlebt.executive.bench.scripted import scripted_open, scripted_skills
 from handlebt.sim.world import build_world
 
 for preset, seed in (arg.split(":") for arg in sys.argv[1:]):
@@ -369,3 +369,29 @@ def test_a_reused_stage_hands_its_next_world_no_contact_and_no_effort_of_the_las
     assert not senses.wrist_wrench().any() and not senses.arm_efforts().any() and not senses.finger_efforts().any()
     world.step()
     assert senses.arm_efforts().any()  # measured from the first step on
+
+
+@pytest.mark.parametrize("preset", ["drawer", "fridge"])
+def test_the_speed_baseline_opens_what_the_tree_opens_from_where_the_robot_starts(preset):
+    """``bench speed`` times the tree against the skills' motions run as a plain script: in the realistic world
+    the robot starts up to 1.2 m away, so the script must drive in as the approach skill does, or it times out
+    reaching for a handle out of reach (what the shortest script, ``scripted_open``, does there)."""
+    scene, seed = {"preset": preset}, 2  # a scene whose handle is out of the arm's reach from where the robot starts
+    shortest, world = build_world(scene, seed), build_world(scene, seed)
+    try:
+        assert scripted_open(shortest).failed_at == "pre_grasp"
+        result = scripted_skills(world)
+    finally:
+        shortest.close()
+        world.close()
+    assert result.failed_at == "" and result.held_after_pull
+    assert result.opened >= (0.25 if preset == "drawer" else np.radians(60))
+
+
+def test_the_speed_baseline_refuses_a_handle_its_skills_do_not_open():
+    world = build_world({"preset": "knob_cabinet"}, 0)
+    try:
+        with pytest.raises(ValueError, match="bar handle, not a knob"):
+            scripted_skills(world)
+    finally:
+        world.close()

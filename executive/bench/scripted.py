@@ -1,31 +1,46 @@
-"""A scripted open-the-handle episode without a behaviour tree: for benchmarks, sweeps and tests.
+"""Scripted open-the-handle episodes without a behaviour tree: for benchmarks, sweeps and tests.
 
-Use ``scripted_open`` to measure what a grasp placed at a given point of the handle frame
-achieves; the sequence (pre-grasp, straight approach, close, pull by moving the base) is the one the
-behaviours perform, so physics alone decides whether it holds. It aims at the true handle and reads
-the true hinge (ground truth): it measures the simulator, not a robot.
+Use ``scripted_open`` to measure what a grasp placed at a given point of the handle frame achieves: the
+shortest sequence (pre-grasp, straight approach, close, a stiff pull by moving the base), so physics alone
+decides whether it holds. Use ``scripted_skills`` to time what the tree itself costs: the shipped trees' skills'
+own motions, in their order and with their settings (settle, guarded approach, centring close, compliant pull
+with its contact watch), as a plain script. Both aim at the true handle and read the true hinge (ground truth):
+they measure the simulator and the motions, not a robot.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from handlebt.behaviours.compliance import ArticulationTracker, CentringClose, CompliantFollow
+from handlebt.behaviours.contact import ContactWatch, GuardedMove
+from handlebt.behaviours.grasping import hand_drawn_in
 from handlebt.behaviours.motions import (
+    BaseMove,
     CartesianMove,
     FollowWithBase,
     GripperMove,
     JointMove,
+    Motion,
     MotionState,
+    Settle,
     door_path,
     drawer_path,
     grasp_orientation,
+    grasp_orientations,
+    standing_pose,
 )
+from handlebt.behaviours.sensing import wrist_reading
+from handlebt.executive.core.registry import default_registry
+from handlebt.models.articulation import ArticulationModel
 from handlebt.models.task import ArticulationKind
 
 PRE_GRASP = 0.10  # m out from the grasp point along the handle's x axis
+BAR_HANDLES = ("horizontal_bar", "vertical_bar")  # what ``scripted_skills`` grasps and pulls as the skills do
 
 
 @dataclass
@@ -82,3 +97,91 @@ def scripted_open(world, grasp_local=(0.0, 0.0, 0.0), pull: float | None = None,
     for _ in range(20):
         world.step()
     return ScriptedResult(grasped, world.is_grasped(art), world.opening(art), "", world.sim_time)
+
+
+def _run_watched(world, motion: Motion, watch: ContactWatch, max_ticks: int = 3000) -> MotionState:
+    """``_run`` with the pull's contact watch checked every step, as the pull skill does: stop on contact."""
+    for _ in range(max_ticks):
+        state = motion.step()
+        if motion.finished:
+            return state
+        if watch.touched() is not None:
+            motion.stop()
+            return MotionState.FAILED
+        world.step()
+    return MotionState.FAILED
+
+
+def _default(node_type: str, param: str) -> float:
+    """A node type's declared default: the script uses the skills' settings from where they are declared."""
+    return float(default_registry()[node_type].declared(param).default)
+
+
+def scripted_skills(world, pull: float | None = None) -> ScriptedResult:
+    """The skills' own motions for opening the target handle, in the order a shipped tree runs them and with their
+    declared defaults (``approach``: ready posture, pre-grasp, settle, guarded approach; ``grasp``: centring close,
+    then squeeze; ``pull``: compliant, its contact watch on), with the true handle and hinge where the tree has
+    perception's: a tree episode's time less this is what the tree, perception and the sensing around them cost.
+
+    ``pull`` is metres for a drawer or radians for a door (default: the pull skill's ``distance`` or ``angle``).
+    For a bar handle (a drawer's, a fridge's); a knob or a lever is turned or pressed first, by skills of their own.
+    """
+    speed, pre_grasp = _default("approach", "speed"), _default("approach", "pre_grasp")
+    touch_force, grip_force = _default("grasp", "touch_force"), _default("grasp", "force")
+    pull_speed = _default("pull", "speed")
+    art = world.target
+    if art.handle_class not in BAR_HANDLES:
+        raise ValueError(f"scripted_skills opens a bar handle, not a {art.handle_class}")
+    box = world.handle_box(art)
+    robot = world.robot_interface()
+    out = box.rotation[:, 0]
+    ready = robot.posture("ready")
+    for orientation in grasp_orientations(box.rotation):  # the approach skill's choice of hand and standing pose
+        standing = standing_pose(robot, box.centre, orientation, out, pre_grasp, ready)
+        if standing is not None:
+            break
+    else:
+        return ScriptedResult(False, False, world.opening(art), "unreachable", world.sim_time)
+    tare = np.zeros(6)
+
+    def draw_in() -> Motion | None:
+        drawn = hand_drawn_in(robot, standing, box.centre, out, pre_grasp)
+        return None if drawn is None else CartesianMove(robot, drawn, robot.ee_pose()[1], speed=0.4)
+
+    def guarded_approach() -> Motion:
+        tare[:] = wrist_reading(robot)  # on the settled arm, the hand touching nothing: as the approach skill tares
+        return GuardedMove(robot, box.centre, orientation, tare.copy(), speed=speed,
+                           timeout=0.5 + 2 * pre_grasp / speed)
+
+    steps: list[tuple[str, Callable[[], Motion | None]]] = [
+        ("open", lambda: GripperMove(robot, close=False)),
+        ("ready", lambda: JointMove(robot, ready)),
+        ("draw_in", draw_in),
+        ("reposition", lambda: BaseMove(robot, standing)),
+        ("pre_grasp", lambda: CartesianMove(robot, box.centre + pre_grasp * out, orientation, speed=0.4)),
+        ("settle", lambda: Settle(robot)),
+        ("approach", guarded_approach),
+        ("close", lambda: CentringClose(robot, min(touch_force, grip_force), tare.copy())),
+        ("squeeze", lambda: GripperMove(robot, close=True, force=grip_force)),
+    ]
+    for name, make in steps:
+        motion = make()
+        if motion is not None and _run(world, motion) != MotionState.DONE:
+            return ScriptedResult(False, False, world.opening(art), name, world.sim_time)
+    grasped = world.is_grasped(art)
+    hand_position, hand_orientation = robot.ee_pose()
+    approach_axis = Rotation.from_quat(hand_orientation).as_matrix()[:, 2]
+    held_at = float(np.clip((box.centre - hand_position) @ approach_axis, 0.0, 0.04))  # as the pull skill finds it
+    if art.kind == ArticulationKind.DRAWER:
+        model = ArticulationModel(ArticulationKind.DRAWER, axis=out.copy(), evidence="the true drawer")
+        goal = _default("pull", "distance") if pull is None else pull
+    else:
+        model = ArticulationModel(ArticulationKind.DOOR, hinge_point=np.asarray(art.hinge_point_world, dtype=float),
+                                  hinge_axis=np.asarray(art.hinge_axis_world, dtype=float), evidence="the true hinge")
+        goal = float(np.radians(_default("pull", "angle"))) if pull is None else pull
+    tracker = ArticulationTracker(model, hand_position + approach_axis * held_at)
+    length = tracker.arc_length(goal)
+    follow = CompliantFollow(robot, tracker, goal, pull_speed, tare.copy(), held_at,
+                             timeout=5.0 + 2 * length / pull_speed)
+    failed_at = "" if _run_watched(world, follow, ContactWatch(robot, tare.copy())) == MotionState.DONE else "pull"
+    return ScriptedResult(grasped, world.is_grasped(art), world.opening(art), failed_at, world.sim_time)

@@ -1,8 +1,9 @@
 """``handlebt bench speed``: where a tree episode's time goes, beside a scripted rollout of the same task.
 
 On the same randomised drawer scenes and seeds: the median wall time of an ``open_drawer`` episode
-(world set-up, perception and the learned grasp model included), of a scripted grasp-and-pull of the
-same handle (no tree, no perception: it grasps the true handle), their ratio, the world's set-up time,
+(world set-up, perception and the learned grasp model included), of a scripted rollout of the same skills'
+motions (``scripted_skills``: no tree, no perception; it grasps the true handle), their ratio, how many of the
+scripted rollouts opened their drawer (a rollout that fails early is no baseline), the world's set-up time,
 the share of the tree episodes' time spent stepping physics, and where the difference goes (the median
 episode's physics for both, and the tree's camera renders), all after one untimed episode and rollout (the
 process's one-off loading). Use it before and after work on speed, on the same machine.
@@ -15,7 +16,8 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
-from handlebt.executive.bench.scripted import scripted_open
+from handlebt.executive.bench.scripted import scripted_skills
+from handlebt.executive.core.registry import default_registry
 from handlebt.executive.core.runner import run_episode
 from handlebt.executive.core.tree_loader import load_tree
 from handlebt.executive.shipped import SHIPPED_TREES
@@ -68,12 +70,14 @@ class _TimedWorlds:
         return world
 
 
-def _scripted_rollout(world_factory: Any, scene: dict[str, Any], seed: int) -> None:
+def _scripted_rollout(world_factory: Any, scene: dict[str, Any], seed: int) -> bool:
+    """One scripted rollout; whether it opened the drawer as far as ``verify`` asks of the tree."""
     world = world_factory(scene, seed)
     try:
-        scripted_open(world)
+        result = scripted_skills(world)
     finally:
         world.close()
+    return not result.failed_at and result.opened >= default_registry()["verify"].declared("min_distance").default
 
 
 def _warm_up(tree: Any, seed: int) -> None:
@@ -88,7 +92,7 @@ def bench_speed(episodes: int = 10, seed: int = 0) -> dict[str, Any]:
     tree = load_tree(TREE)
     _warm_up(tree, seed)
     tree_worlds, scripted_worlds = _TimedWorlds(), _TimedWorlds()
-    tree_cpu = []
+    tree_cpu, scripted_opened = [], 0
     for episode_seed in range(seed, seed + episodes):
         times = tree_worlds.episode()
         start, cpu = time.perf_counter(), time.process_time()
@@ -97,7 +101,7 @@ def bench_speed(episodes: int = 10, seed: int = 0) -> dict[str, Any]:
         tree_cpu.append(time.process_time() - cpu)  # every thread's: the detector's runtime may use more than one
         times = scripted_worlds.episode()
         start = time.perf_counter()
-        _scripted_rollout(scripted_worlds, tree.scene, episode_seed)
+        scripted_opened += _scripted_rollout(scripted_worlds, tree.scene, episode_seed)
         times.wall = time.perf_counter() - start
 
     def median(worlds: _TimedWorlds, part: str) -> float:
@@ -107,7 +111,8 @@ def bench_speed(episodes: int = 10, seed: int = 0) -> dict[str, Any]:
     physics_share = (sum(episode.physics for episode in tree_worlds.episodes)
                      / sum(episode.wall for episode in tree_worlds.episodes))
     return {"episodes": episodes, "tree_episode_s": round(tree_s, 3), "scripted_episode_s": round(scripted_s, 3),
-            "ratio": round(tree_s / scripted_s, 3), "world_build_s": round(statistics.median(tree_worlds.build_s), 3),
+            "ratio": round(tree_s / scripted_s, 3), "scripted_opened": scripted_opened,
+            "world_build_s": round(statistics.median(tree_worlds.build_s), 3),
             "physics_share": round(physics_share, 3),
             "tree_physics_s": round(median(tree_worlds, "physics"), 3),
             "tree_render_s": round(median(tree_worlds, "render"), 3),

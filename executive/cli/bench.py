@@ -148,7 +148,8 @@ def _speed(args: argparse.Namespace) -> int:
     figures = bench_speed(args.episodes or 10, _first_seed(args, args.episodes or 10))
     return _print(args, figures, (
         f"{figures['episodes']} drawer episodes: a tree episode {figures['tree_episode_s']} s, a scripted rollout "
-        f"{figures['scripted_episode_s']} s (ratio {figures['ratio']}); building the world {figures['world_build_s']} "
+        f"{figures['scripted_episode_s']} s (ratio {figures['ratio']}; {figures['scripted_opened']} of the "
+        f"{figures['episodes']} scripted rollouts opened their drawer); building the world {figures['world_build_s']} "
         f"s; physics {figures['physics_share']:.0%} of the tree episodes' time; a median tree episode's physics "
         f"{figures['tree_physics_s']} s and renders {figures['tree_render_s']} s, a scripted rollout's physics "
         f"{figures['scripted_physics_s']} s; {figures['tree_cpu_s']} s of CPU a tree episode: "
