@@ -26,11 +26,15 @@ from handlebt.executive.core.registry import node
 from handlebt.models.articulation import from_panel, misestimated
 from handlebt.models.geometry import OrientedBox, handle_box_from_points, split_roi, subsample
 from handlebt.models.handle import Handle
-from handlebt.models.task import OPENED_KEY
+from handlebt.models.task import OPENED_KEY, ArticulationKind
 
 MIN_PIXELS = 30  # fewer handle pixels than this is too little to place a box from
 CNN_MIN_SCORE = 0.25  # weaker CNN peaks are mostly doors' edges (measured on the robot's scenes)
 ROI_PAD = 12  # pixels around a 2D box searched for the panel behind the handle
+ON_DOORS = {"vertical_bar": ArticulationKind.DOOR, "knob": ArticulationKind.DOOR, "lever": ArticulationKind.DOOR}
+"""What a handle's class suggests it opens, where the panel around it is cut by the image's border (``from_panel``):
+a lever, a knob or an upright bar is on a door; a horizontal bar on a drawer."""
+BORDER_COLUMNS = 2  # the image's outermost pixel columns on each side: where the view cuts what runs on beyond it
 
 
 Detector = Callable[[CameraFrame], list[dict[str, Any]]]
@@ -134,10 +138,14 @@ def locate(frame: Any, detection: dict[str, Any], handles_mask: np.ndarray, rng:
     return handle_box_from_points(handle, panel, camera, rng, pixel_angle=1 / frame.intrinsics[0, 0])
 
 
-def panel_points(frame: Any, box2d: list[int], rows: int = 20) -> np.ndarray:
-    """The points seen in the image rows around a 2D box, across the whole width (for the panel's extent)."""
+def panel_points(frame: Any, box2d: list[int], rows: int = 20) -> tuple[np.ndarray, np.ndarray]:
+    """The points seen in the image rows around a 2D box, across the whole width (for the panel's extent), and
+    those of them in the image's outermost columns (where a panel seen running on is cut by the view)."""
     top, bottom = max(0, box2d[1] - rows), min(frame.depth.shape[0], box2d[3] + rows)
-    return frame.back_project(frame.valid_depth()[top:bottom], origin=(top, 0))
+    seen = frame.valid_depth()[top:bottom]
+    outermost = np.zeros_like(seen)
+    outermost[:, :BORDER_COLUMNS], outermost[:, -BORDER_COLUMNS:] = seen[:, :BORDER_COLUMNS], seen[:, -BORDER_COLUMNS:]
+    return frame.back_project(seen, origin=(top, 0)), frame.back_project(outermost, origin=(top, 0))
 
 
 def false_detections(frame: Any, count: int, rng: np.random.Generator) -> list[tuple[dict[str, Any], Any]]:
@@ -233,7 +241,8 @@ class DetectHandle(Skill):
                 continue
             if faults.get("box_noise", 0.0) > 0:
                 box.centre = box.centre + fault_rng.normal(0.0, faults["box_noise"], 3)
-            opens = from_panel(box.centre, box.rotation[:, 0], panel_points(frame, detection["box2d"]))
+            opens = from_panel(box.centre, box.rotation[:, 0], *panel_points(frame, detection["box2d"]),
+                               prior=ON_DOORS.get(detection["class"], ArticulationKind.DRAWER))
             opens = misestimated(opens, box.centre, faults.get("hinge_error", 0.0),
                                  np.radians(faults.get("axis_error", 0.0)), fault_rng)
             if detection["class"] == "lever":

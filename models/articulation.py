@@ -22,6 +22,10 @@ UP = np.array([0.0, 0.0, 1.0])
 PLANE_TOLERANCE = 0.012  # m: panel points lie this close to the panel's plane
 GAP = 0.04  # m: a gap in the panel wider than this ends it (the posts hide less)
 NEAR_EDGE = 0.18  # m: a handle this close to its panel's edge, with much more panel beyond, is on a door
+AT_BORDER = 0.02  # m: a run whose end lies this near a point seen in the image's outermost columns, with nothing
+# seen past it within EDGE_LOOK, is cut by the image's border, not ended by the panel's edge (two validation drawers
+# seen turned were taken for doors so; a door's free edge at the border shows what lies behind it)
+EDGE_LOOK = 0.05  # m
 
 
 @dataclass
@@ -66,13 +70,16 @@ def _planar(v: np.ndarray) -> np.ndarray:
     return np.asarray(v, dtype=float)[:2]
 
 
-def from_panel(centre: np.ndarray, out: np.ndarray, points: np.ndarray) -> ArticulationModel:
+def from_panel(centre: np.ndarray, out: np.ndarray, points: np.ndarray, border: np.ndarray | None = None,
+               prior: ArticulationKind = ArticulationKind.DRAWER) -> ArticulationModel:
     """The kinematic model of the handle at ``centre`` (``out``: the panel's normal, toward the robot),
     from the points seen around it (N×3).
 
     The panel is the run of points in the handle's plane behind it, in a band at the handle's height;
     a handle near one end of a run that extends far the other way is on a door hinged at that far end;
-    otherwise it is on a drawer that slides out along the normal.
+    otherwise it is on a drawer that slides out along the normal. ``border`` (N×3) are the points seen in the
+    image's outermost columns: a near end that reaches one of them, with nothing seen past it, may be where the
+    view ends, not the panel; there ``prior`` (what the handle's class suggests) decides.
     """
     out = np.asarray(out, dtype=float)
     drawer = ArticulationModel(ArticulationKind.DRAWER, axis=out.copy())
@@ -92,6 +99,11 @@ def from_panel(centre: np.ndarray, out: np.ndarray, points: np.ndarray) -> Artic
     side = np.sort(band[np.abs(depth - plane) < PLANE_TOLERANCE] @ lateral)
     low, high = _run_around(side)
     near, far = (high, low) if high < -low else (low, high)
+    if (prior == ArticulationKind.DRAWER and abs(near) < NEAR_EDGE
+            and _cut_by_border(near, centre, out, lateral, plane, band, border)):
+        drawer.evidence = (f"panel {-low:.2f} m and {high:.2f} m to either side, running out of view {abs(near):.2f} m "
+                           "to one: a drawer along its normal, as the handle's kind suggests")
+        return drawer
     if abs(near) < NEAR_EDGE and abs(far) > 2.5 * max(abs(near), 0.02):
         hinge = centre + plane * out + far * lateral
         axis = UP if np.cross(UP, -far * lateral) @ out > 0 else -UP
@@ -134,6 +146,21 @@ def misestimated(model: ArticulationModel, centre: np.ndarray, hinge_error: floa
     radius = float(np.linalg.norm((np.asarray(centre) - hinge)[:2]))
     return dataclasses.replace(model, hinge_point=hinge, hinge_axis=hinge_axis, radius=radius,
                                evidence=f"{model.evidence}; {', '.join(notes)} (injected)")
+
+
+def _cut_by_border(end: float, centre: np.ndarray, out: np.ndarray, lateral: np.ndarray, plane: float,
+                   band: np.ndarray, border: np.ndarray | None) -> bool:
+    """Whether the panel's run ends at ``end`` (m along ``lateral`` from ``centre``) because the image does: a point
+    seen in its outermost columns lies in the panel's plane, at the handle's height, within ``AT_BORDER`` of the
+    end, and of what the band shows (``band``: points relative to ``centre``) nothing lies past the end."""
+    if border is None or len(border) == 0:
+        return False
+    rel = np.asarray(border, dtype=float) - centre
+    on_panel = (np.abs(rel[:, 2]) < 0.06) & (np.abs(rel @ out - plane) < PLANE_TOLERANCE)
+    if not np.any(np.abs(rel[on_panel] @ lateral - end) < AT_BORDER):
+        return False
+    past = (band @ lateral - end) * (1.0 if end > 0 else -1.0)
+    return not np.any((past > 0.005) & (past < EDGE_LOOK))
 
 
 def _run_around(values: np.ndarray) -> tuple[float, float]:

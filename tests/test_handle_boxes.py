@@ -5,7 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from handlebt.behaviours.perception import locate, oracle_detector
+from handlebt.behaviours.perception import cnn_detector, locate, oracle_detector, panel_points
+from handlebt.models.articulation import from_panel
+from handlebt.models.task import ArticulationKind
 from handlebt.sim.robot import STOW_POSE
 from handlebt.sim.world import build_world
 
@@ -96,3 +98,47 @@ def test_a_real_cameras_depth_still_places_handles_within_a_centimetre():
                     errors.append(np.linalg.norm(located.centre - centre))
     assert lost <= 0.1 * seen
     assert np.median(errors) < 0.010
+
+
+def _panel_band(left: float, right: float, step: float = 0.005) -> np.ndarray:
+    """Points on a panel facing +x (its plane 4 cm behind a handle at the origin), from ``left`` to ``right`` along
+    y, at the handle's height and a few centimetres above and below it."""
+    y = np.arange(left, right + step / 2, step)
+    return np.array([(-0.04, v, z) for v in y for z in (-0.04, 0.0, 0.04)])
+
+
+def test_a_drawer_front_cut_by_the_image_border_is_not_taken_for_a_door():
+    """A robot standing turned sees a drawer front running out of its image 8 cm to one side of the handle: that
+    end is the view's, not the panel's, and the handle is still a drawer's; a door whose free edge lies there shows
+    what is behind it, past the edge, and stays a door."""
+    centre, out = np.zeros(3), np.array([1.0, 0.0, 0.0])
+    front = _panel_band(-0.08, 0.30)
+    border = front[np.isclose(front[:, 1], -0.08)]  # the image's outermost column sees the panel there
+    cut = from_panel(centre, out, front, border)
+    assert cut.kind == ArticulationKind.DRAWER and "out of view" in cut.evidence
+    # without the border the same run reads as a door hinged 30 cm away: what the robot believed before
+    assert from_panel(centre, out, front).kind == ArticulationKind.DOOR
+    # a free edge at the border, the room seen past it, 40 cm behind the door's plane
+    beyond = np.array([(-0.44, v, z) for v in (-0.10, -0.11, -0.12) for z in (-0.04, 0.0, 0.04)])
+    door = from_panel(centre, out, np.vstack([front, beyond]), np.vstack([border, beyond[:3]]))
+    assert door.kind == ArticulationKind.DOOR and door.radius == pytest.approx(0.30, abs=0.01)
+    # a lever (or a knob, an upright bar) is on a door: the class decides what the cut view cannot
+    assert from_panel(centre, out, front, border, prior=ArticulationKind.DOOR).kind == ArticulationKind.DOOR
+
+
+def test_a_robot_seeing_a_drawer_front_run_out_of_its_image_still_pulls_it_straight():
+    world = build_world({"preset": "drawer"}, 100044)  # a scene whose front the head camera sees cut, turned
+    try:
+        world.robot.reset(tuple(world.robot.base_pose), STOW_POSE)
+        frame = world.robot_interface().camera_frame()
+        truth = world.handle_box(world.target).centre
+        boxes = [(found, locate(frame, found, np.zeros(frame.depth.shape, dtype=bool), np.random.default_rng(0)))
+                 for found in cnn_detector(frame)]
+        handle, box = min(((f, b) for f, b in boxes if b is not None),
+                          key=lambda pair: float(np.linalg.norm(pair[1].centre - truth)))
+        points, border = panel_points(frame, handle["box2d"])
+        opens = from_panel(box.centre, box.rotation[:, 0], points, border)
+    finally:
+        world.close()
+    assert np.linalg.norm(box.centre - truth) < 0.1  # the drawer's handle
+    assert len(border) > 0 and opens.kind == ArticulationKind.DRAWER, opens.evidence
