@@ -108,10 +108,7 @@ def lever_shaft(box: OrientedBox) -> tuple[np.ndarray, np.ndarray]:
     return pivot, axis
 
 
-PIXEL_WIDENING = 0.002  # m: a box's width across carries about a pixel's widening at the robot's distances
-
-
 def bar_thickness(box: OrientedBox) -> float:
     """How thick the handle looks where the fingers close on it (m): both the box's depth (from the fitted
-    cross-section) and its width across (less a pixel's widening) measure a round bar; their mean."""
-    return float(box.half_extents[0] + box.half_extents[2] - PIXEL_WIDENING)
+    cross-section) and its width across measure a round bar; their mean."""
+    return float(box.half_extents[0] + box.half_extents[2])

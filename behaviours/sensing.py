@@ -16,13 +16,14 @@ from handlebt.behaviours.robot import CameraFrame, NoFrame, Robot
 MIN_GAP = 0.004  # m: fingers this close together hold nothing graspable
 PINCHED = 0.4  # fingers closer than this fraction of the handle's thickness pinch its edge: they hold nothing
 AT_LIMIT = 0.001  # m: a finger this close to the hand's centre is at its joint limit, blocked by nothing
-WIDER_THAN_HANDLE = 0.002  # m: fingers stopped farther apart than the handle's thickness plus this hold
-# something else: one finger presses the handle against nothing (it hooks the handle, it does not hold it).
-# At 5 mm, hooks 3-5 mm wider than the bar passed for holds and taught run --learn to hook. The perceived
-# thickness (``bar_thickness``) reads wide: +4.5 mm median, +0.8 to +10.5 mm p5-p95, on 38 validation drawers
-# (100000-100039, the shipped CNN, realistic senses; its width across is the 2D box's, ~13 mm wider than the
-# bar), so this check errs toward holds; its depth alone reads -1 mm median but misses by up to 5 mm, and
-# judged 11 of 67 validation grasps wrong here (agreement 0.81 against 0.96)
+WIDER_THAN_HANDLE = 0.006  # m: fingers stopped farther apart than the handle's thickness plus this hold
+# something else: one finger presses the handle against nothing (it hooks the handle, it does not hold it). A bar
+# held off-centre against a finger at its limit leaves the fingers 2-3 mm wider than the bar, and the perceived
+# thickness (``bar_thickness``) is 0.0 mm off in the median, -2.4 to +2.0 mm p5-p95, at most 5.5 mm, on 195
+# validation bars (100000-100039, the shipped CNN, realistic senses). Chosen on validation drawers and fridges
+# 100000-100049 (robot-referee agreement): 2 mm 0.82 and 0.67 on the drawers' halves, 4 mm 0.98 and 0.97,
+# 6 mm 1.00 and 0.98 (as before the thickness was mended, when it read +4.5 mm wide, up to 32 mm, by the extremes
+# of the bar's points, and 2 mm was the margin)
 
 WRIST_TARE = "wrist_tare"
 """Key of ``EpisodeContext.sensors`` under which ``approach`` keeps the wrist sensor's unloaded reading (taken at

@@ -18,6 +18,7 @@ UP = np.array([0.0, 0.0, 1.0])
 # percent of a handle's seen surface trimmed at each end of each extent (stray pixels), by area; chosen on
 # gallery seed 400000 (not an evaluation seed): 0.25 % against 1 % by count before, centre error 2.51 -> 2.18 mm
 EXTENT_TRIM = 0.25
+MIN_HALF_ACROSS = 0.002  # m: the thinnest half-width across a bar's box is given
 
 
 @dataclass
@@ -117,6 +118,15 @@ def handle_box_from_points(handle: np.ndarray, panel: np.ndarray, camera: np.nda
     # its viewing ray instead (the seen half's bias toward the camera) and take the mean
     # (on the points within a diameter of the front: not the posts or the panel behind the bar)
     front = height > np.percentile(height, 98) - 2 * radius - footprint
+    if elongated:
+        # across a bar its front's points are spread evenly (one a pixel): the middle 80 % of them span 0.8 of its
+        # width and centre on it, where a few stray points (depth noise beside it, the panel's edge) and the last
+        # pixel's widening do not move them as they move the extremes; the section is fitted to the points
+        # within that width (validation bars, 100000-100039: the thickness ``bar_thickness`` reads +6.4 mm median,
+        # p95 +12.9 mm, once 34 mm, by the extremes; ~0, ~+2 and ~5 mm by the middle)
+        tenth, ninetieth = np.percentile(across[front], (10, 90))
+        radius = max((ninetieth - tenth) / 0.8 / 2, MIN_HALF_ACROSS)
+        front &= np.abs(across - (tenth + ninetieth) / 2) <= radius + footprint
     seen = np.column_stack([across, height]) if elongated else np.column_stack([along, across, height])
     section = _fit_sphere(seen[front])
     fitted = section is not None and 0.6 * radius < section[1] < 2.0 * radius + footprint
@@ -125,9 +135,10 @@ def handle_box_from_points(handle: np.ndarray, panel: np.ndarray, camera: np.nda
         axis_point = mean + (offset[-2] * short_axis + offset[-1] * normal
                              + (0.0 if elongated else offset[0] * long_axis))
     else:
-        rays = handle - camera
+        surface = handle[front] if elongated else handle  # a bar's own points, not strays beside it
+        rays = surface - camera
         rays /= np.linalg.norm(rays, axis=1, keepdims=True)
-        axis_point = (handle + radius * rays).mean(axis=0)
+        axis_point = (surface + radius * rays).mean(axis=0)
     x_axis = normal
     if elongated and abs(long_axis @ UP) > 0.7:  # a vertical bar: y runs up along it
         y_axis = long_axis if long_axis @ UP > 0 else -long_axis
@@ -149,9 +160,13 @@ def handle_box_from_points(handle: np.ndarray, panel: np.ndarray, camera: np.nda
     mid[0] = 0.0  # depth: the axis point is on the axis
     if fitted and not elongated:
         mid[:] = 0.0  # a fitted knob's centre is its sphere's
-    centre = axis_point + rotation @ mid
     half = np.maximum((high - low) / 2, radius)
     half[0] = radius
+    if elongated:  # across: the middle of the front's points, as above
+        tenth, ninetieth = np.percentile(local[front, 2], (10, 90))
+        half[2] = max((ninetieth - tenth) / 0.8 / 2, MIN_HALF_ACROSS)
+        mid[2] = (tenth + ninetieth) / 2
+    centre = axis_point + rotation @ mid
     return OrientedBox(centre, rotation, half)
 
 

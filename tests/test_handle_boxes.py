@@ -5,8 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from handlebt.behaviours.handles import bar_thickness
 from handlebt.behaviours.perception import cnn_detector, locate, oracle_detector, panel_points
 from handlebt.models.articulation import from_panel
+from handlebt.models.geometry import handle_box_from_points
 from handlebt.models.task import ArticulationKind
 from handlebt.sim.robot import STOW_POSE
 from handlebt.sim.world import build_world
@@ -142,3 +144,21 @@ def test_a_robot_seeing_a_drawer_front_run_out_of_its_image_still_pulls_it_strai
         world.close()
     assert np.linalg.norm(box.centre - truth) < 0.1  # the drawer's handle
     assert len(border) > 0 and opens.kind == ArticulationKind.DRAWER, opens.evidence
+
+
+def test_a_few_stray_points_beside_a_bar_do_not_make_it_look_thicker():
+    """A depth camera's noise leaves a few points beside a bar standing as proud as it; the box's width across the
+    bar (what the grip check compares the fingers' gap with) is its points' middle spread, not their extremes."""
+    rng = np.random.default_rng(3)
+    radius, camera = 0.006, np.array([1.0, 0.0, 0.3])  # a 12 mm bar along y at the origin, the camera before it
+    along, across = rng.uniform(-0.1, 0.1, 600), rng.uniform(-radius, radius, 600)  # one point a pixel: even across
+    bar = np.column_stack([np.sqrt(radius**2 - across**2), along, across])  # its front half, as the camera sees it
+    stray = np.column_stack([np.full(6, 0.004), rng.uniform(-0.1, 0.1, 6), rng.uniform(-0.04, -0.02, 6)])
+    panel = np.array([(-0.04, y, z) for y in np.linspace(-0.2, 0.2, 21) for z in np.linspace(-0.1, 0.1, 11)])
+    clean = handle_box_from_points(bar, panel, camera, np.random.default_rng(0), pixel_angle=1 / 216)
+    noisy = handle_box_from_points(np.vstack([bar, stray]), panel, camera, np.random.default_rng(0),
+                                   pixel_angle=1 / 216)
+    for box in (clean, noisy):
+        assert box is not None
+        assert bar_thickness(box) == pytest.approx(2 * radius, abs=0.002)
+        assert abs(box.centre[2]) < 0.002  # centred on the bar, not pulled toward the strays
