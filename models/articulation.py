@@ -25,7 +25,7 @@ NEAR_EDGE = 0.18  # m: a handle this close to its panel's edge, with much more p
 AT_BORDER = 0.02  # m: a run whose end lies this near a point seen in the image's outermost columns, with nothing
 # seen past it within EDGE_LOOK, is cut by the image's border, not ended by the panel's edge (two validation drawers
 # seen turned were taken for doors so; a door's free edge at the border shows what lies behind it)
-EDGE_LOOK = 0.05  # m
+EDGE_LOOK = 0.05  # m past a run's end looked at for what lies beyond it
 
 
 @dataclass

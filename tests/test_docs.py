@@ -165,3 +165,28 @@ def test_the_readmes_results_are_the_measured_ones():
         forces.append(f"{statistics.median(peaks):.0f} / {max(peaks):.0f} N")
     assert (f"| open_lever_door, doors that open away | {rates[0]} | – | {rates[1]} | – | {forces[0]} "
             f"(stiff: {forces[1]}) |") in readme, (rates, forces)
+
+
+def test_a_run_of_measurements_records_the_commit_its_own_results_files_do_not_dirty(tmp_path):
+    """``results measure`` writes each table's JSON into the checkout: the next table of the same run is still
+    measured at that commit, while a change to the code makes it ``-dirty``."""
+    import subprocess
+
+    from handlebt.executive.learning.provenance import RESULTS_DATA, checkout_commit
+
+    def git(*args: str) -> None:
+        subprocess.run(["git", *args], cwd=tmp_path, check=True, capture_output=True)
+
+    data = tmp_path / RESULTS_DATA / "trees.json"
+    data.parent.mkdir(parents=True)
+    data.write_text("{}")
+    (tmp_path / "skill.py").write_text("SPEED = 0.1\n")
+    git("init", "-q")
+    git("add", ".")
+    git("-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "first")
+    head = checkout_commit(tmp_path)
+    assert head is not None and not head.endswith("-dirty")
+    data.write_text('{"rows": {}}')  # a table just measured
+    assert checkout_commit(data.parent) == head  # asked from anywhere in the checkout
+    (tmp_path / "skill.py").write_text("SPEED = 0.2\n")
+    assert checkout_commit(tmp_path) == f"{head}-dirty"

@@ -16,17 +16,27 @@ from typing import Any
 
 from handlebt.models.experience import project_version
 
+RESULTS_DATA = "docs/results/data"
+"""Where ``handlebt results measure`` writes what it measured: a change there is an output, not a change to what is
+measured, so it does not make a checkout dirty (a run of measurements would otherwise mark all but its first)."""
+
 
 @cache
 def git_commit() -> str | None:
     """The checkout's commit (with ``-dirty`` when it has uncommitted changes), or None outside a checkout."""
-    here = Path(__file__).resolve().parent
+    return checkout_commit(Path(__file__).resolve().parent)
+
+
+def checkout_commit(where: Path) -> str | None:
+    """The commit of the checkout holding ``where`` (``-dirty`` when a tracked file other than the results' data
+    has uncommitted changes), or None outside a checkout."""
     try:
-        head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, timeout=10)
+        head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=where, capture_output=True, text=True, timeout=10)
         if head.returncode != 0:
             return None
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=here,
-                               capture_output=True, text=True, timeout=10)
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", ":(top)",
+                                f":(top,exclude){RESULTS_DATA}"], cwd=where, capture_output=True, text=True,
+                               timeout=10)
     except (OSError, subprocess.SubprocessError):
         return None
     return head.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "")
