@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from handlebt.behaviours.articulation import MAX_HELD_AT
 from handlebt.behaviours.compliance import ArticulationTracker, CentringClose, CompliantFollow
 from handlebt.behaviours.contact import ContactWatch, GuardedMove
 from handlebt.behaviours.grasping import hand_drawn_in
@@ -171,7 +172,7 @@ def scripted_skills(world, pull: float | None = None) -> ScriptedResult:
     grasped = world.is_grasped(art)
     hand_position, hand_orientation = robot.ee_pose()
     approach_axis = Rotation.from_quat(hand_orientation).as_matrix()[:, 2]
-    held_at = float(np.clip((box.centre - hand_position) @ approach_axis, 0.0, 0.04))  # as the pull skill finds it
+    held_at = float(np.clip((box.centre - hand_position) @ approach_axis, 0.0, MAX_HELD_AT))  # as the pull finds it
     if art.kind == ArticulationKind.DRAWER:
         model = ArticulationModel(ArticulationKind.DRAWER, axis=out.copy(), evidence="the true drawer")
         goal = _default("pull", "distance") if pull is None else pull
