@@ -29,7 +29,7 @@ from handlebt.behaviours.motions import (
     Settle,
     grasp_orientations,
     hand_carried_to,
-    standing_pose,
+    standing_choice,
 )
 from handlebt.behaviours.robot import Robot
 from handlebt.behaviours.sensing import WRIST_TARE, grip, wrist_reading
@@ -166,14 +166,11 @@ class Approach(MotionBehaviour):
         def draw_in():
             if not self.param("reposition"):
                 return None
-            for orientation in candidates:
-                pose = standing_pose(robot, target, orientation, out, self.param("pre_grasp"), ready)
-                if pose is not None:
-                    chosen[0] = orientation
-                    standing.append(pose)
-                    break
-            else:
+            choice = standing_choice(robot, target, box.rotation, self.param("pre_grasp"), ready)
+            if choice is None:
                 raise PhaseFailure(FailureReason.UNREACHABLE, "no standing pose puts the grasp within the arm's reach")
+            chosen[0], pose = choice
+            standing.append(pose)
             drawn = hand_drawn_in(robot, pose, target, out, self.param("pre_grasp"))
             if drawn is None:
                 return None

@@ -286,6 +286,17 @@ def standing_pose(robot, grasp, orientation, out_axis, pre_grasp: float, seed_po
     return None
 
 
+def standing_choice(robot, grasp, rotation, pre_grasp: float, seed_posture) -> tuple[np.ndarray, np.ndarray] | None:
+    """The hand's orientation and the base pose to grasp a handle whose box turns by ``rotation`` at ``grasp``: the
+    first of ``grasp_orientations`` that some ``standing_pose`` reaches, with that pose; ``None`` when none does."""
+    out = np.asarray(rotation)[:, 0]
+    for orientation in grasp_orientations(rotation):
+        pose = standing_pose(robot, grasp, orientation, out, pre_grasp, seed_posture)
+        if pose is not None:
+            return orientation, pose
+    return None
+
+
 FINGERS_STILL = 2e-4  # m the gap may change in a control step while the fingers are still (a reading's resolution
 # and noise: closing fingers move ~3 mm a step)
 

@@ -32,8 +32,7 @@ from handlebt.behaviours.motions import (
     door_path,
     drawer_path,
     grasp_orientation,
-    grasp_orientations,
-    standing_pose,
+    standing_choice,
 )
 from handlebt.behaviours.sensing import wrist_reading
 from handlebt.executive.core.registry import default_registry
@@ -137,12 +136,10 @@ def scripted_skills(world, pull: float | None = None) -> ScriptedResult:
     robot = world.robot_interface()
     out = box.rotation[:, 0]
     ready = robot.posture("ready")
-    for orientation in grasp_orientations(box.rotation):  # the approach skill's choice of hand and standing pose
-        standing = standing_pose(robot, box.centre, orientation, out, pre_grasp, ready)
-        if standing is not None:
-            break
-    else:
+    choice = standing_choice(robot, box.centre, box.rotation, pre_grasp, ready)  # as the approach skill chooses
+    if choice is None:
         return ScriptedResult(False, False, world.opening(art), "unreachable", world.sim_time)
+    orientation, standing = choice
     tare = np.zeros(6)
 
     def draw_in() -> Motion | None:
