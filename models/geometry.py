@@ -128,7 +128,7 @@ def handle_box_from_points(handle: np.ndarray, panel: np.ndarray, camera: np.nda
         radius = max((ninetieth - tenth) / 0.8 / 2, MIN_HALF_ACROSS)
         front &= np.abs(across - (tenth + ninetieth) / 2) <= radius + footprint
     seen = np.column_stack([across, height]) if elongated else np.column_stack([along, across, height])
-    section = _fit_sphere(seen[front])
+    section = _fit_sphere(seen[front], radius if elongated else None)
     fitted = section is not None and 0.6 * radius < section[1] < 2.0 * radius + footprint
     if fitted:
         offset, radius = section  # type: ignore[misc]
@@ -182,8 +182,18 @@ def _weighted_percentiles(values: np.ndarray, weights: np.ndarray, qs: tuple[flo
     return out
 
 
-def _fit_sphere(points: np.ndarray) -> tuple[np.ndarray, float] | None:
-    """The circle (2D points) or sphere (3D) through points by algebraic least squares: centre, radius."""
+GEOMETRIC_STEPS = 10  # Gauss-Newton steps at most (it converges in 3-5 from the algebraic fit)
+
+
+def _fit_sphere(points: np.ndarray, radius: float | None = None) -> tuple[np.ndarray, float] | None:
+    """The circle (2D points) or sphere (3D) nearest ``points``: centre, radius; ``None`` if too few points.
+
+    Fitted by the points' distances to it (geometric least squares), started from the algebraic fit. One view
+    sees only the near half of a bar or knob, and on such an arc the algebraic fit's error grows with the
+    depth's noise and pulls the centre toward the camera (validation bars, 100000-100039: +5.5 mm toward it;
+    +3 to +4 mm by distances). Given ``radius`` (a bar's width says it better than its noisy arc), only the
+    centre is fitted.
+    """
     if len(points) < 2 * points.shape[1] + 2:
         return None
     design = np.column_stack([2 * points, np.ones(len(points))])
@@ -192,7 +202,26 @@ def _fit_sphere(points: np.ndarray) -> tuple[np.ndarray, float] | None:
     squared = solution[-1] + centre @ centre
     if not np.isfinite(squared) or squared <= 0:
         return None
-    return centre, float(np.sqrt(squared))
+    fit_radius = radius is None
+    if radius is None:
+        radius = float(np.sqrt(squared))
+    for _ in range(GEOMETRIC_STEPS):  # Gauss-Newton on the distances: a few steps from the algebraic start
+        towards = points - centre
+        distance = np.linalg.norm(towards, axis=1)
+        if np.any(distance < 1e-9):
+            return None
+        jacobian = -towards / distance[:, None]
+        if fit_radius:
+            jacobian = np.column_stack([jacobian, -np.ones(len(points))])
+        step, *_ = np.linalg.lstsq(jacobian, radius - distance, rcond=None)
+        centre = centre + step[: points.shape[1]]
+        if fit_radius:
+            radius += float(step[-1])
+        if np.linalg.norm(step) < 1e-7:
+            break
+    if not np.all(np.isfinite(centre)) or not np.isfinite(radius) or radius <= 0:
+        return None
+    return centre, float(radius)
 
 
 def _panel_normal(handle: np.ndarray, panel: np.ndarray, camera: np.ndarray,

@@ -162,3 +162,22 @@ def test_a_few_stray_points_beside_a_bar_do_not_make_it_look_thicker():
         assert box is not None
         assert bar_thickness(box) == pytest.approx(2 * radius, abs=0.002)
         assert abs(box.centre[2]) < 0.002  # centred on the bar, not pulled toward the strays
+
+
+def test_a_bars_axis_is_not_pulled_toward_the_camera_by_noisy_depth():
+    """One view sees a bar's near half. With the depth's noise along each ray (a few millimetres at a metre), a
+    circle fitted to that arc algebraically sits millimetres toward the camera; fitted by the points' distances
+    to it, at the bar's width, its axis stays where it is."""
+    rng = np.random.default_rng(5)
+    radius, camera = 0.007, np.array([1.0, 0.0, 0.3])  # a 14 mm bar along y at the origin, the camera a metre off
+    errors = []
+    for _ in range(20):
+        along, across = rng.uniform(-0.08, 0.08, 800), rng.uniform(-radius, radius, 800)
+        surface = np.column_stack([np.sqrt(radius**2 - across**2), along, across])
+        rays = (surface - camera) / np.linalg.norm(surface - camera, axis=1, keepdims=True)
+        seen = surface + rays * rng.normal(0.0, 0.0015, (len(surface), 1))  # axial noise, as an Xtion at 1 m
+        panel = np.array([(-0.04, y, z) for y in np.linspace(-0.2, 0.2, 21) for z in np.linspace(-0.1, 0.1, 11)])
+        box = handle_box_from_points(seen, panel, camera, np.random.default_rng(0), pixel_angle=1 / 216)
+        assert box is not None
+        errors.append(box.centre[0])  # toward the camera (the panel's normal), m
+    assert abs(np.median(errors)) < 0.001  # the algebraic fit alone: +2 to +3 mm
