@@ -293,6 +293,8 @@ class MujocoWorld(SimWorld):
     referee as ``SimWorld``'s."""
 
     engine_name = "mujoco"
+    draws_robot_as_modelled = False  # MuJoCo's port draws the hand alone (the arm's link meshes do not convert), the
+    # hand's depth ~5 mm off the robot's model: the robot cannot calibrate its camera here, and keeps its error
 
     def __init__(self, config: Any, seed: int, gui: bool = False, sensors: SensorModel = REALISTIC):
         if gui:

@@ -220,7 +220,8 @@ def robot_interface(world: SimWorld) -> Any:
             if last_frame and driver.happens("stale_frame"):
                 return last_frame[0]
             frame = world.capture()
-            pose = to_odom(frame.camera_to_world) @ senses.camera_error @ faults.camera_pose_error
+            pose = (to_odom(frame.camera_to_world) @ senses.camera_error @ senses.camera_correction
+                    @ faults.camera_pose_error)
             rgb = senses.colour(frame.rgb)
             depth = senses.depth(frame.depth, float(frame.intrinsics[1, 1]), frame.far)
             last_frame[:] = [Frame(rgb, depth, None, frame.intrinsics, pose, frame.far,  # type: ignore[arg-type]

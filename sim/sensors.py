@@ -96,6 +96,11 @@ class SensorModel:
                               unit="m", lo=0.0, hi=0.05)
     camera_tilt: float = _f(0.3, 0.0, "Standard deviation of the head camera's calibration error about each "
                                       "axis (drawn for each robot).", unit="deg", lo=0.0, hi=5.0)
+    self_calibration: bool = _f(True, False, "Whether the robot calibrates its head camera against its own arm "
+                                             "before its first episode (it holds the arm in six postures in view "
+                                             "and fits the camera's pose to where its model and encoders put the "
+                                             "arm): what remains of the calibration errors above is then what its "
+                                             "depth and joints' noise leave (false: the errors stay whole).")
     robot: int = field(default=0, metadata={
         "doc": "Which robot of a fleet: its calibration errors are drawn from this number, the same in every "
                "episode it runs (the errors that change from episode to episode are drawn from the episode's seed).",
@@ -172,6 +177,8 @@ class SensorState:
         self.camera_error[:3, :3] = Rotation.from_rotvec(
             calibration.normal(0.0, np.radians(model.camera_tilt), 3)).as_matrix()
         self.camera_error[:3, 3] = calibration.normal(0.0, model.camera_offset, 3)
+        self.camera_correction = np.eye(4)  # what the robot's own calibration puts on its believed camera pose (the
+        # world sets it: ``handlebt.sim.self_calibration``); its camera is believed at the truth x error x this
         self.rng = sensor_rng(seed)
         rng = self.rng
         self.base_scale = float(1.0 + rng.normal(0.0, model.base_scale_error))  # true travel per sensed

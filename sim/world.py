@@ -26,6 +26,7 @@ from handlebt.sim.robot import MobileManipulator
 from handlebt.sim.robot_interface import DriverFaults, Odometry, SensorFaults, robot_interface
 from handlebt.sim.scene_config import KitchenScene, scene_from_dict
 from handlebt.sim.scenes import Articulation, Scene, build_scene
+from handlebt.sim.self_calibration import camera_correction
 from handlebt.sim.sensors import REALISTIC, SensorModel, SensorState, sensor_model, travelled
 from handlebt.sim.stage import PHYSICS_HZ, WRIST_SENSOR_JOINT, acquire_stage, release_stage
 from handlebt.sim.visual_meshes import VisualMesh
@@ -81,6 +82,8 @@ class SimWorld:
 
     control_dt = SUBSTEPS / PHYSICS_HZ
     engine_name = "pybullet"
+    draws_robot_as_modelled = True  # its camera sees the robot's arm where the robot's own model puts it: the robot
+    # can calibrate its camera against it (``handlebt.sim.self_calibration``)
 
     def __init__(self, config: Any, seed: int, gui: bool = False, sensors: SensorModel = REALISTIC):
         self.config = config
@@ -105,7 +108,7 @@ class SimWorld:
         self.odometry = Odometry(self.robot.base_pose)
         self.sensor_faults = SensorFaults()
         self.driver_faults = DriverFaults()
-        self.sensors = SensorState(sensors, seed)
+        self.sensors = self._senses(sensors, seed)
         self._last_segmentation: np.ndarray | None = None
         self._interface: Any = None
         self.sim_time = 0.0
@@ -147,8 +150,16 @@ class SimWorld:
         """Give the robot senses like ``model`` (or a validated ``sensors:`` block; the world is built with the
         realistic ones) for this episode, its per-robot errors drawn from the world's seed. Call before the
         episode's first step."""
-        self.sensors = SensorState(model if isinstance(model, SensorModel) else sensor_model(model), self.seed)
+        self.sensors = self._senses(model if isinstance(model, SensorModel) else sensor_model(model), self.seed)
         self._interface = None
+
+    def _senses(self, model: SensorModel, seed: int) -> SensorState:
+        """The senses of ``model`` for an episode of ``seed``, with the camera correction the robot's own
+        calibration found (``handlebt.sim.self_calibration``: once per robot and engine in a process)."""
+        senses = SensorState(model, seed)
+        if self.draws_robot_as_modelled:
+            senses.camera_correction = camera_correction(type(self), model)
+        return senses
 
     @property
     def odometry_drifts(self) -> bool:

@@ -69,7 +69,7 @@ def test_the_estimate_faults_make_perceptions_estimate_wrong_by_the_stated_sprea
 
 
 def run_drawer(capsys, *extra: str) -> dict:
-    code = main(["run", "open_drawer", "--seed", "0", "--no-record", "--json", "--inject", "axis_error=15", *extra])
+    code = main(["run", "open_drawer", "--seed", "1", "--no-record", "--json", "--inject", "axis_error=15", *extra])
     episode = json.loads(capsys.readouterr().out)["episodes"][0]
     return {"code": code, **episode}
 

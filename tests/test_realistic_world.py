@@ -109,6 +109,39 @@ def test_the_referee_scores_where_the_robot_truly_reached_whatever_its_odometry_
     assert report.agreement is None or report.agreement >= 0.5
 
 
+def _camera_error_left(sensors: dict) -> tuple[float, float]:
+    """How far (mm, deg) the camera pose a robot believes, at the start of an episode, lies from the truth
+    (ground truth: the world's own render pose)."""
+    world = build_world({"preset": "drawer"}, 5, sensors=sensor_model(sensors))
+    try:
+        believed = world.robot_interface().camera_frame().camera_to_world
+        error = np.linalg.inv(world.camera_frame().camera_to_world) @ believed
+        turn = np.degrees(np.arccos(np.clip((np.trace(error[:3, :3]) - 1) / 2, -1.0, 1.0)))
+        return float(np.linalg.norm(error[:3, 3]) * 1000), float(turn)
+    finally:
+        world.close()
+
+
+@pytest.mark.parametrize("robot", [0, 7])
+def test_a_robot_calibrates_its_camera_against_its_own_arm_before_it_works(robot):
+    # each robot of a fleet is built with its own camera calibration error (mm, tenths of a degree); before its
+    # first episode it looks at its arm in six postures and fits its camera's pose to where its model puts the arm
+    uncalibrated = _camera_error_left({"robot": robot, "self_calibration": False})
+    calibrated = _camera_error_left({"robot": robot})
+    assert uncalibrated[0] > 1.0 or uncalibrated[1] > 0.1  # robot 0: 3.7 mm, 0.16 deg; robot 7 its own
+    assert calibrated[0] < 0.5 and calibrated[1] < 0.05  # what the depth's and the joints' noise leave
+
+
+def test_a_camera_calibration_needs_the_arm_in_view():
+    from handlebt.models.camera_calibration import SelfView, fit_camera_correction
+
+    empty = np.full((240, 320), np.inf)
+    intrinsics = np.array([[216.0, 0, 160], [0, 216.0, 119], [0, 0, 1]])
+    nothing = SelfView(empty, empty, np.zeros((240, 320), bool), intrinsics)
+    with pytest.raises(ValueError, match="arm in view"):
+        fit_camera_correction([nothing])
+
+
 def _held_shut(preset: str, block: dict, pull: float, seconds: float = 1.0) -> float:
     """How far a force of ``pull`` newtons at the handle (toward the robot) opens the shut door or drawer."""
     world = build_world({"preset": preset, "randomize": False, **block}, 0)
