@@ -130,6 +130,27 @@ def hand_drawn_in(robot: Robot, base_goal: np.ndarray, grasp: np.ndarray, out: n
     return robot.ee_pose()[0] - short * np.array([np.cos(yaw), np.sin(yaw), 0.0])
 
 
+def ready_clear_of(robot: Robot, ready: np.ndarray, grasp: np.ndarray, out: np.ndarray,
+                   pre_grasp: float) -> np.ndarray:
+    """The ``ready`` posture, or, where its hand would stop ahead of the pre-grasp's plane (the robot standing near
+    the handle already), the same hand drawn back toward the base to ``DRAWN_BEHIND`` behind that plane. The arm
+    swings to ready from its stowed posture across whatever stands in front: a ready hand that ended 4 cm from a
+    knob struck it on the way with 155 N (validation scene 100011). ``ready`` as it is where the robot has no
+    forward kinematics (a ``Robot`` written for 0.2) or IK cannot draw the hand back."""
+    forward = getattr(robot, "forward_kinematics", None)
+    if forward is None:
+        return ready
+    hand, orientation = forward(ready)
+    short = pre_grasp + DRAWN_BEHIND - float((np.asarray(hand) - grasp) @ out)
+    if short <= 0:
+        return ready
+    yaw = robot.base_pose[2]
+    ahead = np.array([np.cos(yaw), np.sin(yaw), 0.0])
+    facing = max(float(-(ahead @ out)), 0.5)  # how far drawing back along the base moves the hand off the plane
+    solution = robot.solve_ik(np.asarray(hand) - ahead * short / facing, orientation, seed=ready)
+    return np.asarray(solution.joints, dtype=float) if solution.ok else ready
+
+
 @node("approach", category="grasping", params=(
     Param("grasp", "mapping", "The grasp sample to reach.", "{grasp}", value_type="grasp"),
     Param("pre_grasp", "float", "Standoff in front of the grasp, reached first.", 0.10, unit="m",
@@ -141,8 +162,9 @@ def hand_drawn_in(robot: Robot, base_goal: np.ndarray, grasp: np.ndarray, out: n
 class Approach(MotionBehaviour):
     """Open the hand, reach the pre-grasp standoff in front of the grasp, then move straight in, stopping short
     where the wrist feels the hand pressed back (its fingertips on the panel behind a bar: ``GuardedMove``).
-    Where the base must drive in to stand within reach, the ready hand is first drawn in so that it arrives
-    behind the pre-grasp (``hand_drawn_in``), not in the handle.
+    The ready hand stops behind the pre-grasp's plane (``ready_clear_of``); where the base must drive in to
+    stand within reach, it is first drawn in so that it arrives behind the pre-grasp (``hand_drawn_in``), not in
+    the handle.
 
     Fails with ``unreachable`` when no standing pose (or IK) reaches the grasp, ``timeout`` when the
     hand is held up on its way without being pressed back.
@@ -182,7 +204,8 @@ class Approach(MotionBehaviour):
 
         return [
             ("open hand", open_hand),
-            ("ready posture", lambda: JointMove(self.robot, ready)),
+            ("ready posture", lambda: JointMove(self.robot, ready_clear_of(robot, ready, target, out,
+                                                                          self.param("pre_grasp")))),
             ("draw in", draw_in),
             ("reposition base", reposition),
             ("pre-grasp", lambda: CartesianMove(self.robot, pre_grasp, chosen[0], speed=0.4)),

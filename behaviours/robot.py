@@ -125,6 +125,11 @@ class Robot(Protocol):
     def reachable(self, position: Any, orientation: Any, base_pose: Any = None) -> IKSolution:
         """Whether any posture reaches the pose (IK from the current posture and fixed restarts)."""
 
+    def forward_kinematics(self, joints: Any, base_pose: Any = None) -> tuple[np.ndarray, np.ndarray]:
+        """Where the grasp point would be (position, quaternion, odometry frame) with the arm at ``joints`` and
+        the base at ``base_pose`` (default: where it is now), by the robot's kinematic model. A robot that does
+        not have it (written for 0.2) is not asked: ``approach`` then swings to its ready posture unchecked."""
+
     # -- its commands ------------------------------------------------------------------------
     def command_arm(self, joints: np.ndarray, max_velocity: float = 1.5) -> None:
         """Hold the arm's joints at these positions (a setpoint, held until the next one)."""

@@ -191,6 +191,12 @@ class MobileManipulator:
         start = self.arm_positions if seed is None else np.asarray(seed, dtype=float)
         return self._ik.solve(np.asarray(position, float), np.asarray(orientation, float), base, start)
 
+    def forward_kinematics(self, joints, base_pose=None) -> tuple[np.ndarray, np.ndarray]:
+        """Where the grasp point would be (position, quaternion) with the arm at ``joints`` and the base at
+        ``base_pose`` (default: where it is now), by the robot's kinematic model."""
+        base = self.base_pose if base_pose is None else np.asarray(base_pose, dtype=float)
+        return self._ik.forward(np.asarray(joints, dtype=float), base)
+
     def holding_efforts(self, arm: np.ndarray, wrist_load: np.ndarray) -> np.ndarray:
         """The torques (N·m) the arm's motors apply to hold it still at ``arm`` (rad) under gravity and the force
         ``wrist_load`` (N: what the wrist's sensor reads less its unloaded reading, in the hand's frame), by the
@@ -271,6 +277,14 @@ class _IKSolver:
         turn = np.array(state[5])
         load = np.concatenate([quaternions.rotate(turn, wrist_load[:3]), quaternions.rotate(turn, wrist_load[3:])])
         return (gravity + np.array((*lin, *ang)).T @ load)[self.arm_columns]
+
+    def forward(self, arm: np.ndarray, base: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The grasp point's pose (position, quaternion) on the kinematic model at ``arm`` and ``base``."""
+        p.resetJointStatesMultiDof(self.body, self.joints, [[float(v)] for v in (*base, *arm)],
+                                   physicsClientId=self.client)
+        state = p.getLinkState(self.body, self.robot.ee_link, computeForwardKinematics=True,
+                               physicsClientId=self.client)
+        return np.array(state[4]), np.array(state[5])
 
     def solve(self, position, orientation, base, start, iterations: int = 150) -> IKResult:
         target = np.asarray(orientation, dtype=float) / np.linalg.norm(orientation)

@@ -234,6 +234,9 @@ def robot_interface(world: SimWorld) -> Any:
         def solve_ik(self, position, orientation, base_pose=None, seed=None):
             return arm.solve_ik(position, orientation, self.base_pose if base_pose is None else base_pose, seed)
 
+        def forward_kinematics(self, joints, base_pose=None):
+            return arm.forward_kinematics(joints, self.base_pose if base_pose is None else base_pose)
+
         def reachable(self, position, orientation, base_pose=None):
             return arm.reachable(position, orientation, self.base_pose if base_pose is None else base_pose)
 

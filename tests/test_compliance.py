@@ -12,6 +12,7 @@ import pytest
 
 from handlebt.behaviours.compliance import REFIT_AFTER, ArticulationTracker
 from handlebt.behaviours.contact import ContactWatch, GuardedMove
+from handlebt.behaviours.grasping import DRAWN_BEHIND, ready_clear_of
 from handlebt.behaviours.motions import MotionState
 from handlebt.behaviours.pushing import PushPlan, door_seen
 from handlebt.executive.cli import main
@@ -213,3 +214,24 @@ def test_a_guarded_move_in_stops_where_the_hand_is_pressed_back(pushed_robot):
     held_up = move_in(40.0)  # the fingertips on a panel: 40 N pressing the hand back
     assert held_up.state == MotionState.DONE and held_up.touched
     assert np.linalg.norm(robot.ee_pose()[0] - goal) > 0.05  # it stopped where it was pressed back
+
+
+def test_a_robot_standing_near_a_knob_swings_its_arm_to_ready_without_striking_it(capsys):
+    # this scene's robot starts so near the cabinet that its ready posture ends with the fingertips 4 cm from the
+    # knob: swinging there from the stowed posture, the hand struck the knob with 155 N on its way
+    from handlebt.sim.world import build_world
+
+    world = build_world({"preset": "knob_cabinet"}, 100011)
+    try:
+        robot, box = world.robot_interface(), world.handle_box(world.target)  # the true knob: the test's own view
+        out, ready = box.rotation[:, 0], robot.posture("ready")
+        out = out if (np.append(robot.base_pose[:2], box.centre[2]) - box.centre) @ out > 0 else -out  # toward it
+        reach = 0.10 + DRAWN_BEHIND  # the approach's pre-grasp standoff, and the margin behind it
+        assert (robot.forward_kinematics(ready)[0] - box.centre) @ out < reach - 0.05
+        clear = ready_clear_of(robot, ready, box.centre, out, 0.10)
+        assert (robot.forward_kinematics(clear)[0] - box.centre) @ out == pytest.approx(reach, abs=0.005)
+    finally:
+        world.close()
+    assert main(["run", "open_knob_cabinet", "--seed", "100011", "--json", "--no-record"]) == 0
+    first = json.loads(capsys.readouterr().out)["episodes"][0]["grasps"][0]
+    assert first["outcome"] == "grasp+pull" and first["peak_force"] < 40.0  # the referee's contact force, N

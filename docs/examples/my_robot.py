@@ -83,6 +83,9 @@ class MyRobot:
     def reachable(self, position, orientation, base_pose=None):
         raise NotImplementedError("this stand-in robot has no arm model")
 
+    def forward_kinematics(self, joints, base_pose=None):
+        raise NotImplementedError("this stand-in robot has no arm model")
+
     # -- its commands: send them to your driver; raise handlebt.DriverError when it refuses one
     def command_arm(self, joints: np.ndarray, max_velocity: float = 1.5) -> None:
         self._arm = np.asarray(joints, dtype=float)

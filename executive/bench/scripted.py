@@ -19,7 +19,7 @@ from scipy.spatial.transform import Rotation
 from handlebt.behaviours.articulation import MAX_HELD_AT
 from handlebt.behaviours.compliance import ArticulationTracker, CentringClose, CompliantFollow
 from handlebt.behaviours.contact import ContactWatch, GuardedMove
-from handlebt.behaviours.grasping import hand_drawn_in
+from handlebt.behaviours.grasping import hand_drawn_in, ready_clear_of
 from handlebt.behaviours.motions import (
     BaseMove,
     CartesianMove,
@@ -153,7 +153,7 @@ def scripted_skills(world, pull: float | None = None) -> ScriptedResult:
 
     steps: list[tuple[str, Callable[[], Motion | None]]] = [
         ("open", lambda: GripperMove(robot, close=False)),
-        ("ready", lambda: JointMove(robot, ready)),
+        ("ready", lambda: JointMove(robot, ready_clear_of(robot, ready, box.centre, out, pre_grasp))),
         ("draw_in", draw_in),
         ("reposition", lambda: BaseMove(robot, standing)),
         ("pre_grasp", lambda: CartesianMove(robot, box.centre + pre_grasp * out, orientation, speed=0.4)),
