@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: horizontal_bar
 frame: handle
-mean: [-0.01227, 0.021931, 0.000922]
+mean: [-0.009449, 0.00358, 0.002727]
 covariance:
-- [3.8608e-05, 3.508e-05, -1.6793e-05]
-- [3.508e-05, 0.00321241, 0.00031555]
-- [-1.6793e-05, 0.00031555, 0.000110071]
+- [4.846e-05, 8.6071e-05, 3.034e-06]
+- [8.6071e-05, 0.004956453, 6.7384e-05]
+- [3.034e-06, 6.7384e-05, 5.189e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 21, grasp: 2, fail: 2}
+outcomes: {grasp+pull: 17, grasp: 4, fail: 4}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-24T18:43:53+00:00'
+fitted_at: '2026-12-24T23:46:51+00:00'
 provenance:
   handlebt: 0.3.0.dev0
-  commit: 1121aa15da5e99c97844927afb0b580685b51e8c
+  commit: 06623793a562a69d04da1207a6e9068239279bfb
   command: handlebt bench paper --split test --replicate 0 --workers 2 --out runs/bench-paper-0
     --json --ship
   replicate: 0

@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: knob
 frame: handle
-mean: [-0.017036, -0.00062, -0.0027]
+mean: [-0.01529, -0.001908, -0.003063]
 covariance:
-- [9.8307e-05, -2.3945e-05, 5.5647e-05]
-- [-2.3945e-05, 4.1512e-05, -1.1825e-05]
-- [5.5647e-05, -1.1825e-05, 0.000115929]
+- [0.000114805, -3.1846e-05, 4.0351e-05]
+- [-3.1846e-05, 3.9654e-05, -1.137e-06]
+- [4.0351e-05, -1.137e-06, 9.766e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
 outcomes: {grasp+pull: 21, grasp: 0, fail: 4}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-24T18:55:02+00:00'
+fitted_at: '2026-12-25T00:09:52+00:00'
 provenance:
   handlebt: 0.3.0.dev0
-  commit: 1121aa15da5e99c97844927afb0b580685b51e8c
+  commit: 06623793a562a69d04da1207a6e9068239279bfb
   command: handlebt bench paper --split test --replicate 0 --workers 2 --out runs/bench-paper-0
     --json --ship
   replicate: 0

@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: lever
 frame: handle
-mean: [-0.012103, 0.000416, -0.000793]
+mean: [-0.010317, -0.002022, -0.000898]
 covariance:
-- [6.2515e-05, -1.9539e-05, 6.517e-06]
-- [-1.9539e-05, 0.000457617, 0.000129714]
-- [6.517e-06, 0.000129714, 9.4077e-05]
+- [6.4139e-05, -7.1791e-05, 1.994e-06]
+- [-7.1791e-05, 0.000466578, 5.0178e-05]
+- [1.994e-06, 5.0178e-05, 0.000100316]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 22, grasp: 2, fail: 1}
+outcomes: {grasp+pull: 23, grasp: 1, fail: 1}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-24T19:02:42+00:00'
+fitted_at: '2026-12-25T00:24:23+00:00'
 provenance:
   handlebt: 0.3.0.dev0
-  commit: 1121aa15da5e99c97844927afb0b580685b51e8c
+  commit: 06623793a562a69d04da1207a6e9068239279bfb
   command: handlebt bench paper --split test --replicate 0 --workers 2 --out runs/bench-paper-0
     --json --ship
   replicate: 0

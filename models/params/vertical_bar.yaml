@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: vertical_bar
 frame: handle
-mean: [-0.010923, 0.028901, 0.001297]
+mean: [-0.011464, 0.013514, 2.9e-05]
 covariance:
-- [3.7358e-05, -0.000153112, 1.644e-06]
-- [-0.000153112, 0.003837576, 0.000254201]
-- [1.644e-06, 0.000254201, 5.0569e-05]
+- [5.3048e-05, 3.5879e-05, -1.7733e-05]
+- [3.5879e-05, 0.002701568, -6.2528e-05]
+- [-1.7733e-05, -6.2528e-05, 6.6265e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 20, grasp: 2, fail: 3}
+outcomes: {grasp+pull: 14, grasp: 2, fail: 9}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-24T18:49:22+00:00'
+fitted_at: '2026-12-25T00:01:06+00:00'
 provenance:
   handlebt: 0.3.0.dev0
-  commit: 1121aa15da5e99c97844927afb0b580685b51e8c
+  commit: 06623793a562a69d04da1207a6e9068239279bfb
   command: handlebt bench paper --split test --replicate 0 --workers 2 --out runs/bench-paper-0
     --json --ship
   replicate: 0
