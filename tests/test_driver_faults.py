@@ -60,7 +60,8 @@ def test_a_look_waits_for_a_frame_when_frames_are_dropped():
     (episode,) = report.episodes
     assert episode.succeeded, episode.events
     assert worlds[0].driver_faults.injected.get("dropped_frame", 0) >= 1
-    assert episode.sim_time > calm.episodes[0].sim_time  # the look waited for a frame that came
+    waited, looked = episode.time_in.get("perception", 0.0), calm.episodes[0].time_in.get("perception", 0.0)
+    assert waited > looked  # the look waited for a frame that came (s of sim time spent looking)
 
 
 def test_a_stale_frame_comes_with_its_old_stamp_and_a_look_does_not_use_it():
