@@ -218,6 +218,11 @@ _STEP_TRACE = """
 import hashlib
 import handlebt.sim.world
 from handlebt.sim.bullet import p
+from handlebt.sim.self_calibration import camera_correction
+from handlebt.sim.sensors import REALISTIC
+
+camera_correction(handlebt.sim.world.SimWorld, REALISTIC)  # the robot's camera calibration, once per process,
+# before anything is traced: its steps are its own world's, whatever history comes after
 
 trace, _step = hashlib.sha1(), handlebt.sim.world.SimWorld.step
 
