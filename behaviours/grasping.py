@@ -126,8 +126,13 @@ def hand_drawn_in(robot: Robot, base_goal: np.ndarray, grasp: np.ndarray, out: n
     short = pre_grasp + DRAWN_BEHIND - float((hand_carried_to(robot, base_goal) - grasp) @ out)
     if short <= 0:
         return None
+    return robot.ee_pose()[0] - short * _base_ahead(robot)
+
+
+def _base_ahead(robot: Robot) -> np.ndarray:
+    """The horizontal unit vector the base faces (odometry frame): the way a hand is drawn back toward it."""
     yaw = robot.base_pose[2]
-    return robot.ee_pose()[0] - short * np.array([np.cos(yaw), np.sin(yaw), 0.0])
+    return np.array([np.cos(yaw), np.sin(yaw), 0.0])
 
 
 def ready_clear_of(robot: Robot, ready: np.ndarray, grasp: np.ndarray, out: np.ndarray,
@@ -144,8 +149,7 @@ def ready_clear_of(robot: Robot, ready: np.ndarray, grasp: np.ndarray, out: np.n
     short = pre_grasp + DRAWN_BEHIND - float((np.asarray(hand) - grasp) @ out)
     if short <= 0:
         return ready
-    yaw = robot.base_pose[2]
-    ahead = np.array([np.cos(yaw), np.sin(yaw), 0.0])
+    ahead = _base_ahead(robot)
     facing = max(float(-(ahead @ out)), 0.5)  # how far drawing back along the base moves the hand off the plane
     solution = robot.solve_ik(np.asarray(hand) - ahead * short / facing, orientation, seed=ready)
     return np.asarray(solution.joints, dtype=float) if solution.ok else ready

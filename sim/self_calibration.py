@@ -22,6 +22,7 @@ from handlebt.models.camera_calibration import CameraCorrection, SelfView, fit_c
 from handlebt.sim.bullet import p
 from handlebt.sim.camera import HeadCamera
 from handlebt.sim.robot import ARM_JOINTS, BASE_JOINTS, FINGER_JOINTS, READY_POSE, _kinematic_model
+from handlebt.sim.robot_interface import planar
 from handlebt.sim.sensors import SensorModel
 
 CALIBRATION_SCENE = {"preset": "drawer", "distance": 1.5, "randomize": False}
@@ -99,11 +100,7 @@ def _view(robot: Any, camera: HeadCamera) -> SelfView:
     """What the camera measures of the arm now, and what the robot's model predicts it would from the camera's
     believed pose, at the joints its encoders read."""
     frame = robot.camera_frame()
-    base = robot.base_pose
-    base_to_odom = np.eye(4)
-    base_to_odom[:3, :3] = Rotation.from_euler("z", float(base[2])).as_matrix()
-    base_to_odom[:3, 3] = [base[0], base[1], 0.0]
-    camera_in_base = np.linalg.inv(base_to_odom) @ frame.camera_to_world
+    camera_in_base = np.linalg.inv(planar(robot.base_pose)) @ frame.camera_to_world
     predicted, mask = render_own_model(robot.arm_positions, robot.finger_positions(), camera_in_base, camera)
     measured = np.where(frame.depth < frame.far * 0.99, frame.depth, np.inf)
     return SelfView(measured, predicted, mask, frame.intrinsics, camera.intrinsics)
