@@ -321,7 +321,8 @@ class PushDoor(MotionBehaviour):
         def touch():
             assert self.plan is not None
             self.tare = wrist_reading(self.robot)  # the hand free, in the air
-            return GuardedMove(self.robot, *self.plan.pose(self.plan.start, -TOUCH_BEYOND), self.tare, speed=0.05)
+            return GuardedMove(self.robot, *self.plan.pose(self.plan.start, -TOUCH_BEYOND), self.tare, speed=0.05,
+                               timeout=8.0)
 
         def push():
             assert self.plan is not None

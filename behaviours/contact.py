@@ -19,6 +19,7 @@ behind a bar before the grasp point does), rather than driving the fingers into 
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -74,46 +75,98 @@ class ContactWatch:
 
 GUARD_FORCE = 15.0  # N pressing the hand back against its motion: it has met something (a bar only between the
 # fingers pushes them sideways, not back)
-GUARD_FOR = 2  # control steps the press must last (one step's jolt passes; the hand waits for it, not advancing)
-RELIEVE = 0.002  # m the hand eases back once it has touched, so that it rests on what it met instead of pressing
-CAREFUL_WITHIN = 0.03  # m: over its last few centimetres, where it meets what it moves to, a guarded move ...
-CAREFUL_SPEED = 0.04  # m/s ... goes no faster than this: a step's travel into a rigid knob (~1e5 N/m) is its force
+GUARD_FOR = 2  # control steps the press must last (one step's jolt passes; the hand waits for it, not advancing) ...
+HARD_PRESS = 3 * GUARD_FORCE  # N ... unless it is this hard: a step that meets a rigid knob with the palm
+CAREFUL = ((0.03, 0.04), (0.012, 0.015))  # (m, m/s): within the first of each pair's distance of its goal, where it
+# meets what it moves to, a guarded move goes no faster than its speed. A step's travel into a rigid knob (~1.3e5
+# N/m) is its force: at 0.035 m/s, 38-82 N. A palm meets a knob 2-10 mm short of the goal (validation scenes)
+RELIEVED = 5.0  # N: once it has touched, the hand eases back until it presses no harder than this on what it met ...
+RELIEVE_STEP = 0.0005  # m ... by this much a control step ...
+MAX_RELIEVE = 0.006  # m ... and no farther (what it met gives way, or the reading will not settle)
+AT_REST = 0.0002  # m: a hand coming no nearer its goal than this ...
+REST_FOR = 0.1  # s ... for this long has come to rest, and within this of it has arrived:
+REST_WITHIN = 0.008  # m, about the bar's half thickness
+
+
+def planned_time(distance: float, speed: float) -> float:
+    """How long a guarded move of ``distance`` (m) at ``speed`` (m/s) takes, its careful last centimetres included."""
+    edges = sorted({0.0, distance, *(within for within, _ in CAREFUL if within < distance)})
+    return sum((high - low) / min([speed, *(slower for within, slower in CAREFUL if within >= high)])
+               for low, high in itertools.pairwise(edges))
 
 
 class GuardedMove(CartesianMove):
     """Move the grasp point in a straight line to a pose, stopping early where the wrist feels the hand pressed
     back by more than ``GUARD_FORCE`` (``touched``: done, not failed; the hand is as far in as it goes).
-    ``tare`` is the wrist's reading with the hand free, taken as the move begins. The last ``CAREFUL_WITHIN`` goes
-    at ``CAREFUL_SPEED`` at most, and a step that feels the press holds the hand's setpoint: at 0.1 m/s the palm
-    met a knob with 56 N, and the next step, still advancing, with 222 N (measured)."""
+    ``tare`` is the wrist's reading with the hand free, taken as the move begins; by default the move times out
+    after twice the time it plans to take (``planned_time``).
+
+    Its last few centimetres go slower (``CAREFUL``), and a step that feels the press holds the hand's setpoint:
+    at 0.1 m/s the palm met a knob with 56 N, and the next step, still advancing, with 222 N (measured). Once
+    touched, the hand eases back until it rests on what it met (``RELIEVED``) before the move is done: what
+    closes the fingers next holds the hand where it then is, and held where it touched, a palm on a rigid knob
+    pressed it with ~80 N through the whole close (measured)."""
 
     def __init__(self, robot: Robot, position: np.ndarray, orientation: np.ndarray, tare: np.ndarray,
-                 speed: float = 0.1, timeout: float = 8.0):
+                 speed: float = 0.1, timeout: float | None = None):
+        distance = float(np.linalg.norm(np.asarray(position) - robot.ee_pose()[0]))
+        if timeout is None:  # twice the time it plans to take, and a half second: a hand held up on its way
+            timeout = 0.5 + 2 * planned_time(distance, speed)
         super().__init__(robot, position, orientation, speed=speed, timeout=timeout)
         self.tare = np.asarray(tare, dtype=float)
         self.direction = unit(self.goal - self.start)
         self.touched, self.pressed = False, 0
+        self.eased = 0.0  # m the hand has eased back since it touched
+        self.closest, self.resting = np.inf, 0  # once the path's end is commanded: the nearest the hand came, and
+        # how many steps since it came nearer
+        self.touched_at = self.start
 
     def _step(self) -> MotionState:
         pressed_back = -float(contact_force(self.robot, self.tare) @ self.direction)
+        if self.touched:
+            return self._relieve(pressed_back)
         self.pressed = self.pressed + 1 if pressed_back > GUARD_FORCE else 0
-        if self.pressed >= GUARD_FOR:
-            self.touched, self.state = True, MotionState.DONE
-            hand, orientation = self.robot.ee_pose()
-            eased = self.robot.solve_ik(hand - RELIEVE * self.direction, orientation)
-            if eased.ok:
-                self.robot.command_arm(eased.joints)
-                self.robot.command_base(self.robot.base_pose)
-            else:
-                self.stop()
-            return self.state
+        if self.pressed >= GUARD_FOR or pressed_back > HARD_PRESS:
+            self.touched, self.touched_at = True, self.robot.ee_pose()[0]
+            return self._relieve(pressed_back)
         if self.pressed:  # wait a step, advancing no further: a jolt passes, a touch stays
             self.robot.command_arm(self.robot.arm_setpoint)
             return self.state
-        return super()._step()
+        state = super()._step()
+        if state == MotionState.RUNNING and self.progress >= 1.0:
+            self._arrived()
+        return self.state
+
+    def _arrived(self) -> None:
+        """Done once the path's end is commanded and the hand has come to rest within ``REST_WITHIN`` of the goal,
+        though short of it by more than the tolerance: a slow hand has no overshoot to carry it past the arm's own
+        sag (4.4 mm, measured). Farther short, it is held up (a timeout)."""
+        left = float(np.linalg.norm(self.robot.ee_pose()[0] - self.goal))
+        if left < self.closest - AT_REST or left > REST_WITHIN:
+            self.closest, self.resting = left, 0
+            return
+        self.resting += 1
+        if self.resting * self.robot.control_dt >= REST_FOR:
+            self.state = MotionState.DONE
+
+    def _relieve(self, pressed_back: float) -> MotionState:
+        """Ease the hand back along its motion a step at a time until it presses no harder than ``RELIEVED``."""
+        if pressed_back <= RELIEVED or self.eased >= MAX_RELIEVE:
+            self.state = MotionState.DONE
+            return self.state
+        self.eased = min(self.eased + RELIEVE_STEP, MAX_RELIEVE)
+        eased = self.robot.solve_ik(self.touched_at - self.eased * self.direction, self.goal_orn)
+        if not eased.ok:
+            self.stop()
+            self.state = MotionState.DONE
+            return self.state
+        self.robot.command_arm(eased.joints)
+        self.robot.command_base(self.robot.base_pose)
+        return self.state
 
     def advance(self) -> float:
-        share = super().advance()
-        if (1.0 - self.progress) * self.distance > CAREFUL_WITHIN:
-            return share
-        return min(share, self.robot.control_dt * CAREFUL_SPEED / max(self.distance, 1e-9))
+        share, left = super().advance(), (1.0 - self.progress) * self.distance
+        for within, speed in CAREFUL:
+            if left <= within:
+                share = min(share, self.robot.control_dt * speed / max(self.distance, 1e-9))
+        return share

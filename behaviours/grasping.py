@@ -214,8 +214,7 @@ class Approach(MotionBehaviour):
             ("reposition base", reposition),
             ("pre-grasp", lambda: CartesianMove(self.robot, pre_grasp, chosen[0], speed=0.4)),
             ("settle", lambda: Settle(self.robot)),  # the tare is read on a still arm
-            ("approach", lambda: GuardedMove(self.robot, target, chosen[0], self._tare(), speed=self.param("speed"),
-                                             timeout=0.5 + 2 * self.param("pre_grasp") / self.param("speed"))),
+            ("approach", lambda: GuardedMove(self.robot, target, chosen[0], self._tare(), speed=self.param("speed"))),
         ]
 
     def _tare(self) -> np.ndarray:

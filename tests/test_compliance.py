@@ -87,7 +87,8 @@ def test_a_drawer_whose_axis_the_robot_misjudges_opens_compliantly_where_the_sti
 
 @pytest.fixture
 def pushed_robot(monkeypatch):
-    """A robot on the real simulator, arm held in its ready posture, that the test pushes on one of its links."""
+    """A robot on the real simulator, arm held in its ready posture, that the test pushes on one of its links
+    (``push["force"]``: a force, or a function of the link's position that gives one)."""
     from handlebt.sim import world as world_module
     from handlebt.sim.world import build_world
 
@@ -97,7 +98,8 @@ def pushed_robot(monkeypatch):
 
     def pushed_step(**kwargs):
         position = world_module.p.getLinkState(world.robot.body, push["link"], physicsClientId=world.client)[0]
-        world_module.p.applyExternalForce(world.robot.body, push["link"], push["force"].tolist(), position,
+        force = push["force"](np.asarray(position)) if callable(push["force"]) else push["force"]
+        world_module.p.applyExternalForce(world.robot.body, push["link"], force.tolist(), position,
                                           world_module.p.WORLD_FRAME, physicsClientId=world.client)
         return step(**kwargs)
 
@@ -216,6 +218,26 @@ def test_a_guarded_move_in_stops_where_the_hand_is_pressed_back(pushed_robot):
     assert np.linalg.norm(robot.ee_pose()[0] - goal) > 0.05  # it stopped where it was pressed back
 
 
+def test_a_hand_that_meets_something_rigid_rests_on_it_before_the_fingers_close(pushed_robot):
+    # a stiff surface 7 cm in, 1 cm short of the move's goal (where a palm meets a knob): what closes the fingers
+    # next holds the hand where the move left it, so the move must not leave it pressing
+    world, robot, push = pushed_robot
+    start, orientation = robot.ee_pose()
+    goal, wall, stiffness = start + np.array([0.08, 0.0, 0.0]), start[0] + 0.07, 3e4  # N/m
+    felt: list[float] = []
+
+    def surface(position: np.ndarray) -> np.ndarray:
+        felt.append(stiffness * max(0.0, float(position[0]) - wall))
+        return np.array([-felt[-1], 0.0, 0.0])
+
+    push["force"] = surface
+    move = GuardedMove(robot, goal, orientation, robot.wrist_wrench(), speed=0.1)
+    while move.step() == MotionState.RUNNING:
+        world.step()
+    assert move.touched and felt[-1] < 8.0  # resting on it as the move ends (N)
+    assert max(felt) < 40.0  # and it met it slowly
+
+
 def test_a_robot_standing_near_a_knob_swings_its_arm_to_ready_without_striking_it(capsys):
     # this scene's robot starts so near the cabinet that its ready posture ends with the fingertips 4 cm from the
     # knob: swinging there from the stowed posture, the hand struck the knob with 155 N on its way
@@ -235,3 +257,11 @@ def test_a_robot_standing_near_a_knob_swings_its_arm_to_ready_without_striking_i
     assert main(["run", "open_knob_cabinet", "--seed", "100011", "--json", "--no-record"]) == 0
     first = json.loads(capsys.readouterr().out)["episodes"][0]["grasps"][0]
     assert first["outcome"] == "grasp+pull" and first["peak_force"] < 40.0  # the referee's contact force, N
+
+
+def test_a_palm_that_meets_a_knob_rests_on_it_while_the_fingers_close(capsys):
+    # on this scene the approach's palm met the knob at 3.5 cm/s with 51 N, and the close, holding the hand where it
+    # touched, pressed the knob with up to 88 N; the move in now slows for its last centimetre and eases back
+    assert main(["run", "open_knob_cabinet", "--seed", "100005", "--json", "--no-record"]) == 0
+    first = json.loads(capsys.readouterr().out)["episodes"][0]["grasps"][0]
+    assert first["outcome"] == "grasp+pull" and first["peak_force"] < 45.0  # the referee's contact force, N

@@ -148,8 +148,7 @@ def scripted_skills(world, pull: float | None = None) -> ScriptedResult:
 
     def guarded_approach() -> Motion:
         tare[:] = wrist_reading(robot)  # on the settled arm, the hand touching nothing: as the approach skill tares
-        return GuardedMove(robot, box.centre, orientation, tare.copy(), speed=speed,
-                           timeout=0.5 + 2 * pre_grasp / speed)
+        return GuardedMove(robot, box.centre, orientation, tare.copy(), speed=speed)
 
     steps: list[tuple[str, Callable[[], Motion | None]]] = [
         ("open", lambda: GripperMove(robot, close=False)),
