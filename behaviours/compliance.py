@@ -325,10 +325,22 @@ CENTRING_ADMITTANCE = 0.004  # m/s per N: how fast the closing hand yields along
 MAX_CENTRING = 0.025  # m the hand may shift along the fingers' axis while it centres (half the open hand, less)
 
 
+FINGER_AT_END = 0.004  # m from the hand's middle: a finger this far in is at the end of its travel, or so near it
+# that its squeeze is held by its position more than its force (at 1.5 mm: 10 N of the 40 N asked, measured) ...
+CENTRED = 0.001  # m: ... and a handle off the middle by more than this has not been closed on by both fingers
+CENTRING_SPEED = 0.02  # m/s at which the hand moves over a handle its fingers' encoders say is off the middle
+
+
 class CentringClose(GripperMove):
     """Close the fingers with at most ``force`` each, the hand yielding along the fingers' axis to the force the
     wrist feels, until they stop: the finger that touches a handle first pushes the hand over it instead of
     pushing it (and the furniture it is on), so the hand centres on a handle it was not centred on.
+
+    A finger that reaches the end of its travel (``FINGER_AT_END``) before the handle bears on it no longer
+    squeezes: its position, not its force, holds it, and the wrist feels the two fingers balance. There the
+    hand moves over the handle by what the fingers' encoders say (the handle lies midway between them), until
+    it is ``CENTRED``: else the squeeze that follows pressed the handle with the other finger alone, and the arm
+    held the difference (a drawer's bar 9 mm off the middle: 29 N pressed into the arm through the pull).
 
     ``tare`` is the wrist's reading with the hand free (``approach`` takes it at the pre-grasp). Like
     ``GripperMove``, running out of time is not a failure: whether the fingers hold is for the grasp check.
@@ -341,14 +353,26 @@ class CentringClose(GripperMove):
         self.fingers_axis = Rotation.from_quat(self.orientation).as_matrix()[:, 1]
         self.shift = 0.0  # m along the fingers' axis the hand has yielded so far
 
+    def off_middle(self) -> float:
+        """How far the handle lies off the hand's middle along the fingers' axis (m) when one finger is at the end
+        of its travel and the other is not; else 0 (both squeeze, or neither has met anything)."""
+        first, second = self.robot.finger_positions()  # each finger's travel from the middle, + and - along y
+        off = float(first - second) / 2
+        return off if min(first, second) < FINGER_AT_END and abs(off) > CENTRED else 0.0
+
     def _step(self) -> MotionState:
+        dt = self.robot.control_dt
         along = float(contact_force(self.robot, self.tare) @ self.fingers_axis)
-        self.shift = float(np.clip(self.shift + CENTRING_ADMITTANCE * along * self.robot.control_dt, -MAX_CENTRING,
-                                   MAX_CENTRING))
+        off = self.off_middle()
+        moved = CENTRING_ADMITTANCE * along * dt + float(np.clip(off, -CENTRING_SPEED * dt, CENTRING_SPEED * dt))
+        self.shift = float(np.clip(self.shift + moved, -MAX_CENTRING, MAX_CENTRING))
         solution = self.robot.solve_ik(self.position + self.shift * self.fingers_axis, self.orientation)
         if solution.ok:
             self.robot.command_arm(solution.joints)
-        return super()._step()
+        state = super()._step()
+        if state == MotionState.DONE and abs(off) > CENTRED and abs(self.shift) < MAX_CENTRING:
+            self.state = MotionState.RUNNING  # still, but not yet on the handle with both fingers
+        return self.state
 
     def stop(self) -> None:  # the hand stays where it centred: its setpoint, not the (sagging, noisy) encoders'
         self.robot.command_arm(self.robot.arm_setpoint)

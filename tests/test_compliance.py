@@ -70,7 +70,7 @@ def test_the_estimate_faults_make_perceptions_estimate_wrong_by_the_stated_sprea
 
 
 def run_drawer(capsys, *extra: str) -> dict:
-    code = main(["run", "open_drawer", "--seed", "1", "--no-record", "--json", "--inject", "axis_error=15", *extra])
+    code = main(["run", "open_drawer", "--seed", "0", "--no-record", "--json", "--inject", "axis_error=15", *extra])
     episode = json.loads(capsys.readouterr().out)["episodes"][0]
     return {"code": code, **episode}
 
@@ -265,3 +265,12 @@ def test_a_palm_that_meets_a_knob_rests_on_it_while_the_fingers_close(capsys):
     assert main(["run", "open_knob_cabinet", "--seed", "100005", "--json", "--no-record"]) == 0
     first = json.loads(capsys.readouterr().out)["episodes"][0]["grasps"][0]
     assert first["outcome"] == "grasp+pull" and first["peak_force"] < 45.0  # the referee's contact force, N
+
+
+def test_a_grasp_sampled_off_the_bars_middle_is_squeezed_by_both_fingers(capsys):
+    # this scene's learned model samples a grasp 10 mm above the bar's middle: one finger reached the end of its
+    # travel before the bar bore on it, the squeeze pressed the bar with the other alone, and the arm held the
+    # difference through the pull (54 N at its peak); the hand now moves over the bar by its fingers' encoders
+    assert main(["run", "open_drawer", "--seed", "100033", "--json", "--no-record"]) == 0
+    first = json.loads(capsys.readouterr().out)["episodes"][0]["grasps"][0]
+    assert first["outcome"] == "grasp+pull" and first["peak_force"] < 35.0  # the referee's contact force, N

@@ -92,16 +92,16 @@ def test_each_attempt_has_the_robots_verdict_beside_the_referees(capsys):
 
 
 def test_the_robots_verdict_is_its_own_and_can_differ_from_the_referees(capsys):
-    # sampling uniformly, this seed's third grasp leaves the fingers 12 mm apart on a 6 mm bar by their encoders:
-    # the robot judges that one finger alone touches it and tries again, while the referee, from ground truth,
-    # finds both fingers on the bar, still: a grasp (its fourth attempt opens the drawer)
-    code = main(["run", "open_drawer", "--seed", "100030", "--set", "model=null", "--json", "--no-record"])
+    # on this fridge the robot's grasp check, by its finger encoders and efforts, passes, and it pulls; the referee,
+    # from ground truth, finds no hold (a fail), and the pull slips in its first degrees: the robot, on its own
+    # senses, tries again, and its second grasp opens the door
+    code = main(["run", "open_fridge", "--seed", "100043", "--json", "--no-record"])
     episode = json.loads(capsys.readouterr().out)["episodes"][0]
-    third = episode["grasps"][2]
-    assert (third["judged"], third["outcome"]) == ("fail", "grasp")
-    assert episode["events"][2].startswith("verify: missed")
-    last = episode["grasps"][-1]  # it acted on its own verdict: it tried again, and opened the drawer
-    assert len(episode["grasps"]) == 4 and code == 0 and last["judged"] == last["outcome"] == "grasp+pull"
+    first = episode["grasps"][0]
+    assert (first["judged"], first["outcome"]) == ("grasp", "fail")
+    assert episode["events"][0].startswith("pull: slipped")
+    last = episode["grasps"][-1]  # it acted on its own verdict: it tried again, and opened the door
+    assert len(episode["grasps"]) == 2 and code == 0 and last["judged"] == last["outcome"] == "grasp+pull"
 
 
 class Truth(Observer):
