@@ -26,6 +26,10 @@ AT_BORDER = 0.02  # m: a run whose end lies this near a point seen in the image'
 # seen past it within EDGE_LOOK, is cut by the image's border, not ended by the panel's edge (two validation drawers
 # seen turned were taken for doors so; a door's free edge at the border shows what lies behind it)
 EDGE_LOOK = 0.05  # m past a run's end looked at for what lies beyond it
+BEYOND_VIEW = 1.6  # a door's panel that runs out of view at its hinge's end is taken this much wider than seen:
+# the hinge lies beyond the last point seen, and one taken too near turns the pull's arc too fast, pressing the
+# handle across its motion (validation fridges and knob cabinets whose hinge was so cut, 100000-100029: at 1.0,
+# 106 and 85 N at most; at 1.6, 53 and 61 N)
 
 
 @dataclass
@@ -79,7 +83,8 @@ def from_panel(centre: np.ndarray, out: np.ndarray, points: np.ndarray, border: 
     a handle near one end of a run that extends far the other way is on a door hinged at that far end;
     otherwise it is on a drawer that slides out along the normal. ``border`` (N×3) are the points seen in the
     image's outermost columns: a near end that reaches one of them, with nothing seen past it, may be where the
-    view ends, not the panel; there ``prior`` (what the handle's class suggests) decides.
+    view ends, not the panel; there ``prior`` (what the handle's class suggests) decides. A far end that does
+    so puts the hinge beyond the view: it is taken ``BEYOND_VIEW`` times as far.
     """
     out = np.asarray(out, dtype=float)
     drawer = ArticulationModel(ArticulationKind.DRAWER, axis=out.copy())
@@ -105,11 +110,16 @@ def from_panel(centre: np.ndarray, out: np.ndarray, points: np.ndarray, border: 
                            "to one: a drawer along its normal, as the handle's kind suggests")
         return drawer
     if abs(near) < NEAR_EDGE and abs(far) > 2.5 * max(abs(near), 0.02):
-        hinge = centre + plane * out + far * lateral
         axis = UP if np.cross(UP, -far * lateral) @ out > 0 else -UP
-        return ArticulationModel(ArticulationKind.DOOR, hinge_point=hinge, hinge_axis=axis.copy(),
-                                 radius=abs(far), evidence=f"panel {abs(near):.2f} m to one side of the handle, "
-                                                           f"{abs(far):.2f} m to the other: a door hinged there")
+        seen = f"panel {abs(near):.2f} m to one side of the handle, {abs(far):.2f} m to the other"
+        if _cut_by_border(far, centre, out, lateral, plane, band, border):  # the hinge lies beyond the view
+            reach = BEYOND_VIEW * far
+            evidence = (f"{seen}, running out of view: a door hinged beyond, taken {abs(reach):.2f} m off "
+                        f"({BEYOND_VIEW:g} times what is seen)")
+        else:
+            reach, evidence = far, f"{seen}: a door hinged there"
+        return ArticulationModel(ArticulationKind.DOOR, hinge_point=centre + plane * out + reach * lateral,
+                                 hinge_axis=axis.copy(), radius=abs(reach), evidence=evidence)
     drawer.evidence = f"panel {-low:.2f} m and {high:.2f} m to either side: a drawer along its normal"
     return drawer
 

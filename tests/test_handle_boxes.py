@@ -7,7 +7,7 @@ import pytest
 
 from handlebt.behaviours.handles import bar_thickness
 from handlebt.behaviours.perception import cnn_detector, locate, oracle_detector, panel_points
-from handlebt.models.articulation import from_panel
+from handlebt.models.articulation import BEYOND_VIEW, from_panel
 from handlebt.models.geometry import handle_box_from_points
 from handlebt.models.task import ArticulationKind
 from handlebt.sim.robot import STOW_POSE
@@ -126,6 +126,22 @@ def test_a_drawer_front_cut_by_the_image_border_is_not_taken_for_a_door():
     assert door.kind == ArticulationKind.DOOR and door.radius == pytest.approx(0.30, abs=0.01)
     # a lever (or a knob, an upright bar) is on a door: the class decides what the cut view cannot
     assert from_panel(centre, out, front, border, prior=ArticulationKind.DOOR).kind == ArticulationKind.DOOR
+
+
+def test_a_door_whose_panel_runs_out_of_the_image_is_hinged_beyond_it():
+    """A door's panel seen running out of the image 20 cm to one side of its handle, 3 cm to the other: its hinge
+    lies past the view's end, not at it, and is taken ``BEYOND_VIEW`` times as far; seen ending in view (the room
+    behind it past its edge), it is hinged where it ends."""
+    centre, out = np.zeros(3), np.array([1.0, 0.0, 0.0])
+    panel = _panel_band(-0.03, 0.20)
+    border = panel[np.isclose(panel[:, 1], 0.20)]  # the image's outermost column sees the panel at its far end
+    cut = from_panel(centre, out, panel, border, prior=ArticulationKind.DOOR)
+    assert cut.kind == ArticulationKind.DOOR and "out of view" in cut.evidence
+    assert cut.radius == pytest.approx(BEYOND_VIEW * 0.20, abs=0.01) and cut.hinge_point[1] > 0.20
+    beyond = np.array([(-0.44, v, z) for v in (0.21, 0.22, 0.23) for z in (-0.04, 0.0, 0.04)])  # past its edge
+    seen = from_panel(centre, out, np.vstack([panel, beyond]), np.vstack([border, beyond[:3]]),
+                      prior=ArticulationKind.DOOR)
+    assert seen.kind == ArticulationKind.DOOR and seen.radius == pytest.approx(0.20, abs=0.01)
 
 
 def test_a_robot_seeing_a_drawer_front_run_out_of_its_image_still_pulls_it_straight():
