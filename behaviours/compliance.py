@@ -326,7 +326,7 @@ MAX_CENTRING = 0.025  # m the hand may shift along the fingers' axis while it ce
 
 
 FINGER_AT_END = 0.004  # m from the hand's middle: a finger this far in is at the end of its travel, or so near it
-# that its squeeze is held by its position more than its force (at 1.5 mm: 10 N of the 40 N asked, measured) ...
+# that its squeeze is held by its position more than its force (at 0.1 mm: 10 N of the 40 N asked, measured) ...
 CENTRED = 0.001  # m: ... and a handle off the middle by more than this has not been closed on by both fingers
 CENTRING_SPEED = 0.02  # m/s at which the hand moves over a handle its fingers' encoders say is off the middle
 
