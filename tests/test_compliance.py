@@ -140,6 +140,18 @@ def test_a_door_that_opens_away_is_cracked_by_its_lever_then_pushed_open_by_its_
     assert episode["grasps"][-1]["outcome"] == "grasp+pull"
 
 
+def test_a_lever_that_slips_from_a_door_coming_toward_the_robot_is_grasped_again_not_pushed_shut(capsys):
+    # this seed's first pull loses the lever with the door 4 deg open toward the robot: the push the other way that
+    # followed any failed pull drove the door shut into its frame with 261 N, and the hand backed out from under
+    # the lever as it sprang up (429 N once the push was left out)
+    code = main(["run", "open_lever_door", "--seed", "100004", "--no-record", "--json"])
+    episode = json.loads(capsys.readouterr().out)["episodes"][0]
+    [failed] = episode["events"]  # nothing failed but the first pull ...
+    assert failed.startswith("pull: slipped")
+    assert code == 0 and [g["outcome"] for g in episode["grasps"]] == ["grasp", "grasp+pull"]  # held again, pulled open
+    assert max(g["peak_force"] for g in episode["grasps"]) < 80.0
+
+
 def test_a_fridge_held_shut_by_its_gasket_is_pulled_through_it_and_not_much_harder(capsys):
     code = main(["run", "open_fridge", "--seed", "100000", "--scene-set", "gasket_force=35", "--no-record", "--json"])
     episode = json.loads(capsys.readouterr().out)["episodes"][0]

@@ -2,10 +2,13 @@
 # Open a latched door by its held lever: press the lever down about its shaft (drawing the latch),
 # swing the door `angle` along its hinge arc with the lever still down (the base follows), and check it
 # opened at least `min_angle`. The robot cannot see which way a door opens: it pulls first, and when
-# the door will not come (the pull fails), pushes it the other way, the lever still down, just far enough
-# to crack it open (`crack`); then it lets go and pushes the door open by its panel, the base short of the
-# doorway (push_door). When both fail, open the hand and back off, and fail with the reason so the caller
-# can look again.
+# the door will not come (the pull fails with `timeout`: the wrist felt it resist before it got going),
+# pushes it the other way, the lever still down, just far enough to crack it open (`crack`); then it lets
+# go and pushes the door open by its panel, the base short of the doorway (push_door). A pull that failed
+# any other way (the lever slipped out of the fingers, the door came and stopped) says nothing of which
+# way the door opens, and a push would drive a door that opens toward the robot shut, into its frame.
+# When the push fails too, or is not tried, open the hand and back off, and fail with the reason so the
+# caller can look again.
 name: press-and-pull
 parameters:
   press: 45.0       # deg the lever is turned down (latches free at about 25-35)
@@ -34,6 +37,9 @@ root:
       - sequence:
           name: it will not come toward the robot, push it
           children:
+            # only when the pull failed with timeout; written as the opposite test inverted so that a pull that
+            # failed any other way keeps its own reason (a condition that fails writes its own, condition_false)
+            - inverter: {child: {condition: {key: failure.reason, op: "!=", value: timeout}}}
             - press_lever: {angle: "${repress}"}   # the pull that would not come let the lever turn back up
             - pull: {angle: "${crack}", speed: 0.10, swing: away, control: "${control}"}
             - release: {}
@@ -42,5 +48,5 @@ root:
             - verify: {check: opened, min_angle: "${min_angle}"}
       - success_is_failure:
           name: back off
-          child:
-            sequence: [{release: {}}, {retreat: {distance: 0.10}}]
+          child:   # raised first, as after the crack: the lever let go of springs up against the upper finger
+            sequence: [{release: {}}, {retreat: {distance: 0.10, lift: 0.03}}]
