@@ -26,6 +26,8 @@ AT_BORDER = 0.02  # m: a run whose end lies this near a point seen in the image'
 # seen past it within EDGE_LOOK, is cut by the image's border, not ended by the panel's edge (two validation drawers
 # seen turned were taken for doors so; a door's free edge at the border shows what lies behind it)
 EDGE_LOOK = 0.05  # m past a run's end looked at for what lies beyond it
+NARROWEST_DOOR = 0.35  # m, hinge to free edge: about the narrowest kitchen door (a wall cabinet's); a door seen cut
+# by the view is taken at least this wide (knobs so seen were hinged 11-15 cm off, and slipped late in the pull)
 BEYOND_VIEW = 1.6  # a door's panel that runs out of view at its hinge's end is taken this much wider than seen:
 # the hinge lies beyond the last point seen, and one taken too near turns the pull's arc too fast, pressing the
 # handle across its motion (validation fridges and knob cabinets whose hinge was so cut, 100000-100029: at 1.0,
@@ -84,7 +86,8 @@ def from_panel(centre: np.ndarray, out: np.ndarray, points: np.ndarray, border: 
     otherwise it is on a drawer that slides out along the normal. ``border`` (N×3) are the points seen in the
     image's outermost columns: a near end that reaches one of them, with nothing seen past it, may be where the
     view ends, not the panel; there ``prior`` (what the handle's class suggests) decides. A far end that does
-    so puts the hinge beyond the view: it is taken ``BEYOND_VIEW`` times as far.
+    so puts the hinge beyond the view: it is taken ``BEYOND_VIEW`` times as far, and no nearer than a door of
+    ``NARROWEST_DOOR`` puts it; where ``prior`` says door, a far end so cut does, however short the run seen.
     """
     out = np.asarray(out, dtype=float)
     drawer = ArticulationModel(ArticulationKind.DRAWER, axis=out.copy())
@@ -109,13 +112,17 @@ def from_panel(centre: np.ndarray, out: np.ndarray, points: np.ndarray, border: 
         drawer.evidence = (f"panel {-low:.2f} m and {high:.2f} m to either side, running out of view {abs(near):.2f} m "
                            "to one: a drawer along its normal, as the handle's kind suggests")
         return drawer
-    if abs(near) < NEAR_EDGE and abs(far) > 2.5 * max(abs(near), 0.02):
+    far_cut = _cut_by_border(far, centre, out, lateral, plane, band, border)
+    # a run cut short by the view says nothing of how far it goes on: a handle a door's (as its kind suggests) near
+    # one end of it is on a door hinged beyond, however little of the panel the view shows past the handle
+    beyond = prior == ArticulationKind.DOOR and far_cut and abs(far) > abs(near)
+    if abs(near) < NEAR_EDGE and (abs(far) > 2.5 * max(abs(near), 0.02) or beyond):
         axis = UP if np.cross(UP, -far * lateral) @ out > 0 else -UP
         seen = f"panel {abs(near):.2f} m to one side of the handle, {abs(far):.2f} m to the other"
-        if _cut_by_border(far, centre, out, lateral, plane, band, border):  # the hinge lies beyond the view
-            reach = BEYOND_VIEW * far
+        if far_cut:  # the hinge lies beyond the view
+            reach = float(np.sign(far)) * max(BEYOND_VIEW * abs(far), NARROWEST_DOOR - abs(near))
             evidence = (f"{seen}, running out of view: a door hinged beyond, taken {abs(reach):.2f} m off "
-                        f"({BEYOND_VIEW:g} times what is seen)")
+                        f"({BEYOND_VIEW:g} times what is seen, and no narrower than a door is)")
         else:
             reach, evidence = far, f"{seen}: a door hinged there"
         return ArticulationModel(ArticulationKind.DOOR, hinge_point=centre + plane * out + reach * lateral,

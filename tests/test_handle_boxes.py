@@ -7,7 +7,7 @@ import pytest
 
 from handlebt.behaviours.handles import bar_thickness
 from handlebt.behaviours.perception import cnn_detector, locate, oracle_detector, panel_points
-from handlebt.models.articulation import BEYOND_VIEW, from_panel
+from handlebt.models.articulation import BEYOND_VIEW, NARROWEST_DOOR, from_panel
 from handlebt.models.geometry import handle_box_from_points
 from handlebt.models.task import ArticulationKind
 from handlebt.sim.robot import STOW_POSE
@@ -142,6 +142,22 @@ def test_a_door_whose_panel_runs_out_of_the_image_is_hinged_beyond_it():
     seen = from_panel(centre, out, np.vstack([panel, beyond]), np.vstack([border, beyond[:3]]),
                       prior=ArticulationKind.DOOR)
     assert seen.kind == ArticulationKind.DOOR and seen.radius == pytest.approx(0.20, abs=0.01)
+
+
+def test_a_lever_seen_near_the_images_edge_is_on_a_door_hinged_beyond_the_view_and_no_narrower_than_a_door():
+    """A lever (its class says: on a door) near the image's edge, its panel seen 10 cm to the free edge and 16 cm the
+    other way before the view ends: far too little for a hinge seen, and read before as a drawer's, which the
+    press refuses (its shaft's end is the one away from the hinge). The panel goes on past the view: the hinge lies
+    beyond, and the door is at least as wide as the narrowest door (``NARROWEST_DOOR``), however little of it shows."""
+    centre, out = np.zeros(3), np.array([1.0, 0.0, 0.0])
+    panel = _panel_band(-0.10, 0.16)
+    border = panel[np.isclose(panel[:, 1], 0.16)]
+    cut = from_panel(centre, out, panel, border, prior=ArticulationKind.DOOR)
+    assert cut.kind == ArticulationKind.DOOR and "out of view" in cut.evidence
+    assert cut.radius == pytest.approx(NARROWEST_DOOR - 0.10, abs=0.01) and cut.hinge_point[1] > 0.16
+    # the same run seen whole (the room past its end) is no door's; nor, cut, is it when the handle is a drawer's
+    assert from_panel(centre, out, panel, prior=ArticulationKind.DOOR).kind == ArticulationKind.DRAWER
+    assert from_panel(centre, out, panel, border).kind == ArticulationKind.DRAWER
 
 
 def test_a_robot_seeing_a_drawer_front_run_out_of_its_image_still_pulls_it_straight():
