@@ -12,7 +12,7 @@ joints' are in what it fits; the truth of its camera's error is read only by tes
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import fields, replace
 from typing import Any
 
 import numpy as np
@@ -50,11 +50,16 @@ def camera_correction(world_type: type, model: SensorModel) -> np.ndarray:
     return _corrections[key].transform.copy()
 
 
+CALIBRATED_FROM = ("depth", "encoders", "camera")
+"""The senses the calibration uses (``SENSES``): the depth it fits, the joints it renders the arm at, the camera's
+error it finds. The wrist's, the base's and the colour's parameters change nothing of it."""
+
+
 def _calibration_key(model: SensorModel) -> SensorModel:
-    """What of the sensor model the calibration depends on: all but the fields of the wrist, base and colour."""
-    return replace(model, ft_noise=0.0, ft_bias=0.0, ft_drift=0.0, ft_range=0.0, ft_torque_range=0.0,
-                   base_scale_error=0.0, base_yaw_error=0.0, odometry_drift=0.0, colour_noise=0.0,
-                   exposure_error=0.0, white_balance_error=0.0)
+    """What of the sensor model the calibration depends on: the fields of ``CALIBRATED_FROM``'s senses (every other
+    sense's at its ideal value, so that models differing only there share one calibration)."""
+    return replace(model, **{f.name: f.metadata["ideal"] for f in fields(model)
+                             if f.metadata.get("sense", "") not in ("", *CALIBRATED_FROM)})
 
 
 def self_calibrate(world_type: type, model: SensorModel) -> CameraCorrection:

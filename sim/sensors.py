@@ -22,10 +22,17 @@ PROFILES = ("realistic", "ideal")
 DEFAULT_PROFILE = "realistic"
 
 
-def _f(default: Any, ideal: Any, doc: str, *, unit: str = "", lo: float | None = None,
+SENSES = ("depth", "colour", "encoders", "wrist", "base", "camera")
+"""What each sensor parameter is of: the depth image, the colour image, the arm's and fingers' encoders, the wrist
+force-torque sensor, the base's motion and odometry, the head camera's calibration."""
+
+
+def _f(default: Any, ideal: Any, doc: str, *, sense: str, unit: str = "", lo: float | None = None,
        hi: float | None = None) -> Any:
-    """A sensor parameter: its realistic default, its value in the ideal profile."""
-    return field(default=default, metadata={"doc": doc, "unit": unit, "min": lo, "max": hi, "ideal": ideal})
+    """A sensor parameter of ``sense`` (one of ``SENSES``): its realistic default, its value in the ideal profile."""
+    assert sense in SENSES, sense
+    return field(default=default, metadata={"doc": doc, "unit": unit, "min": lo, "max": hi, "ideal": ideal,
+                                            "sense": sense})
 
 
 @dataclass(frozen=True)
@@ -48,59 +55,65 @@ class SensorModel:
         "doc": "Which profile the fields not written take their values from: realistic (like a real robot's "
                "senses) or ideal (exact: the world before 0.3, an ablation).", "choices": PROFILES, "ideal": "ideal"})
     depth_noise: float = _f(1.0, 0.0, "Scale of the depth camera's axial and lateral noise (1: the Xtion's, as "
-                                      "Nguyen et al. 2012 measured it; 0: none).", lo=0.0, hi=5.0)
+                                      "Nguyen et al. 2012 measured it; 0: none).", lo=0.0, hi=5.0, sense="depth")
     depth_near: float = _f(0.45, 0.05, "Nearest depth the camera reads; nearer surfaces have no depth (the Xtion "
                                        "reads from about 0.45 m; its datasheet says 0.8 m).", unit="m", lo=0.05,
-                           hi=1.0)
+                           hi=1.0, sense="depth")
     depth_far: float = _f(3.5, 6.0, "Farthest depth the camera reads (the Xtion's datasheet).", unit="m", lo=1.0,
-                          hi=6.0)
+                          hi=6.0, sense="depth")
     disparity_step: float = _f(0.125, 0.0, "Resolution of the camera's disparity on its 580 px focal length "
                                            "(the Kinect's and Xtion's: 1/8 pixel; 0: depth unquantised).",
-                               unit="px", lo=0.0, hi=1.0)
+                               unit="px", lo=0.0, hi=1.0, sense="depth")
     projector_baseline: float = _f(0.075, 0.0, "Distance from the camera to its pattern projector (the Xtion's "
                                                "7.5 cm): beside a nearer edge, where the projector cannot see, "
-                                               "there is no depth (0: no shadows).", unit="m", lo=0.0, hi=0.2)
+                                               "there is no depth (0: no shadows).", unit="m", lo=0.0, hi=0.2,
+                                               sense="depth")
     grazing_limit: float = _f(78.0, 90.0, "Surfaces seen at a larger angle of incidence than this return no "
-                                          "depth (90: every surface reads).", unit="deg", lo=45.0, hi=90.0)
+                                          "depth (90: every surface reads).", unit="deg", lo=45.0, hi=90.0,
+                                          sense="depth")
     colour_noise: float = _f(2.5, 0.0, "Standard deviation of the colour camera's read and shot noise at "
-                                       "mid-grey.", unit="DN", lo=0.0, hi=20.0)
+                                       "mid-grey.", unit="DN", lo=0.0, hi=20.0, sense="colour")
     exposure_error: float = _f(0.12, 0.0, "Standard deviation of each frame's auto-exposure error, in stops.",
-                               unit="EV", lo=0.0, hi=1.0)
+                               unit="EV", lo=0.0, hi=1.0, sense="colour")
     white_balance_error: float = _f(0.04, 0.0, "Standard deviation of each frame's white balance error, per "
-                                               "colour channel's gain.", lo=0.0, hi=0.3)
+                                               "colour channel's gain.", lo=0.0, hi=0.3, sense="colour")
     joint_noise: float = _f(5e-5, 0.0, "Standard deviation of each arm joint's position reading (a Panda's "
-                                       "joint sensors: well under 0.1 mrad).", unit="rad", lo=0.0, hi=0.01)
+                                       "joint sensors: well under 0.1 mrad).", unit="rad", lo=0.0, hi=0.01,
+                                       sense="encoders")
     finger_resolution: float = _f(1e-4, 0.0, "Resolution of each finger's position reading (its motor's encoder "
-                                             "through the gripper's drive: 0.1 mm).", unit="m", lo=0.0, hi=0.005)
+                                             "through the gripper's drive: 0.1 mm).", unit="m", lo=0.0, hi=0.005,
+                                             sense="encoders")
     ft_noise: float = _f(0.15, 0.0, "Standard deviation of each force reading of the wrist sensor (an ATI "
                                     "Mini45's noise; torques: a hundredth of it, in N·m).", unit="N", lo=0.0,
-                         hi=10.0)
+                         hi=10.0, sense="wrist")
     ft_bias: float = _f(2.0, 0.0, "Standard deviation of the wrist sensor's offset when an episode starts (a "
-                                  "skill that uses it tares it first).", unit="N", lo=0.0, hi=20.0)
+                                  "skill that uses it tares it first).", unit="N", lo=0.0, hi=20.0, sense="wrist")
     ft_drift: float = _f(0.05, 0.0, "How fast the wrist sensor's offset wanders (a random walk).", unit="N/√s",
-                         lo=0.0, hi=2.0)
+                         lo=0.0, hi=2.0, sense="wrist")
     ft_range: float = _f(580.0, 0.0, "The wrist sensor's rated force range on each axis: a larger load reads as "
                                      "this (an ATI Mini45 in its SI-580-20 calibration; 0: it never clips).",
-                         unit="N", lo=0.0, hi=10000.0)
+                         unit="N", lo=0.0, hi=10000.0, sense="wrist")
     ft_torque_range: float = _f(20.0, 0.0, "The wrist sensor's rated torque range on each axis (the SI-580-20's "
-                                           "20 N·m; 0: it never clips).", unit="N·m", lo=0.0, hi=1000.0)
+                                           "20 N·m; 0: it never clips).", unit="N·m", lo=0.0, hi=1000.0, sense="wrist")
     base_scale_error: float = _f(0.03, 0.0, "Standard deviation of the base's scale error (wheel radii, slip): "
                                             "it travels this fraction more or less than its odometry says, drawn "
-                                            "once per episode.", lo=0.0, hi=0.2)
+                                            "once per episode.", lo=0.0, hi=0.2, sense="base")
     base_yaw_error: float = _f(0.03, 0.0, "Standard deviation of the base's turning scale error: it turns this "
-                                          "fraction more or less than its odometry says.", lo=0.0, hi=0.2)
+                                          "fraction more or less than its odometry says.", lo=0.0, hi=0.2, sense="base")
     odometry_drift: float = _f(0.01, 0.0, "Random error of the base's odometry per metre driven (m/m in x and y, "
-                                          "rad/m in yaw), on top of the scale errors.", unit="m/m", lo=0.0, hi=0.5)
+                                          "rad/m in yaw), on top of the scale errors.", unit="m/m", lo=0.0, hi=0.5,
+                                          sense="base")
     camera_offset: float = _f(0.003, 0.0, "Standard deviation of the head camera's calibration error in each "
                                           "position axis (drawn for each robot: the same in all its episodes).",
-                              unit="m", lo=0.0, hi=0.05)
+                              unit="m", lo=0.0, hi=0.05, sense="camera")
     camera_tilt: float = _f(0.3, 0.0, "Standard deviation of the head camera's calibration error about each "
-                                      "axis (drawn for each robot).", unit="deg", lo=0.0, hi=5.0)
+                                      "axis (drawn for each robot).", unit="deg", lo=0.0, hi=5.0, sense="camera")
     self_calibration: bool = _f(True, False, "Whether the robot calibrates its head camera against its own arm "
                                              "before its first episode (it holds the arm in six postures in view "
                                              "and fits the camera's pose to where its model and encoders put the "
                                              "arm): what remains of the calibration errors above is then what its "
-                                             "depth and joints' noise leave (false: the errors stay whole).")
+                                             "depth and joints' noise leave (false: the errors stay whole).",
+                                             sense="camera")
     robot: int = field(default=0, metadata={
         "doc": "Which robot of a fleet: its calibration errors are drawn from this number, the same in every "
                "episode it runs (the errors that change from episode to episode are drawn from the episode's seed).",

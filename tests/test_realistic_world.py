@@ -132,6 +132,21 @@ def test_a_robot_calibrates_its_camera_against_its_own_arm_before_it_works(robot
     assert calibrated[0] < 0.5 and calibrated[1] < 0.05  # what the depth's and the joints' noise leave
 
 
+def test_a_robot_calibrates_once_for_every_sensor_model_that_differs_only_in_senses_the_calibration_does_not_use():
+    from dataclasses import fields
+
+    from handlebt.sim.self_calibration import _calibration_key
+    from handlebt.sim.sensors import SENSES, SensorModel
+
+    # every parameter says which sense it is of; the calibration uses the depth, the joints and the camera's own
+    assert {f.metadata["sense"] for f in fields(SensorModel) if f.name not in ("profile", "robot")} == set(SENSES)
+    base = sensor_model(None)
+    for others in ({"ft_noise": 3.0}, {"odometry_drift": 0.1}, {"colour_noise": 9.0}, {"ft_range": 200.0}):
+        assert _calibration_key(sensor_model(others)) == _calibration_key(base), others
+    for used in ({"depth_noise": 2.0}, {"joint_noise": 1e-3}, {"camera_tilt": 1.0}, {"robot": 3}):
+        assert _calibration_key(sensor_model(used)) != _calibration_key(base), used
+
+
 def test_a_camera_calibration_needs_the_arm_in_view():
     from handlebt.models.camera_calibration import SelfView, fit_camera_correction
 
