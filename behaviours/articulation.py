@@ -22,9 +22,9 @@ import numpy as np
 from py_trees.common import Status
 from scipy.spatial.transform import Rotation
 
-from handlebt.behaviours.compliance import ArticulationTracker, CompliantFollow, YieldingArc
+from handlebt.behaviours.compliance import ArticulationTracker, CompliantFollow, VerticalYield, YieldingArc
 from handlebt.behaviours.contact import ContactWatch, GuardedMove
-from handlebt.behaviours.handles import bar_thickness, handle_of, is_knob, lever_frame, lever_shaft
+from handlebt.behaviours.handles import bar_thickness, handle_of, is_knob, lever_frame, lever_shaft, perceived_class
 from handlebt.behaviours.motion_behaviour import MotionBehaviour, Phase, PhaseFailure
 from handlebt.behaviours.motions import (
     BaseMove,
@@ -147,8 +147,9 @@ class Pull(MotionBehaviour):
                 goal = (self.param("distance") if model.kind == ArticulationKind.DRAWER
                         else float(np.radians(self.param("angle"))))
                 length = self.tracker.arc_length(goal)
+                vertical = VerticalYield.for_lever() if perceived_class(self) == "lever" else None
                 self.follow = CompliantFollow(self.robot, self.tracker, goal, speed, self.tare, held_at,
-                                              timeout=5.0 + 2 * length / speed)
+                                              timeout=5.0 + 2 * length / speed, vertical=vertical)
                 self.contact = ContactWatch(self.robot, self.tare)
                 return self.follow
             if model.kind == ArticulationKind.DRAWER:

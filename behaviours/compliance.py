@@ -222,7 +222,7 @@ class CompliantFollow(Motion):
     """
 
     def __init__(self, robot: Robot, tracker: ArticulationTracker, goal: float, speed: float, tare: np.ndarray,
-                 held_at: float = 0.0, timeout: float = 20.0):
+                 held_at: float = 0.0, timeout: float = 20.0, vertical: VerticalYield | None = None):
         super().__init__(robot, timeout)
         self.tracker, self.goal, self.speed, self.tare = tracker, goal, speed, np.asarray(tare, dtype=float)
         self.held_at = held_at  # m along the hand's approach axis from its grasp point to the handle's axis
@@ -230,7 +230,7 @@ class CompliantFollow(Motion):
         self.start_rotation = Rotation.from_quat(orientation).as_matrix()
         self.in_hand = base_in_hand(robot)
         self.hold = robot.arm_setpoint
-        self.vertical, self.per_lift = VerticalYield(), lift_column(robot)
+        self.vertical, self.per_lift = vertical or VerticalYield(), lift_column(robot)
         self.target = self.held_point()  # where the held point of the handle is to be
         self.best, self.still_for, self.stalled = 0.0, 0.0, False
 
@@ -288,20 +288,31 @@ class VerticalYield:
     """How far a held hand has risen (m; negative: sunk) to the vertical force it feels, by an integral law whose
     gain adapts to what it holds: from ``LIFT_ADMITTANCE`` (stable against a rigid bar) it grows by ``LIFT_GROWTH``
     each step the force keeps pushing the same way, and falls by four when it overshoots, so a soft spring (a
-    pressed lever's) is followed within a second and a rigid handle without chatter. Call ``update`` once a step."""
+    pressed lever's) is followed within a second and a rigid handle without chatter. Call ``update`` once a step.
+
+    Use ``for_lever`` for a held, pressed lever: it yields at ``ADMITTANCE`` throughout, as the hand does across
+    the pull. The lever turns about its shaft and slides along the fingers' axis, so vertically the hand meets
+    its spring, never a rigid bar; but the lever's length runs down and out from the shaft, and a hand that
+    yielded horizontally at once and vertically only as its gain grew pressed the fingers' sides along it while
+    the lever rattled between them (the adaptive gain halving at each reversal): 94-120 N on validation doors."""
 
     lift: float = 0.0
     gain: float = LIFT_ADMITTANCE
     pushing: float = 0.0  # the sign of the last force above the deadband
+    adapts: bool = True
+
+    @classmethod
+    def for_lever(cls) -> VerticalYield:
+        return cls(gain=ADMITTANCE, adapts=False)
 
     def update(self, force: float, dt: float) -> float:
         """``force``: what the handle exerts on the hand vertically (N, up positive). Returns the lift."""
         if abs(force) <= LIFT_DEADBAND:
             return self.lift
         sign = float(np.sign(force))
-        if sign == self.pushing:
+        if self.adapts and sign == self.pushing:
             self.gain = min(self.gain * LIFT_GROWTH, ADMITTANCE)
-        elif self.pushing:
+        elif self.adapts and self.pushing:
             self.gain = max(self.gain / 4.0, LIFT_ADMITTANCE)
         self.pushing = sign
         self.lift = float(np.clip(self.lift + self.gain * force * dt, -MAX_LIFT, MAX_LIFT))

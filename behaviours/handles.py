@@ -75,11 +75,15 @@ def handle_of(behaviour: Action, key: str = "handle") -> tuple[OrientedBox, Arti
     return handle.box, handle.opens
 
 
+def perceived_class(behaviour: Action, key: str = "handle") -> str | None:
+    """The class the detector gave the handle a behaviour's ``key`` parameter holds (None: not a detection)."""
+    value = behaviour.param(key)
+    return value.handle_class if isinstance(value, Handle) else value.get("class") if isinstance(value, dict) else None
+
+
 def is_knob(behaviour: Action, key: str = "handle") -> bool:
     """Whether the handle was perceived as a round knob (its grasp is checked as a sphere's)."""
-    value = behaviour.param(key)
-    return (value.handle_class if isinstance(value, Handle) else value.get("class") if isinstance(value, dict)
-            else None) == "knob"
+    return perceived_class(behaviour, key) == "knob"
 
 
 def lever_frame(box: OrientedBox, opens: ArticulationModel) -> OrientedBox:

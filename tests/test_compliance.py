@@ -152,6 +152,15 @@ def test_a_lever_that_slips_from_a_door_coming_toward_the_robot_is_grasped_again
     assert max(g["peak_force"] for g in episode["grasps"]) < 80.0
 
 
+def test_a_hand_holding_a_pressed_lever_yields_up_and_down_as_it_yields_across_and_does_not_rattle_it(capsys):
+    # on this seed the lever rattled between the fingers through the pull, their sides pressed along its length with
+    # up to 120 N, while the hand yielded across the pull at once and vertically only as its adaptive gain grew
+    code = main(["run", "open_lever_door", "--seed", "100034", "--no-record", "--json"])
+    episode = json.loads(capsys.readouterr().out)["episodes"][0]
+    assert code == 0 and [g["outcome"] for g in episode["grasps"]] == ["grasp+pull"]
+    assert episode["grasps"][0]["peak_force"] < 80.0
+
+
 def test_a_fridge_held_shut_by_its_gasket_is_pulled_through_it_and_not_much_harder(capsys):
     code = main(["run", "open_fridge", "--seed", "100000", "--scene-set", "gasket_force=35", "--no-record", "--json"])
     episode = json.loads(capsys.readouterr().out)["episodes"][0]
