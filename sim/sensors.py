@@ -30,7 +30,8 @@ force-torque sensor, the base's motion and odometry, the head camera's calibrati
 def _f(default: Any, ideal: Any, doc: str, *, sense: str, unit: str = "", lo: float | None = None,
        hi: float | None = None) -> Any:
     """A sensor parameter of ``sense`` (one of ``SENSES``): its realistic default, its value in the ideal profile."""
-    assert sense in SENSES, sense
+    if sense not in SENSES:
+        raise ValueError(f"sense {sense!r} is not one of {SENSES}")
     return field(default=default, metadata={"doc": doc, "unit": unit, "min": lo, "max": hi, "ideal": ideal,
                                             "sense": sense})
 
