@@ -261,12 +261,18 @@ class Release(MotionBehaviour):
           unit="m", minimum=0.0, maximum=0.5),
     Param("speed", "float", "Speed of the retreat.", 0.2, unit="m/s", minimum=0.01, maximum=0.5),
     Param("lift", "float", "How far to raise the hand first, the fingers open: a lever let go of springs up "
-                           "against the upper finger, and backing out from under it would drag its door along.",
-          0.0, unit="m", minimum=0.0, maximum=0.1),
+                           "against the upper finger, and backing out from under it would drag its door along. "
+                           "The rise stops where the wrist feels the hand held down (a finger under a lever "
+                           "already at rest).", 0.0, unit="m", minimum=0.0, maximum=0.1),
 ))
 class Retreat(MotionBehaviour):
     """Back the hand straight out along its approach axis (the base backs off when the arm cannot reach the whole
-    way), raising it by ``lift`` first."""
+    way), raising it by ``lift`` first.
+
+    The rise is a guarded move (``GuardedMove``): a lever that slipped out of the fingers as it was pressed has
+    sprung back to its rest, a finger can lie under it, and a rise that would lift the lever past its stop
+    pressed the finger into it with 56-76 N until it timed out after 8 s (validation doors); it stops there
+    instead, and the hand backs out from where it is."""
 
     def phases(self) -> list[Phase]:
         def lift():
@@ -274,7 +280,9 @@ class Retreat(MotionBehaviour):
             if up <= 0:
                 return None
             position, orientation = self.robot.ee_pose()
-            return CartesianMove(self.robot, position + np.array([0.0, 0.0, up]), orientation, speed=0.05)
+            tare = self.ctx.sensors.get(WRIST_TARE)
+            return GuardedMove(self.robot, position + np.array([0.0, 0.0, up]), orientation,
+                               wrist_reading(self.robot) if tare is None else tare, speed=0.05)
 
         def back_off():
             robot = self.robot

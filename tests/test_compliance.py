@@ -161,6 +161,16 @@ def test_a_hand_holding_a_pressed_lever_yields_up_and_down_as_it_yields_across_a
     assert episode["grasps"][0]["peak_force"] < 80.0
 
 
+def test_a_hand_whose_lever_slipped_as_it_was_pressed_rises_off_it_only_until_it_is_held_down(capsys):
+    # this door opens away; its lever slips out of the fingers as it is pressed and springs back to its rest with a
+    # finger under it: the back-off's rise pressed that finger into the lever with 56-76 N until it timed out (8 s)
+    code = main(["run", "open_lever_door", "--seed", "100079", "--scene-set", "swing=push", "--no-record", "--json"])
+    episode = json.loads(capsys.readouterr().out)["episodes"][0]
+    assert episode["events"][0].startswith("press_lever: slipped")
+    assert not any(event.startswith("retreat:") for event in episode["events"])  # it rose, stopped, backed out
+    assert code == 0 and episode["openings"]["door"] >= np.radians(60.0)
+
+
 def test_a_fridge_held_shut_by_its_gasket_is_pulled_through_it_and_not_much_harder(capsys):
     code = main(["run", "open_fridge", "--seed", "100000", "--scene-set", "gasket_force=35", "--no-record", "--json"])
     episode = json.loads(capsys.readouterr().out)["episodes"][0]
