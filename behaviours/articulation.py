@@ -48,7 +48,7 @@ from handlebt.behaviours.pushing import (
     push_stance,
     tucked_pose,
 )
-from handlebt.behaviours.sensing import WRIST_TARE, SlipWatch, fresh_frame, grip, wrist_reading
+from handlebt.behaviours.sensing import SlipWatch, fresh_frame, grip, wrist_reading, wrist_tare
 from handlebt.executive.core.behaviour import FailureReason, ParameterError
 from handlebt.executive.core.context import EpisodeContext
 from handlebt.executive.core.params import Param
@@ -132,9 +132,7 @@ class Pull(MotionBehaviour):
                 raise PhaseFailure(FailureReason.MISSED, f"the hand holds no handle: {sensed.why}")
             self.slip.hold()
             # a force-torque sensor's offset drifts: subtract its reading with the hand free (approach's), or now
-            self.tare = self.ctx.sensors.get(WRIST_TARE, None)
-            if self.tare is None:
-                self.tare = wrist_reading(self.robot)
+            self.tare = wrist_tare(self.robot, self.ctx.sensors)
             hand_position, hand_orientation = self.robot.ee_pose()
             hand_rotation = Rotation.from_quat(hand_orientation).as_matrix()
             self.start_hand = hand_position
@@ -435,9 +433,8 @@ class PressLever(MotionBehaviour):
                 raise PhaseFailure(FailureReason.MISSED, f"the hand holds no lever: {sensed.why}")
             self.slip.hold()
             angle = np.radians(self.param("angle"))
-            tare = self.ctx.sensors.get(WRIST_TARE, None)  # the wrist's reading with the hand free (approach's)
             self.arc = YieldingArc(self.robot, pivot, axis, angle, np.radians(self.param("speed")),
-                                   wrist_reading(self.robot) if tare is None else tare,
+                                   wrist_tare(self.robot, self.ctx.sensors),
                                    timeout=2.0 + 2 * angle / np.radians(self.param("speed")))
             return self.arc
 

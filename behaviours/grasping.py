@@ -32,7 +32,7 @@ from handlebt.behaviours.motions import (
     standing_choice,
 )
 from handlebt.behaviours.robot import Robot
-from handlebt.behaviours.sensing import WRIST_TARE, grip, wrist_reading
+from handlebt.behaviours.sensing import WRIST_TARE, grip, wrist_reading, wrist_tare
 from handlebt.behaviours.skill import Skill
 from handlebt.executive.core.behaviour import FailureReason, ParameterError
 from handlebt.executive.core.context import EpisodeContext
@@ -241,8 +241,7 @@ class Grasp(MotionBehaviour):
         touch, squeeze = self.param("touch_force"), self.param("force")
 
         def close() -> CentringClose:
-            tare = self.ctx.sensors.get(WRIST_TARE)
-            return CentringClose(self.robot, min(touch, squeeze), wrist_reading(self.robot) if tare is None else tare)
+            return CentringClose(self.robot, min(touch, squeeze), wrist_tare(self.robot, self.ctx.sensors))
 
         return [("close", close),
                 ("squeeze", lambda: GripperMove(self.robot, close=True, force=squeeze) if squeeze > touch else None)]
@@ -280,9 +279,8 @@ class Retreat(MotionBehaviour):
             if up <= 0:
                 return None
             position, orientation = self.robot.ee_pose()
-            tare = self.ctx.sensors.get(WRIST_TARE)
             return GuardedMove(self.robot, position + np.array([0.0, 0.0, up]), orientation,
-                               wrist_reading(self.robot) if tare is None else tare, speed=0.05)
+                               wrist_tare(self.robot, self.ctx.sensors), speed=0.05)
 
         def back_off():
             robot = self.robot

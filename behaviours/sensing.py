@@ -57,6 +57,13 @@ def wrist_reading(robot: Robot) -> np.ndarray:
     return reading
 
 
+def wrist_tare(robot: Robot, sensors: dict) -> np.ndarray:
+    """The wrist's unloaded reading to subtract from what it reads now: the approach's (``WRIST_TARE`` in the
+    episode's ``sensors``, taken with the hand free), else the reading now (a tree without an approach)."""
+    tare = sensors.get(WRIST_TARE)
+    return wrist_reading(robot) if tare is None else tare
+
+
 FRESH_WITHIN = 0.1
 """s: a frame stamped no longer than this before the look that asked for it is fresh (a 30 Hz camera's frames lie
 33 ms apart, and a driver's latency adds tens of ms)."""
