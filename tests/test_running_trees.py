@@ -93,6 +93,40 @@ def test_condition_on_mismatched_types_fails_cleanly(write_tree, fake_world):
     assert "cannot compare" in result.failure["message"]
 
 
+def test_a_recovery_branch_that_does_not_apply_leaves_the_failure_it_tested(write_tree, fake_world):
+    # a selector tries a fallback only for one reason; when that test is false, the episode still says what failed
+    path = write_tree("""
+        root:
+          selector:
+            children:
+              - failure: {name: the skill}
+              - sequence:
+                  name: only when out of reach
+                  children:
+                    - condition: {key: failure.reason, op: "==", value: unreachable}
+                    - success: {}
+    """)
+    result = run(path, fake_world)
+    assert result.status == "FAILURE"
+    assert result.failure["reason"] == "scripted" and result.failure["node"] == "the skill"
+    assert not any("condition_false" in event for event in result.events)  # a false test is no failure
+
+
+def test_an_episode_that_fails_only_on_a_false_condition_says_which(write_tree, fake_world):
+    path = write_tree("""
+        blackboard: {mode: fast}
+        root:
+          sequence:
+            children:
+              - success: {}
+              - condition: {name: slow only, key: mode, op: "==", value: slow}
+    """)
+    result = run(path, fake_world)
+    assert result.status == "FAILURE"
+    assert result.failure == {"reason": "condition_false", "node": "slow only",
+                              "message": "mode='fast' is not == 'slow'"}
+
+
 def test_parameters_can_come_from_the_blackboard(write_tree, fake_world):
     path = write_tree("""
         blackboard: {settle: 0.5}

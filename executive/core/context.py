@@ -99,6 +99,8 @@ class EpisodeRecord:
 
     attempts: list[Any] = field(default_factory=list)
     events: list[str] = field(default_factory=list)
+    false_condition: dict[str, str] | None = None
+    """The last condition found false (``failure``'s form): the episode's failure when no node failed."""
 
     def begin_attempt(self, attempt: Any) -> None:
         self.attempts.append(attempt)

@@ -71,25 +71,37 @@ _COMPARISONS = {
     Param("value", "any", "What to compare the key's value with; \"{other}\" reads another key.", None),
 ))
 class Condition(Action):
-    """Succeed when a blackboard value passes a comparison, fail otherwise (never RUNNING)."""
+    """Succeed when a blackboard value passes a comparison, fail otherwise (never RUNNING).
+
+    A false condition is the tree's decision, not the robot's failure: it leaves ``failure`` as the last node
+    that failed wrote it, so a branch after a failed skill can test why (``key: failure.reason``) and the
+    episode still reports the skill's reason. An episode that fails with no node failed reports the last false
+    condition, as ``condition_false``.
+    """
 
     def step(self) -> Status:
         key, op = self.params["key"], self.params["op"]
         present = self.ctx.blackboard.exists(key)
         if op in ("exists", "missing"):
             holds = present if op == "exists" else not present
-            return Status.SUCCESS if holds else self.fail(FailureReason.CONDITION_FALSE, f"{key} {op}: {holds}")
+            return Status.SUCCESS if holds else self._false(f"{key} {op}: {holds}")
         if not present:
-            return self.fail(FailureReason.CONDITION_FALSE, f"blackboard key {key!r} is not set")
+            return self._false(f"blackboard key {key!r} is not set")
         actual, expected = self.ctx.blackboard.get(key), self.param("value")
         try:
             holds = bool(_COMPARISONS[op](actual, expected))
         except TypeError:
-            return self.fail(FailureReason.CONDITION_FALSE, f"cannot compare {actual!r} {op} {expected!r}")
+            return self._false(f"cannot compare {actual!r} {op} {expected!r}")
         if holds:
             self.feedback_message = f"{key}={actual!r} {op} {expected!r}"
             return Status.SUCCESS
-        return self.fail(FailureReason.CONDITION_FALSE, f"{key}={actual!r} is not {op} {expected!r}")
+        return self._false(f"{key}={actual!r} is not {op} {expected!r}")
+
+    def _false(self, message: str) -> Status:
+        self.feedback_message = f"false: {message}"
+        self.ctx.record.false_condition = {"reason": str(FailureReason.CONDITION_FALSE), "node": self.name,
+                                           "message": message}
+        return Status.FAILURE
 
 
 def _fixed(type_name: str, status: Status) -> None:

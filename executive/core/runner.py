@@ -174,7 +174,7 @@ def run_episode(
             ticks=ctx.clock.ticks + 1,
             sim_time=round(ctx.clock.now, 6),
             wall_time=round(time.perf_counter() - wall_start, 4),
-            failure=None if status == "SUCCESS" else ctx.blackboard.get("failure", None),
+            failure=None if status == "SUCCESS" else ctx.blackboard.get("failure", ctx.record.false_condition),
             events=ctx.record.events,
             report=referee.report() if referee is not None else None,
             time_in=time_in,

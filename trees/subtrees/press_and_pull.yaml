@@ -37,9 +37,7 @@ root:
       - sequence:
           name: it will not come toward the robot, push it
           children:
-            # only when the pull failed with timeout; written as the opposite test inverted so that a pull that
-            # failed any other way keeps its own reason (a condition that fails writes its own, condition_false)
-            - inverter: {child: {condition: {key: failure.reason, op: "!=", value: timeout}}}
+            - condition: {key: failure.reason, op: "==", value: timeout}   # a false one keeps the pull's reason
             - press_lever: {angle: "${repress}"}   # the pull that would not come let the lever turn back up
             - pull: {angle: "${crack}", speed: 0.10, swing: away, control: "${control}"}
             - release: {}
