@@ -30,6 +30,7 @@ from handlebt.behaviours.motions import (
     grasp_orientations,
     hand_carried_to,
     standing_choice,
+    straight_line_reachable,
 )
 from handlebt.behaviours.robot import Robot
 from handlebt.behaviours.sensing import WRIST_TARE, grip, wrist_reading, wrist_tare
@@ -287,10 +288,9 @@ class Retreat(MotionBehaviour):
             position, orientation = robot.ee_pose()
             approach_axis = Rotation.from_quat(orientation).as_matrix()[:, 2]
             distance = self.param("distance")
-            along = [position - share * distance * approach_axis for share in (0.25, 0.5, 0.75)]
-            move = CartesianMove(self.robot, position - distance * approach_axis, orientation,
-                                 speed=self.param("speed"))
-            if move.state != MotionState.FAILED and all(robot.solve_ik(point, orientation).ok for point in along):
+            out = position - distance * approach_axis
+            move = CartesianMove(self.robot, out, orientation, speed=self.param("speed"))
+            if move.state != MotionState.FAILED and straight_line_reachable(robot, out, orientation):
                 return move
             x, y, yaw = robot.base_pose
             return BaseMove(self.robot, (x - distance * np.cos(yaw), y - distance * np.sin(yaw), yaw),
