@@ -87,7 +87,8 @@ def from_panel(centre: np.ndarray, out: np.ndarray, points: np.ndarray, border: 
     image's outermost columns: a near end that reaches one of them, with nothing seen past it, may be where the
     view ends, not the panel; there ``prior`` (what the handle's class suggests) decides. A far end that does
     so puts the hinge beyond the view: it is taken ``BEYOND_VIEW`` times as far, and no nearer than a door of
-    ``NARROWEST_DOOR`` puts it; where ``prior`` says door, a far end so cut does, however short the run seen.
+    ``NARROWEST_DOOR`` puts it; where ``prior`` says door, an end so cut does, however short the run seen, and
+    even when it is the nearer end (a door seen turned, its handle at the image's edge).
     """
     out = np.asarray(out, dtype=float)
     drawer = ArticulationModel(ArticulationKind.DRAWER, axis=out.copy())
@@ -113,9 +114,12 @@ def from_panel(centre: np.ndarray, out: np.ndarray, points: np.ndarray, border: 
                            "to one: a drawer along its normal, as the handle's kind suggests")
         return drawer
     far_cut = _cut_by_border(far, centre, out, lateral, plane, band, border)
+    if (prior == ArticulationKind.DOOR and abs(far) < NEAR_EDGE and not far_cut
+            and _cut_by_border(near, centre, out, lateral, plane, band, border)):
+        near, far, far_cut = far, near, True  # the shorter end is where the view cuts it: the other is the free edge
     # a run cut short by the view says nothing of how far it goes on: a handle a door's (as its kind suggests) near
-    # one end of it is on a door hinged beyond, however little of the panel the view shows past the handle
-    beyond = prior == ArticulationKind.DOOR and far_cut and abs(far) > abs(near)
+    # the other end of it is on a door hinged beyond, however little of the panel the view shows past the handle
+    beyond = prior == ArticulationKind.DOOR and far_cut
     if abs(near) < NEAR_EDGE and (abs(far) > 2.5 * max(abs(near), 0.02) or beyond):
         axis = UP if np.cross(UP, -far * lateral) @ out > 0 else -UP
         seen = f"panel {abs(near):.2f} m to one side of the handle, {abs(far):.2f} m to the other"

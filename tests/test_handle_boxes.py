@@ -160,6 +160,18 @@ def test_a_lever_seen_near_the_images_edge_is_on_a_door_hinged_beyond_the_view_a
     assert from_panel(centre, out, panel, border).kind == ArticulationKind.DRAWER
 
 
+def test_a_fridge_seen_turned_with_its_handle_at_the_images_edge_is_hinged_beyond_the_edge():
+    """A robot turned 25 deg sees a fridge's upright bar 4 cm from the image's edge and its free edge 8 cm the other
+    way: the shorter end is the view's, so the hinge lies past it, not past the free edge (validation fridges 100006
+    and 100029 were read as drawers, pulled straight and not opened)."""
+    centre, out = np.zeros(3), np.array([1.0, 0.0, 0.0])
+    panel = _panel_band(-0.08, 0.04)
+    border = panel[np.isclose(panel[:, 1], 0.04)]
+    cut = from_panel(centre, out, panel, border, prior=ArticulationKind.DOOR)
+    assert cut.kind == ArticulationKind.DOOR and "out of view" in cut.evidence
+    assert cut.radius == pytest.approx(NARROWEST_DOOR - 0.08, abs=0.01) and cut.hinge_point[1] > 0.04
+
+
 def test_a_robot_seeing_a_drawer_front_run_out_of_its_image_still_pulls_it_straight():
     world = build_world({"preset": "drawer"}, 100044)  # a scene whose front the head camera sees cut, turned
     try:
