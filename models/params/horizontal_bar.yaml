@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: horizontal_bar
 frame: handle
-mean: [-0.009449, 0.00358, 0.002727]
+mean: [-0.008708, -0.002973, 0.001435]
 covariance:
-- [4.846e-05, 8.6071e-05, 3.034e-06]
-- [8.6071e-05, 0.004956453, 6.7384e-05]
-- [3.034e-06, 6.7384e-05, 5.189e-05]
+- [5.4339e-05, 3.791e-06, 1.5191e-05]
+- [3.791e-06, 0.004251404, 0.000268037]
+- [1.5191e-05, 0.000268037, 8.3412e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 17, grasp: 4, fail: 4}
+outcomes: {grasp+pull: 22, grasp: 1, fail: 2}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-24T23:46:51+00:00'
+fitted_at: '2026-12-25T08:08:31+00:00'
 provenance:
   handlebt: 0.3.0.dev0
-  commit: 06623793a562a69d04da1207a6e9068239279bfb
+  commit: 58e7b642d8c54c421a421127e5c968f35d78f66a
   command: handlebt bench paper --split test --replicate 0 --workers 2 --out runs/bench-paper-0
     --json --ship
   replicate: 0

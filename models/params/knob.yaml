@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: knob
 frame: handle
-mean: [-0.01529, -0.001908, -0.003063]
+mean: [-0.005371, -0.001125, 0.004685]
 covariance:
-- [0.000114805, -3.1846e-05, 4.0351e-05]
-- [-3.1846e-05, 3.9654e-05, -1.137e-06]
-- [4.0351e-05, -1.137e-06, 9.766e-05]
+- [9.1143e-05, -3.1658e-05, -1.6724e-05]
+- [-3.1658e-05, 5.7491e-05, 4.4375e-05]
+- [-1.6724e-05, 4.4375e-05, 0.000158607]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 21, grasp: 0, fail: 4}
+outcomes: {grasp+pull: 24, grasp: 0, fail: 1}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-25T00:09:52+00:00'
+fitted_at: '2026-12-25T08:17:46+00:00'
 provenance:
   handlebt: 0.3.0.dev0
-  commit: 06623793a562a69d04da1207a6e9068239279bfb
+  commit: 58e7b642d8c54c421a421127e5c968f35d78f66a
   command: handlebt bench paper --split test --replicate 0 --workers 2 --out runs/bench-paper-0
     --json --ship
   replicate: 0

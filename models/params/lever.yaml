@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: lever
 frame: handle
-mean: [-0.010317, -0.002022, -0.000898]
+mean: [-0.003585, 0.006204, 4.3e-05]
 covariance:
-- [6.4139e-05, -7.1791e-05, 1.994e-06]
-- [-7.1791e-05, 0.000466578, 5.0178e-05]
-- [1.994e-06, 5.0178e-05, 0.000100316]
+- [5.8981e-05, -1.442e-06, -2.1036e-05]
+- [-1.442e-06, 0.000546966, 8.1793e-05]
+- [-2.1036e-05, 8.1793e-05, 7.7781e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 23, grasp: 1, fail: 1}
+outcomes: {grasp+pull: 22, grasp: 3, fail: 0}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-25T00:24:23+00:00'
+fitted_at: '2026-12-25T08:24:31+00:00'
 provenance:
   handlebt: 0.3.0.dev0
-  commit: 06623793a562a69d04da1207a6e9068239279bfb
+  commit: 58e7b642d8c54c421a421127e5c968f35d78f66a
   command: handlebt bench paper --split test --replicate 0 --workers 2 --out runs/bench-paper-0
     --json --ship
   replicate: 0

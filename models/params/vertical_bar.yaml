@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: vertical_bar
 frame: handle
-mean: [-0.011464, 0.013514, 2.9e-05]
+mean: [-0.010983, 0.009062, 0.001998]
 covariance:
-- [5.3048e-05, 3.5879e-05, -1.7733e-05]
-- [3.5879e-05, 0.002701568, -6.2528e-05]
-- [-1.7733e-05, -6.2528e-05, 6.6265e-05]
+- [5.0763e-05, 5.4495e-05, 1.7725e-05]
+- [5.4495e-05, 0.003425368, 0.000162642]
+- [1.7725e-05, 0.000162642, 7.5293e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 14, grasp: 2, fail: 9}
+outcomes: {grasp+pull: 18, grasp: 3, fail: 4}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-25T00:01:06+00:00'
+fitted_at: '2026-12-25T08:13:14+00:00'
 provenance:
   handlebt: 0.3.0.dev0
-  commit: 06623793a562a69d04da1207a6e9068239279bfb
+  commit: 58e7b642d8c54c421a421127e5c968f35d78f66a
   command: handlebt bench paper --split test --replicate 0 --workers 2 --out runs/bench-paper-0
     --json --ship
   replicate: 0
