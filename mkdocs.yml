@@ -85,6 +85,7 @@ nav:
       - "A kitchen: search, cross, open": results/kitchen.md
       - "Two engines: PyBullet and MuJoCo": results/engines.md
       - The paper's table: results/paper.md
+      - "Lifelong: learning as it goes": results/lifelong.md
       - Injected faults: results/faults.md
       - Finding handles: results/perception.md
       - Speed: results/speed.md

@@ -58,6 +58,8 @@ class Measurement:
     row: str
     command: tuple[str, ...]
     """The ``handlebt`` command line, without ``handlebt`` (it must print one JSON object)."""
+    fresh: tuple[str, ...] = ()
+    """Files removed before the command runs (a lifelong learner's store and model: it starts from nothing)."""
 
 
 @dataclass(frozen=True)
@@ -407,6 +409,42 @@ def _speed_rows(results: dict[str, Any]) -> list[str]:
                f"**{speed['rollouts_per_core_hour']:,} rollouts per core-hour**." if "tree_cpu_s" in speed else "")]
 
 
+LIFELONG = (("open_drawer", "drawer"), ("open_fridge", "fridge"), ("grasp_and_pull", "drawer"),
+            ("grasp_and_pull", "fridge"), ("grasp_and_pull", "knob_cabinet"), ("grasp_and_pull", "lever_door"))
+"""The lifelong rows: each tree learning from nothing on its scene."""
+LIFELONG_EARLY = 20  # the episodes counted apart, while the model is first being found
+
+
+def _lifelong_measurements() -> tuple[Measurement, ...]:
+    rows = []
+    for tree, scene in LIFELONG:
+        store = f"runs/lifelong/{tree}-{scene}.sqlite"
+        rows.append(Measurement(f"{tree} ({scene})", _run_command(tree, 50, "--scene", scene, "--learn", store),
+                                fresh=(store, store.removesuffix(".sqlite") + ".model.yaml")))
+    return tuple(rows)
+
+
+def _lifelong_rows(results: dict[str, Any]) -> list[str]:
+    lines = [f"| tree (scene) | retries | opened, episodes 1–{LIFELONG_EARLY} | opened, episodes "
+             f"{LIFELONG_EARLY + 1}–50 | first attempt opened, {LIFELONG_EARLY + 1}–50 | first refit after episode | "
+             "robot's verdict right |", "|---|---|---|---|---|---|---|"]
+    for tree, scene in LIFELONG:
+        row = f"{tree} ({scene})"
+        if row not in results:
+            continue
+        episodes, learning = results[row]["episodes"], results[row]["learning"]
+        early, late = episodes[:LIFELONG_EARLY], episodes[LIFELONG_EARLY:]
+        refits = learning["refits"]
+        first = str(refits[0]["episode"]) if refits else "none"
+        accuracy = learning.get("label_accuracy")
+        lines.append(f"| {row} | {'no: one grasp' if tree == 'grasp_and_pull' else 'yes'} | "
+                     f"{rate(sum(opened_within(e, 6) for e in early), len(early))} | "
+                     f"**{rate(sum(opened_within(e, 6) for e in late), len(late))}** | "
+                     f"{rate(sum(opened_within(e, 1) for e in late), len(late))} | {first} | "
+                     f"{'–' if accuracy is None else f'{100 * accuracy:.0f} %'} |")
+    return lines
+
+
 TABLES = {table.name: table for table in (
     ResultsTable(
         "trees", "The shipped trees",
@@ -441,6 +479,16 @@ TABLES = {table.name: table for table in (
         "handle or to open floor (*driving*), and grasping and opening (*opening*). The ideal senses are an "
         "ablation.",
         _kitchen_measurements(), _kitchen_rows),
+    ResultsTable(
+        "lifelong", "A robot that keeps learning",
+        "`handlebt run TREE --learn STORE` from an empty store on the 50 test scenes 200 000–200 049, one after "
+        "another: after each episode the grasp model is refitted from the robot's own verdicts (never the "
+        "referee's), and the next episode samples it. *Opened* is the referee's verdict (the handle opened within "
+        "the tree's attempts: up to six with retries, one for `grasp_and_pull`, the paper's setting); the first "
+        "refit comes once the store holds 10 attempts with 3 the robot judged opened; *verdict right* is how often "
+        "the robot's verdict on an attempt was the referee's. In the default, realistic world; the shipped "
+        "models play no part.",
+        _lifelong_measurements(), _lifelong_rows),
     ResultsTable(
         "engines", "Two physics engines: the same trees on MuJoCo",
         "Each shipped tree, unchanged, with the shipped grasp models and detector, on the 50 test scenes "
@@ -559,6 +607,8 @@ def measure(table: ResultsTable, data: Path = DATA, workers: int = 1,
     kept = json.loads(path.read_text()) if path.is_file() else {"rows": {}}
 
     def one(measurement: Measurement) -> tuple[str, dict[str, Any]]:
+        for stale in measurement.fresh:
+            Path(stale).unlink(missing_ok=True)
         started = datetime.datetime.now(datetime.UTC)
         done = subprocess.run([sys.executable, "-m", "handlebt", *measurement.command], capture_output=True,
                               text=True, check=False)

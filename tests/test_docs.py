@@ -167,6 +167,23 @@ def test_the_readmes_results_are_the_measured_ones():
             f"(stiff: {forces[1]}) |") in readme, (rates, forces)
 
 
+def test_a_lifelong_row_is_measured_from_an_empty_store_however_often_it_is_measured(tmp_path):
+    """A row's ``fresh`` files (a learner's store and model) are gone before its command runs: measuring it again
+    learns from nothing again, not from what the last measurement left."""
+    import json
+
+    from handlebt.executive.results import Measurement, ResultsTable, measure
+
+    store, model = tmp_path / "learn.sqlite", tmp_path / "learn.model.yaml"
+    for left in (store, model):
+        left.write_text("what the last measurement left")
+    table = ResultsTable("lifelong", "t", "i", (Measurement("row", ("fields", "sensors", "--json"),
+                                                            fresh=(str(store), str(model))),), lambda rows: [])
+    written = measure(table, data=tmp_path / "data")
+    assert not store.exists() and not model.exists() and written.is_file()
+    assert json.loads(written.read_text())["rows"]["row"]["command"] == "handlebt fields sensors --json"
+
+
 def test_a_run_of_measurements_records_the_commit_its_own_results_files_do_not_dirty(tmp_path):
     """``results measure`` writes each table's JSON into the checkout: the next table of the same run is still
     measured at that commit, while a change to the code makes it ``-dirty``."""
