@@ -59,7 +59,8 @@ class Measurement:
     command: tuple[str, ...]
     """The ``handlebt`` command line, without ``handlebt`` (it must print one JSON object)."""
     fresh: tuple[str, ...] = ()
-    """Files removed before the command runs (a lifelong learner's store and model: it starts from nothing)."""
+    """Files removed before the command runs, their folders made (a lifelong learner's store and model: it starts
+    from nothing)."""
 
 
 @dataclass(frozen=True)
@@ -607,8 +608,9 @@ def measure(table: ResultsTable, data: Path = DATA, workers: int = 1,
     kept = json.loads(path.read_text()) if path.is_file() else {"rows": {}}
 
     def one(measurement: Measurement) -> tuple[str, dict[str, Any]]:
-        for stale in measurement.fresh:
-            Path(stale).unlink(missing_ok=True)
+        for stale in map(Path, measurement.fresh):
+            stale.parent.mkdir(parents=True, exist_ok=True)
+            stale.unlink(missing_ok=True)
         started = datetime.datetime.now(datetime.UTC)
         done = subprocess.run([sys.executable, "-m", "handlebt", *measurement.command], capture_output=True,
                               text=True, check=False)
