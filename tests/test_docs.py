@@ -178,8 +178,8 @@ def test_a_lifelong_row_is_measured_from_an_empty_store_however_often_it_is_meas
     for left in (store, model):
         left.write_text("what the last measurement left")
     elsewhere = tmp_path / "not yet" / "learn.sqlite"  # a folder a clean checkout has not made
-    table = ResultsTable("lifelong", "t", "i", (Measurement("row", ("fields", "sensors", "--json"),
-                                                            fresh=(str(store), str(model), str(elsewhere))),), lambda rows: [])
+    row = Measurement("row", ("fields", "sensors", "--json"), fresh=(str(store), str(model), str(elsewhere)))
+    table = ResultsTable("lifelong", "t", "i", (row,), lambda rows: [])
     written = measure(table, data=tmp_path / "data")
     assert not store.exists() and not model.exists() and elsewhere.parent.is_dir() and written.is_file()
     assert json.loads(written.read_text())["rows"]["row"]["command"] == "handlebt fields sensors --json"
