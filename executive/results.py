@@ -420,8 +420,10 @@ def _lifelong_measurements() -> tuple[Measurement, ...]:
     rows = []
     for tree, scene in LIFELONG:
         store = f"runs/lifelong/{tree}-{scene}.sqlite"
+        model = store.removesuffix(".sqlite") + ".model.yaml"  # where run --learn keeps it (lifelong.model_beside)
+        # a crashed run's write-ahead log too: SQLite would replay it into the new store
         rows.append(Measurement(f"{tree} ({scene})", _run_command(tree, 50, "--scene", scene, "--learn", store),
-                                fresh=(store, store.removesuffix(".sqlite") + ".model.yaml")))
+                                fresh=(store, f"{store}-wal", f"{store}-shm", model)))
     return tuple(rows)
 
 
