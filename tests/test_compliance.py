@@ -6,6 +6,7 @@ pushed open by its panel, the camera checking how far."""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -69,8 +70,14 @@ def test_the_estimate_faults_make_perceptions_estimate_wrong_by_the_stated_sprea
     assert misestimated(door, np.zeros(3), 0.0, 0.0, rng) is door  # no fault set: nothing drawn, nothing changed
 
 
+MODELS = Path(__file__).parent / "grasp_models"
+"""Grasp models once shipped (fitted at 0662379), kept for the scenes below: each scene's story depends on where its
+grasp is sampled, and the shipped models are refitted as the skills change."""
+
+
 def run_drawer(capsys, *extra: str) -> dict:
-    code = main(["run", "open_drawer", "--seed", "0", "--no-record", "--json", "--inject", "axis_error=15", *extra])
+    code = main(["run", "open_drawer", "--seed", "0", "--no-record", "--json", "--inject", "axis_error=15",
+                 "--set", f"model={MODELS / 'horizontal_bar-0662379.yaml'}", *extra])
     episode = json.loads(capsys.readouterr().out)["episodes"][0]
     return {"code": code, **episode}
 
@@ -144,7 +151,8 @@ def test_a_lever_that_slips_from_a_door_coming_toward_the_robot_is_grasped_again
     # this seed's first pull loses the lever with the door 4 deg open toward the robot: the push the other way that
     # followed any failed pull drove the door shut into its frame with 261 N, and the hand backed out from under
     # the lever as it sprang up (429 N once the push was left out)
-    code = main(["run", "open_lever_door", "--seed", "100004", "--no-record", "--json"])
+    code = main(["run", "open_lever_door", "--seed", "100004", "--no-record", "--json",
+                 "--set", f"model={MODELS / 'lever-0662379.yaml'}"])
     episode = json.loads(capsys.readouterr().out)["episodes"][0]
     [failed] = episode["events"]  # nothing failed but the first pull ...
     assert failed.startswith("pull: slipped")
@@ -164,7 +172,8 @@ def test_a_hand_holding_a_pressed_lever_yields_up_and_down_as_it_yields_across_a
 def test_a_hand_whose_lever_slipped_as_it_was_pressed_rises_off_it_only_until_it_is_held_down(capsys):
     # this door opens away; its lever slips out of the fingers as it is pressed and springs back to its rest with a
     # finger under it: the back-off's rise pressed that finger into the lever with 56-76 N until it timed out (8 s)
-    code = main(["run", "open_lever_door", "--seed", "100079", "--scene-set", "swing=push", "--no-record", "--json"])
+    code = main(["run", "open_lever_door", "--seed", "100079", "--scene-set", "swing=push", "--no-record", "--json",
+                 "--set", f"model={MODELS / 'lever-0662379.yaml'}"])
     episode = json.loads(capsys.readouterr().out)["episodes"][0]
     assert episode["events"][0].startswith("press_lever: slipped")
     assert not any(event.startswith("retreat:") for event in episode["events"])  # it rose, stopped, backed out
