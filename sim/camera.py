@@ -1,16 +1,19 @@
 """The head RGB-D camera: rendering, intrinsics, and back-projection of depth to 3D points.
 
-Rendering costs ~40 ms at 320×240: call ``HeadCamera.capture`` only when perceiving.
+Rendering costs ~10 ms at 320×240 with the ground drawn by ``CheckerFloor`` (~30 ms by the renderer): call
+``HeadCamera.capture`` only when perceiving.
 """
 
 from __future__ import annotations
 
+from contextlib import nullcontext
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from handlebt.sim.bullet import p
+from handlebt.sim.floor import CheckerFloor
 
 NEAR, FAR = 0.05, 6.0
 
@@ -77,8 +80,9 @@ class HeadCamera:
 
     def capture(self, client: int, position: np.ndarray, orientation: np.ndarray,
                 light_direction: list[float] | None = None, light_ambient: float | None = None,
-                light_diffuse: float | None = None) -> Frame:
-        """Render from ``position`` looking along the orientation's x axis (light: PyBullet's default)."""
+                light_diffuse: float | None = None, floor: CheckerFloor | None = None) -> Frame:
+        """Render from ``position`` looking along the orientation's x axis (light: PyBullet's default); with a
+        ``floor``, the renderer leaves the ground out and the floor draws it in (the same image, faster)."""
         rot = Rotation.from_quat(orientation).as_matrix()
         forward, left, up = rot[:, 0], rot[:, 1], rot[:, 2]
         view = p.computeViewMatrix(position.tolist(), (position + forward).tolist(), up.tolist())
@@ -89,9 +93,10 @@ class HeadCamera:
             light["lightAmbientCoeff"] = light_ambient
         if light_diffuse is not None:
             light["lightDiffuseCoeff"] = light_diffuse
-        _, _, rgba, depth_buffer, seg = p.getCameraImage(
-            self.width, self.height, view, self.projection, renderer=p.ER_TINY_RENDERER,
-            flags=p.ER_SEGMENTATION_MASK_OBJECT_AND_LINKINDEX, physicsClientId=client, **light)
+        with floor.hidden(client) if floor is not None else nullcontext():
+            _, _, rgba, depth_buffer, seg = p.getCameraImage(
+                self.width, self.height, view, self.projection, renderer=p.ER_TINY_RENDERER,
+                flags=p.ER_SEGMENTATION_MASK_OBJECT_AND_LINKINDEX, physicsClientId=client, **light)
         rgba = np.asarray(rgba, dtype=np.uint8).reshape(self.height, self.width, 4)
         buffer = np.asarray(depth_buffer, dtype=np.float32).reshape(self.height, self.width)
         depth = (FAR * NEAR / (FAR - (FAR - NEAR) * buffer)).astype(np.float32)
@@ -101,4 +106,7 @@ class HeadCamera:
         # OpenCV camera axes: x right (-left), y down (-up), z forward
         camera_to_world[:3, :3] = np.column_stack([-left, -up, forward])
         camera_to_world[:3, 3] = position
-        return Frame(rgba[:, :, :3].copy(), depth, seg, self.intrinsics.copy(), camera_to_world)
+        rgb = rgba[:, :, :3].copy()
+        if floor is not None:
+            floor.fill(rgb, depth, seg, self.intrinsics, camera_to_world, FAR)
+        return Frame(rgb, depth, seg, self.intrinsics.copy(), camera_to_world)

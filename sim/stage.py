@@ -27,9 +27,10 @@ tree episode after eight episodes of other trees and faults, with the same episo
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from handlebt.sim.bullet import connect, p
+from handlebt.sim.floor import CheckerFloor
 from handlebt.sim.robot_model import robot_urdf_path
 
 PHYSICS_HZ = 240
@@ -58,6 +59,7 @@ class Stage:
     ground_shape: int  # the plane's collision shape, made once per client
     ground: int = -1  # this world's ground body (see ``clear``)
     worlds: int = 0  # how many worlds have used it
+    floor: CheckerFloor | None = None  # the ground as the camera draws it (its colours probed once per client)
 
     def clear(self) -> None:
         """Remove every body but the robot (the last world's scene and ground, and with them every contact
@@ -69,6 +71,8 @@ class Stage:
             if body != self.robot:
                 p.removeBody(body, physicsClientId=self.client)
         self.ground = p.createMultiBody(0, self.ground_shape, physicsClientId=self.client)
+        if self.floor is not None:
+            self.floor = replace(self.floor, body=self.ground)
 
 
 _idle: dict[int, list[Stage]] = {}  # per process (a forked child cannot use its parent's clients)
@@ -88,6 +92,7 @@ def _new_stage(gui: bool) -> Stage:
             p.enableJointForceTorqueSensor(robot, j, True, physicsClientId=client)
     stage = Stage(client, robot, gui, p.createCollisionShape(p.GEOM_PLANE, physicsClientId=client))
     stage.clear()
+    stage.floor = CheckerFloor.probe(client, stage.ground)  # two renders: the renderer's alternation keeps its phase
     return stage
 
 

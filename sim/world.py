@@ -310,13 +310,14 @@ class SimWorld:
         return positions, quaternions
 
     def camera_frame(self) -> Frame:
-        """Render the head camera (20-45 ms at 320×240), posed truly, with its segmentation (ground truth)."""
+        """Render the head camera (~10 ms at 320×240 for a drawer scene), posed truly, with its segmentation
+        (ground truth)."""
         position, orientation = self.robot.link_pose(self.robot.camera_link)
         unseen = self._robot_meshes_out_of_view(position, orientation)
         for mesh in unseen:  # TinyRenderer draws every triangle it is given; these would colour no pixel
             p.changeVisualShape(self.robot.body, mesh.link, rgbaColor=(0, 0, 0, 0), physicsClientId=self.client)
         try:
-            return self.camera.capture(self.client, position, orientation)
+            return self.camera.capture(self.client, position, orientation, floor=self.stage.floor)
         finally:
             for mesh in unseen:
                 p.changeVisualShape(self.robot.body, mesh.link, rgbaColor=mesh.colour, physicsClientId=self.client)

@@ -116,8 +116,9 @@ def test_the_camera_leaves_out_only_robot_parts_that_colour_no_pixel(world_of):
         position, orientation = robot.link_pose(robot.camera_link)
         left_out.append(len(world._robot_meshes_out_of_view(position, orientation)))
         culled = world.camera_frame()
-        world.camera.capture(world.client, position, orientation)  # TinyRenderer's renders alternate between
-        drawn = world.camera.capture(world.client, position, orientation)  # two images an odd pixel apart
+        floor = world.stage.floor  # TinyRenderer's renders alternate between two images an odd pixel apart
+        world.camera.capture(world.client, position, orientation, floor=floor)
+        drawn = world.camera.capture(world.client, position, orientation, floor=floor)
         for image in ("rgb", "depth", "segmentation"):
             assert np.array_equal(getattr(culled, image), getattr(drawn, image))
     assert min(left_out) < max(left_out)  # postures that hide more or less of the arm
@@ -126,6 +127,25 @@ def test_the_camera_leaves_out_only_robot_parts_that_colour_no_pixel(world_of):
     corners = np.array([[dx, dy, dz] for dx in (-0.05, 0.05) for dy in (-0.05, 0.05) for dz in (-0.05, 0.05)])
     assert world.camera.may_see(position, orientation, ahead + corners)
     assert not world.camera.may_see(position, orientation, behind + corners)
+
+
+@pytest.mark.parametrize("preset", ["drawer", "lever_door"])
+def test_the_floor_the_camera_draws_is_the_floor_the_renderer_draws(world_of, preset):
+    """The camera draws the ground by casting rays, not by TinyRenderer: the same pixels, colours and
+    segmentation but for a few pixels on the squares' edges, and depth within the renderer's float32 buffer."""
+    world = world_of(preset)
+    robot, floor = world.robot, world.stage.floor
+    for yaw in (0.0, 0.4, -0.5):
+        robot.reset((robot.base_pose[0], robot.base_pose[1], robot.base_pose[2] + yaw), tuple(robot.posture("stow")))
+        position, orientation = robot.link_pose(robot.camera_link)
+        rendered = world.camera.capture(world.client, position, orientation)
+        drawn = world.camera.capture(world.client, position, orientation, floor=floor)
+        ground = rendered.segmentation == floor.body
+        assert ground.sum() > 0.2 * ground.size  # the ground fills much of a look
+        assert np.array_equal(drawn.segmentation, rendered.segmentation)
+        assert np.any(drawn.rgb != rendered.rgb, axis=-1).sum() <= 10
+        assert np.abs(drawn.depth - rendered.depth).max() < 2e-4
+        assert len(np.unique(drawn.rgb[ground], axis=0)) == 2  # two colours of squares, evenly lit
 
 
 @pytest.mark.parametrize("preset", ["drawer", "fridge", "knob_cabinet"])
