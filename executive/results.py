@@ -403,7 +403,11 @@ def _speed_rows(results: dict[str, Any]) -> list[str]:
             f"{speed['episodes']} opened) | {speed['scripted_episode_s']:.3f} s | "
             f"{speed['scripted_physics_s']:.3f} s | – |",
             "", f"The tree's episode takes **{speed['ratio']:.2f}×** the scripted rollout's time, measured side by "
-                f"side in one run ({speed['episodes']} episodes each, after one untimed of each); building a world "
+                f"side in one run ({speed['episodes']} episodes each, after one untimed of each"
+                + (f"; each seed's episode and rollout run {speed['repeats']} times in turn, each timed by its fastest "
+                   f"run; each round alone reads {', '.join(f'{r:.2f}' for r in speed['ratio_per_round'])}×"
+                   if "repeats" in speed else "")
+                + "); building a world "
                 f"takes {1000 * speed['world_build_s']:.1f} ms; physics is {100 * speed['physics_share']:.0f} % of "
                 "the tree's episode."
             + (f" A tree episode takes {speed['tree_cpu_s']:.2f} s of CPU (every thread's): "
@@ -572,8 +576,9 @@ TABLES = {table.name: table for table in (
         "skills' own motions in the tree's order and with their declared settings, with no tree and no perception "
         "(the grasp placed from ground truth; `handlebt.executive.bench.scripted.scripted_skills`), both in one run "
         "so that the ratio does not depend on "
-        "the machine's speed that hour. Wall times move by a third on this shared 2-core machine; the ratio is "
-        "the figure to compare.",
+        "the machine's speed that hour. Wall times move by a third on this shared 2-core machine, and other work "
+        "only slows a run down, so each seed runs three times and counts its fastest; the ratio is the figure to "
+        "compare.",
         (Measurement("speed", ("bench", "speed", "--split", "test", "--json")),), _speed_rows),
     ResultsTable(
         "costs", "What collecting on more processes, and recording, cost",

@@ -108,14 +108,16 @@ def test_the_shipped_schema_matches_the_registry(capsys):
 
 
 def test_bench_speed_prints_its_figures_as_json(capsys):
-    assert main(["bench", "speed", "--episodes", "1", "--json"]) == 0
+    assert main(["bench", "speed", "--episodes", "1", "--repeats", "2", "--json"]) == 0
     figures = json.loads(capsys.readouterr().out)
-    assert set(figures) == {"episodes", "tree_episode_s", "scripted_episode_s", "ratio", "scripted_opened",
+    assert set(figures) == {"episodes", "repeats", "tree_episode_s", "scripted_episode_s", "ratio",
+                            "ratio_per_round", "scripted_opened",
                             "world_build_s",
                             "physics_share", "tree_physics_s", "tree_render_s", "scripted_physics_s", "tree_cpu_s",
                             "rollouts_per_core_hour"}
     assert figures["tree_cpu_s"] > 0.8 * figures["tree_physics_s"] and figures["rollouts_per_core_hour"] > 0
     assert figures["ratio"] == pytest.approx(figures["tree_episode_s"] / figures["scripted_episode_s"], rel=0.02)
+    assert figures["repeats"] == 2 and len(figures["ratio_per_round"]) == 2  # the fastest of two runs counts
     assert 0 < figures["physics_share"] < 1 and figures["world_build_s"] > 0
     # the parts lie inside the wholes, and the tree's look renders at least once
     assert figures["tree_render_s"] > 0

@@ -80,6 +80,8 @@ def register(sub: Any) -> None:
                        help="soak: serve Groot2's live monitor (on PORT and PORT+1, default 1667), unpaced")
     bench.add_argument("--learn", action="store_true",
                        help="soak: learn a grasp model after every episode, from a store it starts empty")
+    bench.add_argument("--repeats", type=count, default=3,
+                       help="speed: runs of each seed's episode and rollout, each timed by its fastest (default 3)")
     bench.add_argument("--json", action="store_true", help="print the rows as one JSON object")
     sensors_option(bench)
     engine_option(bench)
@@ -145,10 +147,12 @@ def _perception(args: argparse.Namespace) -> int:
 def _speed(args: argparse.Namespace) -> int:
     from handlebt.executive.bench.speed import bench_speed
 
-    figures = bench_speed(args.episodes or 10, _first_seed(args, args.episodes or 10))
+    figures = bench_speed(args.episodes or 10, _first_seed(args, args.episodes or 10), args.repeats)
     return _print(args, figures, (
-        f"{figures['episodes']} drawer episodes: a tree episode {figures['tree_episode_s']} s, a scripted rollout "
-        f"{figures['scripted_episode_s']} s (ratio {figures['ratio']}; {figures['scripted_opened']} of the "
+        f"{figures['episodes']} drawer episodes, each the fastest of {figures['repeats']} runs: a tree episode "
+        f"{figures['tree_episode_s']} s, a scripted rollout {figures['scripted_episode_s']} s (ratio "
+        f"{figures['ratio']}; each round's: {', '.join(map(str, figures['ratio_per_round']))}; "
+        f"{figures['scripted_opened']} of the "
         f"{figures['episodes']} scripted rollouts opened their drawer); building the world {figures['world_build_s']} "
         f"s; physics {figures['physics_share']:.0%} of the tree episodes' time; a median tree episode's physics "
         f"{figures['tree_physics_s']} s and renders {figures['tree_render_s']} s, a scripted rollout's physics "
