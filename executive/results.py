@@ -24,7 +24,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from handlebt.executive.learning.lifelong import model_beside
 from handlebt.executive.simulation import ENGINES
+from handlebt.models.experience import store_files
 from handlebt.models.task import OPEN_ENOUGH, ArticulationKind
 
 DATA = Path("docs") / "results" / "data"
@@ -423,11 +425,9 @@ LIFELONG_EARLY = 20  # the episodes counted apart, while the model is first bein
 def _lifelong_measurements() -> tuple[Measurement, ...]:
     rows = []
     for tree, scene in LIFELONG:
-        store = f"runs/lifelong/{tree}-{scene}.sqlite"
-        model = store.removesuffix(".sqlite") + ".model.yaml"  # where run --learn keeps it (lifelong.model_beside)
-        # a crashed run's write-ahead log too: SQLite would replay it into the new store
-        rows.append(Measurement(f"{tree} ({scene})", _run_command(tree, 50, "--scene", scene, "--learn", store),
-                                fresh=(store, f"{store}-wal", f"{store}-shm", model)))
+        store = Path(f"runs/lifelong/{tree}-{scene}.sqlite")
+        rows.append(Measurement(f"{tree} ({scene})", _run_command(tree, 50, "--scene", scene, "--learn", str(store)),
+                                fresh=tuple(map(str, (*store_files(store), model_beside(store))))))
     return tuple(rows)
 
 

@@ -399,7 +399,7 @@ def run(
     if learn is not None:
         from handlebt.executive.learning.lifelong import model_beside
 
-        model = model_beside(Path(learn))
+        model = model_beside(Path(learn)).resolve()
     spec, override, chosen_faults = _episode_settings(tree, set, scene, faults, scene_and_faults, model)
     if world is None:
         from handlebt.executive.simulation import check_scene_engine

@@ -48,6 +48,12 @@ SCHEMA = ("CREATE TABLE IF NOT EXISTS rollouts (" + ", ".join(f"{k} {v}" for k, 
           "CREATE INDEX IF NOT EXISTS rollouts_by_class ON rollouts(handle_class);")
 
 
+def store_files(path: Path) -> tuple[Path, Path, Path]:
+    """The store's database and the files SQLite keeps beside it in WAL mode (its write-ahead log and shared
+    memory, which a crashed writer leaves and the next open replays): what starting a store afresh removes."""
+    return path, path.with_name(path.name + "-wal"), path.with_name(path.name + "-shm")
+
+
 class StoreError(ValueError):
     """The path cannot be, or does not hold, an experience store, or the store cannot be written now: locked by
     another process, or its disk full (the message says which; what it holds already stays)."""

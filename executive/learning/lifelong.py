@@ -43,7 +43,7 @@ class Refit:
 
 def model_beside(store_path: Path) -> Path:
     """Where a store's lifelong model lives: beside it (``learn.sqlite`` → ``learn.model.yaml``)."""
-    return store_path.with_name(store_path.stem + ".model.yaml").resolve()
+    return store_path.with_name(store_path.stem + ".model.yaml")
 
 
 @dataclass
