@@ -24,9 +24,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from handlebt.executive.learning.lifelong import model_beside
 from handlebt.executive.simulation import ENGINES
-from handlebt.models.experience import store_files
+from handlebt.models.experience import model_beside, store_files
 from handlebt.models.task import OPEN_ENOUGH, ArticulationKind
 
 DATA = Path("docs") / "results" / "data"

@@ -397,7 +397,7 @@ def run(
         raise InputError.at("spawn", "a live viewer streams the recording: give record= too", line=0)
     model = None
     if learn is not None:
-        from handlebt.executive.learning.lifelong import model_beside
+        from handlebt.models.experience import model_beside
 
         model = model_beside(Path(learn)).resolve()
     spec, override, chosen_faults = _episode_settings(tree, set, scene, faults, scene_and_faults, model)

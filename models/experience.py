@@ -54,6 +54,12 @@ def store_files(path: Path) -> tuple[Path, Path, Path]:
     return path, path.with_name(path.name + "-wal"), path.with_name(path.name + "-shm")
 
 
+def model_beside(path: Path) -> Path:
+    """Where ``run --learn`` keeps the lifelong model it refits from the store at ``path``: beside it
+    (``learn.sqlite`` → ``learn.model.yaml``)."""
+    return path.with_name(path.stem + ".model.yaml")
+
+
 class StoreError(ValueError):
     """The path cannot be, or does not hold, an experience store, or the store cannot be written now: locked by
     another process, or its disk full (the message says which; what it holds already stays)."""

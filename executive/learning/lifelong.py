@@ -41,11 +41,6 @@ class Refit:
                 "spread_scale": round(self.scale, 4), "mean": [round(v, 5) for v in self.mean]}
 
 
-def model_beside(store_path: Path) -> Path:
-    """Where a store's lifelong model lives: beside it (``learn.sqlite`` → ``learn.model.yaml``)."""
-    return store_path.with_name(store_path.stem + ".model.yaml")
-
-
 @dataclass
 class LifelongLearner:
     """Refits ``model_path`` from ``store`` after each episode of a run (episodes go into ``batch``)."""
