@@ -245,7 +245,7 @@ class PushDoor(MotionBehaviour):
 
     The base moves to a stance facing the door, its footprint short of the door's plane (it never enters the
     doorway); the hand closes, moves in until it touches the panel, and swings round the hinge the pull
-    estimated, pushing the door ahead of it (``handlebt.behaviours.pushing``). Fails with ``missing_input`` when
+    estimated, pushing the door ahead of it (``handlebt.behaviours.pushing``). Fails with ``no_hinge`` when
     ``opening`` is not a door's and ``unreachable`` when no stance lets the arm reach the push. After each push the
     camera measures the door (``door_seen``); where it saw the door short of ``angle``, or the arm's reach ended
     first, the base steps closer (the hand holding the door) and the push goes on, up to three pushes. How far
@@ -285,8 +285,8 @@ class PushDoor(MotionBehaviour):
         def plan():
             model = measured.model
             if measured.kind != ArticulationKind.DOOR or model is None or model.hinge_point is None:
-                raise PhaseFailure(FailureReason.MISSING_INPUT, "the opening measured is not a door's with an "
-                                                                "estimated hinge: nothing to push round")
+                raise PhaseFailure(FailureReason.NO_HINGE, "the opening measured is not a door's with an "
+                                                           "estimated hinge: nothing to push round")
             self.plan = push_stance(self.robot, model, handle, out, wall, max(0.0, min(measured.opened, goal)), goal,
                                     self.robot.base_footprint)
             if self.plan is None:
@@ -409,7 +409,7 @@ class PressLever(MotionBehaviour):
     yielding up as the lever's spring pushes it: the lever rises within a second, the bolt past its keeper).
 
     The shaft is at the lever's end away from the door's estimated hinge, its axis out of the door.
-    Fails with ``missed`` when the hand holds nothing, ``missing_input`` when the lever is not on a door
+    Fails with ``missed`` when the hand holds nothing, ``no_hinge`` when the lever is not on a door
     the robot estimated, ``unreachable`` or ``timeout`` when the arm cannot turn it (a lever that will not
     turn holds the hand back), ``slipped`` when the fingers lose it.
     """
@@ -425,8 +425,8 @@ class PressLever(MotionBehaviour):
 
         def turn():
             if model is None or model.kind != ArticulationKind.DOOR:
-                raise PhaseFailure(FailureReason.MISSING_INPUT, "the lever is not on a door the robot estimated: "
-                                                                "no hinge to tell its shaft's end from its tip")
+                raise PhaseFailure(FailureReason.NO_HINGE, "the lever is not on a door the robot estimated: "
+                                                           "no hinge to tell its shaft's end from its tip")
             pivot, axis = lever_shaft(lever_frame(box, model))  # whatever the detector called it
             sensed = grip(self.robot, bar_thickness(box))
             if not sensed.holding:

@@ -26,7 +26,15 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from handlebt.behaviours.motions import ArcMove, GripperMove, Motion, MotionState, base_carrying, base_in_hand
+from handlebt.behaviours.motions import (
+    GRIPPER_OPEN,
+    ArcMove,
+    GripperMove,
+    Motion,
+    MotionState,
+    base_carrying,
+    base_in_hand,
+)
 from handlebt.behaviours.robot import Robot
 from handlebt.behaviours.sensing import wrist_reading
 from handlebt.executive.core.behaviour import FailureReason
@@ -387,6 +395,42 @@ class CentringClose(GripperMove):
 
     def stop(self) -> None:  # the hand stays where it centred: its setpoint, not the (sagging, noisy) encoders'
         self.robot.command_arm(self.robot.arm_setpoint)
+
+
+SQUEEZE_RATE = 150.0  # N/s: how fast each finger's force rises from the touch to the squeeze (10 -> 40 N: 0.2 s)
+
+
+class GuardedSqueeze(GripperMove):
+    """Squeeze a handle the fingers have closed on, each finger's force rising from ``start`` to ``force`` at
+    ``SQUEEZE_RATE``, guarded by the wrist: fingers around a handle balance, so the hand feels little of their
+    squeeze, but fingers on its edge press it into its furniture, harder the harder they squeeze. Where the wrist
+    feels more than ``limit`` the fingers open and the squeeze fails ``missed``. Measured unguarded: a lever held
+    by its rounded edge pressed into its door with 117 N, a drawer's bar into its drawer with 101 N, and both
+    failed anyway; 216 of 219 squeezes stayed under 45 N (the four shipped trees, 50 validation scenes each).
+    Whether fingers that did close around it hold is for ``verify`` to say.
+
+    ``tare`` is the wrist's reading with the hand free."""
+
+    def __init__(self, robot: Robot, start: float, force: float, limit: float, tare: np.ndarray,
+                 timeout: float = 2.0):
+        super().__init__(robot, close=True, force=start, timeout=timeout)
+        self.start, self.force, self.limit = start, force, limit
+        self.tare = np.asarray(tare, dtype=float)
+        self.grip = start
+
+    def _step(self) -> MotionState:
+        felt = float(np.linalg.norm(contact_force(self.robot, self.tare)))
+        if felt > self.limit:
+            self.robot.command_gripper(GRIPPER_OPEN, self.start)
+            return self.fail(FailureReason.MISSED,
+                             f"the wrist felt {felt:.0f} N (limit {self.limit:g}) as the fingers squeezed with "
+                             f"{self.grip:.0f} N each: they press the handle into its furniture, not around it")
+        self.grip = min(self.force, self.grip + SQUEEZE_RATE * self.robot.control_dt)
+        self.robot.command_gripper(0.0, self.grip)
+        state = super()._step()
+        if state == MotionState.DONE and self.grip < self.force:
+            self.state = MotionState.RUNNING  # the fingers are still, but their force is still rising
+        return self.state
 
 
 MAX_YIELD = 0.02  # m a yielding arc's hand may give way across its motion (a shaft estimated a couple of cm off)

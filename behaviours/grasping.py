@@ -15,7 +15,7 @@ import numpy as np
 from py_trees.common import Status
 from scipy.spatial.transform import Rotation
 
-from handlebt.behaviours.compliance import CentringClose
+from handlebt.behaviours.compliance import CentringClose, GuardedSqueeze
 from handlebt.behaviours.contact import GuardedMove
 from handlebt.behaviours.handles import bar_thickness, grasp_target, handle_of, is_knob, perceived_handle
 from handlebt.behaviours.model_files import load_grasp_model
@@ -233,10 +233,14 @@ class Approach(MotionBehaviour):
                                   "along the fingers' axis to what the wrist feels: the first finger to touch a "
                                   "handle not centred between them pushes the hand over it, not the handle.", 10.0,
           unit="N", minimum=1.0, maximum=100.0),
+    Param("squeeze_limit", "float", "The most force the wrist may feel while the fingers squeeze. Fingers around a "
+                                    "handle balance; fingers on its edge press it into its furniture, and above "
+                                    "this the fingers open and the grasp fails `missed`.", 50.0, unit="N",
+          minimum=1.0, maximum=200.0),
 ))
 class Grasp(MotionBehaviour):
     """Close the fingers gently, the hand centring itself on the handle by the wrist's force (``touch_force``), then
-    squeeze (``force``); whether they hold is for ``verify`` to say."""
+    squeeze (``force``), guarded by the wrist (``squeeze_limit``); whether they hold is for ``verify`` to say."""
 
     def phases(self) -> list[Phase]:
         touch, squeeze = self.param("touch_force"), self.param("force")
@@ -244,8 +248,13 @@ class Grasp(MotionBehaviour):
         def close() -> CentringClose:
             return CentringClose(self.robot, min(touch, squeeze), wrist_tare(self.robot, self.ctx.sensors))
 
-        return [("close", close),
-                ("squeeze", lambda: GripperMove(self.robot, close=True, force=squeeze) if squeeze > touch else None)]
+        def tighten() -> GuardedSqueeze | None:
+            if squeeze <= touch:
+                return None
+            return GuardedSqueeze(self.robot, touch, squeeze, self.param("squeeze_limit"),
+                                  wrist_tare(self.robot, self.ctx.sensors))
+
+        return [("close", close), ("squeeze", tighten)]
 
 
 @node("release", category="grasping", params=())

@@ -332,12 +332,15 @@ class Settle(Motion):
         self.robot.command_arm(self.robot.arm_setpoint)
 
 
+GRIPPER_OPEN = 0.08  # m: the opening commanded to open the fingers (wider than they open: all the way)
+
+
 class GripperMove(Motion):
     """Open or close the fingers with a force limit; done when the fingers stop moving."""
 
     def __init__(self, robot, close: bool, force: float = 40.0, timeout: float = 2.0):
         super().__init__(robot, timeout)
-        self.robot.command_gripper(0.0 if close else 0.08, force)
+        self.robot.command_gripper(0.0 if close else GRIPPER_OPEN, force)
         self.last_gap = self.robot.finger_gap()
         self.still = 0
 

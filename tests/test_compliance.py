@@ -314,3 +314,33 @@ def test_a_grasp_sampled_off_the_bars_middle_is_squeezed_by_both_fingers(capsys)
     assert main(["run", "open_drawer", "--seed", "100033", "--json", "--no-record"]) == 0
     first = json.loads(capsys.readouterr().out)["episodes"][0]["grasps"][0]
     assert first["outcome"] == "grasp+pull" and first["peak_force"] < 35.0  # the referee's contact force, N
+
+
+def test_a_squeeze_the_wrist_feels_pressing_the_handle_opens_the_fingers_and_fails_missed(write_tree, capsys):
+    # a squeeze limit below what any squeeze presses with: the first step of the squeeze trips it
+    tree = write_tree("""
+        scene: {preset: drawer}
+        root:
+          sequence:
+            children:
+              - detect_handle: {}
+              - select_handle: {policy: nearest}
+              - sample_grasp: {}
+              - approach: {}
+              - grasp: {squeeze_limit: 1.0}
+    """)
+    assert main(["run", str(tree), "--seed", "100000", "--json", "--no-record"]) == 1
+    episode = json.loads(capsys.readouterr().out)["episodes"][0]
+    assert episode["failure"]["reason"] == "missed"
+    assert "the wrist felt" in episode["failure"]["message"] and "limit 1" in episode["failure"]["message"]
+    # the fingers let go at once: the referee's peak force is that of the close, well under a full squeeze's
+    assert episode["grasps"][0]["peak_force"] < 30.0 and episode["opened"] < 0.01
+
+
+def test_a_grasp_whose_fingers_slip_round_the_bar_and_press_it_into_its_drawer_lets_go_and_the_retry_opens_it(capsys):
+    # on this scene the first grasp's squeeze pressed the bar into its drawer, its force jumping from 32 to 101 N
+    # as a finger slipped round the bar: the guard now opens the fingers at the step it feels it
+    assert main(["run", "open_drawer", "--seed", "100006", "--json", "--no-record"]) == 0
+    episode = json.loads(capsys.readouterr().out)["episodes"][0]
+    assert episode["events"][0].startswith("grasp: missed: squeeze:")
+    assert max(g["peak_force"] for g in episode["grasps"]) < 90.0

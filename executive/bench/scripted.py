@@ -17,7 +17,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from handlebt.behaviours.articulation import MAX_HELD_AT
-from handlebt.behaviours.compliance import ArticulationTracker, CentringClose, CompliantFollow
+from handlebt.behaviours.compliance import ArticulationTracker, CentringClose, CompliantFollow, GuardedSqueeze
 from handlebt.behaviours.contact import ContactWatch, GuardedMove
 from handlebt.behaviours.grasping import hand_drawn_in, ready_clear_of
 from handlebt.behaviours.motions import (
@@ -128,6 +128,7 @@ def scripted_skills(world, pull: float | None = None) -> ScriptedResult:
     """
     speed, pre_grasp = _default("approach", "speed"), _default("approach", "pre_grasp")
     touch_force, grip_force = _default("grasp", "touch_force"), _default("grasp", "force")
+    squeeze_limit = _default("grasp", "squeeze_limit")
     pull_speed = _default("pull", "speed")
     art = world.target
     if art.handle_class not in BAR_HANDLES:
@@ -159,7 +160,8 @@ def scripted_skills(world, pull: float | None = None) -> ScriptedResult:
         ("settle", lambda: Settle(robot)),
         ("approach", guarded_approach),
         ("close", lambda: CentringClose(robot, min(touch_force, grip_force), tare.copy())),
-        ("squeeze", lambda: GripperMove(robot, close=True, force=grip_force)),
+        ("squeeze", lambda: GuardedSqueeze(robot, touch_force, grip_force, squeeze_limit, tare.copy())
+         if grip_force > touch_force else None),
     ]
     for name, make in steps:
         motion = make()

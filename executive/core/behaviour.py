@@ -31,6 +31,7 @@ class FailureReason(StrEnum):
     TIMEOUT = "timeout"
     NOT_OPENED = "not_opened"
     NO_PATH = "no_path"  # no way for the base across the floor it has mapped to where it must stand
+    NO_HINGE = "no_hinge"  # the skill works round a door's hinge, and the robot estimated none for this handle
     COLLISION = "collision"  # the arm felt unexpected contact (its joints' torque residual) and stopped
     DRIVER_ERROR = "driver_error"  # the robot's driver refused a command with its own error (not a bug of ours)
     NO_FRAME = "no_frame"  # no fresh camera frame came in time: the driver dropped them, or handed over stale ones
