@@ -132,6 +132,12 @@ def test_the_docs_site_builds_with_warnings_as_errors(tmp_path):
     assert "handlebt.run" in api.read_text(encoding="utf-8")
 
 
+def test_the_home_page_points_to_every_tutorial_and_concept():
+    home = (DOCS / "index.md").read_text(encoding="utf-8")
+    for page in sorted([*(DOCS / "tutorials").glob("*.md"), *(DOCS / "concepts").glob("*.md")]):
+        assert f"({page.relative_to(DOCS).as_posix()})" in home, f"index.md does not link {page.name}"
+
+
 def test_the_readmes_results_are_the_measured_ones():
     """The README's short table quotes the trees' page: each figure is what the measurements give."""
     import json
