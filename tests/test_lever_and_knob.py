@@ -197,3 +197,18 @@ def test_bench_perception_scores_each_scene_from_one_look(capsys):
         assert sum(row["called"].values()) == row["found"]
     # within the camera calibration's few millimetres (the ideal senses place a knob to a tenth of one)
     assert rows["knob_cabinet"]["found"] == 2 and rows["knob_cabinet"]["center_error_mm_median"] < 10.0
+
+
+def test_a_lever_the_robot_judged_to_be_on_a_drawer_is_not_pressed_and_fails_no_hinge(write_tree, capsys):
+    # perception put this lever on a drawer: there is no hinge to tell the lever's shaft from its tip
+    lever = {"class": "lever", "score": 0.9, "detector": "cnn", "box2d": [10, 20, 30, 40], "pixels": 400,
+             "box": {"centre": [0.8, 0.0, 1.0], "rotation": np.eye(3).tolist(), "half_extents": [0.01, 0.06, 0.01]},
+             "distance": 0.8, "opens": {"kind": "drawer", "evidence": "panel", "axis": [-1.0, 0.0, 0.0]}, "index": 0}
+    tree = write_tree(f"""
+        scene: {{preset: lever_door}}
+        root:
+          press_lever: {{handle: {json.dumps(lever)}}}
+    """)
+    assert main(["run", str(tree), "--seed", "100000", "--json", "--no-record"]) == 1
+    failure = json.loads(capsys.readouterr().out)["episodes"][0]["failure"]
+    assert failure["reason"] == "no_hinge" and "not on a door the robot estimated" in failure["message"]
