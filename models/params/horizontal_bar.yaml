@@ -12,10 +12,10 @@ samples: 25
 outcomes: {grasp+pull: 22, grasp: 1, fail: 2}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-25T08:08:31+00:00'
+fitted_at: '2026-12-25T15:12:59+00:00'
 provenance:
   handlebt: 0.3.0.dev0
-  commit: 58e7b642d8c54c421a421127e5c968f35d78f66a
+  commit: 894c52f612fdcc8fc2783f8e0881e865f425225c
   command: handlebt bench paper --split test --replicate 0 --workers 2 --out runs/bench-paper-0
     --json --ship
   replicate: 0

@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: knob
 frame: handle
-mean: [-0.005371, -0.001125, 0.004685]
+mean: [-0.005744, -0.001034, 0.004527]
 covariance:
-- [9.1143e-05, -3.1658e-05, -1.6724e-05]
-- [-3.1658e-05, 5.7491e-05, 4.4375e-05]
-- [-1.6724e-05, 4.4375e-05, 0.000158607]
+- [9.4174e-05, -3.2917e-05, -1.9057e-05]
+- [-3.2917e-05, 6.0326e-05, 4.6986e-05]
+- [-1.9057e-05, 4.6986e-05, 0.000165211]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
 outcomes: {grasp+pull: 24, grasp: 0, fail: 1}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-25T08:17:46+00:00'
+fitted_at: '2026-12-25T15:22:38+00:00'
 provenance:
   handlebt: 0.3.0.dev0
-  commit: 58e7b642d8c54c421a421127e5c968f35d78f66a
+  commit: 894c52f612fdcc8fc2783f8e0881e865f425225c
   command: handlebt bench paper --split test --replicate 0 --workers 2 --out runs/bench-paper-0
     --json --ship
   replicate: 0

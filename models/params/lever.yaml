@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: lever
 frame: handle
-mean: [-0.003585, 0.006204, 4.3e-05]
+mean: [-0.00435, 0.01561, 0.002247]
 covariance:
-- [5.8981e-05, -1.442e-06, -2.1036e-05]
-- [-1.442e-06, 0.000546966, 8.1793e-05]
-- [-2.1036e-05, 8.1793e-05, 7.7781e-05]
+- [6.0287e-05, -6.349e-05, -4.8777e-05]
+- [-6.349e-05, 0.000415375, 0.000103891]
+- [-4.8777e-05, 0.000103891, 0.000123759]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 22, grasp: 3, fail: 0}
+outcomes: {grasp+pull: 23, grasp: 1, fail: 1}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-25T08:24:31+00:00'
+fitted_at: '2026-12-25T15:28:50+00:00'
 provenance:
   handlebt: 0.3.0.dev0
-  commit: 58e7b642d8c54c421a421127e5c968f35d78f66a
+  commit: 894c52f612fdcc8fc2783f8e0881e865f425225c
   command: handlebt bench paper --split test --replicate 0 --workers 2 --out runs/bench-paper-0
     --json --ship
   replicate: 0

@@ -2,20 +2,20 @@
 format: handlebt.grasp_model/1
 handle_class: vertical_bar
 frame: handle
-mean: [-0.010983, 0.009062, 0.001998]
+mean: [-0.010572, 0.012696, 0.002296]
 covariance:
-- [5.0763e-05, 5.4495e-05, 1.7725e-05]
-- [5.4495e-05, 0.003425368, 0.000162642]
-- [1.7725e-05, 0.000162642, 7.5293e-05]
+- [5.3107e-05, 3.0091e-05, 1.7745e-05]
+- [3.0091e-05, 0.00347633, 0.000146874]
+- [1.7745e-05, 0.000146874, 7.545e-05]
 weights: {grasp+pull: 1.0, grasp: 0.0, fail: 0.0}
 samples: 25
-outcomes: {grasp+pull: 18, grasp: 3, fail: 4}
+outcomes: {grasp+pull: 19, grasp: 2, fail: 4}
 floor: 0.002
 rounds: 3
-fitted_at: '2026-12-25T08:13:14+00:00'
+fitted_at: '2026-12-25T15:18:37+00:00'
 provenance:
   handlebt: 0.3.0.dev0
-  commit: 58e7b642d8c54c421a421127e5c968f35d78f66a
+  commit: 894c52f612fdcc8fc2783f8e0881e865f425225c
   command: handlebt bench paper --split test --replicate 0 --workers 2 --out runs/bench-paper-0
     --json --ship
   replicate: 0
